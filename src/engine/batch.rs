@@ -1,0 +1,63 @@
+//! Parallel batches of impacts (rayon). Output order is the input order, whatever
+//! the number of threads.
+
+use crate::error::Result;
+use crate::scene::impact::{Impact, ImpactModel, Integrator};
+use rayon::prelude::*;
+
+/// One impact to run: a model and an incident speed [m/s].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactJob {
+    /// The impact problem.
+    pub model: ImpactModel,
+    /// Incident speed [m/s].
+    pub v_in: f64,
+}
+
+/// Run all `jobs` in parallel; results in input order.
+///
+/// ```
+/// use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
+/// use jkrdem::engine::batch::{run_jobs, ImpactJob};
+/// use jkrdem::scene::impact::{ImpactModel, Integrator};
+/// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+/// let m = ImpactModel::new(p, Partner::Particle, 0.05, Damping::Alpha(0.3), BreakRule::Marshall).unwrap();
+/// let jobs: Vec<_> = [0.1, 1.0, 10.0].iter().map(|&v| ImpactJob { model: m, v_in: v }).collect();
+/// let out = run_jobs(&jobs, &Integrator::default()).unwrap();
+/// assert_eq!(out[2].v_in, 10.0);
+/// ```
+pub fn run_jobs(jobs: &[ImpactJob], integ: &Integrator) -> Result<Vec<Impact>> {
+    jobs.par_iter()
+        .map(|j| j.model.impact(j.v_in, integ))
+        .collect()
+}
+
+/// Run one model over a list of speeds [m/s] in parallel; results in input order.
+pub fn sweep(model: &ImpactModel, velocities: &[f64], integ: &Integrator) -> Result<Vec<Impact>> {
+    velocities
+        .par_iter()
+        .map(|&v| model.impact(v, integ))
+        .collect()
+}
+
+/// A grid of speeds: `count` points from `from` to `to` [m/s], linear or logarithmic.
+///
+/// ```
+/// let v = jkrdem::engine::batch::grid(1.0, 100.0, 3, true);
+/// assert!((v[1] - 10.0).abs() < 1e-12);
+/// ```
+pub fn grid(from: f64, to: f64, count: usize, log: bool) -> Vec<f64> {
+    if count == 1 {
+        return vec![from];
+    }
+    (0..count)
+        .map(|i| {
+            let f = i as f64 / (count - 1) as f64;
+            if log {
+                (from.ln() + f * (to.ln() - from.ln())).exp()
+            } else {
+                from + f * (to - from)
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,72 @@
+//! The sticking velocity: the incident speed above which the particle rebounds.
+
+use crate::contact::BreakRule;
+use crate::error::{Error, Result};
+use crate::scene::impact::{scaled_impact, ImpactModel, Integrator};
+
+/// Default relative tolerance of the sticking-velocity search.
+pub const DEFAULT_REL_TOL: f64 = 1e-6;
+
+/// Scaled sticking velocity `v_s / V` for damping `alpha` and break rule `rule`.
+///
+/// Bracketing from the undamped value `sqrt(2 W)` (always stuck: damping only raises
+/// the sticking velocity), doubling until a rebound, then bisection on stuck/rebound
+/// to `hi - lo <= rel_tol * hi`. Returns the midpoint of the final bracket.
+///
+/// ```
+/// use jkrdem::contact::BreakRule;
+/// use jkrdem::engine::sticking::scaled_sticking_velocity;
+/// use jkrdem::scene::impact::Integrator;
+/// let v = scaled_sticking_velocity(0.0, BreakRule::Marshall, &Integrator::default(), 1e-8).unwrap();
+/// assert!((v - (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt()).abs() < 1e-7);
+/// ```
+pub fn scaled_sticking_velocity(
+    alpha: f64,
+    rule: BreakRule,
+    integ: &Integrator,
+    rel_tol: f64,
+) -> Result<f64> {
+    let mut lo = (2.0 * rule.scaled_pull_off_work()).sqrt();
+    let mut hi = lo;
+    let rebounds = |v: f64| -> Result<bool> { Ok(!scaled_impact(alpha, rule, v, integ)?.stuck) };
+    let mut k = 0;
+    loop {
+        hi *= 2.0;
+        if rebounds(hi)? {
+            break;
+        }
+        lo = hi;
+        k += 1;
+        if k > 60 {
+            return Err(Error::Simulation(format!(
+                "no rebound found for alpha = {alpha}"
+            )));
+        }
+    }
+    while hi - lo > rel_tol * hi {
+        let mid = 0.5 * (lo + hi);
+        if rebounds(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Sticking velocity [m/s] of an impact model.
+pub fn sticking_velocity(model: &ImpactModel, integ: &Integrator, rel_tol: f64) -> Result<f64> {
+    Ok(scaled_sticking_velocity(model.alpha, model.rule, integ, rel_tol)? * model.velocity_scale)
+}
+
+/// Damping factor `v_s(alpha) / v_c0`: how much damping raises the sticking velocity
+/// above the undamped one (a function of `alpha` and the break rule only).
+pub fn damping_factor(
+    alpha: f64,
+    rule: BreakRule,
+    integ: &Integrator,
+    rel_tol: f64,
+) -> Result<f64> {
+    Ok(scaled_sticking_velocity(alpha, rule, integ, rel_tol)?
+        / (2.0 * rule.scaled_pull_off_work()).sqrt())
+}

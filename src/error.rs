@@ -1,0 +1,149 @@
+//! Error types. Every user-facing failure is an [`Error`]; input errors map to exit code 2.
+
+use std::fmt;
+
+/// A parameter outside its allowed range, reported as one line naming the
+/// field, the value and the range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InvalidParam {
+    /// The field as the user wrote it (`radius`, `--radius`, `particle.radius`).
+    pub field: String,
+    /// The offending value, as text.
+    pub value: String,
+    /// The allowed range, in words (`finite and > 0`).
+    pub allowed: String,
+}
+
+impl InvalidParam {
+    /// A new error for `field` with `value` outside `allowed`.
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Self {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+
+    /// Rename the field to its command-line flag: `surface_energy` becomes `--surface-energy`.
+    pub fn as_flag(mut self) -> Self {
+        if !self.field.starts_with("--") {
+            self.field = format!("--{}", self.field.replace('_', "-"));
+        }
+        self
+    }
+
+    /// Prefix the field with the study-file section it came from: `particle.radius`.
+    pub fn in_section(mut self, section: &str) -> Self {
+        self.field = format!("{section}.{}", self.field);
+        self
+    }
+}
+
+impl fmt::Display for InvalidParam {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid {} = {}: allowed {}",
+            self.field, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for InvalidParam {}
+
+/// All errors of the library.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter outside its allowed range (exit code 2).
+    #[error("{0}")]
+    Param(#[from] InvalidParam),
+    /// Input that cannot be used: a malformed study or data file (exit code 2).
+    #[error("{0}")]
+    Input(String),
+    /// The simulation detected a failure (a diagnosis, not numbers).
+    #[error("simulation failed: {0}")]
+    Simulation(String),
+    /// An I/O failure while reading or writing files.
+    #[error("{context}: {source}")]
+    Io {
+        /// What was being done.
+        context: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// Exit code for the command line: 2 for bad input, 1 for everything else.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Param(_) | Error::Input(_) => 2,
+            _ => 1,
+        }
+    }
+
+    /// An I/O error with its context.
+    pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
+        Error::Io {
+            context: context.into(),
+            source,
+        }
+    }
+}
+
+/// Result alias of the library.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Checks on parameter values, each returning the value or an [`InvalidParam`].
+pub mod check {
+    use super::InvalidParam;
+
+    /// Finite and strictly positive.
+    pub fn positive(field: &str, v: f64) -> Result<f64, InvalidParam> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(InvalidParam::new(field, v, "finite and > 0"))
+        }
+    }
+
+    /// Finite and non-negative.
+    pub fn non_negative(field: &str, v: f64) -> Result<f64, InvalidParam> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(InvalidParam::new(field, v, "finite and >= 0"))
+        }
+    }
+
+    /// Poisson ratio in the open interval (-1, 0.5).
+    pub fn poisson(field: &str, v: f64) -> Result<f64, InvalidParam> {
+        if v.is_finite() && v > -1.0 && v < 0.5 {
+            Ok(v)
+        } else {
+            Err(InvalidParam::new(field, v, "in (-1, 0.5)"))
+        }
+    }
+
+    /// Restitution coefficient in (0, 1].
+    pub fn restitution(field: &str, v: f64) -> Result<f64, InvalidParam> {
+        if v.is_finite() && v > 0.0 && v <= 1.0 {
+            Ok(v)
+        } else {
+            Err(InvalidParam::new(field, v, "in (0, 1]"))
+        }
+    }
+
+    /// In the open interval (lo, hi).
+    pub fn open_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, InvalidParam> {
+        if v.is_finite() && v > lo && v < hi {
+            Ok(v)
+        } else {
+            Err(InvalidParam::new(field, v, format!("in ({lo}, {hi})")))
+        }
+    }
+}

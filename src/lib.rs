@@ -1,0 +1,34 @@
+//! # jkrdem
+//!
+//! A fast adhesive (JKR) discrete element method for fine, sticky powders, after
+//! Chen, Liu & Li, Chem. Eng. Sci. 193 (2019) 336. Data flows one way:
+//! study file -> parameters ([`contact`]) -> scenes ([`scene`]) run by the
+//! [`engine`] -> observables -> reports .
+//!
+//! ```
+//! use jkrdem::prelude::*;
+//! let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+//! let model = ImpactModel::new(p, Partner::RigidWall, 0.05, Damping::Restitution(0.9), BreakRule::Marshall).unwrap();
+//! let r = model.impact(1.0, &Integrator::default()).unwrap();
+//! assert!(r.e > 0.8 && r.e < 0.9);
+//! ```
+#![warn(missing_docs)]
+
+pub mod contact;
+pub mod engine;
+pub mod error;
+pub mod scene;
+
+pub use error::{Error, Result};
+
+/// The common types in one import.
+pub mod prelude {
+    pub use crate::contact::{BreakRule, Damping, NormalLaw, Pair, Particle, Partner};
+    pub use crate::engine::batch::{grid, run_jobs, sweep, ImpactJob};
+    pub use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
+    pub use crate::error::{Error, Result};
+    pub use crate::scene::impact::{Impact, ImpactModel, Integrator};
+}
+
+/// The tool version, recorded in every output.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

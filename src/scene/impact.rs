@@ -1,0 +1,331 @@
+//! Two-body normal impact, particle-wall or head-on particle-particle, solved as a
+//! one-dimensional problem in the overlap (model.md §2, §6).
+//!
+//! # Method
+//!
+//! In the scales of [`crate::contact::jkr`] (overlap `a0^2/R`, force `F_C`, velocity
+//! `V = sqrt(F_C a0^2 / (R m*))`, time `a0^2 / (R V)`) the impact is universal:
+//!
+//! `d^2 g(x) / dt^2 = -f(x) - 2 alpha x dg/dt`
+//!
+//! with `g`, `f` the scaled overlap and force and `x = ah^(1/2)`; the damping term is
+//! `eta_N = alpha sqrt(m* (4/3) E a)` scaled (`2 alpha x`). It depends on `alpha`, the
+//! break rule and `v / V` only: self-similarity (model.md §5) holds by construction.
+//!
+//! The contact radius `x`, not the overlap, is the state: with the Sundman-type
+//! independent variable `s`, `dt/ds = g'(x)`, the system
+//!
+//! `dx/ds = v`, `dv/ds = g'(x) (-f(x) - 2 alpha x v)`, `dt/ds = g'(x)`
+//!
+//! (`v` the scaled approach velocity `d delta / dt`) is polynomial in `x`: no quartic
+//! solve in the loop, and no square-root singularity of `F(delta)` at the Marshall
+//! break, where `g'(x) = 0`. It is integrated with the classical fourth-order
+//! Runge-Kutta method (global order 4) with step
+//! `h_s = h / (1 + (12 + 8 alpha) x^4 + |v| / x)`, which keeps the number of steps per
+//! impact about constant over speeds (the `s`-frequency of the Hertzian part grows as
+//! `12 x^4`; the last term limits the relative change of `x` in one step). Free flight is analytic: the integration
+//! starts at first touch (`delta = 0`, snap-in to `x = (2/3)^(1/3)`).
+//!
+//! It ends either at separation, located inside the last step by an Illinois
+//! root search on the step length (`x = x_break`, moving apart), or as soon as
+//! the particle provably cannot escape: the mechanical energy `v^2/2 + u(x)` is at
+//! or below the pull-off work `u(x_break)` (damping only removes energy) and the
+//! first compression is over. A step cap guards against a defect and is an error,
+//! never a result.
+
+use crate::contact::jkr::{self, BreakRule};
+use crate::contact::{Damping, Pair, Particle, Partner};
+use crate::error::{check, Error, InvalidParam, Result};
+use serde::{Deserialize, Serialize};
+
+/// Fixed-step integrator settings (the step is dimensionless, see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Integrator {
+    /// Step parameter `h`: `h_s = h / (1 + (12 + 8 alpha) x^4 + |v| / x)`. Default 0.2
+    /// (about 40-50 steps per impact, `|e - e_exact| < 1e-5`; see docs/performance.md).
+    pub step: f64,
+    /// Safety cap on steps per impact; reaching it is an error. Default 10^7.
+    pub max_steps: u64,
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Self {
+            step: 0.2,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+impl Integrator {
+    /// An integrator with step parameter `step` (field `step`, in (0, 1]).
+    pub fn with_step(step: f64) -> Result<Self, InvalidParam> {
+        if !(step.is_finite() && step > 0.0 && step <= 1.0) {
+            return Err(InvalidParam::new("step", step, "in (0, 1]"));
+        }
+        Ok(Self {
+            step,
+            ..Self::default()
+        })
+    }
+}
+
+/// Result of one impact in scaled units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledImpact {
+    /// Restitution coefficient `v_out / v_in` (0 when stuck).
+    pub e: f64,
+    /// Whether the particle stays attached.
+    pub stuck: bool,
+    /// Largest `x = ah^(1/2)` reached (the maximum overlap is `g(x_max)`).
+    pub x_max: f64,
+    /// Scaled time from first touch to separation (or to the proof of sticking).
+    pub time: f64,
+    /// Runge-Kutta steps taken (the root search inside the last step not counted).
+    pub steps: u64,
+}
+
+#[inline(always)]
+fn rhs(a2: f64, x: f64, v: f64) -> (f64, f64, f64) {
+    let x3 = x * x * x;
+    let gp = 4.0 * x3 - 2.0 / 3.0;
+    let f = 4.0 * x3 * (x3 - 1.0);
+    (v, gp * (-f - a2 * x * v), gp)
+}
+
+/// One classical RK4 step of length `h` from `(x, v, t)`.
+#[inline(always)]
+fn rk4(a2: f64, x: f64, v: f64, t: f64, h: f64) -> (f64, f64, f64) {
+    let (k1x, k1v, k1t) = rhs(a2, x, v);
+    let (k2x, k2v, k2t) = rhs(a2, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    let (k3x, k3v, k3t) = rhs(a2, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    let (k4x, k4v, k4t) = rhs(a2, x + h * k3x, v + h * k3v);
+    let w = h / 6.0;
+    (
+        x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
+        v + w * (k1v + 2.0 * (k2v + k3v) + k4v),
+        t + w * (k1t + 2.0 * (k2t + k3t) + k4t),
+    )
+}
+
+/// Scaled mechanical energy `v^2/2 + u(x)`.
+#[inline(always)]
+fn energy(x: f64, v: f64) -> f64 {
+    0.5 * v * v + jkr::scaled_energy(x)
+}
+
+/// Solve one impact in scaled form: damping `alpha >= 0`, break rule, scaled
+/// incident speed `v_hat > 0` (see the module docs).
+///
+/// ```
+/// use jkrdem::contact::BreakRule;
+/// use jkrdem::scene::impact::{scaled_impact, Integrator};
+/// let r = scaled_impact(0.0, BreakRule::Marshall, 2.0, &Integrator::default()).unwrap();
+/// let vc0 = (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt();
+/// assert!((r.e - (1.0 - (vc0 / 2.0f64).powi(2)).sqrt()).abs() < 1e-6);
+/// ```
+pub fn scaled_impact(
+    alpha: f64,
+    rule: BreakRule,
+    v_hat: f64,
+    integ: &Integrator,
+) -> Result<ScaledImpact> {
+    let a2 = 2.0 * alpha;
+    let xb = rule.x_break();
+    let w_break = rule.scaled_pull_off_work();
+    let omega = 12.0 + 8.0 * alpha;
+    let (mut x, mut v, mut t) = (jkr::X_SNAP, v_hat, 0.0);
+    let mut x_max = x;
+    let mut steps = 0u64;
+    let mut stuck = energy(x, v) <= w_break;
+    loop {
+        if stuck && v <= 0.0 {
+            return Ok(ScaledImpact {
+                e: 0.0,
+                stuck: true,
+                x_max,
+                time: t,
+                steps,
+            });
+        }
+        if steps >= integ.max_steps {
+            return Err(Error::Simulation(format!(
+                "impact at v/V = {v_hat} (alpha = {alpha}) did not end within max_steps = {}",
+                integ.max_steps
+            )));
+        }
+        let x2 = x * x;
+        let h = integ.step / (1.0 + omega * x2 * x2 + v.abs() / x);
+        let (xn, vn, tn) = rk4(a2, x, v, t, h);
+        steps += 1;
+        if v > 0.0 && vn <= 0.0 {
+            // Maximum of x inside the step: cubic Hermite at the linear zero of v.
+            let th = v / (v - vn);
+            let (m0, m1) = (v * h, vn * h);
+            let th2 = th * th;
+            let th3 = th2 * th;
+            let xm = (2.0 * th3 - 3.0 * th2 + 1.0) * x
+                + (th3 - 2.0 * th2 + th) * m0
+                + (-2.0 * th3 + 3.0 * th2) * xn
+                + (th3 - th2) * m1;
+            x_max = x_max.max(xm).max(x).max(xn);
+        }
+        if vn < 0.0 && xn <= xb {
+            let (vb, tb) = cross_break(a2, (x, v, t), h, xn, xb);
+            return Ok(ScaledImpact {
+                e: -vb / v_hat,
+                stuck: false,
+                x_max,
+                time: tb,
+                steps,
+            });
+        }
+        (x, v, t) = (xn, vn, tn);
+        if !stuck && energy(x, v) <= w_break {
+            stuck = true;
+        }
+        if !(x.is_finite() && v.is_finite()) {
+            return Err(Error::Simulation(format!(
+                "non-finite state in impact at v/V = {v_hat}"
+            )));
+        }
+    }
+}
+
+/// Locate `x(sigma) = xb` inside the step `(0, h]` from `y0` (Illinois method on the
+/// RK4 step length) and return `(v, t)` there.
+fn cross_break(a2: f64, y0: (f64, f64, f64), h: f64, x_end: f64, xb: f64) -> (f64, f64) {
+    let (x0, v0, t0) = y0;
+    let (mut lo, mut flo) = (0.0, x0 - xb);
+    let (mut hi, mut fhi) = (h, x_end - xb);
+    let mut side = 0i8;
+    let mut best = rk4(a2, x0, v0, t0, h);
+    for _ in 0..60 {
+        if flo - fhi == 0.0 {
+            break;
+        }
+        let s = (lo * fhi - hi * flo) / (fhi - flo);
+        let y = rk4(a2, x0, v0, t0, s);
+        best = y;
+        let fs = y.0 - xb;
+        if fs.abs() <= 1e-15 || (hi - lo) <= 1e-15 * h {
+            break;
+        }
+        if fs > 0.0 {
+            lo = s;
+            flo = fs;
+            if side == 1 {
+                fhi *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = s;
+            fhi = fs;
+            if side == -1 {
+                flo *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    (best.1, best.2)
+}
+
+/// One dimensional impact problem: a particle and its partner with a contact law.
+/// Precomputes the scales that map the universal scaled problem to SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ImpactModel {
+    /// The particle.
+    pub particle: Particle,
+    /// What it hits.
+    pub partner: Partner,
+    /// Effective pair quantities.
+    pub pair: Pair,
+    /// Damping coefficient `alpha` [-].
+    pub alpha: f64,
+    /// Break rule.
+    pub rule: BreakRule,
+    /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` [m/s].
+    pub velocity_scale: f64,
+    /// Time scale `a0^2 / (R V)` [s].
+    pub time_scale: f64,
+    /// Overlap scale `a0^2 / R` [m].
+    pub overlap_scale: f64,
+}
+
+/// One impact's observables (SI units). For a particle partner, velocities are
+/// relative velocities.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Impact {
+    /// Incident normal (relative) speed [m/s].
+    pub v_in: f64,
+    /// Rebound speed [m/s] (0 when stuck).
+    pub v_out: f64,
+    /// Restitution coefficient `v_out / v_in`.
+    pub e: f64,
+    /// Whether the particle stays attached.
+    pub stuck: bool,
+    /// Largest overlap [m].
+    pub max_overlap: f64,
+    /// Time from first touch to separation, or to the proof of sticking [s].
+    pub contact_time: f64,
+    /// Integration steps.
+    pub steps: u64,
+}
+
+impl ImpactModel {
+    /// A checked impact model; errors name the field.
+    ///
+    /// ```
+    /// use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
+    /// use jkrdem::scene::impact::{ImpactModel, Integrator};
+    /// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+    /// let m = ImpactModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.0), BreakRule::Marshall).unwrap();
+    /// let r = m.impact(2.0 * m.undamped_sticking_velocity(), &Integrator::default()).unwrap();
+    /// assert!((r.e - 0.75f64.sqrt()).abs() < 1e-4);
+    /// ```
+    pub fn new(
+        particle: Particle,
+        partner: Partner,
+        surface_energy: f64,
+        damping: Damping,
+        rule: BreakRule,
+    ) -> Result<Self, InvalidParam> {
+        let pair = Pair::new(&particle, &partner, surface_energy)?;
+        let alpha = damping.alpha()?;
+        let overlap_scale = pair.a0().powi(2) / pair.radius;
+        let velocity_scale = (pair.pull_off_force() * overlap_scale / pair.mass).sqrt();
+        Ok(Self {
+            particle,
+            partner,
+            pair,
+            alpha,
+            rule,
+            velocity_scale,
+            time_scale: overlap_scale / velocity_scale,
+            overlap_scale,
+        })
+    }
+
+    /// The undamped sticking velocity `v_c0 = sqrt(2 W / m*)` [m/s] of this rule
+    /// (model.md §6; `3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3)` for `marshall`
+    /// and a wall).
+    pub fn undamped_sticking_velocity(&self) -> f64 {
+        (2.0 * self.rule.scaled_pull_off_work()).sqrt() * self.velocity_scale
+    }
+
+    /// Solve one impact at incident speed `v_in` [m/s] (field `velocity`, > 0).
+    pub fn impact(&self, v_in: f64, integ: &Integrator) -> Result<Impact> {
+        let v_in = check::positive("velocity", v_in)?;
+        let r = scaled_impact(self.alpha, self.rule, v_in / self.velocity_scale, integ)?;
+        let v_out = r.e * v_in;
+        Ok(Impact {
+            v_in,
+            v_out,
+            e: r.e,
+            stuck: r.stuck,
+            max_overlap: jkr::scaled_overlap(r.x_max) * self.overlap_scale,
+            contact_time: r.time * self.time_scale,
+            steps: r.steps,
+        })
+    }
+}

@@ -1,0 +1,3 @@
+//! Scenes: what is simulated. A head-on impact is one-dimensional ([`impact`]).
+
+pub mod impact;
