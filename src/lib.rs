@@ -17,6 +17,8 @@
 pub mod contact;
 pub mod engine;
 pub mod error;
+pub mod io;
+pub mod report;
 pub mod scene;
 
 pub use error::{Error, Result};

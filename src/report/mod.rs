@@ -1,0 +1,3 @@
+//! Reports: SVG charts (plotters).
+
+pub mod chart;
