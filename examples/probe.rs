@@ -4,10 +4,7 @@ fn main() {
     let rule = BreakRule::Marshall;
     let vc0 = (2.0 * rule.scaled_pull_off_work()).sqrt();
     for &h in &[0.4, 0.2, 0.1, 0.05, 0.025] {
-        let integ = Integrator {
-            step: h,
-            max_steps: 10_000_000,
-        };
+        let integ = Integrator { step: h, max_steps: 10_000_000 };
         let mut maxerr: f64 = 0.0;
         let mut st = 0u64;
         let mut n = 0;
@@ -20,10 +17,7 @@ fn main() {
             n += 1;
         }
         // damped: reference at h/16
-        let fine = Integrator {
-            step: h / 16.0,
-            max_steps: 100_000_000,
-        };
+        let fine = Integrator { step: h / 16.0, max_steps: 100_000_000 };
         let mut maxd: f64 = 0.0;
         let mut std = 0;
         for i in 0..100 {

@@ -16,16 +16,8 @@ pub struct InvalidParam {
 
 impl InvalidParam {
     /// A new error for `field` with `value` outside `allowed`.
-    pub fn new(
-        field: impl Into<String>,
-        value: impl fmt::Display,
-        allowed: impl Into<String>,
-    ) -> Self {
-        Self {
-            field: field.into(),
-            value: value.to_string(),
-            allowed: allowed.into(),
-        }
+    pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        Self { field: field.into(), value: value.to_string(), allowed: allowed.into() }
     }
 
     /// Rename the field to its command-line flag: `surface_energy` becomes `--surface-energy`.
@@ -45,11 +37,7 @@ impl InvalidParam {
 
 impl fmt::Display for InvalidParam {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid {} = {}: allowed {}",
-            self.field, self.value, self.allowed
-        )
+        write!(f, "invalid {} = {}: allowed {}", self.field, self.value, self.allowed)
     }
 }
 
@@ -88,10 +76,7 @@ impl Error {
 
     /// An I/O error with its context.
     pub fn io(context: impl Into<String>, source: std::io::Error) -> Self {
-        Error::Io {
-            context: context.into(),
-            source,
-        }
+        Error::Io { context: context.into(), source }
     }
 }
 

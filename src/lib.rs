@@ -14,12 +14,14 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cli;
 pub mod contact;
 pub mod engine;
 pub mod error;
 pub mod io;
 pub mod report;
 pub mod scene;
+pub mod study;
 
 pub use error::{Error, Result};
 

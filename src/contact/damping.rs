@@ -48,10 +48,7 @@ impl Damping {
     pub fn alpha(self) -> Result<f64, InvalidParam> {
         match self {
             Damping::Alpha(a) => check::non_negative("damping", a),
-            Damping::Restitution(e) => Ok(alpha_from_restitution(check::restitution(
-                "restitution",
-                e,
-            )?)),
+            Damping::Restitution(e) => Ok(alpha_from_restitution(check::restitution("restitution", e)?)),
         }
     }
 }

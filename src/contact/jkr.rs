@@ -157,7 +157,7 @@ const G_END_LO: f64 = 4.925_533_982_452_604e-18;
 pub fn branch_x(d: f64) -> Option<f64> {
     // eps = d - g_end, computed with the double-double constant.
     let eps = (d - G_END) - G_END_LO;
-    if !(eps >= 0.0) {
+    if eps.is_nan() || eps < 0.0 {
         return None;
     }
     // Closed form (Ferrari + Cardano).
@@ -177,7 +177,7 @@ pub fn branch_x(d: f64) -> Option<f64> {
     let xe = X_END;
     let mut y = (x_closed - xe) - X_END_LO;
     let y_small = (eps / (6.0 * xe * xe)).sqrt(); // an upper bound of the root
-    if !(y > 0.0) || y > y_small {
+    if y.is_nan() || y <= 0.0 || y > y_small {
         y = y_small;
     }
     for _ in 0..3 {

@@ -117,12 +117,7 @@ impl Pair {
             Partner::Particle => return Self::particles(p, p, gamma),
             Partner::RigidWall => (0.0, 0.0),
             Partner::Wall { youngs, poisson } => {
-                let w = Particle {
-                    radius: 1.0,
-                    density: 1.0,
-                    youngs,
-                    poisson,
-                };
+                let w = Particle { radius: 1.0, density: 1.0, youngs, poisson };
                 (compliance(youngs, poisson), shear_compliance(&w))
             }
         };

@@ -27,17 +27,12 @@ pub struct ImpactJob {
 /// assert_eq!(out[2].v_in, 10.0);
 /// ```
 pub fn run_jobs(jobs: &[ImpactJob], integ: &Integrator) -> Result<Vec<Impact>> {
-    jobs.par_iter()
-        .map(|j| j.model.impact(j.v_in, integ))
-        .collect()
+    jobs.par_iter().map(|j| j.model.impact(j.v_in, integ)).collect()
 }
 
 /// Run one model over a list of speeds [m/s] in parallel; results in input order.
 pub fn sweep(model: &ImpactModel, velocities: &[f64], integ: &Integrator) -> Result<Vec<Impact>> {
-    velocities
-        .par_iter()
-        .map(|&v| model.impact(v, integ))
-        .collect()
+    velocities.par_iter().map(|&v| model.impact(v, integ)).collect()
 }
 
 /// A grid of speeds: `count` points from `from` to `to` [m/s], linear or logarithmic.

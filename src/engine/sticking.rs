@@ -20,12 +20,7 @@ pub const DEFAULT_REL_TOL: f64 = 1e-6;
 /// let v = scaled_sticking_velocity(0.0, BreakRule::Marshall, &Integrator::default(), 1e-8).unwrap();
 /// assert!((v - (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt()).abs() < 1e-7);
 /// ```
-pub fn scaled_sticking_velocity(
-    alpha: f64,
-    rule: BreakRule,
-    integ: &Integrator,
-    rel_tol: f64,
-) -> Result<f64> {
+pub fn scaled_sticking_velocity(alpha: f64, rule: BreakRule, integ: &Integrator, rel_tol: f64) -> Result<f64> {
     let mut lo = (2.0 * rule.scaled_pull_off_work()).sqrt();
     let mut hi = lo;
     let rebounds = |v: f64| -> Result<bool> { Ok(!scaled_impact(alpha, rule, v, integ)?.stuck) };
@@ -38,9 +33,7 @@ pub fn scaled_sticking_velocity(
         lo = hi;
         k += 1;
         if k > 60 {
-            return Err(Error::Simulation(format!(
-                "no rebound found for alpha = {alpha}"
-            )));
+            return Err(Error::Simulation(format!("no rebound found for alpha = {alpha}")));
         }
     }
     while hi - lo > rel_tol * hi {
@@ -61,12 +54,6 @@ pub fn sticking_velocity(model: &ImpactModel, integ: &Integrator, rel_tol: f64) 
 
 /// Damping factor `v_s(alpha) / v_c0`: how much damping raises the sticking velocity
 /// above the undamped one (a function of `alpha` and the break rule only).
-pub fn damping_factor(
-    alpha: f64,
-    rule: BreakRule,
-    integ: &Integrator,
-    rel_tol: f64,
-) -> Result<f64> {
-    Ok(scaled_sticking_velocity(alpha, rule, integ, rel_tol)?
-        / (2.0 * rule.scaled_pull_off_work()).sqrt())
+pub fn damping_factor(alpha: f64, rule: BreakRule, integ: &Integrator, rel_tol: f64) -> Result<f64> {
+    Ok(scaled_sticking_velocity(alpha, rule, integ, rel_tol)? / (2.0 * rule.scaled_pull_off_work()).sqrt())
 }

@@ -41,8 +41,8 @@ impl OutputDir {
 
     /// Write `value` as pretty JSON to `name`.
     pub fn write_json<T: Serialize>(&self, name: &str, value: &T) -> Result<PathBuf> {
-        let text = serde_json::to_string_pretty(value)
-            .map_err(|e| Error::Input(format!("cannot serialise {name}: {e}")))?;
+        let text =
+            serde_json::to_string_pretty(value).map_err(|e| Error::Input(format!("cannot serialise {name}: {e}")))?;
         self.write(name, text.as_bytes())
     }
 }
@@ -50,19 +50,12 @@ impl OutputDir {
 /// Write a file atomically: to a temporary sibling, flushed, then renamed over `target`.
 pub fn write_atomic(target: &Path, contents: &[u8]) -> Result<()> {
     use std::io::Write;
-    let dir = target
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     let ctx = |what: &str| format!("cannot {what} {}", target.display());
     let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(ctx("write"), e))?;
-    f.write_all(contents)
-        .map_err(|e| Error::io(ctx("write"), e))?;
+    f.write_all(contents).map_err(|e| Error::io(ctx("write"), e))?;
     f.sync_all().map_err(|e| Error::io(ctx("flush"), e))?;
     drop(f);
     std::fs::rename(&tmp, target).map_err(|e| {
@@ -97,14 +90,7 @@ impl Provenance {
         contact_options: serde_json::Value,
         seeds: Vec<u64>,
     ) -> Self {
-        Self {
-            tool: "jkrdem",
-            version: crate::VERSION,
-            job: job.into(),
-            inputs,
-            contact_options,
-            seeds,
-        }
+        Self { tool: "jkrdem", version: crate::VERSION, job: job.into(), inputs, contact_options, seeds }
     }
 
     /// One line of JSON, for a `# provenance: ...` comment.

@@ -45,17 +45,14 @@ impl Table {
 /// Read a numeric CSV file; lines starting with `#` are comments. Every field must
 /// parse as a number: the error names the file, line and column.
 pub fn read_numeric(path: &Path) -> Result<Table> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::io(format!("cannot read {}", path.display()), e))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| Error::Input(format!("cannot read {}: {e}", path.display())))?;
     parse_numeric(&text, &path.display().to_string())
 }
 
 /// Parse numeric CSV text (see [`read_numeric`]); `source` names it in errors.
 pub fn parse_numeric(text: &str, source: &str) -> Result<Table> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| Error::Input(format!("{source}: cannot read the header: {e}")))?

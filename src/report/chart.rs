@@ -29,11 +29,7 @@ pub struct Series {
 impl Series {
     /// A series.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
-        Self {
-            label: label.into(),
-            points,
-            style,
-        }
+        Self { label: label.into(), points, style }
     }
 }
 
@@ -93,18 +89,8 @@ impl Chart {
         {
             let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
             root.fill(&WHITE).map_err(draw_err)?;
-            let xr = range(
-                self.series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.0)),
-                self.log_x,
-            );
-            let yr = range(
-                self.series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.1)),
-                self.log_y,
-            );
+            let xr = range(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), self.log_x);
+            let yr = range(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), self.log_y);
             macro_rules! body {
                 ($chart:expr) => {{
                     let mut chart = $chart;
@@ -134,34 +120,21 @@ impl Chart {
                                     .map_err(draw_err)?
                                     .label(s.label.as_str())
                                     .legend(move |(x, y)| {
-                                        PathElement::new(
-                                            vec![(x, y), (x + 20, y)],
-                                            c.stroke_width(2),
-                                        )
+                                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                                     });
                             }
                             Style::Dashed => {
                                 chart
-                                    .draw_series(DashedLineSeries::new(
-                                        pts,
-                                        6,
-                                        4,
-                                        c.stroke_width(2),
-                                    ))
+                                    .draw_series(DashedLineSeries::new(pts, 6, 4, c.stroke_width(2)))
                                     .map_err(draw_err)?
                                     .label(s.label.as_str())
                                     .legend(move |(x, y)| {
-                                        PathElement::new(
-                                            vec![(x, y), (x + 20, y)],
-                                            c.stroke_width(1),
-                                        )
+                                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
                                     });
                             }
                             Style::Points => {
                                 chart
-                                    .draw_series(
-                                        pts.into_iter().map(|p| Circle::new(p, 3, c.filled())),
-                                    )
+                                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled())))
                                     .map_err(draw_err)?
                                     .label(s.label.as_str())
                                     .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
@@ -178,23 +151,14 @@ impl Chart {
                 }};
             }
             let mut b = ChartBuilder::on(&root);
-            b.caption(self.title.as_str(), ("sans-serif", 22))
-                .margin(15)
-                .x_label_area_size(45)
-                .y_label_area_size(60);
+            b.caption(self.title.as_str(), ("sans-serif", 22)).margin(15).x_label_area_size(45).y_label_area_size(60);
             match (self.log_x, self.log_y) {
-                (false, false) => body!(b
-                    .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-                    .map_err(draw_err)?),
-                (true, false) => body!(b
-                    .build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1)
-                    .map_err(draw_err)?),
-                (false, true) => body!(b
-                    .build_cartesian_2d(xr.0..xr.1, (yr.0..yr.1).log_scale())
-                    .map_err(draw_err)?),
-                (true, true) => body!(b
-                    .build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())
-                    .map_err(draw_err)?),
+                (false, false) => body!(b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(draw_err)?),
+                (true, false) => body!(b.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1).map_err(draw_err)?),
+                (false, true) => body!(b.build_cartesian_2d(xr.0..xr.1, (yr.0..yr.1).log_scale()).map_err(draw_err)?),
+                (true, true) => {
+                    body!(b.build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()).map_err(draw_err)?)
+                }
             }
             root.present().map_err(draw_err)?;
         }
@@ -224,19 +188,14 @@ pub fn histogram_svg(
             .y_label_area_size(60)
             .build_cartesian_2d(x0..x1, 0.0..ymax)
             .map_err(draw_err)?;
+        chart.configure_mesh().x_desc(x_label).y_desc("fraction").draw().map_err(draw_err)?;
         chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc("fraction")
-            .draw()
-            .map_err(draw_err)?;
-        chart
-            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-                Rectangle::new(
-                    [(edges[i], 0.0), (edges[i + 1], c)],
-                    PALETTE[0].mix(0.7).filled(),
-                )
-            }))
+            .draw_series(
+                counts
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &c)| Rectangle::new([(edges[i], 0.0), (edges[i + 1], c)], PALETTE[0].mix(0.7).filled())),
+            )
             .map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
@@ -247,10 +206,7 @@ fn with_comment(svg: String, prov: Option<&Provenance>) -> String {
     match prov {
         None => svg,
         Some(p) => {
-            let c = format!(
-                "<!-- provenance: {} -->\n",
-                p.one_line().replace("--", "- -")
-            );
+            let c = format!("<!-- provenance: {} -->\n", p.one_line().replace("--", "- -"));
             match svg.find("?>") {
                 Some(i) if svg.starts_with("<?xml") => {
                     format!("{}\n{}{}", &svg[..i + 2], c, &svg[i + 2..])

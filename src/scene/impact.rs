@@ -26,8 +26,9 @@
 //! `12 x^4`; the last term limits the relative change of `x` in one step). Free flight is analytic: the integration
 //! starts at first touch (`delta = 0`, snap-in to `x = (2/3)^(1/3)`).
 //!
-//! It ends either at separation, located inside the last step by an Illinois
-//! root search on the step length (`x = x_break`, moving apart), or as soon as
+//! The maximum overlap (`v = 0`) and the separation (`x = x_break`, moving apart) are
+//! located inside their steps by an Illinois root search on the RK4 step length.
+//! It ends either at separation, or as soon as
 //! the particle provably cannot escape: the mechanical energy `v^2/2 + u(x)` is at
 //! or below the pull-off work `u(x_break)` (damping only removes energy) and the
 //! first compression is over. A step cap guards against a defect and is an error,
@@ -50,10 +51,7 @@ pub struct Integrator {
 
 impl Default for Integrator {
     fn default() -> Self {
-        Self {
-            step: 0.2,
-            max_steps: 10_000_000,
-        }
+        Self { step: 0.2, max_steps: 10_000_000 }
     }
 }
 
@@ -63,10 +61,7 @@ impl Integrator {
         if !(step.is_finite() && step > 0.0 && step <= 1.0) {
             return Err(InvalidParam::new("step", step, "in (0, 1]"));
         }
-        Ok(Self {
-            step,
-            ..Self::default()
-        })
+        Ok(Self { step, ..Self::default() })
     }
 }
 
@@ -124,12 +119,7 @@ fn energy(x: f64, v: f64) -> f64 {
 /// let vc0 = (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt();
 /// assert!((r.e - (1.0 - (vc0 / 2.0f64).powi(2)).sqrt()).abs() < 1e-6);
 /// ```
-pub fn scaled_impact(
-    alpha: f64,
-    rule: BreakRule,
-    v_hat: f64,
-    integ: &Integrator,
-) -> Result<ScaledImpact> {
+pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator) -> Result<ScaledImpact> {
     let a2 = 2.0 * alpha;
     let xb = rule.x_break();
     let w_break = rule.scaled_pull_off_work();
@@ -140,13 +130,7 @@ pub fn scaled_impact(
     let mut stuck = energy(x, v) <= w_break;
     loop {
         if stuck && v <= 0.0 {
-            return Ok(ScaledImpact {
-                e: 0.0,
-                stuck: true,
-                x_max,
-                time: t,
-                steps,
-            });
+            return Ok(ScaledImpact { e: 0.0, stuck: true, x_max, time: t, steps });
         }
         if steps >= integ.max_steps {
             return Err(Error::Simulation(format!(
@@ -159,59 +143,52 @@ pub fn scaled_impact(
         let (xn, vn, tn) = rk4(a2, x, v, t, h);
         steps += 1;
         if v > 0.0 && vn <= 0.0 {
-            // Maximum of x inside the step: cubic Hermite at the linear zero of v.
-            let th = v / (v - vn);
-            let (m0, m1) = (v * h, vn * h);
-            let th2 = th * th;
-            let th3 = th2 * th;
-            let xm = (2.0 * th3 - 3.0 * th2 + 1.0) * x
-                + (th3 - 2.0 * th2 + th) * m0
-                + (-2.0 * th3 + 3.0 * th2) * xn
-                + (th3 - th2) * m1;
-            x_max = x_max.max(xm).max(x).max(xn);
+            // Maximum of x inside the step: where v = 0.
+            let ym = locate(a2, (x, v, t), h, v, vn, |y| y.1);
+            x_max = x_max.max(ym.0).max(x).max(xn);
         }
         if vn < 0.0 && xn <= xb {
-            let (vb, tb) = cross_break(a2, (x, v, t), h, xn, xb);
-            return Ok(ScaledImpact {
-                e: -vb / v_hat,
-                stuck: false,
-                x_max,
-                time: tb,
-                steps,
-            });
+            let yb = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
+            return Ok(ScaledImpact { e: -yb.1 / v_hat, stuck: false, x_max, time: yb.2, steps });
         }
         (x, v, t) = (xn, vn, tn);
         if !stuck && energy(x, v) <= w_break {
             stuck = true;
         }
         if !(x.is_finite() && v.is_finite()) {
-            return Err(Error::Simulation(format!(
-                "non-finite state in impact at v/V = {v_hat}"
-            )));
+            return Err(Error::Simulation(format!("non-finite state in impact at v/V = {v_hat}")));
         }
     }
 }
 
-/// Locate `x(sigma) = xb` inside the step `(0, h]` from `y0` (Illinois method on the
-/// RK4 step length) and return `(v, t)` there.
-fn cross_break(a2: f64, y0: (f64, f64, f64), h: f64, x_end: f64, xb: f64) -> (f64, f64) {
+/// Locate the zero of `z(rk4(y0, sigma))` inside the step `(0, h]`, where `z` changes
+/// sign from `z0` (at 0) to `z1` (at `h`): Illinois method on the RK4 step length, so
+/// the located state is a fourth-order solution. Returns the state there.
+fn locate(
+    a2: f64,
+    y0: (f64, f64, f64),
+    h: f64,
+    z0: f64,
+    z1: f64,
+    z: impl Fn((f64, f64, f64)) -> f64,
+) -> (f64, f64, f64) {
     let (x0, v0, t0) = y0;
-    let (mut lo, mut flo) = (0.0, x0 - xb);
-    let (mut hi, mut fhi) = (h, x_end - xb);
+    let (mut lo, mut flo) = (0.0, z0);
+    let (mut hi, mut fhi) = (h, z1);
     let mut side = 0i8;
     let mut best = rk4(a2, x0, v0, t0, h);
     for _ in 0..60 {
-        if flo - fhi == 0.0 {
+        if flo == fhi {
             break;
         }
         let s = (lo * fhi - hi * flo) / (fhi - flo);
         let y = rk4(a2, x0, v0, t0, s);
         best = y;
-        let fs = y.0 - xb;
-        if fs.abs() <= 1e-15 || (hi - lo) <= 1e-15 * h {
+        let fs = z(y);
+        if fs == 0.0 || (hi - lo) <= 1e-14 * h {
             break;
         }
-        if fs > 0.0 {
+        if (fs > 0.0) == (flo > 0.0) {
             lo = s;
             flo = fs;
             if side == 1 {
@@ -226,8 +203,11 @@ fn cross_break(a2: f64, y0: (f64, f64, f64), h: f64, x_end: f64, xb: f64) -> (f6
             }
             side = -1;
         }
+        if fs.abs() <= 1e-15 * (1.0 + y.0.abs() + y.1.abs()) {
+            break;
+        }
     }
-    (best.1, best.2)
+    best
 }
 
 /// One dimensional impact problem: a particle and its partner with a contact law.

@@ -1,0 +1,152 @@
+//! The command line: argument types and the subcommands that are not studies.
+
+use crate::contact::{BreakRule, Damping, Particle, Partner};
+use crate::engine::batch::sweep;
+use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
+use crate::error::{InvalidParam, Result};
+use crate::io::table;
+use crate::scene::impact::{ImpactModel, Integrator};
+use crate::study::sweep::{impact_row, IMPACT_HEADER};
+use clap::{Args, ValueEnum};
+
+/// Which partner `--partner` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PartnerArg {
+    /// A rigid flat wall (the default without `--wall-youngs`).
+    RigidWall,
+    /// An elastic wall (needs `--wall-youngs`, `--wall-poisson`).
+    Wall,
+    /// An identical particle, head-on (velocities are relative).
+    Particle,
+}
+
+/// Which break rule `--break` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BreakArg {
+    /// Contact lost at `delta = -delta_C` (default).
+    Marshall,
+    /// Contact lost at the tensile force peak `-F_C`, as LAMMPS.
+    Lammps,
+}
+
+/// The physical parameters of an impact, as flags (SI units).
+#[derive(Debug, Clone, Args)]
+pub struct ImpactArgs {
+    /// Particle radius [m].
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: f64,
+    /// Particle density [kg/m^3].
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: f64,
+    /// Particle Young's modulus [Pa].
+    #[arg(long, allow_hyphen_values = true)]
+    pub youngs: f64,
+    /// Particle Poisson ratio [-], in (-1, 0.5).
+    #[arg(long, allow_hyphen_values = true)]
+    pub poisson: f64,
+    /// Surface energy gamma of the pair [J/m^2] (work of adhesion 2 gamma).
+    #[arg(long, allow_hyphen_values = true)]
+    pub surface_energy: f64,
+    /// Normal damping (`--damping` or `--restitution`).
+    #[command(flatten)]
+    pub damping: DampingArgs,
+    /// Wall Young's modulus [Pa] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
+    pub wall_youngs: Option<f64>,
+    /// Wall Poisson ratio [-] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
+    pub wall_poisson: Option<f64>,
+    /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
+    #[arg(long, value_enum)]
+    pub partner: Option<PartnerArg>,
+    /// Break rule.
+    #[arg(long = "break", value_enum, default_value = "marshall")]
+    pub break_rule: BreakArg,
+    /// Integrator step parameter h in (0, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub step: Option<f64>,
+}
+
+/// Damping: exactly one of `--damping` and `--restitution`.
+#[derive(Debug, Clone, Args)]
+#[group(required = true, multiple = false)]
+pub struct DampingArgs {
+    /// Damping coefficient alpha >= 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub damping: Option<f64>,
+    /// Target Hertzian restitution in (0, 1], converted to alpha.
+    #[arg(long, allow_hyphen_values = true)]
+    pub restitution: Option<f64>,
+}
+
+impl ImpactArgs {
+    /// The checked particle (errors name the flag).
+    pub fn particle(&self) -> Result<Particle, InvalidParam> {
+        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(InvalidParam::as_flag)
+    }
+
+    /// The checked partner.
+    pub fn partner(&self) -> Result<Partner, InvalidParam> {
+        let wall = match (self.wall_youngs, self.wall_poisson) {
+            (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(InvalidParam::as_flag)?),
+            _ => None,
+        };
+        match (self.partner, wall) {
+            (Some(PartnerArg::Particle), Some(_)) | (Some(PartnerArg::RigidWall), Some(_)) => {
+                Err(InvalidParam::new("--wall-youngs", self.wall_youngs.unwrap_or(0.0), "only with --partner wall"))
+            }
+            (Some(PartnerArg::Particle), None) => Ok(Partner::Particle),
+            (Some(PartnerArg::Wall), None) => {
+                Err(InvalidParam::new("--wall-youngs", "missing", "needed with --partner wall"))
+            }
+            (_, Some(w)) => Ok(w),
+            (_, None) => Ok(Partner::RigidWall),
+        }
+    }
+
+    /// The checked model.
+    pub fn model(&self) -> Result<ImpactModel> {
+        let damping = match (self.damping.damping, self.damping.restitution) {
+            (Some(a), _) => Damping::Alpha(a),
+            (None, Some(e)) => Damping::Restitution(e),
+            (None, None) => unreachable!("clap requires one of --damping, --restitution"),
+        };
+        let rule = match self.break_rule {
+            BreakArg::Marshall => BreakRule::Marshall,
+            BreakArg::Lammps => BreakRule::Lammps,
+        };
+        let particle = self.particle()?;
+        let partner = self.partner()?;
+        Ok(ImpactModel::new(particle, partner, self.surface_energy, damping, rule).map_err(InvalidParam::as_flag)?)
+    }
+
+    /// The checked integrator.
+    pub fn integrator(&self) -> Result<Integrator, InvalidParam> {
+        match self.step {
+            None => Ok(Integrator::default()),
+            Some(h) => Integrator::with_step(h).map_err(InvalidParam::as_flag),
+        }
+    }
+}
+
+/// `jkrdem impact`: the CSV table of impacts at the given speeds.
+pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
+    let model = args.model()?;
+    let integ = args.integrator()?;
+    for &v in velocities {
+        crate::error::check::positive("--velocity", v)?;
+    }
+    let impacts = sweep(&model, velocities, &integ)?;
+    let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
+    Ok(table::render(None, &IMPACT_HEADER, &rows))
+}
+
+/// `jkrdem sticking`: the sticking velocity as a one-column CSV.
+pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
+    let model = args.model()?;
+    let integ = args.integrator()?;
+    let rel_tol = crate::error::check::open_range("--rel-tol", rel_tol, 0.0, 0.1)?;
+    let _ = DEFAULT_REL_TOL;
+    let v = sticking_velocity(&model, &integ, rel_tol)?;
+    Ok(format!("v_crit\n{v}\n"))
+}
