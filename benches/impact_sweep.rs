@@ -67,6 +67,8 @@ fn main() {
         "# integrator step {} (reference step {}), {REPEATS} repeats, median; available_parallelism = {cores}",
         integ.step, fine.step
     );
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!("# load average at start (1, 5, 15 min): {}", load.trim());
     println!();
     println!("| partner | threads | impacts/s | impacts/s/thread | steps/impact | max abs(e - e_ref), alpha=0.3 | max abs(e - e_exact), alpha=0 | same, v >= 1.05 v_c0 |");
     println!("|---|---|---|---|---|---|---|---|");
