@@ -28,18 +28,12 @@ fn model(partner: Partner, alpha: f64) -> ImpactModel {
 }
 
 fn max_de(a: &[Impact], b: &[Impact]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x.e - y.e).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x.e - y.e).abs()).fold(0.0, f64::max)
 }
 
 /// Median wall time [s] of `REPEATS` sweeps on a local pool of `threads` threads.
 fn time_sweep(m: &ImpactModel, v: &[f64], integ: &Integrator, threads: usize) -> f64 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("thread pool");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
     // warm-up
     pool.install(|| sweep(m, v, integ)).expect("sweep");
     let mut t: Vec<f64> = (0..REPEATS)
@@ -57,10 +51,7 @@ fn time_sweep(m: &ImpactModel, v: &[f64], integ: &Integrator, threads: usize) ->
 
 fn main() {
     let integ = Integrator::default();
-    let fine = Integrator {
-        step: integ.step / 16.0,
-        ..integ
-    };
+    let fine = Integrator { step: integ.step / 16.0, ..integ };
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!("# impact_sweep: {N} impacts, v = 0.5..100 v_s (log), alpha = {ALPHA}, marshall rule");
     println!(
@@ -72,10 +63,7 @@ fn main() {
     println!();
     println!("| partner | threads | impacts/s | impacts/s/thread | steps/impact | max abs(e - e_ref), alpha=0.3 | max abs(e - e_exact), alpha=0 | same, v >= 1.05 v_c0 |");
     println!("|---|---|---|---|---|---|---|---|");
-    for (name, partner) in [
-        ("rigid wall", Partner::RigidWall),
-        ("particle", Partner::Particle),
-    ] {
+    for (name, partner) in [("rigid wall", Partner::RigidWall), ("particle", Partner::Particle)] {
         let m = model(partner, ALPHA);
         let vs = sticking_velocity(&m, &integ, 1e-6).expect("sticking velocity");
         let v = grid(0.5 * vs, 100.0 * vs, N, true);
@@ -91,11 +79,7 @@ fn main() {
         let out0 = sweep(&m0, &v0, &integ).expect("sweep alpha=0");
         let (mut de0, mut de0_far) = (0.0f64, 0.0f64);
         for r in &out0 {
-            let ex = if r.v_in > vc0 {
-                (1.0 - (vc0 / r.v_in).powi(2)).sqrt()
-            } else {
-                0.0
-            };
+            let ex = if r.v_in > vc0 { (1.0 - (vc0 / r.v_in).powi(2)).sqrt() } else { 0.0 };
             let d = (r.e - ex).abs();
             de0 = de0.max(d);
             if r.v_in >= 1.05 * vc0 {

@@ -22,19 +22,10 @@ fn main() {
         std::process::exit(2);
     }
     let num = |i: usize| -> f64 {
-        args[i]
-            .parse()
-            .unwrap_or_else(|_| panic!("argument {} is not a number: {}", i + 1, args[i]))
+        args[i].parse().unwrap_or_else(|_| panic!("argument {} is not a number: {}", i + 1, args[i]))
     };
     let p = Particle::new(num(0), num(1), num(2), num(3)).expect("particle");
-    let m = ImpactModel::new(
-        p,
-        Partner::Particle,
-        num(4),
-        Damping::Alpha(0.0),
-        BreakRule::Lammps,
-    )
-    .expect("model");
+    let m = ImpactModel::new(p, Partner::Particle, num(4), Damping::Alpha(0.0), BreakRule::Lammps).expect("model");
     let vc0 = m.undamped_sticking_velocity();
     if args.iter().any(|a| a == "--vc0") {
         println!("{vc0:.17e}");
@@ -48,10 +39,7 @@ fn main() {
         .map(|l| l.trim().parse().expect("speed"))
         .collect();
     let integ = Integrator::default();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("pool");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
     let out = pool.install(|| sweep(&m, &v, &integ)).expect("sweep");
     // timing: repeat the whole list until >= 0.2 s per sample, 5 samples, median
     let reps = (2000 / v.len().max(1)).max(1) * 10;
@@ -67,15 +55,8 @@ fn main() {
     samples.sort_by(|a, b| a.total_cmp(b));
     println!("v_in,e,e_exact,stuck,steps,contact_time");
     for r in &out {
-        let ex = if r.v_in > vc0 {
-            (1.0 - (vc0 / r.v_in).powi(2)).sqrt()
-        } else {
-            0.0
-        };
-        println!(
-            "{:.17e},{:.17e},{:.17e},{},{},{:.6e}",
-            r.v_in, r.e, ex, r.stuck as u8, r.steps, r.contact_time
-        );
+        let ex = if r.v_in > vc0 { (1.0 - (vc0 / r.v_in).powi(2)).sqrt() } else { 0.0 };
+        println!("{:.17e},{:.17e},{:.17e},{},{},{:.6e}", r.v_in, r.e, ex, r.stuck as u8, r.steps, r.contact_time);
     }
     eprintln!("vc0={vc0:.17e}");
     eprintln!("time_per_impact_s={:.6e}", samples[2]);

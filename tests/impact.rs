@@ -193,6 +193,22 @@ fn time_step_convergence_is_fourth_order() {
 }
 
 #[test]
+fn undamped_sticking_velocity_converges_for_both_rules() {
+    // Near v_c0 the particle barely reaches the break; for `lammps` it turns there with
+    // v -> 0, so a break inside a step that also holds the turning point must be found.
+    for rule in [BreakRule::Marshall, BreakRule::Lammps] {
+        let vc0 = (2.0 * rule.scaled_pull_off_work()).sqrt();
+        let dev = |h: f64| {
+            let integ = Integrator::with_step(h).unwrap();
+            jkrdem::engine::sticking::scaled_sticking_velocity(0.0, rule, &integ, 1e-11).unwrap() / vc0 - 1.0
+        };
+        let (d1, d2, d3) = (dev(0.4), dev(0.2), dev(0.1));
+        assert!(d2.abs() < 2e-6, "{rule:?}: default step deviation {d2:e}");
+        assert!((d1 / d2).log2() > 3.5 && (d2 / d3).log2() > 3.5, "{rule:?}: {d1:e} {d2:e} {d3:e}");
+    }
+}
+
+#[test]
 fn stuck_is_declared_after_the_first_compression() {
     let integ = Integrator::default();
     // Undamped, just below v_c0: provably stuck at once, reported after the first compression.

@@ -17,8 +17,9 @@ pub const DEFAULT_REL_TOL: f64 = 1e-6;
 /// use jkrdem::contact::BreakRule;
 /// use jkrdem::engine::sticking::scaled_sticking_velocity;
 /// use jkrdem::scene::impact::Integrator;
+/// // Undamped, it is the analytic sqrt(2 W) up to the integration error (~1e-6).
 /// let v = scaled_sticking_velocity(0.0, BreakRule::Marshall, &Integrator::default(), 1e-8).unwrap();
-/// assert!((v - (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt()).abs() < 1e-7);
+/// assert!((v / (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt() - 1.0).abs() < 2e-6);
 /// ```
 pub fn scaled_sticking_velocity(alpha: f64, rule: BreakRule, integ: &Integrator, rel_tol: f64) -> Result<f64> {
     let mut lo = (2.0 * rule.scaled_pull_off_work()).sqrt();

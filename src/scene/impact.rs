@@ -151,6 +151,16 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
             let yb = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
             return Ok(ScaledImpact { e: -yb.1 / v_hat, stuck: false, x_max, time: yb.2, steps });
         }
+        if v < 0.0 && vn >= 0.0 {
+            // A minimum of x inside the step: the break may lie before it (a turning point
+            // at or beyond x_break, possible where the break force is not zero, `lammps`).
+            let (sm, ym) = locate_len(a2, (x, v, t), h, v, vn, |y| y.1);
+            if ym.0 <= xb {
+                let yb = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
+                let e = (-yb.1).max(0.0) / v_hat;
+                return Ok(ScaledImpact { e, stuck: false, x_max, time: yb.2, steps });
+            }
+        }
         (x, v, t) = (xn, vn, tn);
         if !stuck && energy(x, v) <= w_break {
             stuck = true;
@@ -172,18 +182,30 @@ fn locate(
     z1: f64,
     z: impl Fn((f64, f64, f64)) -> f64,
 ) -> (f64, f64, f64) {
+    locate_len(a2, y0, h, z0, z1, z).1
+}
+
+/// As [`locate`], returning also the step length at the zero.
+fn locate_len(
+    a2: f64,
+    y0: (f64, f64, f64),
+    h: f64,
+    z0: f64,
+    z1: f64,
+    z: impl Fn((f64, f64, f64)) -> f64,
+) -> (f64, (f64, f64, f64)) {
     let (x0, v0, t0) = y0;
     let (mut lo, mut flo) = (0.0, z0);
     let (mut hi, mut fhi) = (h, z1);
     let mut side = 0i8;
-    let mut best = rk4(a2, x0, v0, t0, h);
+    let mut best = (h, rk4(a2, x0, v0, t0, h));
     for _ in 0..60 {
         if flo == fhi {
             break;
         }
         let s = (lo * fhi - hi * flo) / (fhi - flo);
         let y = rk4(a2, x0, v0, t0, s);
-        best = y;
+        best = (s, y);
         let fs = z(y);
         if fs == 0.0 || (hi - lo) <= 1e-14 * h {
             break;
