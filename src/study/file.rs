@@ -101,7 +101,7 @@ pub struct StudyOutcome {
 }
 
 /// The study kinds `jkrdem run` knows.
-pub const KINDS: &[&str] = &["impact_sweep"];
+pub const KINDS: &[&str] = &["impact_sweep", "uncertainty"];
 
 /// Run the study file at `path`. All inputs are checked before the output folder
 /// is created, and every file is written atomically.
@@ -116,6 +116,7 @@ pub fn run_study(path: &Path, output_override: Option<&Path>, progress: bool) ->
             let prov = Provenance::new(study.kind.clone(), study.inputs_json(), plan.contact_options(), vec![]);
             plan.run(&out, &prov)
         }
+        "uncertainty" => super::uq::run_file(path, output_override, progress, None),
         k => Err(Error::Input(format!("{}: invalid kind = \"{k}\": allowed {}", path.display(), KINDS.join(", ")))),
     }
 }

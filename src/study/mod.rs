@@ -5,5 +5,6 @@
 pub mod file;
 pub mod spec;
 pub mod sweep;
+pub mod uq;
 
 pub use file::{load, run_study, StudyOutcome};

@@ -1,0 +1,144 @@
+//! Uncertainty propagation and sensitivity (`kind = "uncertainty"`): parameter
+//! distributions ([`dist`]) sampled by a design ([`design`]), each sample run through a
+//! [`scene::Scene`] after the study's reduction law ([`reduce`]), every finished run
+//! appended to a resumable store ([`store`]), shards ([`shard`]) merged into exactly the
+//! result of one run, and the statistics ([`stats`], [`sobol`]) and charts ([`report`]).
+//!
+//! Output folder: `samples.csv` (or `samples.shard-K-of-N.csv`), `summary.json`,
+//! `histogram_<observable>.svg`, `convergence.svg`, `tornado.svg`.
+
+pub mod design;
+pub mod dist;
+pub mod key;
+pub mod reduce;
+pub mod report;
+pub mod run;
+pub mod scene;
+pub mod shard;
+pub mod sobol;
+pub mod spec;
+pub mod stats;
+pub mod store;
+
+use crate::error::Result;
+use crate::io::{OutputDir, Provenance};
+use crate::study::file::{load, StudyFile, StudyOutcome};
+use run::Plan;
+use shard::Shard;
+use std::path::Path;
+
+/// The store of a single (unsharded) run.
+pub const STORE: &str = "samples.csv";
+
+/// Check a loaded study file and build its plan (reads the posterior file, if any).
+pub fn plan_of(study: &StudyFile) -> Result<Plan> {
+    let spec: spec::UncertaintyStudy = study.parse()?;
+    spec.plan(&study.base_dir())
+}
+
+/// The provenance record of a study.
+pub fn provenance(study: &StudyFile, plan: &Plan) -> Provenance {
+    Provenance::new(
+        "uncertainty",
+        study.inputs_json(),
+        serde_json::json!({"scene_and_reduction": plan.fingerprint}),
+        vec![plan.design.seed],
+    )
+}
+
+/// Write the results of complete rows: `samples.csv` in `(sample, replica)` order,
+/// `summary.json` and the charts.
+pub fn write_results(plan: &Plan, rows: &[store::Row], out: &OutputDir, prov: &Provenance) -> Result<Vec<std::path::PathBuf>> {
+    let text = store::render(&prov.csv_comment(), &plan.header(), rows);
+    let mut files = vec![out.write(STORE, text.as_bytes())?];
+    files.push(out.write_json("summary.json", &report::summary(plan, rows, prov))?);
+    files.extend(report::charts(plan, rows, out, prov)?);
+    Ok(files)
+}
+
+fn headline(plan: &Plan, rows: &[store::Row]) -> String {
+    let p = plan.report.primary;
+    let g: Vec<f64> = plan.groups(rows, p).into_iter().flatten().collect();
+    format!(
+        "{}: mean {:.6e}, sd {:.4e} over {} runs",
+        plan.scene.observable_names()[p],
+        stats::mean(&g),
+        stats::sd(&g),
+        g.len()
+    )
+}
+
+/// Run a planned study into `out`: the missing runs (of `shard`, if given) are executed
+/// and appended; an unsharded run then writes the results.
+pub fn run_plan(plan: &Plan, out: &OutputDir, prov: &Provenance, shard: Option<Shard>, progress: bool) -> Result<StudyOutcome> {
+    let t0 = std::time::Instant::now();
+    let name = shard.map_or(STORE.to_string(), |s| s.file_name());
+    let path = out.file(&name);
+    let ran = plan.execute(&path, &prov.csv_comment(), shard, progress)?;
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(s) = shard {
+        return Ok(StudyOutcome {
+            output: out.path().to_path_buf(),
+            files: vec![path],
+            summary: format!("shard {}/{}: {ran} runs in {wall:.2} s; merge the shards with `jkrdem merge`", s.k, s.n),
+        });
+    }
+    let n_obs = plan.scene.observable_names().len();
+    let rows = store::read(&path, &plan.header(), plan.parameter_names().len(), n_obs)?;
+    let rows = plan.complete_rows(rows, &path)?;
+    let files = write_results(plan, &rows, out, prov)?;
+    Ok(StudyOutcome {
+        output: out.path().to_path_buf(),
+        files,
+        summary: format!("{ran} runs in {wall:.2} s ({} already done); {}", rows.len() - ran, headline(plan, &rows)),
+    })
+}
+
+/// Merge the shard stores in `out` into the results of a single run (every shard
+/// present, every run exactly once).
+pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<StudyOutcome> {
+    let n_obs = plan.scene.observable_names().len();
+    let mut all = vec![];
+    for (s, path) in shard::shard_files(out.path())? {
+        let rows = store::read(&path, &plan.header(), plan.parameter_names().len(), n_obs)?;
+        if let Some(r) = rows.iter().find(|r| !s.owns(r.sample)) {
+            return Err(crate::error::Error::Input(format!(
+                "{}: sample {} does not belong to shard {}/{}",
+                path.display(),
+                r.sample,
+                s.k,
+                s.n
+            )));
+        }
+        all.extend(plan.check_rows(rows, &path)?);
+    }
+    let rows = plan.complete_rows(all, out.path())?;
+    let files = write_results(plan, &rows, out, prov)?;
+    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: format!("merged; {}", headline(plan, &rows)) })
+}
+
+/// `jkrdem run STUDY --shard K/N` (or unsharded with `shard = None`).
+pub fn run_file(path: &Path, output: Option<&Path>, progress: bool, shard: Option<&str>) -> Result<StudyOutcome> {
+    let study = load(path)?;
+    check_kind(&study)?;
+    let shard = shard.map(Shard::parse).transpose()?;
+    let plan = plan_of(&study)?;
+    let out = OutputDir::create(study.output_dir(output))?;
+    run_plan(&plan, &out, &provenance(&study, &plan), shard, progress)
+}
+
+/// `jkrdem merge STUDY`: merge the shard stores of the study's output folder.
+pub fn merge_file(path: &Path, output: Option<&Path>) -> Result<StudyOutcome> {
+    let study = load(path)?;
+    check_kind(&study)?;
+    let plan = plan_of(&study)?;
+    let out = OutputDir::create(study.output_dir(output))?;
+    merge_plan(&plan, &out, &provenance(&study, &plan))
+}
+
+fn check_kind(study: &StudyFile) -> Result<()> {
+    if study.kind != "uncertainty" {
+        return Err(crate::error::InvalidParam::new("kind", format!("\"{}\"", study.kind), "\"uncertainty\" (shards and merge are for uncertainty studies)").into());
+    }
+    Ok(())
+}

@@ -1,0 +1,212 @@
+//! Results of a complete study: the JSON summary (statistics, variance split,
+//! convergence, sensitivity) and the charts (histograms, convergence, tornado).
+
+use super::run::Plan;
+use super::sobol::{sobol_indices, SobolIndex};
+use super::stats::{self, observable_stats};
+use super::store::Row;
+use crate::error::{Error, Result};
+use crate::io::{OutputDir, Provenance};
+use crate::report::chart::{histogram_svg, Chart, Series, Style};
+use plotters::prelude::*;
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+/// Ranks `1..n` of `x` (ties get the mean rank).
+fn ranks(x: &[f64]) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..x.len()).collect();
+    idx.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let mut r = vec![0.0; x.len()];
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && x[idx[j + 1]] == x[idx[i]] {
+            j += 1;
+        }
+        for &k in &idx[i..=j] {
+            r[k] = (i + j) as f64 / 2.0 + 1.0;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Spearman rank correlation: the Pearson correlation of the ranks (0 if either is constant).
+pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    let (rx, ry) = (ranks(x), ranks(y));
+    let (mx, my) = (stats::mean(&rx), stats::mean(&ry));
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in rx.iter().zip(&ry) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+    }
+    if sxx == 0.0 || syy == 0.0 {
+        0.0
+    } else {
+        sxy / (sxx * syy).sqrt()
+    }
+}
+
+/// Sensitivity of one observable: Sobol' indices per factor (sobol design) or Spearman
+/// rank correlations of each sampled parameter with the replica-mean observable.
+pub enum Sensitivity {
+    /// `(factor, indices)`.
+    Sobol(Vec<(String, SobolIndex)>),
+    /// `(parameter, rank correlation)`.
+    RankCorrelation(Vec<(String, f64)>),
+}
+
+/// The sensitivity of observable `o`.
+pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
+    if let Some((fa, fb, fab)) = plan.saltelli_outputs(rows, o) {
+        let seed = super::key::derive(plan.design.seed, &[0xb007, o as u64]);
+        let idx = sobol_indices(&fa, &fb, &fab, plan.report.bootstrap, seed);
+        return Sensitivity::Sobol(plan.dist.factor_names().into_iter().zip(idx).collect());
+    }
+    let r = plan.replicas;
+    let n = rows.len() / r;
+    let y: Vec<f64> = (0..n).map(|s| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).sum::<f64>() / r as f64).collect();
+    let rc = plan
+        .parameter_names()
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let x: Vec<f64> = (0..n).map(|s| rows[s * r].params[k]).collect();
+            (name.clone(), spearman(&x, &y))
+        })
+        .collect();
+    Sensitivity::RankCorrelation(rc)
+}
+
+/// The summary JSON of a complete, ordered set of rows (a pure function of them).
+pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
+    let obs_names = plan.scene.observable_names();
+    let mut obs = serde_json::Map::new();
+    for (o, name) in obs_names.iter().enumerate() {
+        let groups = plan.groups(rows, o);
+        let seed = super::key::derive(plan.design.seed, &[0xb0, o as u64]);
+        let st = observable_stats(&groups, &plan.report.quantiles, plan.report.bootstrap, seed);
+        let mut v = serde_json::to_value(&st).unwrap_or(Value::Null);
+        v["sensitivity"] = match sensitivity(plan, rows, o) {
+            Sensitivity::Sobol(s) => json!({"method": "sobol (Saltelli 2010 first order, Jansen 1999 total, percentile bootstrap 95% CI)",
+                "indices": s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>()}),
+            Sensitivity::RankCorrelation(r) => json!({"method": "spearman rank correlation with the replica-mean observable",
+                "rank_correlation": r.iter().map(|(n, x)| (n.clone(), json!(x))).collect::<serde_json::Map<_, _>>()}),
+        };
+        obs.insert(name.clone(), v);
+    }
+    json!({
+        "provenance": prov,
+        "scene": plan.scene.kind(),
+        "reduction_and_scene": plan.fingerprint,
+        "design": {"kind": plan.design.kind.name(), "samples": plan.design.samples, "runs": plan.design.runs(),
+                    "replicas": plan.replicas, "seed": plan.design.seed, "factors": plan.dist.factor_names()},
+        "parameters": plan.parameter_names(),
+        "observables": obs,
+    })
+}
+
+/// Histogram bin edges and fractions of `x` over `bins` equal bins.
+pub fn histogram(x: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if hi <= lo {
+        hi = lo + lo.abs().max(1e-300) * 1e-6;
+    }
+    let w = (hi - lo) / bins as f64;
+    let edges: Vec<f64> = (0..=bins).map(|i| lo + w * i as f64).collect();
+    let mut c = vec![0.0; bins];
+    for &v in x {
+        c[(((v - lo) / w) as usize).min(bins - 1)] += 1.0 / x.len() as f64;
+    }
+    (edges, c)
+}
+
+fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, prov: &Provenance) -> Result<String> {
+    let draw = |e: DrawingAreaErrorKind<std::io::Error>| Error::Simulation(format!("chart: {e}"));
+    let mut svg = String::new();
+    {
+        let h = 140 + 50 * bars.len() as u32;
+        let root = SVGBackend::with_string(&mut svg, (800, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw)?;
+        let lo = bars.iter().map(|b| b.1.min(b.3[0])).fold(0.0f64, f64::min).min(0.0);
+        let hi = bars.iter().map(|b| b.2.max(b.3[1])).fold(0.0f64, f64::max).max(lo + 1e-9);
+        let n = bars.len();
+        let mut ch = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(170)
+            .build_cartesian_2d(lo..hi * 1.05, 0.0..n as f64)
+            .map_err(draw)?;
+        let names: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+        ch.configure_mesh()
+            .disable_y_mesh()
+            .x_desc(xlab)
+            .y_labels(n.max(1))
+            .y_label_formatter(&|y| names.get(*y as usize).cloned().unwrap_or_default())
+            .draw()
+            .map_err(draw)?;
+        for (i, b) in bars.iter().enumerate() {
+            let y = i as f64;
+            ch.draw_series([Rectangle::new([(0.0, y + 0.15), (b.2, y + 0.85)], RGBColor(31, 119, 180).mix(0.35).filled())])
+                .map_err(draw)?;
+            ch.draw_series([Rectangle::new([(0.0, y + 0.3), (b.1, y + 0.7)], RGBColor(31, 119, 180).filled())])
+                .map_err(draw)?;
+            ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.5), (b.3[1], y + 0.5)], BLACK.stroke_width(2))])
+                .map_err(draw)?;
+        }
+        root.present().map_err(draw)?;
+    }
+    Ok(format!("<!-- provenance: {} -->\n{svg}", prov.one_line().replace("--", "- -")))
+}
+
+/// Write `histogram_<observable>.svg`, `convergence.svg` and `tornado.svg` (primary observable).
+pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> Result<Vec<PathBuf>> {
+    let names = plan.scene.observable_names();
+    let mut files = vec![];
+    for (o, name) in names.iter().enumerate() {
+        let flat: Vec<f64> = plan.groups(rows, o).into_iter().flatten().collect();
+        let (e, c) = histogram(&flat, plan.report.bins);
+        let t = format!("{name}: {} runs ({} design)", flat.len(), plan.design.kind.name());
+        files.push(out.write(&format!("histogram_{name}.svg"), histogram_svg(&t, name, &e, &c, Some(prov))?.as_bytes())?);
+    }
+    let p = plan.report.primary;
+    let conv = stats::convergence(&plan.groups(rows, p));
+    let mean: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean)).collect();
+    let up: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean + 1.96 * c.se_mean)).collect();
+    let dn: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean - 1.96 * c.se_mean)).collect();
+    let sdp: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean + c.sd)).collect();
+    let sdm: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean - c.sd)).collect();
+    let chart = Chart {
+        title: format!("Convergence of the {} estimates", names[p]),
+        x_label: "samples".into(),
+        y_label: names[p].clone(),
+        log_x: true,
+        log_y: false,
+        series: vec![
+            Series::new("mean", mean, Style::Line),
+            Series::new("mean +- 1.96 standard error", up, Style::Dashed),
+            Series::new("", dn, Style::Dashed),
+            Series::new("mean +- standard deviation", sdp, Style::Points),
+            Series::new("", sdm, Style::Points),
+        ],
+    };
+    files.push(out.write("convergence.svg", chart.to_svg(Some(prov))?.as_bytes())?);
+    let (title, xlab, mut bars) = match sensitivity(plan, rows, p) {
+        Sensitivity::Sobol(s) => (
+            format!("Sobol' indices of {} (dark: first order, light: total, line: 95% CI of total)", names[p]),
+            "index",
+            s.into_iter().map(|(n, i)| (n, i.first, i.total, i.total_ci95)).collect::<Vec<_>>(),
+        ),
+        Sensitivity::RankCorrelation(r) => (
+            format!("Rank correlation of {} with each parameter", names[p]),
+            "Spearman rank correlation",
+            r.into_iter().map(|(n, x)| (n, x, x, [x, x])).collect(),
+        ),
+    };
+    bars.sort_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+    files.push(out.write("tornado.svg", tornado_svg(&title, &bars, xlab, prov)?.as_bytes())?);
+    Ok(files)
+}

@@ -1,0 +1,252 @@
+//! Running an uncertainty study: the list of runs a design implies, executing the
+//! missing ones in parallel (rayon) with each finished run appended to the store at
+//! once, and collecting a complete, checked, ordered set of rows.
+
+use super::design::{Block, Design, DesignKind};
+use super::dist::JointDist;
+use super::key::{derive, run_key};
+use super::reduce::Reduction;
+use super::scene::{ParamValues, Scene};
+use super::shard::Shard;
+use super::store::{self, Appender, Row};
+use crate::error::{Error, Result};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Mutex;
+
+/// Report settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportSettings {
+    /// Quantile probabilities.
+    pub quantiles: Vec<f64>,
+    /// Bootstrap resamples.
+    pub bootstrap: usize,
+    /// Histogram bins.
+    pub bins: usize,
+    /// Index of the primary observable.
+    pub primary: usize,
+}
+
+/// A checked study, ready to run.
+pub struct Plan {
+    /// The scene each run calls.
+    pub scene: Box<dyn Scene>,
+    /// The reduction applied to the full parameter set before the scene runs.
+    pub reduction: Box<dyn Reduction>,
+    /// The parameter distribution.
+    pub dist: JointDist,
+    /// The design.
+    pub design: Design,
+    /// Replicas (seeds) per design run.
+    pub replicas: usize,
+    /// Report settings.
+    pub report: ReportSettings,
+    /// Scene + reduction fingerprint (enters every key).
+    pub fingerprint: String,
+    names: Vec<String>,
+}
+
+/// One planned run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedRun {
+    /// Design run index.
+    pub sample: usize,
+    /// Replica.
+    pub replica: usize,
+    /// Scene seed.
+    pub seed: u64,
+    /// Sampled parameter values (in [`Plan::parameter_names`] order).
+    pub params: Vec<f64>,
+    /// Store key.
+    pub key: u64,
+}
+
+impl Plan {
+    /// A plan; checks that the sampled parameters are scene parameters.
+    pub fn new(
+        scene: Box<dyn Scene>,
+        reduction: Box<dyn Reduction>,
+        dist: JointDist,
+        design: Design,
+        replicas: usize,
+        report: ReportSettings,
+    ) -> Result<Self> {
+        let names = dist.parameter_names();
+        let defaults = scene.defaults();
+        if let Some(n) = names.iter().find(|n| defaults.get(n).is_none()) {
+            return Err(crate::error::InvalidParam::new("parameter.name", n, defaults.names.join(", ")).into());
+        }
+        let fingerprint = format!("{};reduction={}", scene.fingerprint(), reduction.fingerprint());
+        Ok(Self { scene, reduction, dist, design, replicas, report, fingerprint, names })
+    }
+
+    /// Names of the sampled parameters (store columns).
+    pub fn parameter_names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The store header.
+    pub fn header(&self) -> String {
+        store::header(&self.names, &self.scene.observable_names())
+    }
+
+    /// Run `(sample, replica)` of the design.
+    pub fn planned(&self, sample: usize, replica: usize) -> PlannedRun {
+        let params = self.dist.transform(&self.design.point(sample));
+        let seed = derive(self.design.seed, &[sample as u64, replica as u64, 0x5eed]);
+        let key = run_key(&self.fingerprint, &self.names, &params, seed);
+        PlannedRun { sample, replica, seed, params, key }
+    }
+
+    /// Every run of the study, ordered by `(sample, replica)`.
+    pub fn all_runs(&self) -> Vec<PlannedRun> {
+        (0..self.design.runs()).flat_map(|s| (0..self.replicas).map(move |r| (s, r))).map(|(s, r)| self.planned(s, r)).collect()
+    }
+
+    /// Run one planned run: defaults, overridden by the sampled values, reduced, then the scene.
+    pub fn evaluate(&self, p: &PlannedRun) -> Result<Vec<f64>> {
+        let mut q: ParamValues = self.scene.defaults();
+        for (n, v) in self.names.iter().zip(&p.params) {
+            q.set(n, *v)?;
+        }
+        self.reduction.apply(&mut q)?;
+        let out = self.scene.run(&q, p.seed).map_err(|e| match e {
+            Error::Param(ip) => Error::Simulation(format!("sample {} replica {}: {ip}", p.sample, p.replica)),
+            o => o,
+        })?;
+        if out.len() != self.scene.observable_names().len() {
+            return Err(Error::Simulation(format!("scene {} returned {} observables", self.scene.kind(), out.len())));
+        }
+        Ok(out)
+    }
+
+    /// Check the rows of a store against the plan: every key must be a planned run at its
+    /// `(sample, replica)`, and appear once. Returns them by `(sample, replica)`.
+    pub fn check_rows(&self, rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {
+        let mut by: HashMap<(usize, usize), Row> = HashMap::with_capacity(rows.len());
+        for r in rows {
+            if r.sample >= self.design.runs() || r.replica >= self.replicas {
+                return Err(Error::Input(format!(
+                    "{}: row for sample {} replica {} is outside this study's design ({} runs x {} replicas)",
+                    source.display(),
+                    r.sample,
+                    r.replica,
+                    self.design.runs(),
+                    self.replicas
+                )));
+            }
+            let want = self.planned(r.sample, r.replica);
+            if want.key != r.key || want.seed != r.seed || want.params != r.params {
+                return Err(Error::Input(format!(
+                    "{}: row for sample {} replica {} has key {:016x}, this study expects {:016x} (inputs changed; use another output folder)",
+                    source.display(), r.sample, r.replica, r.key, want.key
+                )));
+            }
+            let k = (r.sample, r.replica);
+            if by.insert(k, r).is_some() {
+                return Err(Error::Input(format!("{}: sample {} replica {} appears twice", source.display(), k.0, k.1)));
+            }
+        }
+        let mut v: Vec<Row> = by.into_values().collect();
+        v.sort_by_key(|r| (r.sample, r.replica));
+        Ok(v)
+    }
+
+    /// Run every planned run (of `shard`, if given) not yet in the store at `path`,
+    /// appending each as it finishes. Returns the number of runs executed.
+    pub fn execute(&self, path: &Path, preamble: &str, shard: Option<Shard>, progress: bool) -> Result<usize> {
+        let header = self.header();
+        let n_obs = self.scene.observable_names().len();
+        let existing = self.check_rows(store::read(path, &header, self.names.len(), n_obs)?, path)?;
+        let done: std::collections::HashSet<u64> = existing.iter().map(|r| r.key).collect();
+        let todo: Vec<PlannedRun> = (0..self.design.runs())
+            .filter(|s| shard.is_none_or(|sh| sh.owns(*s)))
+            .flat_map(|s| (0..self.replicas).map(move |r| (s, r)))
+            .map(|(s, r)| self.planned(s, r))
+            .filter(|p| !done.contains(&p.key))
+            .collect();
+        let total = todo.len() + existing.len();
+        let appender = Appender::open(path, preamble, &header)?;
+        let bar = if progress {
+            let b = indicatif::ProgressBar::new(total as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs  {msg}  ETA {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_position(existing.len() as u64);
+        let primary = self.report.primary;
+        let pname = self.scene.observable_names()[primary].clone();
+        // Welford running mean and variance of the primary observable.
+        let running = Mutex::new((0usize, 0.0f64, 0.0f64));
+        let done_now = std::sync::atomic::AtomicUsize::new(0);
+        let result = todo.par_iter().try_for_each(|p| -> Result<()> {
+            let obs = self.evaluate(p)?;
+            let y = obs[primary];
+            appender.append(&Row {
+                key: p.key,
+                sample: p.sample,
+                replica: p.replica,
+                seed: p.seed,
+                params: p.params.clone(),
+                observables: obs,
+            })?;
+            done_now.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let mut w = running.lock().unwrap_or_else(|e| e.into_inner());
+            w.0 += 1;
+            let d = y - w.1;
+            w.1 += d / w.0 as f64;
+            w.2 += d * (y - w.1);
+            let sd = if w.0 > 1 { (w.2 / (w.0 - 1) as f64).sqrt() } else { 0.0 };
+            bar.set_message(format!("{pname}: mean {:.5e} sd {:.3e}", w.1, sd));
+            bar.inc(1);
+            Ok(())
+        });
+        bar.finish_and_clear();
+        result?;
+        Ok(done_now.into_inner())
+    }
+
+    /// The rows of a complete study: all planned runs present, else an input error
+    /// counting what is missing.
+    pub fn complete_rows(&self, rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {
+        let rows = self.check_rows(rows, source)?;
+        let want = self.design.runs() * self.replicas;
+        if rows.len() != want {
+            return Err(Error::Input(format!(
+                "{}: {} of {want} runs present; run the missing samples (or shards) first",
+                source.display(),
+                rows.len()
+            )));
+        }
+        Ok(rows)
+    }
+
+    /// Rows grouped for statistics of observable `o`: one group (its replicas) per
+    /// sample; for a sobol design only the `A` and `B` rows (independent draws of the
+    /// joint distribution).
+    pub fn groups(&self, rows: &[Row], o: usize) -> Vec<Vec<f64>> {
+        let r = self.replicas;
+        (0..self.design.runs())
+            .filter(|&s| !matches!(self.design.block(s), Block::AB(..)))
+            .map(|s| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).collect())
+            .collect()
+    }
+
+    /// For a sobol design: replica means of observable `o` on `A`, `B` and each `AB_i`.
+    pub fn saltelli_outputs(&self, rows: &[Row], o: usize) -> Option<(Vec<f64>, Vec<f64>, Vec<Vec<f64>>)> {
+        if self.design.kind != DesignKind::Sobol {
+            return None;
+        }
+        let (n, d, r) = (self.design.samples, self.design.factors, self.replicas);
+        let m = |s: usize| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).sum::<f64>() / r as f64;
+        let fa = (0..n).map(|j| m(j * (d + 2))).collect();
+        let fb = (0..n).map(|j| m(j * (d + 2) + 1)).collect();
+        let fab = (0..d).map(|i| (0..n).map(|j| m(j * (d + 2) + 2 + i)).collect()).collect();
+        Some((fa, fb, fab))
+    }
+}

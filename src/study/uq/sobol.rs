@@ -1,0 +1,114 @@
+//! Variance-based sensitivity (Sobol') indices from a Saltelli design, with bootstrap
+//! confidence intervals.
+//!
+//! With `f_A`, `f_B`, `f_ABi` the model outputs on the rows of `A`, `B`, `AB_i`
+//! (see [`super::design`]) and `V` the variance of all outputs on `A` and `B`:
+//!
+//! * first order (Saltelli et al. 2010, Table 2 (b)): `S_i = (1/N) sum_j f_B(j) (f_ABi(j) - f_A(j)) / V`
+//! * total (Jansen 1999; Saltelli et al. 2010, Table 2 (f)): `ST_i = (1/2N) sum_j (f_A(j) - f_ABi(j))^2 / V`
+//!
+//! Confidence intervals: percentile bootstrap over the rows `j` (the same resampled rows
+//! for `V` and the sums).
+
+use super::stats::quantile_sorted;
+use rand::{RngExt, SeedableRng};
+use serde::Serialize;
+
+/// The indices of one factor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SobolIndex {
+    /// First-order index `S_i`.
+    pub first: f64,
+    /// 95% bootstrap confidence interval of `S_i`.
+    pub first_ci95: [f64; 2],
+    /// Total index `ST_i`.
+    pub total: f64,
+    /// 95% bootstrap confidence interval of `ST_i`.
+    pub total_ci95: [f64; 2],
+}
+
+fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &mut dyn Iterator<Item = usize>) -> Vec<(f64, f64)> {
+    let d = fab.len();
+    let (mut s, mut s2, mut n) = (0.0, 0.0, 0usize);
+    let mut first = vec![0.0; d];
+    let mut total = vec![0.0; d];
+    for j in rows {
+        for x in [fa[j], fb[j]] {
+            s += x;
+            s2 += x * x;
+        }
+        n += 1;
+        for i in 0..d {
+            let dab = fab[i][j] - fa[j];
+            first[i] += fb[j] * dab;
+            total[i] += dab * dab;
+        }
+    }
+    let m = s / (2 * n) as f64;
+    let v = (s2 / (2 * n) as f64 - m * m) * (2 * n) as f64 / (2 * n - 1) as f64;
+    (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
+}
+
+/// Sobol' indices of every factor from the outputs on `A`, `B` and `AB_i` (`fab[i]`),
+/// with `resamples` bootstrap draws seeded by `seed`.
+pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize, seed: u64) -> Vec<SobolIndex> {
+    let n = fa.len();
+    let point = estimate(fa, fb, fab, &mut (0..n));
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut boot: Vec<Vec<(f64, f64)>> = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        let idx: Vec<usize> = (0..n).map(|_| rng.random_range(0..n)).collect();
+        boot.push(estimate(fa, fb, fab, &mut idx.into_iter()));
+    }
+    let ci = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)]
+    };
+    point
+        .iter()
+        .enumerate()
+        .map(|(i, &(first, total))| SobolIndex {
+            first,
+            first_ci95: ci(boot.iter().map(|b| b[i].0).collect()),
+            total,
+            total_ci95: ci(boot.iter().map(|b| b[i].1).collect()),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn additive_model_has_exact_indices() {
+        // f = x0 + 2 x1 on independent columns: S = ST = (1/5, 4/5) up to sampling error.
+        let n = 4000;
+        let u = |j: usize, k: u64| super::super::key::unit(super::super::key::derive(5, &[j as u64, k]));
+        let a: Vec<[f64; 2]> = (0..n).map(|j| [u(j, 0), u(j, 1)]).collect();
+        let b: Vec<[f64; 2]> = (0..n).map(|j| [u(j, 2), u(j, 3)]).collect();
+        let f = |x: [f64; 2]| x[0] + 2.0 * x[1];
+        let fa: Vec<f64> = a.iter().map(|&x| f(x)).collect();
+        let fb: Vec<f64> = b.iter().map(|&x| f(x)).collect();
+        let fab: Vec<Vec<f64>> = (0..2)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let mut x = a[j];
+                        x[i] = b[j][i];
+                        f(x)
+                    })
+                    .collect()
+            })
+            .collect();
+        let s = sobol_indices(&fa, &fb, &fab, 300, 1);
+        // Plain Monte Carlo: the error is within about 4 standard errors, i.e. two
+        // widths of the 95% interval (which spans about 4 standard errors).
+        for (k, want) in [0.2, 0.8].iter().enumerate() {
+            let (w1, wt) = (s[k].first_ci95[1] - s[k].first_ci95[0], s[k].total_ci95[1] - s[k].total_ci95[0]);
+            assert!((s[k].first - want).abs() < 2.0 * w1 && w1 < 0.3, "{:?}", s[k]);
+            assert!((s[k].total - want).abs() < 2.0 * wt && wt < 0.05, "{:?}", s[k]);
+            assert!(s[k].first_ci95[0] < s[k].first && s[k].first < s[k].first_ci95[1]);
+        }
+    }
+}

@@ -1,0 +1,395 @@
+//! The `uncertainty` study file: `[scene]`, `[reduction]`, `[[parameter]]`,
+//! `[correlation]`, `[posterior]`, `[design]`, `[report]` (docs/uncertainty.md), checked
+//! into a [`Plan`].
+
+use super::design::{Design, DesignKind};
+use super::dist::{JointDist, Marginal, Posterior};
+use super::reduce::{Identity, Reduction, StickingScaling};
+use super::run::{Plan, ReportSettings};
+use super::scene::{ImpactObservable, ImpactScene, Ishigami, Scene};
+use crate::error::{Error, InvalidParam, Result};
+use crate::io::table;
+use crate::study::spec::{ContactSpec, IntegratorSpec, ParticleSpec, PartnerSpec};
+use nalgebra::DMatrix;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The whole study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintyStudy {
+    /// Always `uncertainty`.
+    pub kind: String,
+    /// Names the output folder.
+    pub name: String,
+    /// Output folder (default `out/<name>`).
+    pub output: Option<String>,
+    /// `[scene]`: what each sample runs; `kind` selects it.
+    pub scene: toml::Table,
+    /// `[reduction]`: the reduction law applied before the scene runs.
+    pub reduction: Option<ReductionSpec>,
+    /// `[[parameter]]`: declared distributions.
+    #[serde(default)]
+    pub parameter: Vec<ParameterSpec>,
+    /// `[correlation]`: normal-score correlations of declared parameters.
+    pub correlation: Option<CorrelationSpec>,
+    /// `[posterior]`: posterior samples of a fit, resampled as rows.
+    pub posterior: Option<PosteriorSpec>,
+    /// `[design]`: the sampling design.
+    pub design: DesignSpec,
+    /// `[report]`: statistics settings.
+    pub report: Option<ReportSpec>,
+}
+
+/// `[reduction]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReductionSpec {
+    /// `none` (default) or `sticking` (model.md §5; more laws come with the reduce module).
+    pub law: String,
+    /// Stiffness ratio `E_r / E` (law `sticking`).
+    pub lambda: Option<f64>,
+}
+
+/// `[[parameter]]`: one uncertain parameter.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterSpec {
+    /// The scene parameter (`surface_energy`, `damping`, `youngs`, ...).
+    pub name: String,
+    /// `normal` (mean, sd), `lognormal` (median, sigma | mu, sigma | mean, cv),
+    /// `uniform` (low, high), `truncated_normal` (mean, sd, low, high).
+    pub dist: String,
+    /// Mean.
+    pub mean: Option<f64>,
+    /// Standard deviation.
+    pub sd: Option<f64>,
+    /// Median (lognormal).
+    pub median: Option<f64>,
+    /// Mean of ln x (lognormal).
+    pub mu: Option<f64>,
+    /// Standard deviation of ln x (lognormal).
+    pub sigma: Option<f64>,
+    /// Coefficient of variation (lognormal, with mean).
+    pub cv: Option<f64>,
+    /// Lower bound.
+    pub low: Option<f64>,
+    /// Upper bound.
+    pub high: Option<f64>,
+}
+
+/// `[correlation]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CorrelationSpec {
+    /// The declared parameters the matrix is over, in its row order.
+    pub parameters: Vec<String>,
+    /// Symmetric, unit diagonal, positive definite.
+    pub matrix: Vec<Vec<f64>>,
+}
+
+/// `[posterior]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PosteriorSpec {
+    /// CSV file of posterior samples (relative to the study file); `#` comment lines allowed.
+    pub file: String,
+    /// Scene parameter -> CSV column.
+    pub columns: BTreeMap<String, String>,
+    /// Leading rows to drop (burn-in), default 0.
+    #[serde(default)]
+    pub skip: usize,
+}
+
+/// `[design]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    /// `mc`, `lhs` or `sobol`.
+    pub kind: String,
+    /// Base samples `N` (sobol: `N (d + 2)` runs).
+    pub samples: usize,
+    /// Seed (default 1).
+    #[serde(default = "one")]
+    pub seed: u64,
+    /// Replicas (seeds) per sample (default 1).
+    #[serde(default = "one_usize")]
+    pub replicas: usize,
+}
+
+fn one() -> u64 {
+    1
+}
+fn one_usize() -> usize {
+    1
+}
+
+/// `[report]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSpec {
+    /// Quantile probabilities (default 0.025, 0.05, 0.25, 0.5, 0.75, 0.95, 0.975).
+    pub quantiles: Option<Vec<f64>>,
+    /// Bootstrap resamples (default 1000).
+    pub bootstrap: Option<usize>,
+    /// Histogram bins (default 30).
+    pub bins: Option<usize>,
+    /// The observable shown in the progress bar, convergence and tornado charts (default the first).
+    pub primary: Option<String>,
+}
+
+/// `[scene] kind = "impact"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImpactSceneSpec {
+    kind: String,
+    particle: ParticleSpec,
+    partner: PartnerSpec,
+    contact: ContactSpec,
+    integrator: Option<IntegratorSpec>,
+    observables: Vec<String>,
+    rel_tol: Option<f64>,
+}
+
+/// `[scene] kind = "ishigami"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct IshigamiSpec {
+    kind: String,
+    a: Option<f64>,
+    b: Option<f64>,
+    noise: Option<f64>,
+}
+
+fn scene_from(table: &toml::Table) -> Result<Box<dyn Scene>> {
+    let kind = table.get("kind").and_then(|v| v.as_str()).unwrap_or("");
+    let bad = |e: toml::de::Error| Error::Input(format!("[scene]: {}", e.message().replace('\n', " ")));
+    match kind {
+        "impact" => {
+            let s: ImpactSceneSpec = toml::Value::Table(table.clone()).try_into().map_err(bad)?;
+            let _ = &s.kind;
+            let particle = s.particle.build()?;
+            let partner = s.partner.build()?;
+            let alpha = s.contact.damping()?.alpha().map_err(|e| e.in_section("scene.contact"))?;
+            crate::error::check::positive("scene.contact.surface_energy", s.contact.surface_energy)?;
+            let integrator = IntegratorSpec::build(s.integrator.as_ref())?;
+            let rel_tol = s.rel_tol.unwrap_or(crate::engine::sticking::DEFAULT_REL_TOL);
+            if !(rel_tol > 0.0 && rel_tol < 0.1) {
+                return Err(InvalidParam::new("scene.rel_tol", rel_tol, "in (0, 0.1)").into());
+            }
+            if s.observables.is_empty() {
+                return Err(InvalidParam::new("scene.observables", "[]", "at least one observable").into());
+            }
+            let observables =
+                s.observables.iter().map(|o| ImpactObservable::parse(o)).collect::<Result<Vec<_>, _>>()?;
+            Ok(Box::new(ImpactScene {
+                particle,
+                partner,
+                surface_energy: s.contact.surface_energy,
+                alpha,
+                rule: s.contact.break_rule,
+                integrator,
+                rel_tol,
+                observables,
+            }))
+        }
+        "ishigami" => {
+            let s: IshigamiSpec = toml::Value::Table(table.clone()).try_into().map_err(bad)?;
+            let _ = &s.kind;
+            let noise = s.noise.unwrap_or(0.0);
+            crate::error::check::non_negative("scene.noise", noise)?;
+            Ok(Box::new(Ishigami { a: s.a.unwrap_or(7.0), b: s.b.unwrap_or(0.1), noise }))
+        }
+        "packing" => Err(Error::Input(
+            "[scene] kind = \"packing\": the packing engine is not part of this build yet; allowed impact, ishigami"
+                .into(),
+        )),
+        k => Err(InvalidParam::new("scene.kind", format!("\"{k}\""), "impact, ishigami or packing").into()),
+    }
+}
+
+fn marginal(p: &ParameterSpec) -> Result<Marginal, InvalidParam> {
+    let f = format!("parameter.{}", p.name);
+    let need = |k: &str, v: Option<f64>| v.ok_or_else(|| InvalidParam::new(format!("{f}.{k}"), "missing", "a number"));
+    let given: Vec<&str> = [
+        ("mean", p.mean),
+        ("sd", p.sd),
+        ("median", p.median),
+        ("mu", p.mu),
+        ("sigma", p.sigma),
+        ("cv", p.cv),
+        ("low", p.low),
+        ("high", p.high),
+    ]
+    .iter()
+    .filter(|x| x.1.is_some())
+    .map(|x| x.0)
+    .collect();
+    let only = |allowed: &[&str]| -> Result<(), InvalidParam> {
+        match given.iter().find(|g| !allowed.contains(g)) {
+            Some(g) => Err(InvalidParam::new(format!("{f}.{g}"), "given", format!("only {} for dist = {}", allowed.join(", "), p.dist))),
+            None => Ok(()),
+        }
+    };
+    let m = match p.dist.as_str() {
+        "normal" => {
+            only(&["mean", "sd"])?;
+            Marginal::Normal { mean: need("mean", p.mean)?, sd: need("sd", p.sd)? }
+        }
+        "uniform" => {
+            only(&["low", "high"])?;
+            Marginal::Uniform { low: need("low", p.low)?, high: need("high", p.high)? }
+        }
+        "truncated_normal" => {
+            only(&["mean", "sd", "low", "high"])?;
+            Marginal::TruncatedNormal {
+                mean: need("mean", p.mean)?,
+                sd: need("sd", p.sd)?,
+                low: need("low", p.low)?,
+                high: need("high", p.high)?,
+            }
+        }
+        "lognormal" => match (p.median, p.mu, p.mean) {
+            (Some(md), None, None) => {
+                only(&["median", "sigma"])?;
+                crate::error::check::positive(&format!("{f}.median"), md)?;
+                Marginal::LogNormal { mu: md.ln(), sigma: need("sigma", p.sigma)? }
+            }
+            (None, Some(mu), None) => {
+                only(&["mu", "sigma"])?;
+                Marginal::LogNormal { mu, sigma: need("sigma", p.sigma)? }
+            }
+            (None, None, Some(mean)) => {
+                only(&["mean", "cv"])?;
+                crate::error::check::positive(&format!("{f}.mean"), mean)?;
+                let cv = crate::error::check::positive(&format!("{f}.cv"), need("cv", p.cv)?)?;
+                Marginal::lognormal_mean_cv(mean, cv)
+            }
+            _ => return Err(InvalidParam::new(f, "lognormal", "exactly one of median + sigma, mu + sigma, mean + cv")),
+        },
+        o => return Err(InvalidParam::new(format!("{f}.dist"), o, "normal, lognormal, uniform or truncated_normal")),
+    };
+    m.check(&f)?;
+    Ok(m)
+}
+
+fn posterior(spec: &PosteriorSpec, base: &Path) -> Result<Posterior> {
+    let path = base.join(&spec.file);
+    let t = table::read_numeric(&path)?;
+    let mut names = vec![];
+    let mut cols = vec![];
+    for (param, col) in &spec.columns {
+        let c = t.column(col).ok_or_else(|| {
+            InvalidParam::new(format!("posterior.columns.{param}"), format!("\"{col}\""), format!("a column of {} ({})", path.display(), t.header.join(", ")))
+        })?;
+        names.push(param.clone());
+        cols.push(c);
+    }
+    if names.is_empty() {
+        return Err(InvalidParam::new("posterior.columns", "{}", "at least one parameter = \"column\"").into());
+    }
+    let rows: Vec<Vec<f64>> = t.rows.iter().skip(spec.skip).map(|r| cols.iter().map(|&c| r[c]).collect()).collect();
+    if rows.is_empty() {
+        return Err(InvalidParam::new("posterior.skip", spec.skip, format!("< {} (the rows of {})", t.rows.len(), path.display())).into());
+    }
+    if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
+        return Err(Error::Input(format!("{}: non-finite posterior value {v}", path.display())));
+    }
+    Ok(Posterior { names, rows })
+}
+
+impl UncertaintyStudy {
+    /// Check everything (reading the posterior file relative to `base`) and build the plan.
+    pub fn plan(&self, base: &Path) -> Result<Plan> {
+        let scene = scene_from(&self.scene)?;
+        let defaults = scene.defaults();
+        let reduction: Box<dyn Reduction> = match &self.reduction {
+            None => Box::new(Identity),
+            Some(r) => match (r.law.as_str(), r.lambda) {
+                ("none", None) => Box::new(Identity),
+                ("sticking", Some(l)) => Box::new(StickingScaling::new(l)?),
+                ("sticking", None) => return Err(InvalidParam::new("reduction.lambda", "missing", "in (0, 1]").into()),
+                ("none", Some(l)) => return Err(InvalidParam::new("reduction.lambda", l, "only with law = \"sticking\"").into()),
+                (o, _) => return Err(InvalidParam::new("reduction.law", o, "none or sticking").into()),
+            },
+        };
+        let mut declared = vec![];
+        for p in &self.parameter {
+            if defaults.get(&p.name).is_none() {
+                return Err(InvalidParam::new(
+                    "parameter.name",
+                    &p.name,
+                    format!("a {} scene parameter: {}", scene.kind(), defaults.names.join(", ")),
+                )
+                .into());
+            }
+            declared.push((p.name.clone(), marginal(p)?));
+        }
+        let post = match &self.posterior {
+            None => None,
+            Some(s) => {
+                for n in s.columns.keys() {
+                    if defaults.get(n).is_none() {
+                        return Err(InvalidParam::new("posterior.columns", n, format!("a {} scene parameter: {}", scene.kind(), defaults.names.join(", "))).into());
+                    }
+                }
+                Some(posterior(s, base)?)
+            }
+        };
+        let corr = match &self.correlation {
+            None => None,
+            Some(c) => {
+                let k = declared.len();
+                let idx: Vec<usize> = c
+                    .parameters
+                    .iter()
+                    .map(|n| {
+                        declared.iter().position(|d| &d.0 == n).ok_or_else(|| {
+                            InvalidParam::new("correlation.parameters", n, "names of declared [[parameter]]s")
+                        })
+                    })
+                    .collect::<Result<_, _>>()?;
+                let m = c.parameters.len();
+                if c.matrix.len() != m || c.matrix.iter().any(|r| r.len() != m) {
+                    return Err(InvalidParam::new("correlation.matrix", "shape", format!("{m}x{m} (one row per correlation.parameters entry)")).into());
+                }
+                let mut full = DMatrix::<f64>::identity(k, k);
+                for (a, &ia) in idx.iter().enumerate() {
+                    for (b, &ib) in idx.iter().enumerate() {
+                        full[(ia, ib)] = c.matrix[a][b];
+                    }
+                }
+                Some(full)
+            }
+        };
+        let dist = JointDist::new(declared, corr, post)?;
+        let kind = DesignKind::parse(&self.design.kind)?;
+        if kind == DesignKind::Sobol && dist.cholesky.is_some() {
+            return Err(InvalidParam::new("design.kind", "sobol", "mc or lhs with a [correlation] (Sobol' indices need independent factors)").into());
+        }
+        if !(1..=10_000).contains(&self.design.replicas) {
+            return Err(InvalidParam::new("design.replicas", self.design.replicas, "in [1, 10000]").into());
+        }
+        let design = Design::new(kind, self.design.samples, self.design.seed, dist.factors())?;
+        let r = self.report.clone().unwrap_or(ReportSpec { quantiles: None, bootstrap: None, bins: None, primary: None });
+        let quantiles = r.quantiles.unwrap_or_else(|| vec![0.025, 0.05, 0.25, 0.5, 0.75, 0.95, 0.975]);
+        if let Some(q) = quantiles.iter().find(|q| !(**q >= 0.0 && **q <= 1.0)) {
+            return Err(InvalidParam::new("report.quantiles", q, "probabilities in [0, 1]").into());
+        }
+        let bootstrap = r.bootstrap.unwrap_or(1000);
+        if !(10..=100_000).contains(&bootstrap) {
+            return Err(InvalidParam::new("report.bootstrap", bootstrap, "in [10, 100000]").into());
+        }
+        let bins = r.bins.unwrap_or(30);
+        if !(1..=1000).contains(&bins) {
+            return Err(InvalidParam::new("report.bins", bins, "in [1, 1000]").into());
+        }
+        let obs = scene.observable_names();
+        let primary = match r.primary {
+            None => 0,
+            Some(p) => obs.iter().position(|o| *o == p).ok_or_else(|| InvalidParam::new("report.primary", &p, format!("one of {}", obs.join(", "))))?,
+        };
+        Plan::new(scene, reduction, dist, design, self.design.replicas, ReportSettings { quantiles, bootstrap, bins, primary })
+    }
+}

@@ -1,0 +1,179 @@
+//! The append-only results store: one CSV line per finished run, written (and handed
+//! to the kernel) as soon as the run completes, keyed by the hash of its inputs.
+//!
+//! Format: optional `#` comment lines (provenance), the header
+//! `key,sample,replica,seed,<parameters...>,<observables...>`, then one row per run: the
+//! key as 16 hex digits, integers, and numbers in Rust's shortest round-trip form (so
+//! values read back are bit-identical). Only lines ending in a newline count: a line cut
+//! by a kill is ignored on reading and cut off before the next append.
+
+use crate::error::{Error, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// One finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Hash of the run's inputs ([`super::key::run_key`]).
+    pub key: u64,
+    /// Design run index.
+    pub sample: usize,
+    /// Replica (seed number) of the sample.
+    pub replica: usize,
+    /// Scene seed.
+    pub seed: u64,
+    /// Sampled parameter values.
+    pub params: Vec<f64>,
+    /// Observables.
+    pub observables: Vec<f64>,
+}
+
+/// The header line (without newline) for these parameter and observable names.
+pub fn header(params: &[String], observables: &[String]) -> String {
+    let mut h = vec!["key".to_string(), "sample".into(), "replica".into(), "seed".into()];
+    h.extend(params.iter().cloned());
+    h.extend(observables.iter().cloned());
+    h.join(",")
+}
+
+/// One row as a CSV line, with its newline.
+pub fn format_row(r: &Row) -> String {
+    let mut s = format!("{:016x},{},{},{}", r.key, r.sample, r.replica, r.seed);
+    for v in r.params.iter().chain(&r.observables) {
+        s.push(',');
+        s.push_str(&format!("{v}"));
+    }
+    s.push('\n');
+    s
+}
+
+fn parse_row(line: &str, n_params: usize, n_obs: usize) -> Option<Row> {
+    let f: Vec<&str> = line.split(',').collect();
+    if f.len() != 4 + n_params + n_obs {
+        return None;
+    }
+    let nums: Option<Vec<f64>> = f[4..].iter().map(|x| x.parse::<f64>().ok()).collect();
+    let nums = nums?;
+    Some(Row {
+        key: u64::from_str_radix(f[0], 16).ok()?,
+        sample: f[1].parse().ok()?,
+        replica: f[2].parse().ok()?,
+        seed: f[3].parse().ok()?,
+        params: nums[..n_params].to_vec(),
+        observables: nums[n_params..].to_vec(),
+    })
+}
+
+/// Read the complete rows of a store with the expected `header`; a missing or empty
+/// file has none. Errors: another header, or a malformed complete line.
+pub fn read(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<Vec<Row>> {
+    let text = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => return Err(Error::io(format!("cannot read {}", path.display()), e)),
+    };
+    let end = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let text = String::from_utf8_lossy(&text[..end]);
+    let mut rows = vec![];
+    let mut seen_header = false;
+    for (i, line) in text.lines().enumerate() {
+        if line.starts_with('#') || line.is_empty() {
+            continue;
+        }
+        if !seen_header {
+            if line != header {
+                return Err(Error::Input(format!(
+                    "{}: holds results of another study (header '{line}', expected '{header}'); use another output folder",
+                    path.display()
+                )));
+            }
+            seen_header = true;
+            continue;
+        }
+        rows.push(parse_row(line, n_params, n_obs).ok_or_else(|| {
+            Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1))
+        })?);
+    }
+    Ok(rows)
+}
+
+/// An open store that appends rows, one complete line per write, from any thread.
+#[derive(Debug)]
+pub struct Appender {
+    path: PathBuf,
+    file: Mutex<std::fs::File>,
+}
+
+impl Appender {
+    /// Open `path` for appending: create it with `preamble` (comment lines) and `header`
+    /// if it has no complete line, else cut off an incomplete last line.
+    pub fn open(path: &Path, preamble: &str, header: &str) -> Result<Self> {
+        let ctx = |e| Error::io(format!("cannot open {}", path.display()), e);
+        let bytes = match std::fs::read(path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => vec![],
+            Err(e) => return Err(ctx(e)),
+        };
+        let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        let mut file = std::fs::OpenOptions::new().create(true).append(true).open(path).map_err(ctx)?;
+        if end < bytes.len() {
+            file.set_len(end as u64).map_err(ctx)?;
+        }
+        if end == 0 {
+            file.write_all(format!("{preamble}{header}\n").as_bytes()).map_err(ctx)?;
+        }
+        Ok(Self { path: path.to_path_buf(), file: Mutex::new(file) })
+    }
+
+    /// Append one row (a single write of the whole line).
+    pub fn append(&self, r: &Row) -> Result<()> {
+        let line = format_row(r);
+        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
+        f.write_all(line.as_bytes()).map_err(|e| Error::io(format!("cannot append to {}", self.path.display()), e))
+    }
+}
+
+/// The whole store text: `preamble`, `header`, then `rows` in the given order.
+pub fn render(preamble: &str, header: &str, rows: &[Row]) -> String {
+    let mut s = format!("{preamble}{header}\n");
+    for r in rows {
+        s.push_str(&format_row(r));
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_round_trip_and_partial_lines_are_dropped() {
+        let dir = std::env::temp_dir().join(format!("jkrdem-store-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("s.csv");
+        let _ = std::fs::remove_file(&p);
+        let h = header(&["a".into()], &["f".into()]);
+        let row = |i: usize| Row {
+            key: 0xdead_beef_0000 + i as u64,
+            sample: i,
+            replica: 0,
+            seed: u64::MAX - i as u64,
+            params: vec![0.1 + i as f64 / 3.0],
+            observables: vec![std::f64::consts::PI * i as f64],
+        };
+        let a = Appender::open(&p, "# c\n", &h).unwrap();
+        a.append(&row(0)).unwrap();
+        a.append(&row(1)).unwrap();
+        drop(a);
+        let mut f = std::fs::OpenOptions::new().append(true).open(&p).unwrap();
+        f.write_all(b"00000000000000ff,2,0,3,0.5").unwrap();
+        drop(f);
+        assert_eq!(read(&p, &h, 1, 1).unwrap(), vec![row(0), row(1)]);
+        let a = Appender::open(&p, "# c\n", &h).unwrap();
+        a.append(&row(2)).unwrap();
+        assert_eq!(read(&p, &h, 1, 1).unwrap(), vec![row(0), row(1), row(2)]);
+        assert!(read(&p, "key,sample,replica,seed,b,f", 1, 1).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
