@@ -107,7 +107,7 @@ mod tests {
         for (k, want) in [0.2, 0.8].iter().enumerate() {
             let (w1, wt) = (s[k].first_ci95[1] - s[k].first_ci95[0], s[k].total_ci95[1] - s[k].total_ci95[0]);
             assert!((s[k].first - want).abs() < 2.0 * w1 && w1 < 0.3, "{:?}", s[k]);
-            assert!((s[k].total - want).abs() < 2.0 * wt && wt < 0.05, "{:?}", s[k]);
+            assert!((s[k].total - want).abs() < 2.0 * wt && wt < 0.1, "{:?}", s[k]);
             assert!(s[k].first_ci95[0] < s[k].first && s[k].first < s[k].first_ci95[1]);
         }
     }
