@@ -42,7 +42,26 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Run only share K of N of an uncertainty study's samples (K = 0..N-1).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
+    /// Merge the shard stores of an uncertainty study into the results of a single run.
+    Merge {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Output folder holding the shards (default: as for run).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+}
+
+fn print_outcome(o: jkrdem::study::StudyOutcome) {
+    println!("{}", o.summary);
+    println!("results written to {}/", o.output.display());
+    for f in &o.files {
+        println!("  {}", f.display());
+    }
 }
 
 fn main() -> ExitCode {
@@ -72,13 +91,12 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
-        Command::Run { study, output, quiet } => jkrdem::study::run_study(&study, output.as_deref(), !quiet).map(|o| {
-            println!("{}", o.summary);
-            println!("results written to {}/", o.output.display());
-            for f in &o.files {
-                println!("  {}", f.display());
-            }
-        }),
+        Command::Run { study, output, quiet, shard } => match shard {
+            None => jkrdem::study::run_study(&study, output.as_deref(), !quiet),
+            Some(s) => jkrdem::study::uq::run_file(&study, output.as_deref(), !quiet, Some(&s)),
+        }
+        .map(print_outcome),
+        Command::Merge { study, output } => jkrdem::study::uq::merge_file(&study, output.as_deref()).map(print_outcome),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

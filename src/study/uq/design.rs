@@ -152,7 +152,9 @@ impl Design {
         match self.block(r) {
             Block::Plain(i) => match self.kind {
                 DesignKind::Lhs => (0..d)
-                    .map(|j| (self.perms[j][i] as f64 + unit(derive(self.seed, &[i as u64, j as u64]))) / self.samples as f64)
+                    .map(|j| {
+                        (self.perms[j][i] as f64 + unit(derive(self.seed, &[i as u64, j as u64]))) / self.samples as f64
+                    })
                     .collect(),
                 _ => (0..d).map(|j| unit(derive(self.seed, &[i as u64, j as u64]))).collect(),
             },

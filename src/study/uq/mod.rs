@@ -48,7 +48,12 @@ pub fn provenance(study: &StudyFile, plan: &Plan) -> Provenance {
 
 /// Write the results of complete rows: `samples.csv` in `(sample, replica)` order,
 /// `summary.json` and the charts.
-pub fn write_results(plan: &Plan, rows: &[store::Row], out: &OutputDir, prov: &Provenance) -> Result<Vec<std::path::PathBuf>> {
+pub fn write_results(
+    plan: &Plan,
+    rows: &[store::Row],
+    out: &OutputDir,
+    prov: &Provenance,
+) -> Result<Vec<std::path::PathBuf>> {
     let text = store::render(&prov.csv_comment(), &plan.header(), rows);
     let mut files = vec![out.write(STORE, text.as_bytes())?];
     files.push(out.write_json("summary.json", &report::summary(plan, rows, prov))?);
@@ -70,7 +75,13 @@ fn headline(plan: &Plan, rows: &[store::Row]) -> String {
 
 /// Run a planned study into `out`: the missing runs (of `shard`, if given) are executed
 /// and appended; an unsharded run then writes the results.
-pub fn run_plan(plan: &Plan, out: &OutputDir, prov: &Provenance, shard: Option<Shard>, progress: bool) -> Result<StudyOutcome> {
+pub fn run_plan(
+    plan: &Plan,
+    out: &OutputDir,
+    prov: &Provenance,
+    shard: Option<Shard>,
+    progress: bool,
+) -> Result<StudyOutcome> {
     let t0 = std::time::Instant::now();
     let name = shard.map_or(STORE.to_string(), |s| s.file_name());
     let path = out.file(&name);
@@ -119,9 +130,9 @@ pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<Stu
 
 /// `jkrdem run STUDY --shard K/N` (or unsharded with `shard = None`).
 pub fn run_file(path: &Path, output: Option<&Path>, progress: bool, shard: Option<&str>) -> Result<StudyOutcome> {
+    let shard = shard.map(Shard::parse).transpose()?;
     let study = load(path)?;
     check_kind(&study)?;
-    let shard = shard.map(Shard::parse).transpose()?;
     let plan = plan_of(&study)?;
     let out = OutputDir::create(study.output_dir(output))?;
     run_plan(&plan, &out, &provenance(&study, &plan), shard, progress)
@@ -138,7 +149,12 @@ pub fn merge_file(path: &Path, output: Option<&Path>) -> Result<StudyOutcome> {
 
 fn check_kind(study: &StudyFile) -> Result<()> {
     if study.kind != "uncertainty" {
-        return Err(crate::error::InvalidParam::new("kind", format!("\"{}\"", study.kind), "\"uncertainty\" (shards and merge are for uncertainty studies)").into());
+        return Err(crate::error::InvalidParam::new(
+            "kind",
+            format!("\"{}\"", study.kind),
+            "\"uncertainty\" (shards and merge are for uncertainty studies)",
+        )
+        .into());
     }
     Ok(())
 }

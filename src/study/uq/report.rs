@@ -66,7 +66,8 @@ pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
     }
     let r = plan.replicas;
     let n = rows.len() / r;
-    let y: Vec<f64> = (0..n).map(|s| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).sum::<f64>() / r as f64).collect();
+    let y: Vec<f64> =
+        (0..n).map(|s| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).sum::<f64>() / r as f64).collect();
     let rc = plan
         .parameter_names()
         .iter()
@@ -89,10 +90,14 @@ pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
         let st = observable_stats(&groups, &plan.report.quantiles, plan.report.bootstrap, seed);
         let mut v = serde_json::to_value(&st).unwrap_or(Value::Null);
         v["sensitivity"] = match sensitivity(plan, rows, o) {
-            Sensitivity::Sobol(s) => json!({"method": "sobol (Saltelli 2010 first order, Jansen 1999 total, percentile bootstrap 95% CI)",
-                "indices": s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>()}),
-            Sensitivity::RankCorrelation(r) => json!({"method": "spearman rank correlation with the replica-mean observable",
-                "rank_correlation": r.iter().map(|(n, x)| (n.clone(), json!(x))).collect::<serde_json::Map<_, _>>()}),
+            Sensitivity::Sobol(s) => {
+                json!({"method": "sobol (Saltelli 2010 first order, Jansen 1999 total, percentile bootstrap 95% CI)",
+                "indices": s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>()})
+            }
+            Sensitivity::RankCorrelation(r) => {
+                json!({"method": "spearman rank correlation with the replica-mean observable",
+                "rank_correlation": r.iter().map(|(n, x)| (n.clone(), json!(x))).collect::<serde_json::Map<_, _>>()})
+            }
         };
         obs.insert(name.clone(), v);
     }
@@ -150,8 +155,11 @@ fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, p
             .map_err(draw)?;
         for (i, b) in bars.iter().enumerate() {
             let y = i as f64;
-            ch.draw_series([Rectangle::new([(0.0, y + 0.15), (b.2, y + 0.85)], RGBColor(31, 119, 180).mix(0.35).filled())])
-                .map_err(draw)?;
+            ch.draw_series([Rectangle::new(
+                [(0.0, y + 0.15), (b.2, y + 0.85)],
+                RGBColor(31, 119, 180).mix(0.35).filled(),
+            )])
+            .map_err(draw)?;
             ch.draw_series([Rectangle::new([(0.0, y + 0.3), (b.1, y + 0.7)], RGBColor(31, 119, 180).filled())])
                 .map_err(draw)?;
             ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.5), (b.3[1], y + 0.5)], BLACK.stroke_width(2))])
@@ -170,7 +178,9 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
         let flat: Vec<f64> = plan.groups(rows, o).into_iter().flatten().collect();
         let (e, c) = histogram(&flat, plan.report.bins);
         let t = format!("{name}: {} runs ({} design)", flat.len(), plan.design.kind.name());
-        files.push(out.write(&format!("histogram_{name}.svg"), histogram_svg(&t, name, &e, &c, Some(prov))?.as_bytes())?);
+        files.push(
+            out.write(&format!("histogram_{name}.svg"), histogram_svg(&t, name, &e, &c, Some(prov))?.as_bytes())?,
+        );
     }
     let p = plan.report.primary;
     let conv = stats::convergence(&plan.groups(rows, p));

@@ -15,6 +15,9 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
+/// Replica-mean outputs of a Saltelli design: `(f_A, f_B, [f_AB_i])`.
+pub type SaltelliOutputs = (Vec<f64>, Vec<f64>, Vec<Vec<f64>>);
+
 /// Report settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportSettings {
@@ -101,7 +104,10 @@ impl Plan {
 
     /// Every run of the study, ordered by `(sample, replica)`.
     pub fn all_runs(&self) -> Vec<PlannedRun> {
-        (0..self.design.runs()).flat_map(|s| (0..self.replicas).map(move |r| (s, r))).map(|(s, r)| self.planned(s, r)).collect()
+        (0..self.design.runs())
+            .flat_map(|s| (0..self.replicas).map(move |r| (s, r)))
+            .map(|(s, r)| self.planned(s, r))
+            .collect()
     }
 
     /// Run one planned run: defaults, overridden by the sampled values, reduced, then the scene.
@@ -145,7 +151,12 @@ impl Plan {
             }
             let k = (r.sample, r.replica);
             if by.insert(k, r).is_some() {
-                return Err(Error::Input(format!("{}: sample {} replica {} appears twice", source.display(), k.0, k.1)));
+                return Err(Error::Input(format!(
+                    "{}: sample {} replica {} appears twice",
+                    source.display(),
+                    k.0,
+                    k.1
+                )));
             }
         }
         let mut v: Vec<Row> = by.into_values().collect();
@@ -238,7 +249,7 @@ impl Plan {
     }
 
     /// For a sobol design: replica means of observable `o` on `A`, `B` and each `AB_i`.
-    pub fn saltelli_outputs(&self, rows: &[Row], o: usize) -> Option<(Vec<f64>, Vec<f64>, Vec<Vec<f64>>)> {
+    pub fn saltelli_outputs(&self, rows: &[Row], o: usize) -> Option<SaltelliOutputs> {
         if self.design.kind != DesignKind::Sobol {
             return None;
         }

@@ -3,11 +3,11 @@
 //! [`ImpactScene`] (particle-wall / particle-particle impacts, `src/scene/impact.rs`)
 //! and [`Ishigami`] (the analytic test function of Ishigami & Homma 1990).
 
+use super::key::{derive, unit};
 use crate::contact::{BreakRule, Damping, Particle, Partner};
 use crate::engine::sticking::sticking_velocity;
 use crate::error::{Error, InvalidParam, Result};
 use crate::scene::impact::{ImpactModel, Integrator};
-use super::key::{derive, unit};
 
 /// Named parameter values (the full set a scene accepts).
 #[derive(Debug, Clone, PartialEq)]
@@ -70,8 +70,8 @@ pub enum ImpactObservable {
     StickingVelocity,
     /// The undamped sticking velocity `v_c0` [m/s] (model.md §6, closed form).
     UndampedStickingVelocity,
-    /// Restitution at an incident speed [m/s].
-    Restitution(f64),
+    /// Restitution at an incident speed [m/s], with its name as written (`e_at_1.0`).
+    Restitution(f64, String),
 }
 
 impl ImpactObservable {
@@ -82,7 +82,7 @@ impl ImpactObservable {
             "sticking_velocity" => Ok(Self::StickingVelocity),
             "undamped_sticking_velocity" => Ok(Self::UndampedStickingVelocity),
             _ => match s.strip_prefix("e_at_").and_then(|v| v.parse::<f64>().ok()) {
-                Some(v) if v.is_finite() && v > 0.0 => Ok(Self::Restitution(v)),
+                Some(v) if v.is_finite() && v > 0.0 => Ok(Self::Restitution(v, s.to_string())),
                 _ => Err(InvalidParam::new("scene.observables", s, allowed)),
             },
         }
@@ -93,7 +93,7 @@ impl ImpactObservable {
         match self {
             Self::StickingVelocity => "sticking_velocity".into(),
             Self::UndampedStickingVelocity => "undamped_sticking_velocity".into(),
-            Self::Restitution(v) => format!("e_at_{v}"),
+            Self::Restitution(_, name) => name.clone(),
         }
     }
 }
@@ -162,7 +162,8 @@ impl Scene for ImpactScene {
     }
 
     fn run(&self, q: &ParamValues, _seed: u64) -> Result<Vec<f64>> {
-        let particle = Particle::new(q.require("radius")?, q.require("density")?, q.require("youngs")?, q.require("poisson")?)?;
+        let particle =
+            Particle::new(q.require("radius")?, q.require("density")?, q.require("youngs")?, q.require("poisson")?)?;
         let model = ImpactModel::new(
             particle,
             self.partner,
@@ -175,7 +176,7 @@ impl Scene for ImpactScene {
             .map(|o| match o {
                 ImpactObservable::StickingVelocity => sticking_velocity(&model, &self.integrator, self.rel_tol),
                 ImpactObservable::UndampedStickingVelocity => Ok(model.undamped_sticking_velocity()),
-                ImpactObservable::Restitution(v) => Ok(model.impact(*v, &self.integrator)?.e),
+                ImpactObservable::Restitution(v, _) => Ok(model.impact(*v, &self.integrator)?.e),
             })
             .collect()
     }
@@ -281,6 +282,6 @@ mod tests {
         assert!((v[0] / closed - 1.0).abs() < 1e-3, "{} vs {closed}", v[0]);
         assert!((v[1] / v[0] - 1.0).abs() < 1e-5);
         assert!(ImpactObservable::parse("e_at_x").is_err());
-        assert_eq!(ImpactObservable::parse("e_at_2.5").unwrap(), ImpactObservable::Restitution(2.5));
+        assert_eq!(ImpactObservable::parse("e_at_2.5").unwrap(), ImpactObservable::Restitution(2.5, "e_at_2.5".into()));
     }
 }

@@ -62,7 +62,9 @@ pub fn shard_files(dir: &Path) -> Result<Vec<(Shard, PathBuf)>> {
     }
     found.sort_by_key(|s| (s.0.n, s.0.k));
     let n = match found.first() {
-        None => return Err(Error::Input(format!("{}: no shard stores samples.shard-K-of-N.csv to merge", dir.display()))),
+        None => {
+            return Err(Error::Input(format!("{}: no shard stores samples.shard-K-of-N.csv to merge", dir.display())))
+        }
         Some(s) => s.0.n,
     };
     if found.iter().any(|s| s.0.n != n) {

@@ -95,7 +95,7 @@ pub struct CorrelationSpec {
 pub struct PosteriorSpec {
     /// CSV file of posterior samples (relative to the study file); `#` comment lines allowed.
     pub file: String,
-    /// Scene parameter -> CSV column.
+    /// Scene parameter -> CSV column (store columns follow in parameter-name order).
     pub columns: BTreeMap<String, String>,
     /// Leading rows to drop (burn-in), default 0.
     #[serde(default)]
@@ -228,7 +228,11 @@ fn marginal(p: &ParameterSpec) -> Result<Marginal, InvalidParam> {
     .collect();
     let only = |allowed: &[&str]| -> Result<(), InvalidParam> {
         match given.iter().find(|g| !allowed.contains(g)) {
-            Some(g) => Err(InvalidParam::new(format!("{f}.{g}"), "given", format!("only {} for dist = {}", allowed.join(", "), p.dist))),
+            Some(g) => Err(InvalidParam::new(
+                format!("{f}.{g}"),
+                "given",
+                format!("only {} for dist = {}", allowed.join(", "), p.dist),
+            )),
             None => Ok(()),
         }
     };
@@ -281,7 +285,11 @@ fn posterior(spec: &PosteriorSpec, base: &Path) -> Result<Posterior> {
     let mut cols = vec![];
     for (param, col) in &spec.columns {
         let c = t.column(col).ok_or_else(|| {
-            InvalidParam::new(format!("posterior.columns.{param}"), format!("\"{col}\""), format!("a column of {} ({})", path.display(), t.header.join(", ")))
+            InvalidParam::new(
+                format!("posterior.columns.{param}"),
+                format!("\"{col}\""),
+                format!("a column of {} ({})", path.display(), t.header.join(", ")),
+            )
         })?;
         names.push(param.clone());
         cols.push(c);
@@ -291,7 +299,12 @@ fn posterior(spec: &PosteriorSpec, base: &Path) -> Result<Posterior> {
     }
     let rows: Vec<Vec<f64>> = t.rows.iter().skip(spec.skip).map(|r| cols.iter().map(|&c| r[c]).collect()).collect();
     if rows.is_empty() {
-        return Err(InvalidParam::new("posterior.skip", spec.skip, format!("< {} (the rows of {})", t.rows.len(), path.display())).into());
+        return Err(InvalidParam::new(
+            "posterior.skip",
+            spec.skip,
+            format!("< {} (the rows of {})", t.rows.len(), path.display()),
+        )
+        .into());
     }
     if let Some(v) = rows.iter().flatten().find(|v| !v.is_finite()) {
         return Err(Error::Input(format!("{}: non-finite posterior value {v}", path.display())));
@@ -310,7 +323,9 @@ impl UncertaintyStudy {
                 ("none", None) => Box::new(Identity),
                 ("sticking", Some(l)) => Box::new(StickingScaling::new(l)?),
                 ("sticking", None) => return Err(InvalidParam::new("reduction.lambda", "missing", "in (0, 1]").into()),
-                ("none", Some(l)) => return Err(InvalidParam::new("reduction.lambda", l, "only with law = \"sticking\"").into()),
+                ("none", Some(l)) => {
+                    return Err(InvalidParam::new("reduction.lambda", l, "only with law = \"sticking\"").into())
+                }
                 (o, _) => return Err(InvalidParam::new("reduction.law", o, "none or sticking").into()),
             },
         };
@@ -331,7 +346,12 @@ impl UncertaintyStudy {
             Some(s) => {
                 for n in s.columns.keys() {
                     if defaults.get(n).is_none() {
-                        return Err(InvalidParam::new("posterior.columns", n, format!("a {} scene parameter: {}", scene.kind(), defaults.names.join(", "))).into());
+                        return Err(InvalidParam::new(
+                            "posterior.columns",
+                            n,
+                            format!("a {} scene parameter: {}", scene.kind(), defaults.names.join(", ")),
+                        )
+                        .into());
                     }
                 }
                 Some(posterior(s, base)?)
@@ -352,7 +372,12 @@ impl UncertaintyStudy {
                     .collect::<Result<_, _>>()?;
                 let m = c.parameters.len();
                 if c.matrix.len() != m || c.matrix.iter().any(|r| r.len() != m) {
-                    return Err(InvalidParam::new("correlation.matrix", "shape", format!("{m}x{m} (one row per correlation.parameters entry)")).into());
+                    return Err(InvalidParam::new(
+                        "correlation.matrix",
+                        "shape",
+                        format!("{m}x{m} (one row per correlation.parameters entry)"),
+                    )
+                    .into());
                 }
                 let mut full = DMatrix::<f64>::identity(k, k);
                 for (a, &ia) in idx.iter().enumerate() {
@@ -366,13 +391,19 @@ impl UncertaintyStudy {
         let dist = JointDist::new(declared, corr, post)?;
         let kind = DesignKind::parse(&self.design.kind)?;
         if kind == DesignKind::Sobol && dist.cholesky.is_some() {
-            return Err(InvalidParam::new("design.kind", "sobol", "mc or lhs with a [correlation] (Sobol' indices need independent factors)").into());
+            return Err(InvalidParam::new(
+                "design.kind",
+                "sobol",
+                "mc or lhs with a [correlation] (Sobol' indices need independent factors)",
+            )
+            .into());
         }
         if !(1..=10_000).contains(&self.design.replicas) {
             return Err(InvalidParam::new("design.replicas", self.design.replicas, "in [1, 10000]").into());
         }
         let design = Design::new(kind, self.design.samples, self.design.seed, dist.factors())?;
-        let r = self.report.clone().unwrap_or(ReportSpec { quantiles: None, bootstrap: None, bins: None, primary: None });
+        let r =
+            self.report.clone().unwrap_or(ReportSpec { quantiles: None, bootstrap: None, bins: None, primary: None });
         let quantiles = r.quantiles.unwrap_or_else(|| vec![0.025, 0.05, 0.25, 0.5, 0.75, 0.95, 0.975]);
         if let Some(q) = quantiles.iter().find(|q| !(**q >= 0.0 && **q <= 1.0)) {
             return Err(InvalidParam::new("report.quantiles", q, "probabilities in [0, 1]").into());
@@ -388,8 +419,18 @@ impl UncertaintyStudy {
         let obs = scene.observable_names();
         let primary = match r.primary {
             None => 0,
-            Some(p) => obs.iter().position(|o| *o == p).ok_or_else(|| InvalidParam::new("report.primary", &p, format!("one of {}", obs.join(", "))))?,
+            Some(p) => obs
+                .iter()
+                .position(|o| *o == p)
+                .ok_or_else(|| InvalidParam::new("report.primary", &p, format!("one of {}", obs.join(", "))))?,
         };
-        Plan::new(scene, reduction, dist, design, self.design.replicas, ReportSettings { quantiles, bootstrap, bins, primary })
+        Plan::new(
+            scene,
+            reduction,
+            dist,
+            design,
+            self.design.replicas,
+            ReportSettings { quantiles, bootstrap, bins, primary },
+        )
     }
 }

@@ -91,9 +91,10 @@ pub fn read(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<
             seen_header = true;
             continue;
         }
-        rows.push(parse_row(line, n_params, n_obs).ok_or_else(|| {
-            Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1))
-        })?);
+        rows.push(
+            parse_row(line, n_params, n_obs)
+                .ok_or_else(|| Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1)))?,
+        );
     }
     Ok(rows)
 }
