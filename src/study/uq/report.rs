@@ -142,28 +142,21 @@ fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, p
             .caption(title, ("sans-serif", 20))
             .margin(15)
             .x_label_area_size(40)
-            .y_label_area_size(170)
+            .y_label_area_size(20)
             .build_cartesian_2d(lo..hi * 1.05, 0.0..n as f64)
             .map_err(draw)?;
-        let names: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
-        ch.configure_mesh()
-            .disable_y_mesh()
-            .x_desc(xlab)
-            .y_labels(n.max(1))
-            .y_label_formatter(&|y| names.get(*y as usize).cloned().unwrap_or_default())
-            .draw()
-            .map_err(draw)?;
+        ch.configure_mesh().disable_y_mesh().x_desc(xlab).y_labels(0).draw().map_err(draw)?;
         for (i, b) in bars.iter().enumerate() {
+            // Slot [i, i + 1]: label on top, total (light) and first-order (dark) bars below.
             let y = i as f64;
-            ch.draw_series([Rectangle::new(
-                [(0.0, y + 0.15), (b.2, y + 0.85)],
-                RGBColor(31, 119, 180).mix(0.35).filled(),
-            )])
-            .map_err(draw)?;
-            ch.draw_series([Rectangle::new([(0.0, y + 0.3), (b.1, y + 0.7)], RGBColor(31, 119, 180).filled())])
+            let light = RGBColor(31, 119, 180).mix(0.35).filled();
+            ch.draw_series([Rectangle::new([(0.0, y + 0.08), (b.2, y + 0.62)], light)]).map_err(draw)?;
+            ch.draw_series([Rectangle::new([(0.0, y + 0.2), (b.1, y + 0.5)], RGBColor(31, 119, 180).filled())])
                 .map_err(draw)?;
-            ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.5), (b.3[1], y + 0.5)], BLACK.stroke_width(2))])
+            ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.35), (b.3[1], y + 0.35)], BLACK.stroke_width(2))])
                 .map_err(draw)?;
+            let label = format!("{}   ({:.3}, {:.3})", b.0, b.1, b.2);
+            ch.draw_series([Text::new(label, (lo + 0.005 * (hi - lo), y + 0.95), ("sans-serif", 15))]).map_err(draw)?;
         }
         root.present().map_err(draw)?;
     }
@@ -197,21 +190,21 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
         log_y: false,
         series: vec![
             Series::new("mean", mean, Style::Line),
-            Series::new("mean +- 1.96 standard error", up, Style::Dashed),
-            Series::new("", dn, Style::Dashed),
-            Series::new("mean +- standard deviation", sdp, Style::Points),
-            Series::new("", sdm, Style::Points),
+            Series::new("mean + 1.96 standard error", up, Style::Dashed),
+            Series::new("mean - 1.96 standard error", dn, Style::Dashed),
+            Series::new("mean + standard deviation", sdp, Style::Points),
+            Series::new("mean - standard deviation", sdm, Style::Points),
         ],
     };
     files.push(out.write("convergence.svg", chart.to_svg(Some(prov))?.as_bytes())?);
     let (title, xlab, mut bars) = match sensitivity(plan, rows, p) {
         Sensitivity::Sobol(s) => (
-            format!("Sobol' indices of {} (dark: first order, light: total, line: 95% CI of total)", names[p]),
+            format!("Sobol' indices of {}: (first order: dark, total: light; line: 95% CI of total)", names[p]),
             "index",
             s.into_iter().map(|(n, i)| (n, i.first, i.total, i.total_ci95)).collect::<Vec<_>>(),
         ),
         Sensitivity::RankCorrelation(r) => (
-            format!("Rank correlation of {} with each parameter", names[p]),
+            format!("Spearman rank correlation of {} with each parameter: (rho, rho)", names[p]),
             "Spearman rank correlation",
             r.into_iter().map(|(n, x)| (n, x, x, [x, x])).collect(),
         ),
