@@ -155,7 +155,11 @@ fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, p
                 .map_err(draw)?;
             ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.35), (b.3[1], y + 0.35)], BLACK.stroke_width(2))])
                 .map_err(draw)?;
-            let label = format!("{}   ({:.3}, {:.3})", b.0, b.1, b.2);
+            let label = if b.1 == b.2 {
+                format!("{}   ({:.3})", b.0, b.1)
+            } else {
+                format!("{}   ({:.3}, {:.3})", b.0, b.1, b.2)
+            };
             ch.draw_series([Text::new(label, (lo + 0.005 * (hi - lo), y + 0.95), ("sans-serif", 15))]).map_err(draw)?;
         }
         root.present().map_err(draw)?;
@@ -204,7 +208,7 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
             s.into_iter().map(|(n, i)| (n, i.first, i.total, i.total_ci95)).collect::<Vec<_>>(),
         ),
         Sensitivity::RankCorrelation(r) => (
-            format!("Spearman rank correlation of {} with each parameter: (rho, rho)", names[p]),
+            format!("Spearman rank correlation of {} with each parameter: (rho)", names[p]),
             "Spearman rank correlation",
             r.into_iter().map(|(n, x)| (n, x, x, [x, x])).collect(),
         ),

@@ -4,7 +4,9 @@
 //! With `f_A`, `f_B`, `f_ABi` the model outputs on the rows of `A`, `B`, `AB_i`
 //! (see [`super::design`]) and `V` the variance of all outputs on `A` and `B`:
 //!
-//! * first order (Saltelli et al. 2010, Table 2 (b)): `S_i = (1/N) sum_j f_B(j) (f_ABi(j) - f_A(j)) / V`
+//! * first order (Saltelli et al. 2010, Table 2 (b)): `S_i = (1/N) sum_j (f_B(j) - m) (f_ABi(j) - f_A(j)) / V`,
+//!   with the outputs centred by their mean `m` over `A` and `B` (as SALib does; the
+//!   centring leaves the expectation unchanged and removes the estimator's `m^2` variance)
 //! * total (Jansen 1999; Saltelli et al. 2010, Table 2 (f)): `ST_i = (1/2N) sum_j (f_A(j) - f_ABi(j))^2 / V`
 //!
 //! Confidence intervals: percentile bootstrap over the rows `j` (the same resampled rows
@@ -27,25 +29,22 @@ pub struct SobolIndex {
     pub total_ci95: [f64; 2],
 }
 
-fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &mut dyn Iterator<Item = usize>) -> Vec<(f64, f64)> {
+fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &[usize]) -> Vec<(f64, f64)> {
     let d = fab.len();
-    let (mut s, mut s2, mut n) = (0.0, 0.0, 0usize);
+    let n = rows.len();
+    let m = rows.iter().map(|&j| fa[j] + fb[j]).sum::<f64>() / (2 * n) as f64;
+    let mut v = 0.0;
     let mut first = vec![0.0; d];
     let mut total = vec![0.0; d];
-    for j in rows {
-        for x in [fa[j], fb[j]] {
-            s += x;
-            s2 += x * x;
-        }
-        n += 1;
+    for &j in rows {
+        v += (fa[j] - m).powi(2) + (fb[j] - m).powi(2);
         for i in 0..d {
             let dab = fab[i][j] - fa[j];
-            first[i] += fb[j] * dab;
+            first[i] += (fb[j] - m) * dab;
             total[i] += dab * dab;
         }
     }
-    let m = s / (2 * n) as f64;
-    let v = (s2 / (2 * n) as f64 - m * m) * (2 * n) as f64 / (2 * n - 1) as f64;
+    let v = v / (2 * n - 1) as f64;
     (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
 }
 
@@ -53,12 +52,13 @@ fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &mut dyn Iterator<It
 /// with `resamples` bootstrap draws seeded by `seed`.
 pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize, seed: u64) -> Vec<SobolIndex> {
     let n = fa.len();
-    let point = estimate(fa, fb, fab, &mut (0..n));
+    let all: Vec<usize> = (0..n).collect();
+    let point = estimate(fa, fb, fab, &all);
     let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut boot: Vec<Vec<(f64, f64)>> = Vec::with_capacity(resamples);
     for _ in 0..resamples {
         let idx: Vec<usize> = (0..n).map(|_| rng.random_range(0..n)).collect();
-        boot.push(estimate(fa, fb, fab, &mut idx.into_iter()));
+        boot.push(estimate(fa, fb, fab, &idx));
     }
     let ci = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);

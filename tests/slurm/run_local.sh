@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Run a small uncertainty study as a 4-task Slurm job array plus a dependent merge job
+# on a private single-node Slurm (/work/shared/slurm/local-slurm.sh), then check that
+# the merged samples.csv and summary.json are byte-identical to an unsharded run.
+# Needs root and apt (slurm packages). Not part of `cargo test`.
+# Usage: cargo build --release && tests/slurm/run_local.sh
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+SLURM=${LOCAL_SLURM:-/work/shared/slurm/local-slurm.sh}
+JKRDEM=$ROOT/target/release/jkrdem
+N=4
+[[ -x $JKRDEM ]] || { echo "build first: cargo build --release" >&2; exit 1; }
+WD=$(mktemp -d /tmp/jkrdem-slurm.XXXXXX)
+cp "$ROOT/tests/slurm/study.toml" "$WD/study.toml"
+log() { printf '[run_local %s] %s\n' "$(date +%T)" "$*" >&2; }
+
+"$SLURM" up
+trap '"$SLURM" down' EXIT
+eval "$("$SLURM" env)"
+
+t0=$(date +%s.%N)
+export JKRDEM STUDY=$WD/study.toml OUT=$WD/sharded NSHARDS=$N
+array=$(sbatch --parsable --array=0-$((N - 1)) --chdir="$WD" -o "$WD/slurm-%A_%a.out" \
+    --export=ALL "$ROOT/docs/slurm/uq_array.sbatch")
+array=${array%%;*}
+merge=$(sbatch --parsable --dependency=afterok:"$array" --chdir="$WD" -o "$WD/slurm-%j-merge.out" \
+    --export=ALL "$ROOT/docs/slurm/uq_merge.sbatch")
+merge=${merge%%;*}
+log "submitted array $array (tasks 0-$((N - 1))) and merge $merge"
+for ((i = 0; i < 1500; i++)); do
+    [[ -z $(squeue -h -j "$array,$merge" -o %i 2>/dev/null) ]] && break
+    sleep 0.2
+done
+((i < 1500)) || { scancel "$array" "$merge" || true; log "timeout"; exit 1; }
+log "jobs finished after $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
+scontrol -o show job "$array" | grep -o 'ArrayTaskId=[^ ]* JobState=[^ ]*' | sort || true
+scontrol -o show job "$merge" | grep -o 'JobState=[^ ]* .*ExitCode=[^ ]*' | grep -o 'JobState=[^ ]*\|ExitCode=[^ ]*' || true
+cat "$WD"/slurm-*-merge.out
+
+"$JKRDEM" run "$WD/study.toml" --output "$WD/single" --quiet
+ls "$WD/sharded"
+cmp "$WD/single/summary.json" "$WD/sharded/summary.json"
+cmp "$WD/single/samples.csv" "$WD/sharded/samples.csv"
+log "PASSED: merged summary.json and samples.csv equal the unsharded run ($WD)"
