@@ -402,3 +402,29 @@ fn bad_input_is_one_line_naming_field_value_and_range() {
     assert!(!dir.join("o").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn binary_runs_shards_and_merges() {
+    let dir = tmp("binary");
+    let text = NOISY.replace("samples = 2000", "samples = 50");
+    std::fs::write(dir.join("s.toml"), &text).unwrap();
+    let bin = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_jkrdem")).current_dir(&dir).args(args).output().unwrap()
+    };
+    for k in ["0/2", "1/2"] {
+        let o = bin(&["run", "s.toml", "--output", "sh", "--quiet", "--shard", k]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(!dir.join("sh/summary.json").exists());
+    let o = bin(&["merge", "s.toml", "--output", "sh"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = bin(&["run", "s.toml", "--output", "one", "--quiet"]);
+    assert!(o.status.success());
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_eq!(read("sh/summary.json"), read("one/summary.json"));
+    // merge of a folder without shards: exit 2, one line.
+    let o = bin(&["merge", "s.toml", "--output", "one"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&o.stderr).lines().count(), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
