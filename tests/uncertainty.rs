@@ -258,11 +258,15 @@ fn sharded_and_merged_equals_unsharded() {
 
 #[test]
 fn sticking_reduction_leaves_the_sticking_velocity_unchanged() {
+    // Against an elastic wall (reduced with the particle) and with the wall modulus sampled.
     let dir = tmp("reduce");
     let base = format!(
         "{}\n[[parameter]]\nname = \"surface_energy\"\ndist = \"uniform\"\nlow = 0.05\nhigh = 0.2\n\
+         [[parameter]]\nname = \"wall_youngs\"\ndist = \"uniform\"\nlow = 1e9\nhigh = 2e11\n\
          [design]\nkind = \"mc\"\nsamples = 20\n",
-        IMPACT.replace("[\"undamped_sticking_velocity\"]", "[\"sticking_velocity\", \"e_at_5.0\"]")
+        IMPACT
+            .replace("[\"undamped_sticking_velocity\"]", "[\"sticking_velocity\", \"e_at_5.0\"]")
+            .replace("kind = \"rigid_wall\"", "kind = \"wall\"\nyoungs = 1.82e11\npoisson = 0.3")
     );
     let plain = summary(&run(&dir, &base, None).unwrap());
     std::fs::remove_dir_all(dir.join("out")).unwrap();

@@ -30,8 +30,9 @@ impl Reduction for Identity {
 }
 
 /// The sticking scaling of model.md §5 (`law = "sticking"`): `E_r = lambda E`,
-/// `gamma_r = gamma lambda^(2/5)`, which leaves e(v) and the sticking velocity of a
-/// normal impact exactly unchanged.
+/// `gamma_r = gamma lambda^(2/5)`, and an elastic wall's modulus (`wall_youngs`, if the
+/// scene has one) scaled by the same `lambda`: the effective modulus then scales by
+/// `lambda`, which leaves e(v) and the sticking velocity of a normal impact exactly unchanged.
 #[derive(Debug, Clone, Copy)]
 pub struct StickingScaling {
     /// Stiffness ratio `lambda = E_r / E` in (0, 1].
@@ -59,6 +60,9 @@ impl Reduction for StickingScaling {
         let g = p.require("surface_energy")?;
         p.set("youngs", self.lambda * e)?;
         p.set("surface_energy", g * self.lambda.powf(0.4))?;
+        if let Some(w) = p.get("wall_youngs") {
+            p.set("wall_youngs", self.lambda * w)?;
+        }
         Ok(())
     }
 }

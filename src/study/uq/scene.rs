@@ -99,7 +99,8 @@ impl ImpactObservable {
 }
 
 /// Impacts of one particle on its partner. Parameters: `surface_energy` [J/m^2],
-/// `damping` (alpha), `youngs` [Pa], `poisson`, `radius` [m], `density` [kg/m^3].
+/// `damping` (alpha), `youngs` [Pa], `poisson`, `radius` [m], `density` [kg/m^3], and
+/// for an elastic wall `wall_youngs` [Pa].
 #[derive(Debug, Clone)]
 pub struct ImpactScene {
     /// Base particle.
@@ -143,14 +144,19 @@ impl Scene for ImpactScene {
 
     fn defaults(&self) -> ParamValues {
         let p = &self.particle;
-        ParamValues::from_pairs(&[
+        let mut v = ParamValues::from_pairs(&[
             ("surface_energy", self.surface_energy),
             ("damping", self.alpha),
             ("youngs", p.youngs),
             ("poisson", p.poisson),
             ("radius", p.radius),
             ("density", p.density),
-        ])
+        ]);
+        if let Partner::Wall { youngs, .. } = self.partner {
+            v.names.push("wall_youngs".into());
+            v.values.push(youngs);
+        }
+        v
     }
 
     fn observable_names(&self) -> Vec<String> {
@@ -164,9 +170,13 @@ impl Scene for ImpactScene {
     fn run(&self, q: &ParamValues, _seed: u64) -> Result<Vec<f64>> {
         let particle =
             Particle::new(q.require("radius")?, q.require("density")?, q.require("youngs")?, q.require("poisson")?)?;
+        let partner = match self.partner {
+            Partner::Wall { poisson, .. } => Partner::wall(q.require("wall_youngs")?, poisson)?,
+            other => other,
+        };
         let model = ImpactModel::new(
             particle,
-            self.partner,
+            partner,
             q.require("surface_energy")?,
             Damping::Alpha(q.require("damping")?),
             self.rule,
