@@ -5,6 +5,7 @@ pub mod damping;
 pub mod jkr;
 pub mod normal;
 pub mod pair;
+pub mod reduction;
 
 pub use damping::Damping;
 pub use jkr::BreakRule;

@@ -78,6 +78,25 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
+/// A short tick label: plain for moderate magnitudes, `1e-6` style otherwise.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-3..1e4).contains(&a) {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        let s = format!("{v:.2e}");
+        // 1.00e-6 -> 1e-6, 2.50e3 -> 2.5e3
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => s,
+        }
+    }
+}
+
 fn draw_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Input(format!("chart drawing failed: {e:?}"))
 }
@@ -98,6 +117,8 @@ impl Chart {
                         .configure_mesh()
                         .x_desc(self.x_label.as_str())
                         .y_desc(self.y_label.as_str())
+                        .x_label_formatter(&|v| tick(*v))
+                        .y_label_formatter(&|v| tick(*v))
                         .draw()
                         .map_err(draw_err)?;
                     for (i, s) in self.series.iter().enumerate() {

@@ -32,12 +32,19 @@
 //! the particle provably cannot escape: the mechanical energy `v^2/2 + u(x)` is at
 //! or below the pull-off work `u(x_break)` (damping only removes energy) and the
 //! first compression is over. A step cap guards against a defect and is an error,
-//! never a result.
+//! never a result. So is energy growth beyond [`ENERGY_GROWTH_LIMIT`] (the mechanical
+//! energy has no source) and any non-finite state: a too large step is diagnosed, not
+//! reported as numbers.
 
 use crate::contact::jkr::{self, BreakRule};
 use crate::contact::{Damping, Pair, Particle, Partner};
 use crate::error::{check, Error, InvalidParam, Result};
 use serde::{Deserialize, Serialize};
+
+/// Largest allowed growth of the mechanical energy in an impact, as a fraction of
+/// `max(initial energy, pull-off work)`: energy has no source, so growth beyond
+/// integration error means the step is too large, and the impact fails with a diagnosis.
+pub const ENERGY_GROWTH_LIMIT: f64 = 1e-3;
 
 /// Fixed-step integrator settings (the step is dimensionless, see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -127,7 +134,9 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
     let (mut x, mut v, mut t) = (jkr::X_SNAP, v_hat, 0.0);
     let mut x_max = x;
     let mut steps = 0u64;
-    let mut stuck = energy(x, v) <= w_break;
+    let e0 = energy(x, v);
+    let e_limit = e0 + ENERGY_GROWTH_LIMIT * e0.max(w_break);
+    let mut stuck = e0 <= w_break;
     loop {
         if stuck && v <= 0.0 {
             return Ok(ScaledImpact { e: 0.0, stuck: true, x_max, time: t, steps });
@@ -162,11 +171,22 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
             }
         }
         (x, v, t) = (xn, vn, tn);
-        if !stuck && energy(x, v) <= w_break {
-            stuck = true;
+        let en = energy(x, v);
+        if !en.is_finite() {
+            return Err(Error::Simulation(format!(
+                "non-finite state in impact at v/V = {v_hat} after {steps} steps: the step h = {} is too large",
+                integ.step
+            )));
         }
-        if !(x.is_finite() && v.is_finite()) {
-            return Err(Error::Simulation(format!("non-finite state in impact at v/V = {v_hat}")));
+        if en > e_limit {
+            return Err(Error::Simulation(format!(
+                "energy grew by {:.3e} of the initial energy without a source (limit {ENERGY_GROWTH_LIMIT:e}) in impact at v/V = {v_hat}: the step h = {} is too large",
+                (en - e0) / e0.max(w_break),
+                integ.step
+            )));
+        }
+        if !stuck && en <= w_break {
+            stuck = true;
         }
     }
 }

@@ -101,7 +101,7 @@ pub struct StudyOutcome {
 }
 
 /// The study kinds `jkrdem run` knows.
-pub const KINDS: &[&str] = &["impact_sweep"];
+pub const KINDS: &[&str] = &["impact_sweep", "reduce"];
 
 /// Run the study file at `path`. All inputs are checked before the output folder
 /// is created, and every file is written atomically.
@@ -115,6 +115,10 @@ pub fn run_study(path: &Path, output_override: Option<&Path>, progress: bool) ->
             let out = OutputDir::create(study.output_dir(output_override))?;
             let prov = Provenance::new(study.kind.clone(), study.inputs_json(), plan.contact_options(), vec![]);
             plan.run(&out, &prov)
+        }
+        "reduce" => {
+            let spec: super::reduce::ReduceStudy = study.parse()?;
+            super::reduce::run(&spec, &study.output_dir(output_override), study.inputs_json())
         }
         k => Err(Error::Input(format!("{}: invalid kind = \"{k}\": allowed {}", path.display(), KINDS.join(", ")))),
     }

@@ -3,6 +3,7 @@
 //! results into an output folder.
 
 pub mod file;
+pub mod reduce;
 pub mod spec;
 pub mod sweep;
 

@@ -1,0 +1,178 @@
+//! Stiffness-reduction laws (model.md §5): how a real parameter set becomes a
+//! reduced one when the Young's modulus is reduced by `lambda = E_r / E < 1`.
+//!
+//! | law | `E` | `gamma` | `mu` | `theta_crit` | what it keeps |
+//! |---|---|---|---|---|---|
+//! | `none` | `lambda E` | `gamma` | `mu` | `theta_crit` | nothing (the naive practice) |
+//! | `sticking` | `lambda E` | `gamma lambda^(2/5)` | `mu` | `theta_crit` | binary normal impacts exactly: e(v), sticking velocity |
+//! | `fast` | `lambda E` | `gamma lambda^(2/5)` | `mu lambda^(-2/5)` | `theta_crit lambda^(-2/5)` | impacts, and the sliding and rolling limits at their real values |
+//! | `linear` | `lambda E` | `gamma lambda` | `mu` | `theta_crit` | contact geometry: `a0`, `delta_C` and relative overlaps |
+//!
+//! `fast` is the paper's "modify rolling and sliding resistances simultaneously",
+//! as reconstructed in model.md §5 (*derived*). Under it the twisting limit
+//! `3 pi a F_S,crit / 16` grows as `lambda^(-1/5)` (the contact radius does).
+//! `linear` scales adhesion with stiffness (constant `gamma / E`): it keeps overlaps
+//! small but lowers the sticking velocity as `lambda^(1/2)`. A constant-pull-off-force
+//! law (in the manner of Kobayashi et al. 2013 for force-based adhesion) is not listed
+//! separately: the JKR pull-off force `3 pi gamma R` does not involve `E`, so keeping it
+//! is exactly `none` here. Energy-conserving laws (keeping the pull-off work
+//! `~ gamma^(5/3) R^(4/3) E^(-2/3)`) are exactly `sticking`.
+
+use crate::error::InvalidParam;
+use serde::{Deserialize, Serialize};
+
+/// A named reduction law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReductionLaw {
+    /// Modulus reduced, nothing else changed.
+    None,
+    /// `gamma_r = gamma lambda^(2/5)`: binary impacts reproduced exactly.
+    Sticking,
+    /// `sticking` plus `mu_r = mu lambda^(-2/5)`, `theta_r = theta lambda^(-2/5)`.
+    Fast,
+    /// `gamma_r = gamma lambda`: contact geometry kept.
+    Linear,
+}
+
+impl ReductionLaw {
+    /// All laws, in report order.
+    pub const ALL: [ReductionLaw; 4] =
+        [ReductionLaw::None, ReductionLaw::Sticking, ReductionLaw::Fast, ReductionLaw::Linear];
+
+    /// The name used in study files.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReductionLaw::None => "none",
+            ReductionLaw::Sticking => "sticking",
+            ReductionLaw::Fast => "fast",
+            ReductionLaw::Linear => "linear",
+        }
+    }
+
+    /// Exponents `(p_gamma, p_mu, p_theta)`: each parameter is multiplied by `lambda^p`.
+    pub fn exponents(self) -> (f64, f64, f64) {
+        match self {
+            ReductionLaw::None => (0.0, 0.0, 0.0),
+            ReductionLaw::Sticking => (0.4, 0.0, 0.0),
+            ReductionLaw::Fast => (0.4, -0.4, -0.4),
+            ReductionLaw::Linear => (1.0, 0.0, 0.0),
+        }
+    }
+}
+
+/// The parameters a reduction acts on (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MaterialSet {
+    /// Particle Young's modulus [Pa].
+    pub youngs: f64,
+    /// Wall Young's modulus [Pa], if there is an elastic wall (reduced with the particle's).
+    pub wall_youngs: Option<f64>,
+    /// Surface energy [J/m^2].
+    pub surface_energy: f64,
+    /// Sliding friction coefficient `mu` [-].
+    pub friction: f64,
+    /// Critical rolling angle `theta_crit` [rad] (critical rolling displacement / R).
+    pub rolling_angle: f64,
+}
+
+/// One parameter's change, for the record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Change {
+    /// Parameter name.
+    pub name: &'static str,
+    /// Real value.
+    pub real: f64,
+    /// Reduced value.
+    pub reduced: f64,
+}
+
+/// A reduced parameter set and what was done to get it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Reduced {
+    /// The law.
+    pub law: ReductionLaw,
+    /// `lambda = E_r / E`.
+    pub lambda: f64,
+    /// The reduced parameters.
+    pub set: MaterialSet,
+    /// Every parameter, real and reduced.
+    pub changes: Vec<Change>,
+    /// Consequences that are not parameters (time-step gain, limit scalings).
+    pub notes: Vec<String>,
+}
+
+/// A reduction: a law and a factor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Reduction {
+    /// The law.
+    pub law: ReductionLaw,
+    /// `lambda = E_r / E`, in (0, 1].
+    pub lambda: f64,
+}
+
+impl Reduction {
+    /// A checked reduction (field `lambda`, in (0, 1]).
+    pub fn new(law: ReductionLaw, lambda: f64) -> Result<Self, InvalidParam> {
+        if !(lambda.is_finite() && lambda > 0.0 && lambda <= 1.0) {
+            return Err(InvalidParam::new("lambda", lambda, "in (0, 1]"));
+        }
+        Ok(Self { law, lambda })
+    }
+
+    /// Apply the law to a real parameter set.
+    ///
+    /// ```
+    /// use jkrdem::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
+    /// let real = MaterialSet { youngs: 7e10, wall_youngs: None, surface_energy: 0.05, friction: 0.3, rolling_angle: 0.01 };
+    /// let r = Reduction::new(ReductionLaw::Fast, 1e-2).unwrap().apply(&real);
+    /// assert!((r.set.youngs - 7e8).abs() < 1e-3);
+    /// assert!((r.set.surface_energy - 0.05 * 1e-2f64.powf(0.4)).abs() < 1e-15);
+    /// assert!((r.set.friction - 0.3 * 1e-2f64.powf(-0.4)).abs() < 1e-12);
+    /// ```
+    pub fn apply(&self, real: &MaterialSet) -> Reduced {
+        let l = self.lambda;
+        let (pg, pm, pt) = self.law.exponents();
+        let set = MaterialSet {
+            youngs: real.youngs * l,
+            wall_youngs: real.wall_youngs.map(|e| e * l),
+            surface_energy: real.surface_energy * l.powf(pg),
+            friction: real.friction * l.powf(pm),
+            rolling_angle: real.rolling_angle * l.powf(pt),
+        };
+        let mut changes = vec![
+            Change { name: "youngs", real: real.youngs, reduced: set.youngs },
+            Change { name: "surface_energy", real: real.surface_energy, reduced: set.surface_energy },
+            Change { name: "friction", real: real.friction, reduced: set.friction },
+            Change { name: "rolling_angle", real: real.rolling_angle, reduced: set.rolling_angle },
+        ];
+        if let (Some(a), Some(b)) = (real.wall_youngs, set.wall_youngs) {
+            changes.insert(1, Change { name: "wall_youngs", real: a, reduced: b });
+        }
+        // a0 ~ (gamma / E)^(1/3); F_C ~ gamma; t_c ~ E^(-2/5).
+        let a0 = (l.powf(pg) / l).cbrt();
+        let fc = l.powf(pg);
+        let notes = vec![
+            format!("collision time and time step grow by lambda^(-2/5) = {:.6}", l.powf(-0.4)),
+            format!("contact radius a0 scales by {a0:.6}, pull-off force F_C by {fc:.6}"),
+            format!(
+                "sliding limit mu F_C scales by {:.6}, rolling limit F_C theta R by {:.6}",
+                fc * l.powf(pm),
+                fc * l.powf(pt)
+            ),
+            format!("twisting limit 3 pi a F_S,crit / 16 scales by {:.6}", a0 * fc * l.powf(pm)),
+            format!("undamped sticking velocity scales by {:.6}", l.powf(pg * 5.0 / 6.0 - 1.0 / 3.0)),
+        ];
+        Reduced { law: self.law, lambda: l, set, changes, notes }
+    }
+}
+
+impl std::str::FromStr for ReductionLaw {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        ReductionLaw::ALL
+            .into_iter()
+            .find(|l| l.name() == s)
+            .ok_or_else(|| format!("'{s}' (allowed: none, sticking, fast, linear)"))
+    }
+}

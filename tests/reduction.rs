@@ -1,0 +1,167 @@
+//! Reduction laws (model.md §5): their arithmetic, that `sticking` and `fast` keep
+//! binary impacts while `none` and `linear` do not, the reduce study's answer, and a
+//! too large step caught with its cause.
+
+use jkrdem::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
+use jkrdem::prelude::*;
+use jkrdem::scene::impact::scaled_impact;
+
+const REAL: MaterialSet =
+    MaterialSet { youngs: 7e10, wall_youngs: Some(2e11), surface_energy: 0.05, friction: 0.3, rolling_angle: 0.01 };
+
+#[test]
+fn arithmetic_of_each_law() {
+    for lambda in [0.5, 1e-2, 1e-4] {
+        let l: f64 = lambda;
+        for law in ReductionLaw::ALL {
+            let r = Reduction::new(law, l).unwrap().apply(&REAL);
+            assert!((r.set.youngs / REAL.youngs - l).abs() < 1e-15);
+            assert!((r.set.wall_youngs.unwrap() / 2e11 - l).abs() < 1e-15);
+            let (g, mu, th) = match law {
+                ReductionLaw::None => (1.0, 1.0, 1.0),
+                ReductionLaw::Sticking => (l.powf(0.4), 1.0, 1.0),
+                ReductionLaw::Fast => (l.powf(0.4), l.powf(-0.4), l.powf(-0.4)),
+                ReductionLaw::Linear => (l, 1.0, 1.0),
+            };
+            assert!((r.set.surface_energy / (0.05 * g) - 1.0).abs() < 1e-14, "{law:?}");
+            assert!((r.set.friction / (0.3 * mu) - 1.0).abs() < 1e-14, "{law:?}");
+            assert!((r.set.rolling_angle / (0.01 * th) - 1.0).abs() < 1e-14, "{law:?}");
+            assert_eq!(r.changes.len(), 5);
+        }
+    }
+    // `fast` keeps the sliding and rolling limits mu F_C and F_C theta at their real values.
+    let r = Reduction::new(ReductionLaw::Fast, 1e-3).unwrap().apply(&REAL);
+    assert!((r.set.friction * r.set.surface_energy / (REAL.friction * REAL.surface_energy) - 1.0).abs() < 1e-13);
+    assert!(
+        (r.set.rolling_angle * r.set.surface_energy / (REAL.rolling_angle * REAL.surface_energy) - 1.0).abs() < 1e-13
+    );
+    assert!(Reduction::new(ReductionLaw::Fast, 0.0).is_err());
+    assert!(Reduction::new(ReductionLaw::Fast, 1.5).is_err());
+}
+
+fn model(set: &MaterialSet) -> ImpactModel {
+    let p = Particle::new(5e-6, 2500.0, set.youngs, 0.17).unwrap();
+    let w = Partner::wall(set.wall_youngs.unwrap(), 0.29).unwrap();
+    ImpactModel::new(p, w, set.surface_energy, Damping::Alpha(0.3), BreakRule::Marshall).unwrap()
+}
+
+#[test]
+fn sticking_and_fast_keep_impacts_none_and_linear_do_not() {
+    let integ = Integrator::default();
+    let real = model(&REAL);
+    let vs = sticking_velocity(&real, &integ, 1e-7).unwrap();
+    let speeds = grid(0.5 * vs, 50.0 * vs, 40, true);
+    let e_real = sweep(&real, &speeds, &integ).unwrap();
+    for law in ReductionLaw::ALL {
+        let m = model(&Reduction::new(law, 1e-2).unwrap().apply(&REAL).set);
+        let e = sweep(&m, &speeds, &integ).unwrap();
+        let de = e.iter().zip(&e_real).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
+        let dvs = (sticking_velocity(&m, &integ, 1e-7).unwrap() / vs - 1.0).abs();
+        match law {
+            ReductionLaw::Sticking | ReductionLaw::Fast => assert!(de < 1e-9 && dvs < 1e-6, "{law:?}: {de} {dvs}"),
+            ReductionLaw::None | ReductionLaw::Linear => assert!(de > 0.1 && dvs > 0.3, "{law:?}: {de} {dvs}"),
+        }
+    }
+    // The undamped sticking velocity moves as the record says.
+    for law in ReductionLaw::ALL {
+        let r = Reduction::new(law, 1e-2).unwrap().apply(&REAL);
+        let ratio = model(&r.set).undamped_sticking_velocity() / real.undamped_sticking_velocity();
+        let expect = 1e-2f64.powf(law.exponents().0 * 5.0 / 6.0 - 1.0 / 3.0);
+        assert!((ratio / expect - 1.0).abs() < 1e-12, "{law:?}");
+    }
+}
+
+fn study_text(steps: &str) -> String {
+    format!(
+        r#"
+kind = "reduce"
+name = "t"
+[particle]
+radius = 5e-6
+density = 2500.0
+youngs = 7e10
+poisson = 0.17
+[partner]
+kind = "wall"
+youngs = 2e11
+poisson = 0.29
+[contact]
+surface_energy = 0.05
+damping = 0.3
+[reduce]
+lambdas = [0.1, 0.01, 1e-3, 1e-4]
+tolerance = 0.01
+overlap_limit = 0.05
+[impacts]
+from = 0.5
+to = 100.0
+count = 20
+{steps}
+"#
+    )
+}
+
+#[test]
+fn reduce_study_finds_the_largest_safe_lambda() {
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("r.toml");
+    std::fs::write(&f, study_text("[stability]\nsteps = [0.1, 0.2, 0.4, 0.8, 1.6, 3.2, 6.4]")).unwrap();
+    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let ans = json["answer"].as_array().unwrap();
+    let get = |law: &str| ans.iter().find(|a| a["law"] == law).unwrap().clone();
+    let rows = json["rows"].as_array().unwrap();
+    let ov = |law: &str, lam: f64| {
+        rows.iter().find(|r| r["law"] == law && r["lambda"] == lam).unwrap()["max_relative_overlap"].as_f64().unwrap()
+    };
+    // sticking and fast: exact impacts, so only the overlap at the top speed limits them; it
+    // grows as lambda^(-2/5) from the real run's, which predicts the answer.
+    let predicted = [0.1, 0.01, 1e-3, 1e-4]
+        .into_iter()
+        .filter(|&l: &f64| ov("sticking", 1.0) * l.powf(-0.4) <= 0.05)
+        .fold(1.0, f64::min);
+    assert!(predicted < 1.0, "the test needs a reduction that passes");
+    for law in ["sticking", "fast"] {
+        let a = get(law);
+        assert_eq!(a["smallest_lambda"].as_f64().unwrap(), predicted, "{law}: {a}");
+        assert!(a["error"].as_f64().unwrap() < 1e-9);
+        assert!(a["first_failure"][1].as_str().unwrap().contains("overlap"));
+    }
+    for law in ["none", "linear"] {
+        let a = get(law);
+        assert!(a["smallest_lambda"].is_null(), "{law}: {a}");
+        assert!(a["first_failure"][1].as_str().unwrap().contains("tolerance"));
+    }
+    // The overlap grows as lambda^(-2/5) under sticking.
+    assert!((ov("sticking", 1e-4) / ov("sticking", 1.0) / 1e-4f64.powf(-0.4) - 1.0).abs() < 1e-6);
+    // The stability sweep: error grows with the step, and the sweep ends at a diagnosed failure.
+    let st = json["stability"].as_array().unwrap();
+    let errs: Vec<f64> = st.iter().filter_map(|s| s["error"].as_f64()).collect();
+    assert!(errs.windows(2).all(|w| w[1] > w[0]), "{errs:?}");
+    let fail = st.last().unwrap()["failure"].as_str().unwrap();
+    assert!(fail.contains("energy grew") || fail.contains("non-finite"), "{fail}");
+    assert!(fail.contains("too large"));
+    for f in ["reduce.csv", "reduce.json", "tradeoff.svg", "stability.csv", "stability.svg"] {
+        assert!(out.output.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn too_large_step_is_caught_with_its_cause() {
+    let integ = Integrator { step: 6.4, max_steps: 10_000_000 };
+    let mut caught = 0;
+    for v in [2.0, 5.0, 20.0, 100.0] {
+        match scaled_impact(0.3, BreakRule::Marshall, v, &integ) {
+            Ok(_) => {}
+            Err(e) => {
+                let s = e.to_string();
+                assert!(s.contains("too large") && (s.contains("energy grew") || s.contains("non-finite")), "{s}");
+                caught += 1;
+            }
+        }
+    }
+    assert!(caught >= 3, "a step of 6.4 must fail in most impacts");
+}
