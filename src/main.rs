@@ -32,7 +32,15 @@ enum Command {
         #[arg(long, default_value_t = DEFAULT_REL_TOL, allow_hyphen_values = true)]
         rel_tol: f64,
     },
-    /// Run a study file; results go into the output folder it names.
+    /// Run a reduction study (`kind = "reduce"`): how far can the stiffness go?
+    Reduce {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Output folder (default: the study's `output`, else out/<name>).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Run a study file of any kind; results go into the output folder it names.
     Run {
         /// The study file (TOML).
         study: PathBuf,
@@ -43,6 +51,25 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+}
+
+/// Run a study (checking its kind if the subcommand names one) and say where the results went.
+fn run_kind(
+    study: &std::path::Path,
+    output: Option<&std::path::Path>,
+    progress: bool,
+    kind: Option<&str>,
+) -> jkrdem::Result<()> {
+    if let Some(k) = kind {
+        jkrdem::study::file::expect_kind(study, k)?;
+    }
+    let o = jkrdem::study::run_study(study, output, progress)?;
+    println!("{}", o.summary);
+    println!("results written to {}/", o.output.display());
+    for f in &o.files {
+        println!("  {}", f.display());
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -72,13 +99,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
-        Command::Run { study, output, quiet } => jkrdem::study::run_study(&study, output.as_deref(), !quiet).map(|o| {
-            println!("{}", o.summary);
-            println!("results written to {}/", o.output.display());
-            for f in &o.files {
-                println!("  {}", f.display());
-            }
-        }),
+        Command::Reduce { study, output } => run_kind(&study, output.as_deref(), true, Some("reduce")),
+        Command::Run { study, output, quiet } => run_kind(&study, output.as_deref(), !quiet, None),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -205,3 +205,35 @@ fn bad_study_files_are_refused_and_write_nothing() {
     }
     assert_bad(&jkrdem(&["run", d.join("missing.toml").to_str().unwrap()]), "missing.toml");
 }
+
+#[test]
+fn parameter_grid_runs_every_combination() {
+    let d = tmp_dir("grid");
+    let study = d.join("g.toml");
+    let text = format!("{STUDY}\n[grid]\nsurface_energy = [0.02, 0.05]\ndamping = [0.1, 0.3, 0.6]\n");
+    std::fs::write(&study, &text).unwrap();
+    let outdir = d.join("res");
+    let out = jkrdem(&["run", study.to_str().unwrap(), "--output", outdir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(outdir.join("impacts.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(lines.next(), Some("set,surface_energy,damping,v_in,v_out,e,stuck,max_overlap,contact_time,steps"));
+    assert_eq!(lines.count(), 6 * 20);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(outdir.join("summary.json")).unwrap()).unwrap();
+    let sets = json["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 6);
+    let vs = |k: usize| sets[k]["sticking_velocity"].as_f64().unwrap();
+    // Order: damping varies fastest. Sticking velocity rises with damping and with gamma
+    // (v_c0 ~ gamma^(5/6), times a damping factor of alpha alone).
+    assert!(vs(0) < vs(1) && vs(1) < vs(2));
+    for k in 0..3 {
+        let ratio = vs(k + 3) / vs(k);
+        assert!((ratio / (0.05f64 / 0.02).powf(5.0 / 6.0) - 1.0).abs() < 1e-4, "set {k}: {ratio}");
+    }
+    // A bad grid value is refused by its grid name.
+    std::fs::write(&study, format!("{STUDY}\n[grid]\nsurface_energy = [0.02, -1.0]\n")).unwrap();
+    let out = jkrdem(&["run", study.to_str().unwrap(), "--output", d.join("bad").to_str().unwrap()]);
+    assert_bad(&out, "grid.surface_energy");
+    assert!(!d.join("bad").exists());
+}

@@ -100,6 +100,19 @@ pub struct StudyOutcome {
     pub summary: String,
 }
 
+/// Refuse a study file whose `kind` is not `kind` (for `jkrdem reduce`, `jkrdem pack`, ...).
+pub fn expect_kind(path: &Path, kind: &str) -> Result<()> {
+    let study = load(path)?;
+    if study.kind != kind {
+        return Err(Error::Input(format!(
+            "{}: invalid kind = \"{}\": allowed \"{kind}\" for this command (use jkrdem run for any kind)",
+            path.display(),
+            study.kind
+        )));
+    }
+    Ok(())
+}
+
 /// The study kinds `jkrdem run` knows.
 pub const KINDS: &[&str] = &["impact_sweep", "reduce"];
 

@@ -4,7 +4,7 @@
 use super::file::StudyOutcome;
 use super::spec::{impact_model, ContactSpec, IntegratorSpec, ParticleSpec, PartnerSpec};
 use crate::contact::damping::restitution_from_alpha;
-use crate::engine::batch::{grid, sweep};
+use crate::engine::batch::{grid, run_jobs, ImpactJob};
 use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
@@ -33,6 +33,8 @@ pub struct SweepStudy {
     pub integrator: Option<IntegratorSpec>,
     /// The speeds.
     pub sweep: SweepSpec,
+    /// Optional parameter grid: every combination runs every speed.
+    pub grid: Option<GridSpec>,
 }
 
 /// `[sweep]`: the incident speeds, as a list or as a grid.
@@ -49,24 +51,131 @@ pub struct SweepSpec {
     pub count: Option<usize>,
     /// `log` (default) or `linear`.
     pub spacing: Option<String>,
-    /// Speeds given in units of the sticking velocity (default false).
+    /// Speeds given in units of each set's sticking velocity (default false).
     #[serde(default)]
     pub relative: bool,
+}
+
+/// `[grid]`: lists of values that replace the base parameters; the sets are their
+/// Cartesian product (in the order radius, density, youngs, poisson, surface_energy,
+/// damping, restitution; the last key varies fastest).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Particle radii [m].
+    pub radius: Option<Vec<f64>>,
+    /// Densities [kg/m^3].
+    pub density: Option<Vec<f64>>,
+    /// Particle Young's moduli [Pa].
+    pub youngs: Option<Vec<f64>>,
+    /// Particle Poisson ratios [-].
+    pub poisson: Option<Vec<f64>>,
+    /// Surface energies [J/m^2].
+    pub surface_energy: Option<Vec<f64>>,
+    /// Damping coefficients alpha (replaces the base damping or restitution).
+    pub damping: Option<Vec<f64>>,
+    /// Hertzian restitutions (replaces the base damping or restitution).
+    pub restitution: Option<Vec<f64>>,
+}
+
+/// One parameter set of a sweep: its grid values and its model.
+#[derive(Debug, Clone)]
+pub struct SweepSet {
+    /// `(name, value)` of each grid parameter (empty without a grid).
+    pub params: Vec<(&'static str, f64)>,
+    /// The checked model.
+    pub model: ImpactModel,
 }
 
 /// A checked sweep, ready to run.
 #[derive(Debug, Clone)]
 pub struct SweepPlan {
-    model: ImpactModel,
+    sets: Vec<SweepSet>,
     integ: Integrator,
     speeds: Vec<f64>,
     relative: bool,
 }
 
+impl GridSpec {
+    fn axes(&self) -> Vec<(&'static str, &Vec<f64>)> {
+        [
+            ("radius", &self.radius),
+            ("density", &self.density),
+            ("youngs", &self.youngs),
+            ("poisson", &self.poisson),
+            ("surface_energy", &self.surface_energy),
+            ("damping", &self.damping),
+            ("restitution", &self.restitution),
+        ]
+        .into_iter()
+        .filter_map(|(n, v)| v.as_ref().map(|v| (n, v)))
+        .collect()
+    }
+}
+
+/// Replace one parameter of the base sections with a grid value.
+fn set_param(p: &mut ParticleSpec, c: &mut ContactSpec, name: &str, v: f64) {
+    match name {
+        "radius" => p.radius = v,
+        "density" => p.density = v,
+        "youngs" => p.youngs = v,
+        "poisson" => p.poisson = v,
+        "surface_energy" => c.surface_energy = v,
+        "damping" => (c.damping, c.restitution) = (Some(v), None),
+        "restitution" => (c.damping, c.restitution) = (None, Some(v)),
+        _ => unreachable!("grid axes are fixed"),
+    }
+}
+
 impl SweepStudy {
+    /// The parameter sets: the base sections, or every combination of the grid.
+    fn sets(&self) -> Result<Vec<SweepSet>> {
+        let grid = self.grid.clone().unwrap_or_default();
+        let axes = grid.axes();
+        if grid.damping.is_some() && grid.restitution.is_some() {
+            return Err(InvalidParam::new("grid.damping", "given", "either grid.damping or grid.restitution").into());
+        }
+        let mut total = 1usize;
+        for (name, vals) in &axes {
+            if vals.is_empty() {
+                return Err(InvalidParam::new(format!("grid.{name}"), "[]", "at least one value").into());
+            }
+            total = total.saturating_mul(vals.len());
+        }
+        if total > 100_000 {
+            return Err(InvalidParam::new("grid", total, "at most 100000 parameter sets").into());
+        }
+        let mut sets = Vec::with_capacity(total);
+        for k in 0..total {
+            let (mut p, mut c) = (self.particle, self.contact);
+            let mut params = Vec::new();
+            let mut rest = k;
+            for (name, vals) in axes.iter().rev() {
+                let v = vals[rest % vals.len()];
+                rest /= vals.len();
+                set_param(&mut p, &mut c, name, v);
+                params.push((*name, v));
+            }
+            params.reverse();
+            let model = impact_model(&p, &self.partner, &c).map_err(|e| match (e, axes.is_empty()) {
+                (crate::Error::Param(ip), false) => {
+                    let short = ip.field.rsplit('.').next().unwrap_or("").to_string();
+                    if params.iter().any(|(n, _)| *n == short) {
+                        crate::Error::Param(InvalidParam { field: format!("grid.{short}"), ..ip })
+                    } else {
+                        crate::Error::Param(ip)
+                    }
+                }
+                (e, _) => e,
+            })?;
+            sets.push(SweepSet { params, model });
+        }
+        Ok(sets)
+    }
+
     /// Check everything and build the plan; nothing is written yet.
     pub fn plan(&self) -> Result<SweepPlan> {
-        let model = impact_model(&self.particle, &self.partner, &self.contact)?;
+        let sets = self.sets()?;
         let integ = IntegratorSpec::build(self.integrator.as_ref())?;
         let s = &self.sweep;
         let sec = |e: InvalidParam| e.in_section("sweep");
@@ -106,87 +215,180 @@ impl SweepStudy {
                 .into())
             }
         };
-        Ok(SweepPlan { model, integ, speeds, relative: s.relative })
+        Ok(SweepPlan { sets, integ, speeds, relative: s.relative })
     }
 }
 
+/// Per-set results.
+#[derive(Debug, Clone, Serialize)]
+struct SetSummary {
+    set: usize,
+    params: serde_json::Map<String, serde_json::Value>,
+    sticking_velocity: f64,
+    undamped_sticking_velocity: f64,
+    damping_factor: f64,
+    alpha: f64,
+    hertz_restitution: f64,
+    stuck: usize,
+    mean_steps: f64,
+}
+
 impl SweepPlan {
-    /// The contact-law options in force, for provenance.
+    /// The contact-law options in force, for provenance (those of the first set; the
+    /// grid values are in the inputs).
     pub fn contact_options(&self) -> serde_json::Value {
-        contact_options(&self.model, &self.integ)
+        contact_options(&self.sets[0].model, &self.integ)
     }
 
     /// Run the sweep and write `impacts.csv`, `summary.json`, `restitution.svg` into `out`.
     pub fn run(&self, out: &OutputDir, prov: &Provenance) -> Result<StudyOutcome> {
+        use rayon::prelude::*;
         let t0 = std::time::Instant::now();
-        let v_crit = sticking_velocity(&self.model, &self.integ, DEFAULT_REL_TOL)?;
-        let scale = if self.relative { v_crit } else { 1.0 };
-        let speeds: Vec<f64> = self.speeds.iter().map(|v| v * scale).collect();
-        let impacts = sweep(&self.model, &speeds, &self.integ)?;
-        let wall = t0.elapsed().as_secs_f64();
-        let v_c0 = self.model.undamped_sticking_velocity();
-        let e_hertz = restitution_from_alpha(self.model.alpha);
-
-        let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
-        let mut files = vec![out.write("impacts.csv", table::render(Some(prov), &IMPACT_HEADER, &rows).as_bytes())?];
-
-        let stuck = impacts.iter().filter(|i| i.stuck).count();
-        let steps: u64 = impacts.iter().map(|i| i.steps).sum();
-        let summary = json!({
-            "provenance": prov,
-            "sticking_velocity": v_crit,
-            "sticking_velocity_rel_tol": DEFAULT_REL_TOL,
-            "undamped_sticking_velocity": v_c0,
-            "damping_factor": v_crit / v_c0,
-            "alpha": self.model.alpha,
-            "hertz_restitution": e_hertz,
-            "pair": self.model.pair,
-            "scales": {"velocity": self.model.velocity_scale, "time": self.model.time_scale, "overlap": self.model.overlap_scale},
-            "impacts": impacts.len(),
-            "stuck": stuck,
-            "mean_steps": steps as f64 / impacts.len() as f64,
-            "wall_time_s": wall,
-        });
-        files.push(out.write_json("summary.json", &summary)?);
-
-        let engine: Vec<(f64, f64)> = impacts.iter().map(|i| (i.v_in, i.e)).collect();
-        let (lo, hi) =
-            (speeds.iter().cloned().fold(f64::INFINITY, f64::min), speeds.iter().cloned().fold(0.0, f64::max));
-        let analytic: Vec<(f64, f64)> = grid(lo.max(v_c0 * 1.0001), hi.max(v_c0 * 1.01), 400, true)
-            .into_iter()
-            .map(|v| (v, undamped_restitution(v, v_c0)))
+        let v_crit: Vec<f64> = self
+            .sets
+            .par_iter()
+            .map(|s| sticking_velocity(&s.model, &self.integ, DEFAULT_REL_TOL))
+            .collect::<Result<_>>()?;
+        let jobs: Vec<ImpactJob> = self
+            .sets
+            .iter()
+            .zip(&v_crit)
+            .flat_map(|(s, &vc)| {
+                let scale = if self.relative { vc } else { 1.0 };
+                self.speeds.iter().map(move |v| ImpactJob { model: s.model, v_in: v * scale })
+            })
             .collect();
-        let mut series = vec![
-            Series::new(format!("jkrdem, alpha = {:.4}", self.model.alpha), engine, Style::Line),
-            Series::new("undamped analytic sqrt(1 - (v_c0/v)^2)", analytic, Style::Dashed),
-        ];
-        if self.model.alpha > 0.0 {
-            series.push(Series::new(
-                format!("Hertz limit e = {e_hertz:.4}"),
-                vec![(lo, e_hertz), (hi, e_hertz)],
-                Style::Dashed,
-            ));
+        let impacts = run_jobs(&jobs, &self.integ)?;
+        let wall = t0.elapsed().as_secs_f64();
+        let n = self.speeds.len();
+
+        let names: Vec<&str> = self.sets[0].params.iter().map(|p| p.0).collect();
+        let mut header: Vec<&str> = if names.is_empty() { vec![] } else { [&["set"][..], &names[..]].concat() };
+        header.extend(IMPACT_HEADER);
+        let rows: Vec<Vec<f64>> = impacts
+            .iter()
+            .enumerate()
+            .map(|(k, i)| {
+                let set = &self.sets[k / n];
+                let mut r: Vec<f64> = if names.is_empty() {
+                    vec![]
+                } else {
+                    std::iter::once((k / n) as f64).chain(set.params.iter().map(|p| p.1)).collect()
+                };
+                r.extend(impact_row(i));
+                r
+            })
+            .collect();
+        let mut files = vec![out.write("impacts.csv", table::render(Some(prov), &header, &rows).as_bytes())?];
+
+        let summaries: Vec<SetSummary> = self
+            .sets
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let chunk = &impacts[k * n..(k + 1) * n];
+                let v_c0 = s.model.undamped_sticking_velocity();
+                SetSummary {
+                    set: k,
+                    params: s.params.iter().map(|(a, b)| (a.to_string(), json!(b))).collect(),
+                    sticking_velocity: v_crit[k],
+                    undamped_sticking_velocity: v_c0,
+                    damping_factor: v_crit[k] / v_c0,
+                    alpha: s.model.alpha,
+                    hertz_restitution: restitution_from_alpha(s.model.alpha),
+                    stuck: chunk.iter().filter(|i| i.stuck).count(),
+                    mean_steps: chunk.iter().map(|i| i.steps).sum::<u64>() as f64 / n as f64,
+                }
+            })
+            .collect();
+        let first = &summaries[0];
+        let m0 = &self.sets[0].model;
+        let mut summary = json!({
+            "provenance": prov,
+            "sticking_velocity_rel_tol": DEFAULT_REL_TOL,
+            "impacts": impacts.len(),
+            "stuck": impacts.iter().filter(|i| i.stuck).count(),
+            "wall_time_s": wall,
+            "sets": summaries,
+        });
+        if self.sets.len() == 1 {
+            let extra = json!({
+                "sticking_velocity": first.sticking_velocity,
+                "undamped_sticking_velocity": first.undamped_sticking_velocity,
+                "damping_factor": first.damping_factor,
+                "alpha": first.alpha,
+                "hertz_restitution": first.hertz_restitution,
+                "mean_steps": first.mean_steps,
+                "pair": m0.pair,
+                "scales": {"velocity": m0.velocity_scale, "time": m0.time_scale, "overlap": m0.overlap_scale},
+            });
+            if let (Some(a), Some(b)) = (summary.as_object_mut(), extra.as_object()) {
+                a.extend(b.clone());
+            }
         }
-        series.push(Series::new(format!("sticking velocity {v_crit:.4e} m/s"), vec![(v_crit, 0.0)], Style::Points));
-        let chart = Chart {
-            title: "Normal restitution against impact speed".into(),
+        files.push(out.write_json("summary.json", &summary)?);
+        files.push(out.write("restitution.svg", self.chart(&impacts, &summaries, prov)?.as_bytes())?);
+        let text = format!(
+            "{} impacts ({} stuck) over {} parameter set(s) in {:.3} s; sticking velocity {:.6e} m/s (undamped {:.6e} m/s, alpha = {:.5}){}",
+            impacts.len(),
+            impacts.iter().filter(|i| i.stuck).count(),
+            self.sets.len(),
+            wall,
+            first.sticking_velocity,
+            first.undamped_sticking_velocity,
+            first.alpha,
+            if self.sets.len() > 1 { " for set 0" } else { "" }
+        );
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text })
+    }
+
+    fn chart(&self, impacts: &[Impact], sums: &[SetSummary], prov: &Provenance) -> Result<String> {
+        const MAX_SETS: usize = 6;
+        let n = self.speeds.len();
+        let mut series = Vec::new();
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for (k, s) in self.sets.iter().enumerate().take(MAX_SETS) {
+            let chunk = &impacts[k * n..(k + 1) * n];
+            lo = chunk.iter().map(|i| i.v_in).fold(lo, f64::min);
+            hi = chunk.iter().map(|i| i.v_in).fold(hi, f64::max);
+            let label = if s.params.is_empty() {
+                format!("jkrdem, alpha = {:.4}", s.model.alpha)
+            } else {
+                s.params.iter().map(|(a, b)| format!("{a} = {b:.3e}")).collect::<Vec<_>>().join(", ")
+            };
+            series.push(Series::new(label, chunk.iter().map(|i| (i.v_in, i.e)).collect(), Style::Line));
+        }
+        if self.sets.len() == 1 {
+            let (v_c0, e_h, vs) =
+                (sums[0].undamped_sticking_velocity, sums[0].hertz_restitution, sums[0].sticking_velocity);
+            let analytic = grid(lo.max(v_c0 * 1.0001), hi.max(v_c0 * 1.01), 400, true)
+                .into_iter()
+                .map(|v| (v, undamped_restitution(v, v_c0)))
+                .collect();
+            series.push(Series::new("undamped analytic sqrt(1 - (v_c0/v)^2)", analytic, Style::Dashed));
+            if sums[0].alpha > 0.0 {
+                series.push(Series::new(
+                    format!("Hertz limit e = {e_h:.4}"),
+                    vec![(lo, e_h), (hi, e_h)],
+                    Style::Dashed,
+                ));
+            }
+            series.push(Series::new(format!("sticking velocity {vs:.4e} m/s"), vec![(vs, 0.0)], Style::Points));
+        }
+        let title = if self.sets.len() > MAX_SETS {
+            format!("Normal restitution against impact speed (first {MAX_SETS} of {} sets)", self.sets.len())
+        } else {
+            "Normal restitution against impact speed".to_string()
+        };
+        Chart {
+            title,
             x_label: "impact speed v [m/s]".into(),
             y_label: "restitution e".into(),
             log_x: true,
             log_y: false,
             series,
-        };
-        files.push(out.write("restitution.svg", chart.to_svg(Some(prov))?.as_bytes())?);
-        let text = format!(
-            "{} impacts ({} stuck) in {:.3} s; sticking velocity {:.6e} m/s (undamped {:.6e} m/s, alpha = {:.5})",
-            impacts.len(),
-            stuck,
-            wall,
-            v_crit,
-            v_c0,
-            self.model.alpha
-        );
-        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text })
+        }
+        .to_svg(Some(prov))
     }
 }
 
