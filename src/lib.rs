@@ -20,6 +20,7 @@ pub mod error;
 pub mod io;
 pub mod report;
 pub mod scene;
+pub mod study;
 
 pub use error::{Error, Result};
 

@@ -1,0 +1,210 @@
+//! Affine-invariant ensemble sampler (Goodman & Weare 2010, stretch move), written
+//! on rand / rand_distr, seeded and reproducible whatever the number of threads.
+//!
+//! Walkers are split in two halves; each half moves in parallel given the other:
+//! for walker `k`, a partner `j` from the other half, `z ~ g(z) ∝ z^(-1/2)` on
+//! `[1/a, a]` (`z = ((a - 1) U + 1)^2 / a`), proposal `Y = X_j + z (X_k - X_j)`,
+//! accepted with probability `min(1, z^(d-1) exp(ln p(Y) - ln p(X_k)))`, `d = 2`.
+//! Walker `k` owns the stream `StdRng::seed_from_u64(seed + k)`.
+
+use crate::error::{InvalidParam, Result};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Sampler settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct McmcSettings {
+    /// Walkers (even, >= 4; default 32).
+    pub walkers: usize,
+    /// Samples kept after burn-in, all walkers together (default 10000).
+    pub samples: usize,
+    /// Ensemble steps discarded first (default 500).
+    pub burn_in: usize,
+    /// Seed (default 1).
+    pub seed: u64,
+    /// Stretch scale `a` (default 2).
+    pub stretch: f64,
+}
+
+impl Default for McmcSettings {
+    fn default() -> Self {
+        Self {
+            walkers: 32,
+            samples: 10_000,
+            burn_in: 500,
+            seed: 1,
+            stretch: 2.0,
+        }
+    }
+}
+
+/// Posterior samples of `theta = (alpha, ln v_c0)`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Chain {
+    /// Samples in order of (step, walker).
+    #[serde(skip)]
+    pub samples: Vec<[f64; 2]>,
+    /// `ln p` of each sample.
+    #[serde(skip)]
+    pub log_post: Vec<f64>,
+    /// Walker of each sample.
+    #[serde(skip)]
+    pub walker: Vec<usize>,
+    /// Step (after burn-in) of each sample.
+    #[serde(skip)]
+    pub step: Vec<usize>,
+    /// Fraction of accepted proposals after burn-in.
+    pub acceptance: f64,
+    /// Log-density evaluations, burn-in included.
+    pub evaluations: u64,
+}
+
+struct Walker {
+    x: [f64; 2],
+    lp: f64,
+    rng: StdRng,
+    accepted: u64,
+}
+
+/// Sample `ln p` (`-inf` outside the support) with walkers started at
+/// `init + init_sd * N(0, 1)` (restarted until finite).
+pub fn sample<F>(log_p: F, init: [f64; 2], init_sd: [f64; 2], s: &McmcSettings) -> Result<Chain>
+where
+    F: Fn([f64; 2]) -> f64 + Sync,
+{
+    if s.walkers < 4 || s.walkers % 2 != 0 {
+        return Err(InvalidParam::new("fit.walkers", s.walkers, "even and >= 4").into());
+    }
+    if s.samples == 0 {
+        return Err(InvalidParam::new("fit.samples", s.samples, ">= 1").into());
+    }
+    if !(s.stretch > 1.0) {
+        return Err(InvalidParam::new("stretch", s.stretch, "> 1").into());
+    }
+    let mut ws: Vec<Walker> = (0..s.walkers)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = StdRng::seed_from_u64(s.seed.wrapping_add(k as u64));
+            let mut x = init;
+            let mut lp = f64::NEG_INFINITY;
+            for _ in 0..1000 {
+                let z0: f64 = StandardNormal.sample(&mut rng);
+                let z1: f64 = StandardNormal.sample(&mut rng);
+                x = [init[0] + init_sd[0] * z0, init[1] + init_sd[1] * z1];
+                lp = log_p(x);
+                if lp.is_finite() {
+                    break;
+                }
+            }
+            if !lp.is_finite() {
+                x = init;
+                lp = log_p(x);
+            }
+            Walker {
+                x,
+                lp,
+                rng,
+                accepted: 0,
+            }
+        })
+        .collect();
+    let half = s.walkers / 2;
+    let steps = s.burn_in + s.samples.div_ceil(s.walkers);
+    let a = s.stretch;
+    let mut chain = Chain {
+        samples: Vec::with_capacity(steps * s.walkers),
+        log_post: Vec::new(),
+        walker: Vec::new(),
+        step: Vec::new(),
+        acceptance: 0.0,
+        evaluations: s.walkers as u64,
+    };
+    for step in 0..steps {
+        for h in 0..2 {
+            let (first, second) = ws.split_at_mut(half);
+            let (moving, other) = if h == 0 {
+                (first, &*second)
+            } else {
+                (second, &*first)
+            };
+            let others: Vec<[f64; 2]> = other.iter().map(|w| w.x).collect();
+            moving.par_iter_mut().for_each(|w| {
+                let j = w.rng.random_range(0..others.len());
+                let u: f64 = w.rng.random();
+                let z = ((a - 1.0) * u + 1.0).powi(2) / a;
+                let xj = others[j];
+                let y = [xj[0] + z * (w.x[0] - xj[0]), xj[1] + z * (w.x[1] - xj[1])];
+                let lpy = log_p(y);
+                let ln_acc = z.ln() + lpy - w.lp; // z^(d-1), d = 2
+                let r: f64 = w.rng.random();
+                if lpy.is_finite() && r.ln() < ln_acc {
+                    w.x = y;
+                    w.lp = lpy;
+                    if step >= s.burn_in {
+                        w.accepted += 1;
+                    }
+                }
+            });
+        }
+        chain.evaluations += s.walkers as u64;
+        if step >= s.burn_in {
+            for (k, w) in ws.iter().enumerate() {
+                if chain.samples.len() < s.samples {
+                    chain.samples.push(w.x);
+                    chain.log_post.push(w.lp);
+                    chain.walker.push(k);
+                    chain.step.push(step - s.burn_in);
+                }
+            }
+        }
+    }
+    let kept_steps = (steps - s.burn_in) as f64;
+    chain.acceptance =
+        ws.iter().map(|w| w.accepted).sum::<u64>() as f64 / (kept_steps * s.walkers as f64);
+    Ok(chain)
+}
+
+/// Mean, standard deviation and the 16/50/84% quantiles of one coordinate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Marginal {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub sd: f64,
+    /// 16% quantile.
+    pub q16: f64,
+    /// Median.
+    pub q50: f64,
+    /// 84% quantile.
+    pub q84: f64,
+}
+
+/// Summary of values `x`.
+pub fn marginal(x: &[f64]) -> Marginal {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    let mut s = x.to_vec();
+    s.sort_by(f64::total_cmp);
+    Marginal {
+        mean,
+        sd: var.sqrt(),
+        q16: quantile(&s, 0.16),
+        q50: quantile(&s, 0.5),
+        q84: quantile(&s, 0.84),
+    }
+}
+
+/// Quantile `p` of sorted values (linear interpolation).
+pub fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let t = p * (sorted.len() - 1) as f64;
+    let i = t.floor() as usize;
+    let j = (i + 1).min(sorted.len() - 1);
+    sorted[i] + (t - i as f64) * (sorted[j] - sorted[i])
+}
