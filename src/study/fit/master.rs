@@ -39,7 +39,8 @@ pub struct TableSettings {
     pub s_min: f64,
     /// Grid points in `ln s` (default 121).
     pub n_s: usize,
-    /// Integrator of the impact engine.
+    /// Integrator of the impact engine (default step 0.05, a quarter of the engine's
+    /// default: at 0.2 the `lammps` sticking velocity carries a ~0.3% step ripple).
     #[serde(skip)]
     pub integ: Integrator,
 }
@@ -51,7 +52,10 @@ impl Default for TableSettings {
             n_alpha: 61,
             s_min: 1e-3,
             n_s: 121,
-            integ: Integrator::default(),
+            integ: Integrator {
+                step: 0.05,
+                ..Integrator::default()
+            },
         }
     }
 }
@@ -181,30 +185,29 @@ impl MasterTable {
         let st = self.settings;
         let root = (2.0 * self.rule.scaled_pull_off_work()).sqrt();
         let rule = self.rule;
-        let cells: Vec<(f64, f64)> = (0..st.n_alpha - 1)
-            .flat_map(|i| (0..st.n_s - 1).map(move |j| (i as f64 + 0.5, j as f64 + 0.5)))
+        let us_mid: Vec<f64> = (0..st.n_alpha - 1)
+            .into_par_iter()
+            .map(|i| damping_factor(Self::alpha_node(&st, i as f64 + 0.5), rule, &st.integ, STICK_TOL))
+            .collect::<Result<_>>()?;
+        let df: Vec<f64> = us_mid
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (self.damping_factor(Self::alpha_node(&st, i as f64 + 0.5)) - d).abs() / d)
+            .collect();
+        let cells: Vec<(usize, f64)> = (0..st.n_alpha - 1)
+            .flat_map(|i| (0..st.n_s - 1).map(move |j| (i, j as f64 + 0.5)))
             .collect();
         let errs: Vec<f64> = cells
             .par_iter()
-            .map(|&(ti, tj)| {
-                let a = Self::alpha_node(&st, ti);
-                let us_direct = damping_factor(a, rule, &st.integ, STICK_TOL)?;
+            .map(|&(i, tj)| {
+                let a = Self::alpha_node(&st, i as f64 + 0.5);
                 // A speed at the cell-centre s of the exact sticking velocity.
-                let u = us_direct / Self::s_node(&st, tj);
+                let u = us_mid[i] / Self::s_node(&st, tj);
                 let e_dir = scaled_impact(a, rule, u * root, &st.integ)?.e;
                 Ok((self.e(a, u) - e_dir).abs())
             })
             .collect::<Result<_>>()?;
-        let df: Vec<f64> = (0..st.n_alpha - 1)
-            .into_par_iter()
-            .map(|i| {
-                let a = Self::alpha_node(&st, i as f64 + 0.5);
-                let d = damping_factor(a, rule, &st.integ, STICK_TOL)?;
-                Ok((self.damping_factor(a) - d).abs() / d)
-            })
-            .collect::<Result<_>>()?;
-        self.check_impacts =
-            cells.len() as u64 * (1 + stick_impacts()) + df.len() as u64 * stick_impacts();
+        self.check_impacts = cells.len() as u64 + us_mid.len() as u64 * stick_impacts();
         self.error = TableError {
             max_abs_e: errs.iter().copied().fold(0.0, f64::max),
             rms_e: (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt(),

@@ -189,6 +189,8 @@ pub struct FitReport {
     pub identifiability: Identifiability,
     /// Misfit assessment.
     pub misfit: Misfit,
+    /// Warnings about the method (not the data): staged inversion on a bound, table error.
+    pub warnings: Vec<String>,
     /// Provenance.
     pub provenance: Option<Provenance>,
 }
@@ -364,10 +366,31 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
         }),
         Evaluator::Direct { .. } => None,
     };
+    let mut warnings = Vec::new();
+    {
+        let b = bounds;
+        let lv = staged.v_c0.ln();
+        let tol = 1e-6;
+        if staged.alpha <= b.alpha.0 + tol
+            || staged.alpha >= b.alpha.1 - tol
+            || lv <= b.ln_v_c0.0 + tol
+            || lv >= b.ln_v_c0.1 - tol
+        {
+            warnings.push(format!(
+                "the staged inversion ended on a parameter bound (alpha = {:.4}, v_c0 = {:.4e} m/s): \
+                 its branch equations have no joint solution, a sign that the model cannot follow \
+                 the curve's shape; do not use its result",
+                staged.alpha, staged.v_c0
+            ));
+        }
+        if !staged.converged {
+            warnings.push("the staged inversion did not converge in 200 iterations".into());
+        }
+    }
     if let (Some(t), Some(sd)) = (&table, &data.e_sd) {
         let min_sd = sd.iter().copied().fold(f64::INFINITY, f64::min);
         if t.error.max_abs_e > 0.1 * min_sd {
-            misfit.flags.push(format!(
+            warnings.push(format!(
                 "master-table error {:.1e} exceeds a tenth of the smallest e_sd {min_sd}: use evaluator = \"direct\"",
                 t.error.max_abs_e
             ));
@@ -403,6 +426,7 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
         derived,
         identifiability,
         misfit,
+        warnings,
         provenance: None,
     };
     Ok(FitOutcome {
@@ -669,6 +693,9 @@ pub fn summary_text(r: &FitReport) -> String {
     }
     for f in &r.misfit.flags {
         s.push_str(&format!("  MISFIT: {f}\n"));
+    }
+    for w in &r.warnings {
+        s.push_str(&format!("  WARNING: {w}\n"));
     }
     s
 }
