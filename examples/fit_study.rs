@@ -10,10 +10,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = OutputDir::create(args.get(2).map_or("out_fit", String::as_str))?;
     let spec = FitSpec::read(path)?;
     let text = std::fs::read_to_string(path)?;
-    let prov = Provenance::new("fit", serde_json::json!({ "study": text }), serde_json::json!({}), vec![spec.fit.seed]);
+    let prov = Provenance::new(
+        "fit",
+        serde_json::json!({ "study": text }),
+        serde_json::json!({}),
+        vec![spec.fit.seed],
+    );
     let t = std::time::Instant::now();
     let r = run_fit_study(&spec, path.parent().unwrap_or(Path::new(".")), &out, &prov)?;
     print!("{}", summary_text(&r));
-    eprintln!("wall {:.3} s, table {:?}", t.elapsed().as_secs_f64(), r.evaluator.table.as_ref().map(|t| t.error));
+    eprintln!(
+        "wall {:.3} s, table {:?}",
+        t.elapsed().as_secs_f64(),
+        r.evaluator.table.as_ref().map(|t| t.error)
+    );
     Ok(())
 }

@@ -114,10 +114,12 @@ impl FitData {
         }
         for (i, &x) in e.iter().enumerate() {
             if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
-                return Err(
-                    InvalidParam::new(format!("{source}: e (row {})", i + 1), x, "in [0, 1]")
-                        .into(),
-                );
+                return Err(InvalidParam::new(
+                    format!("{source}: e (row {})", i + 1),
+                    x,
+                    "in [0, 1]",
+                )
+                .into());
             }
         }
         if let Some(s) = &e_sd {
@@ -134,9 +136,7 @@ impl FitData {
         }
         if let Some(m) = v_stick {
             if !(m.value.is_finite() && m.value > 0.0) {
-                return Err(
-                    InvalidParam::new("v_stick", m.value, "finite and > 0 (m/s)").into(),
-                );
+                return Err(InvalidParam::new("v_stick", m.value, "finite and > 0 (m/s)").into());
             }
             if !(m.sd.is_finite() && m.sd > 0.0) {
                 return Err(InvalidParam::new("v_stick sd", m.sd, "finite and > 0 (m/s)").into());
@@ -158,17 +158,21 @@ impl FitData {
         let n = self.v_in.len();
         let rebounds = self.n_rebound();
         let informative = rebounds + usize::from(self.v_stick.is_some());
-        if n < N_PARAMS || informative < N_PARAMS {
+        if rebounds == 0 {
+            return Err(Error::Input(format!(
+                "{src}: all {n} points are stuck (e = 0): the data carry no restitution to fit"
+            )));
+        }
+        if informative < N_PARAMS {
             return Err(Error::Input(format!(
                 "{src}: {n} points ({rebounds} rebounds{}) are fewer than the {N_PARAMS} fitted \
                  parameters (alpha, v_c0): at least {N_PARAMS} rebounds, or one rebound and a \
                  measured v_stick, are needed",
-                if self.v_stick.is_some() { ", plus v_stick" } else { "" }
-            )));
-        }
-        if rebounds == 0 {
-            return Err(Error::Input(format!(
-                "{src}: all {n} points are stuck (e = 0): the data carry no restitution to fit"
+                if self.v_stick.is_some() {
+                    ", plus v_stick"
+                } else {
+                    ""
+                }
             )));
         }
         if self.e_sd.is_none() && self.n_obs() <= N_PARAMS {

@@ -145,7 +145,11 @@ fn nelder_mead(p: &Problem, theta0: [f64; 2], max_iters: u64) -> Result<([f64; 2
         .get_best_param()
         .cloned()
         .ok_or_else(|| Error::Simulation("Nelder-Mead returned no parameters".into()))?;
-    Ok((p.bounds.from_unbounded(&best), st.get_best_cost(), st.get_iter()))
+    Ok((
+        p.bounds.from_unbounded(&best),
+        st.get_best_cost(),
+        st.get_iter(),
+    ))
 }
 
 /// Golden-section minimum of `f` on `[a, b]`.
@@ -207,13 +211,26 @@ pub fn covariance(p: &Problem, theta: [f64; 2], s2: f64) -> Result<Matrix2<f64>>
     })
 }
 
-fn profile(p: &Problem, best: [f64; 2], sd: [f64; 2], k: usize, chi2_best: f64, s2: f64) -> Profile {
+fn profile(
+    p: &Problem,
+    best: [f64; 2],
+    sd: [f64; 2],
+    k: usize,
+    chi2_best: f64,
+    s2: f64,
+) -> Profile {
     let o = 1 - k;
     let lo = [p.bounds.alpha.0, p.bounds.ln_v_c0.0];
     let hi = [p.bounds.alpha.1, p.bounds.ln_v_c0.1];
     let n = 25;
-    let (a, b) = ((best[k] - 4.0 * sd[k]).max(lo[k]), (best[k] + 4.0 * sd[k]).min(hi[k]));
-    let (oa, ob) = ((best[o] - 10.0 * sd[o]).max(lo[o]), (best[o] + 10.0 * sd[o]).min(hi[o]));
+    let (a, b) = (
+        (best[k] - 4.0 * sd[k]).max(lo[k]),
+        (best[k] + 4.0 * sd[k]).min(hi[k]),
+    );
+    let (oa, ob) = (
+        (best[o] - 10.0 * sd[o]).max(lo[o]),
+        (best[o] + 10.0 * sd[o]).min(hi[o]),
+    );
     let rows: Vec<(f64, f64, f64)> = (0..n)
         .into_par_iter()
         .map(|i| {

@@ -121,10 +121,17 @@ impl MasterTable {
     /// Build the table for `rule` with `settings`, and measure its error.
     pub fn build(rule: BreakRule, settings: TableSettings) -> Result<Self> {
         if settings.n_alpha < 4 || settings.n_s < 4 {
-            return Err(InvalidParam::new("table grid", settings.n_alpha.min(settings.n_s), ">= 4").into());
+            return Err(InvalidParam::new(
+                "table grid",
+                settings.n_alpha.min(settings.n_s),
+                ">= 4",
+            )
+            .into());
         }
         if !(settings.alpha_max > 0.0 && settings.alpha_max < 5f64.sqrt()) {
-            return Err(InvalidParam::new("alpha_max", settings.alpha_max, "in (0, sqrt(5))").into());
+            return Err(
+                InvalidParam::new("alpha_max", settings.alpha_max, "in (0, sqrt(5))").into(),
+            );
         }
         if !(settings.s_min > 0.0 && settings.s_min < 1.0) {
             return Err(InvalidParam::new("s_min", settings.s_min, "in (0, 1)").into());
@@ -132,7 +139,9 @@ impl MasterTable {
         let integ = settings.integ;
         let na = settings.n_alpha;
         let ns = settings.n_s;
-        let alphas: Vec<f64> = (0..na).map(|i| Self::alpha_node(&settings, i as f64)).collect();
+        let alphas: Vec<f64> = (0..na)
+            .map(|i| Self::alpha_node(&settings, i as f64))
+            .collect();
         let us: Vec<f64> = alphas
             .par_iter()
             .map(|&a| damping_factor(a, rule, &integ, STICK_TOL))
@@ -187,12 +196,21 @@ impl MasterTable {
         let rule = self.rule;
         let us_mid: Vec<f64> = (0..st.n_alpha - 1)
             .into_par_iter()
-            .map(|i| damping_factor(Self::alpha_node(&st, i as f64 + 0.5), rule, &st.integ, STICK_TOL))
+            .map(|i| {
+                damping_factor(
+                    Self::alpha_node(&st, i as f64 + 0.5),
+                    rule,
+                    &st.integ,
+                    STICK_TOL,
+                )
+            })
             .collect::<Result<_>>()?;
         let df: Vec<f64> = us_mid
             .iter()
             .enumerate()
-            .map(|(i, d)| (self.damping_factor(Self::alpha_node(&st, i as f64 + 0.5)) - d).abs() / d)
+            .map(|(i, d)| {
+                (self.damping_factor(Self::alpha_node(&st, i as f64 + 0.5)) - d).abs() / d
+            })
             .collect();
         let cells: Vec<(usize, f64)> = (0..st.n_alpha - 1)
             .flat_map(|i| (0..st.n_s - 1).map(move |j| (i, j as f64 + 0.5)))

@@ -75,13 +75,13 @@ pub fn sample<F>(log_p: F, init: [f64; 2], init_sd: [f64; 2], s: &McmcSettings) 
 where
     F: Fn([f64; 2]) -> f64 + Sync,
 {
-    if s.walkers < 4 || s.walkers % 2 != 0 {
+    if s.walkers < 4 || !s.walkers.is_multiple_of(2) {
         return Err(InvalidParam::new("fit.walkers", s.walkers, "even and >= 4").into());
     }
     if s.samples == 0 {
         return Err(InvalidParam::new("fit.samples", s.samples, ">= 1").into());
     }
-    if !(s.stretch > 1.0) {
+    if s.stretch.is_nan() || s.stretch <= 1.0 {
         return Err(InvalidParam::new("stretch", s.stretch, "> 1").into());
     }
     let mut ws: Vec<Walker> = (0..s.walkers)

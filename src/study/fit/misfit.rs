@@ -56,7 +56,11 @@ pub fn assess(res: &[f64], chi2: f64, dof: usize, sd_known: bool) -> Misfit {
             ));
         }
     }
-    let signs: Vec<bool> = res.iter().filter(|r| **r != 0.0).map(|r| *r > 0.0).collect();
+    let signs: Vec<bool> = res
+        .iter()
+        .filter(|r| **r != 0.0)
+        .map(|r| *r > 0.0)
+        .collect();
     let n = signs.len();
     let np = signs.iter().filter(|s| **s).count() as f64;
     let nm = n as f64 - np;
@@ -65,7 +69,11 @@ pub fn assess(res: &[f64], chi2: f64, dof: usize, sd_known: bool) -> Misfit {
     } else {
         1 + signs.windows(2).filter(|w| w[0] != w[1]).count()
     };
-    let mu = if n > 0 { 2.0 * np * nm / n as f64 + 1.0 } else { f64::NAN };
+    let mu = if n > 0 {
+        2.0 * np * nm / n as f64 + 1.0
+    } else {
+        f64::NAN
+    };
     let var = if n > 1 {
         (mu - 1.0) * (mu - 2.0) / (n as f64 - 1.0)
     } else {

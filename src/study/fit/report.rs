@@ -216,7 +216,9 @@ pub fn evaluator(kind: &str, known: &KnownProperties, alpha_max: f64) -> Result<
     match kind {
         "table" => Ok(Evaluator::Table(master_table(known.rule, alpha_max)?)),
         "direct" => Ok(Evaluator::direct(*known, Integrator::default())),
-        other => Err(crate::error::InvalidParam::new("fit.evaluator", other, "table or direct").into()),
+        other => {
+            Err(crate::error::InvalidParam::new("fit.evaluator", other, "table or direct").into())
+        }
     }
 }
 
@@ -225,11 +227,11 @@ pub fn master_table(rule: BreakRule, alpha_max: f64) -> Result<Arc<MasterTable>>
     use std::sync::Mutex;
     static CACHE: Mutex<Vec<(BreakRule, u64, Arc<MasterTable>)>> = Mutex::new(Vec::new());
     let key = alpha_max.to_bits();
-    if let Some(t) = CACHE
-        .lock()
-        .ok()
-        .and_then(|c| c.iter().find(|x| x.0 == rule && x.1 == key).map(|x| x.2.clone()))
-    {
+    if let Some(t) = CACHE.lock().ok().and_then(|c| {
+        c.iter()
+            .find(|x| x.0 == rule && x.1 == key)
+            .map(|x| x.2.clone())
+    }) {
         return Ok(t);
     }
     let t = Arc::new(MasterTable::build(
@@ -254,7 +256,11 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
         let p = Problem::new(data, &ev, bounds);
         let staged = staged_inversion(&p)?;
         let lsqf = if run.methods.lsq {
-            Some(lsq::fit(&p, Some([staged.alpha, staged.v_c0.ln()]), &run.lsq)?)
+            Some(lsq::fit(
+                &p,
+                Some([staged.alpha, staged.v_c0.ln()]),
+                &run.lsq,
+            )?)
         } else {
             None
         };
@@ -304,7 +310,14 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
         },
     };
     let sd_ln = lsqf.as_ref().map_or(f64::NAN, |l| l.sd_ln_v_c0);
-    let derived = derive(known, run.reduction.as_ref(), run.resistances, best.alpha, best.v_c0, sd_ln)?;
+    let derived = derive(
+        known,
+        run.reduction.as_ref(),
+        run.resistances,
+        best.alpha,
+        best.v_c0,
+        sd_ln,
+    )?;
     let staged_derived = Some(derive(
         known,
         run.reduction.as_ref(),
@@ -457,16 +470,18 @@ fn identifiability(
     }
     let determined = vec![
         format!("alpha = {:.4}{}", best.alpha, pm(best.sd_alpha)),
-        format!("v_c0 = {:.4e}{} m/s (undamped sticking velocity)", best.v_c0, pm(best.sd_v_c0)),
+        format!(
+            "v_c0 = {:.4e}{} m/s (undamped sticking velocity)",
+            best.v_c0,
+            pm(best.sd_v_c0)
+        ),
         format!(
             "gamma^(5/6) E^(-1/3) = {:.4e}{} J^(5/6) m^(-5/3) Pa^(-1/3) (E the effective modulus)",
             d.combination,
             pm(sd_ln.is_finite().then_some(d.combination * sd_ln))
         ),
     ];
-    let not_determined = vec![
-        "surface energy gamma and Young's modulus E separately".to_string(),
-    ];
+    let not_determined = vec!["surface energy gamma and Young's modulus E separately".to_string()];
     let statement = format!(
         "The restitution curve determines alpha and the undamped sticking velocity v_c0, i.e. the \
          combination gamma^(5/6) E^(-1/3); it does NOT determine gamma and E separately: every pair \
@@ -549,8 +564,15 @@ pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Resu
     } else {
         "e_fit -+ e_sd (linearised covariance)"
     };
-    let mut csv = format!("# fitted curve of '{}'; e_lo/e_hi: 68% band, {band}\n", o.report.name);
-    csv.push_str(&table::render(Some(prov), &["v_in", "e_fit", "e_sd", "e_lo", "e_hi"], &rows));
+    let mut csv = format!(
+        "# fitted curve of '{}'; e_lo/e_hi: 68% band, {band}\n",
+        o.report.name
+    );
+    csv.push_str(&table::render(
+        Some(prov),
+        &["v_in", "e_fit", "e_sd", "e_lo", "e_hi"],
+        &rows,
+    ));
     out.write("fit_curve.csv", csv.as_bytes())?;
     let d = &o.report.data;
     let chart = Chart {
@@ -565,9 +587,21 @@ pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Resu
                 d.v_in.iter().copied().zip(d.e.iter().copied()).collect(),
                 Style::Points,
             ),
-            Series::new("fit", rows.iter().map(|r| (r[0], r[1])).collect(), Style::Line),
-            Series::new("68% band", rows.iter().map(|r| (r[0], r[3])).collect(), Style::Dashed),
-            Series::new("68% band (upper)", rows.iter().map(|r| (r[0], r[4])).collect(), Style::Dashed),
+            Series::new(
+                "fit",
+                rows.iter().map(|r| (r[0], r[1])).collect(),
+                Style::Line,
+            ),
+            Series::new(
+                "68% band",
+                rows.iter().map(|r| (r[0], r[3])).collect(),
+                Style::Dashed,
+            ),
+            Series::new(
+                "68% band (upper)",
+                rows.iter().map(|r| (r[0], r[4])).collect(),
+                Style::Dashed,
+            ),
         ],
     };
     out.write("fit.svg", chart.to_svg(Some(prov))?.as_bytes())?;
@@ -590,7 +624,15 @@ pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Resu
             .collect();
         let text = table::render(
             Some(prov),
-            &["alpha", "v_c0", "combination", "surface_energy", "log_posterior", "walker", "step"],
+            &[
+                "alpha",
+                "v_c0",
+                "combination",
+                "surface_energy",
+                "log_posterior",
+                "walker",
+                "step",
+            ],
             &rows,
         );
         out.write("posterior.csv", text.as_bytes())?;
@@ -620,7 +662,13 @@ pub fn study_data(spec: &FitSpec, base_dir: &Path) -> Result<FitData> {
     let d = FitData::read(&base_dir.join(&spec.data))?;
     match (spec.fit.v_stick, spec.fit.v_stick_sd) {
         (None, None) => Ok(d),
-        (Some(v), Some(sd)) => FitData::new(d.v_in, d.e, d.e_sd, Some(Measured { value: v, sd }), &d.source),
+        (Some(v), Some(sd)) => FitData::new(
+            d.v_in,
+            d.e,
+            d.e_sd,
+            Some(Measured { value: v, sd }),
+            &d.source,
+        ),
         _ => Err(Error::Input(
             "fit.v_stick and fit.v_stick_sd must be given together".into(),
         )),
@@ -720,7 +768,11 @@ pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<Vec<(String,
     Ok(vec![
         ("alpha".into(), b.alpha, b.sd_alpha.unwrap_or(nan)),
         ("v_c0".into(), b.v_c0, b.sd_v_c0.unwrap_or(nan)),
-        ("surface_energy".into(), d.surface_energy, d.surface_energy_sd),
+        (
+            "surface_energy".into(),
+            d.surface_energy,
+            d.surface_energy_sd,
+        ),
         ("combination".into(), d.combination, d.combination_sd),
         (
             "sticking_velocity".into(),

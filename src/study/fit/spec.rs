@@ -155,8 +155,7 @@ pub struct Methods {
 impl FitSpec {
     /// Parse study-file text.
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
-        let s: Self =
-            toml::from_str(text).map_err(|e| Error::Input(format!("{source}: {e}")))?;
+        let s: Self = toml::from_str(text).map_err(|e| Error::Input(format!("{source}: {e}")))?;
         if s.kind != "fit" {
             return Err(InvalidParam::new("kind", &s.kind, "\"fit\"").into());
         }
@@ -178,12 +177,9 @@ impl FitSpec {
             "mcmc" => (true, true, true),
             "all" => (true, true, true),
             other => {
-                return Err(InvalidParam::new(
-                    "fit.method",
-                    other,
-                    "staged, lsq, mcmc or all",
+                return Err(
+                    InvalidParam::new("fit.method", other, "staged, lsq, mcmc or all").into(),
                 )
-                .into())
             }
         };
         Ok(Methods {
@@ -203,7 +199,11 @@ impl FitSpec {
             "particle" => Partner::Particle,
             "wall" => Partner::wall(
                 self.partner.youngs.ok_or_else(|| {
-                    Error::from(InvalidParam::new("partner.youngs", "missing", "> 0 for a wall"))
+                    Error::from(InvalidParam::new(
+                        "partner.youngs",
+                        "missing",
+                        "> 0 for a wall",
+                    ))
                 })?,
                 self.partner.poisson.ok_or_else(|| {
                     Error::from(InvalidParam::new(

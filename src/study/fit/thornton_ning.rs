@@ -47,18 +47,19 @@ impl ThorntonNing {
             let (Some(sym), Some(v)) = (rec.get(1), rec.get(2)) else {
                 continue;
             };
-            let v: f64 = v.parse().map_err(|_| {
-                Error::Input(format!("{}: '{v}' is not a number", path.display()))
-            })?;
+            let v: f64 = v
+                .parse()
+                .map_err(|_| Error::Input(format!("{}: '{v}' is not a number", path.display())))?;
             vals.insert(sym.to_string(), v);
         }
         let get = |s: &str| {
-            vals.get(s).copied().ok_or_else(|| {
-                Error::Input(format!("{}: symbol '{s}' missing", path.display()))
-            })
+            vals.get(s)
+                .copied()
+                .ok_or_else(|| Error::Input(format!("{}: symbol '{s}' missing", path.display())))
         };
         let e_star = 1.0
-            / ((1.0 - get("nu_p")?.powi(2)) / get("E_p")? + (1.0 - get("nu_w")?.powi(2)) / get("E_w")?);
+            / ((1.0 - get("nu_p")?.powi(2)) / get("E_p")?
+                + (1.0 - get("nu_w")?.powi(2)) / get("E_w")?);
         Ok(Self {
             radius: get("R")?,
             density: get("rho")?,
