@@ -1,3 +1,5 @@
+//! Build the fit master tables and print their build time, cost and measured error:
+//! `cargo run --release --example fit_table`.
 use jkrdem::contact::BreakRule;
 use jkrdem::study::fit::master::{MasterTable, TableSettings};
 fn main() {
