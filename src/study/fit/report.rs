@@ -400,6 +400,19 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
             warnings.push("the staged inversion did not converge in 200 iterations".into());
         }
     }
+    if let Some(v) = data
+        .v_in
+        .iter()
+        .copied()
+        .find(|v| (v / best.sticking_velocity - 1.0).abs() < 0.01)
+    {
+        warnings.push(format!(
+            "the fitted sticking velocity {:.4e} m/s sits on the data point at {v:.4e} m/s: \
+             chi-square has a kink there, so the Jacobian standard deviations are unreliable; \
+             read the profiles and the posterior",
+            best.sticking_velocity
+        ));
+    }
     if let (Some(t), Some(sd)) = (&table, &data.e_sd) {
         let min_sd = sd.iter().copied().fold(f64::INFINITY, f64::min);
         if t.error.max_abs_e > 0.1 * min_sd {
@@ -564,12 +577,13 @@ pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Resu
     } else {
         "e_fit -+ e_sd (linearised covariance)"
     };
-    let mut csv = format!(
+    let mut csv = prov.csv_comment();
+    csv.push_str(&format!(
         "# fitted curve of '{}'; e_lo/e_hi: 68% band, {band}\n",
         o.report.name
-    );
+    ));
     csv.push_str(&table::render(
-        Some(prov),
+        None,
         &["v_in", "e_fit", "e_sd", "e_lo", "e_hi"],
         &rows,
     ));
