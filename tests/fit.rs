@@ -118,6 +118,7 @@ fn round_trip_coverage() {
         hit_v += usize::from((f.ln_v_c0 - v_c0.ln()).abs() <= f.sd_ln_v_c0);
     }
     let (fa, fv) = (hit_a as f64 / n as f64, hit_v as f64 / n as f64);
+    eprintln!("68% coverage over {n} seeds: alpha {fa}, ln v_c0 {fv}");
     // Binomial(200, 0.68): sd 0.033; 3 sd either side.
     assert!((0.58..=0.78).contains(&fa), "alpha coverage {fa}");
     assert!((0.58..=0.78).contains(&fv), "v_c0 coverage {fv}");
