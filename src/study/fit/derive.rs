@@ -27,7 +27,7 @@ pub struct Reduction {
 pub struct Resistances {
     /// Sliding friction coefficient `mu` [-].
     pub friction: Option<f64>,
-    /// Critical rolling angle `theta_crit` [rad].
+    /// Critical rolling angle `theta_crit` \[rad\].
     pub rolling: Option<f64>,
 }
 
@@ -38,9 +38,9 @@ pub struct DerivedSet {
     pub alpha: f64,
     /// Undamped sticking velocity [m/s] (the same at every modulus).
     pub v_c0: f64,
-    /// Particle Young's modulus of the chosen set [Pa].
+    /// Particle Young's modulus of the chosen set \[Pa\].
     pub youngs: f64,
-    /// Effective pair modulus of the chosen set [Pa].
+    /// Effective pair modulus of the chosen set \[Pa\].
     pub effective_modulus: f64,
     /// Surface energy of the chosen set [J/m^2].
     pub surface_energy: f64,
@@ -54,7 +54,7 @@ pub struct DerivedSet {
     pub combination_sd: f64,
     /// Reduction factor `lambda = E_r / E` (null without a real modulus).
     pub lambda: Option<f64>,
-    /// Real effective modulus [Pa].
+    /// Real effective modulus \[Pa\].
     pub real_effective_modulus: Option<f64>,
     /// Real surface energy [J/m^2] (from `v_c0` at the real modulus).
     pub real_surface_energy: Option<f64>,

@@ -10,7 +10,7 @@ use serde::Serialize;
 /// CHOOSES for the DEM set), the partner, and the break rule.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct KnownProperties {
-    /// The particle: radius [m], density [kg/m^3], chosen Young's modulus [Pa], Poisson ratio.
+    /// The particle: radius \[m\], density [kg/m^3], chosen Young's modulus \[Pa\], Poisson ratio.
     pub particle: Particle,
     /// What it hits (a wall's modulus as used in the DEM set).
     pub partner: Partner,
@@ -44,7 +44,7 @@ impl KnownProperties {
         Ok(self.model(1.0, 0.0)?.undamped_sticking_velocity())
     }
 
-    /// Effective pair modulus `E` [Pa] (model.md §1).
+    /// Effective pair modulus `E` \[Pa\] (model.md §1).
     pub fn effective_modulus(&self) -> Result<f64> {
         Ok(self.model(1.0, 0.0)?.pair.youngs)
     }

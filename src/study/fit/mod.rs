@@ -15,7 +15,7 @@
 //! `v_c0 <-> gamma` map), [`master`] (the master table of `Phi`), [`curve`] (the
 //! curve evaluator: table or direct), [`problem`] (weighted residuals), [`staged`]
 //! (the paper's step-by-step inversion), [`lsq`] (multi-start Nelder-Mead, covariance,
-//! profiles), [`mcmc`] (ensemble sampler), [`derive`] (the reduced parameter set),
+//! profiles), [`mcmc`] (ensemble sampler), [`derive`](mod@derive) (the reduced parameter set),
 //! [`misfit`] (honest reporting), [`thornton_ning`] (the pseudo-experiment),
 //! [`synth`] (the shipped synthetic sets), [`spec`] (the study file), [`report`]
 //! (outputs).

@@ -151,7 +151,7 @@ pub struct Identifiability {
     pub determined: Vec<String>,
     /// Not determined.
     pub not_determined: Vec<String>,
-    /// The E-gamma ridge: `(particle youngs [Pa], surface energy [J/m^2])` pairs that
+    /// The E-gamma ridge: `(particle youngs \[Pa\], surface energy [J/m^2])` pairs that
     /// all reproduce the fitted curve.
     pub ridge: Vec<(f64, f64)>,
     /// In words.
@@ -764,7 +764,7 @@ pub fn summary_text(r: &FitReport) -> String {
 
 /// The quick fit of `jkrdem fit --data`: staged inversion then least squares, rows
 /// `(name, value, sd)` for `alpha` [-], `v_c0` [m/s], `surface_energy` [J/m^2] at
-/// the chosen modulus, `combination` [SI], `sticking_velocity` [m/s] and
+/// the chosen modulus, `combination` \[SI\], `sticking_velocity` [m/s] and
 /// `reduced_chi2` (sd 0).
 pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<Vec<(String, f64, f64)>> {
     let run = FitRun {

@@ -14,16 +14,16 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleSpec {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
     /// Density [kg/m^3].
     pub density: f64,
     /// Poisson ratio [-].
     pub poisson: f64,
-    /// The Young's modulus the user CHOOSES for the DEM set [Pa] (optional with
+    /// The Young's modulus the user CHOOSES for the DEM set \[Pa\] (optional with
     /// `real_youngs`: default the real one, or `reduction * real_youngs`).
     pub youngs: Option<f64>,
-    /// The real Young's modulus [Pa], if known.
+    /// The real Young's modulus \[Pa\], if known.
     pub real_youngs: Option<f64>,
     /// Reduction factor `lambda = E_r / E` in (0, 1] (needs `real_youngs`; not with `youngs`).
     pub reduction: Option<f64>,
@@ -35,7 +35,7 @@ pub struct ParticleSpec {
 pub struct PartnerSpec {
     /// `"rigid_wall"`, `"wall"` or `"particle"`.
     pub kind: String,
-    /// Wall Young's modulus [Pa] (`wall` only; real value, scaled by lambda when known).
+    /// Wall Young's modulus \[Pa\] (`wall` only; real value, scaled by lambda when known).
     pub youngs: Option<f64>,
     /// Wall Poisson ratio [-] (`wall` only).
     pub poisson: Option<f64>,
@@ -50,7 +50,7 @@ pub struct ContactSpec {
     pub break_rule: BreakRule,
     /// Real sliding friction coefficient [-] (optional; reported reduced).
     pub friction: Option<f64>,
-    /// Real critical rolling angle [rad] (optional; reported reduced).
+    /// Real critical rolling angle \[rad\] (optional; reported reduced).
     pub rolling: Option<f64>,
 }
 

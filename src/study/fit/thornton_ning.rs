@@ -19,15 +19,15 @@ use std::path::Path;
 /// Thornton-Ning particle-wall properties (SI).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ThorntonNing {
-    /// Particle radius `R` [m].
+    /// Particle radius `R` \[m\].
     pub radius: f64,
     /// Particle density `rho` [kg/m^3].
     pub density: f64,
-    /// Effective modulus `E*` [Pa], `1/E* = (1 - nu_p^2)/E_p + (1 - nu_w^2)/E_w`.
+    /// Effective modulus `E*` \[Pa\], `1/E* = (1 - nu_p^2)/E_p + (1 - nu_w^2)/E_w`.
     pub e_star: f64,
     /// Work of adhesion `Gamma` [J/m^2].
     pub work_of_adhesion: f64,
-    /// Limiting contact (yield) pressure `p_y` [Pa].
+    /// Limiting contact (yield) pressure `p_y` \[Pa\].
     pub yield_pressure: f64,
 }
 
