@@ -464,3 +464,52 @@ fn studies_parse_and_quick_fit_rows() {
     assert_eq!(s.known().unwrap_err().exit_code(), 2);
     let _ = Path::new(".");
 }
+
+/// Thornton & Ning's adhesive sticking velocity is the undamped sticking velocity of
+/// model.md §6 with `Gamma = 2 gamma` (their 1.84 is 3.279 / 2^(5/6), rounded).
+#[test]
+fn thornton_ning_sticking_velocity_is_v_c0() {
+    let tn = ThorntonNing::from_property_table(&root().join("data/af_on_si.csv")).unwrap();
+    let k = KnownProperties::new(
+        Particle::new(2.45e-6, 1350.0, 1.2e9, 0.3).unwrap(),
+        Partner::wall(1.82e11, 0.3).unwrap(),
+        BreakRule::Marshall,
+    );
+    assert!((k.effective_modulus().unwrap() / tn.e_star - 1.0).abs() < 1e-12);
+    let v_c0 = k
+        .model(tn.work_of_adhesion / 2.0, 0.0)
+        .unwrap()
+        .undamped_sticking_velocity();
+    assert!(
+        (v_c0 / tn.sticking_velocity() - 1.0).abs() < 2e-3,
+        "{v_c0} vs {}",
+        tn.sticking_velocity()
+    );
+    // e_p = 1 at the yield velocity, decreasing above it; e = 0 below V_s.
+    let vy = tn.yield_velocity();
+    assert!((tn.plastic_restitution(vy * 1.000001) - 1.0).abs() < 1e-3);
+    assert!(tn.plastic_restitution(10.0) > tn.plastic_restitution(100.0));
+    assert_eq!(tn.restitution(0.99 * tn.sticking_velocity()), 0.0);
+}
+
+/// The misfit flags fire on what they claim to detect, and only then.
+#[test]
+fn misfit_flags() {
+    use jkrdem::study::fit::misfit::assess;
+    let alternating: Vec<f64> = (0..20)
+        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+        .collect();
+    let blocks: Vec<f64> = (0..20).map(|i| if i < 10 { 1.0 } else { -1.0 }).collect();
+    assert!(assess(&alternating, 18.0, 18, true).flags.is_empty());
+    let big = assess(&alternating, 100.0, 18, true);
+    assert!(big.flags.iter().any(|f| f.contains("too large")));
+    let small = assess(&alternating, 3.0, 18, true);
+    assert!(small.flags.iter().any(|f| f.contains("too small")));
+    let sys = assess(&blocks, 18.0, 18, true);
+    assert_eq!(sys.runs, 2);
+    assert!(sys.flags.iter().any(|f| f.contains("systematic residuals")));
+    // Without e_sd the chi-square is not testable.
+    assert!(assess(&alternating, 100.0, 18, false)
+        .chi2_p_value
+        .is_none());
+}

@@ -265,6 +265,13 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
             None
         };
         let chain = match (&lsqf, run.methods.mcmc) {
+            (Some(l), true) if !(l.s2 > 0.0 && l.s2.is_finite()) => {
+                return Err(Error::Input(format!(
+                    "{}: the residuals are exactly zero and the data give no e_sd: there is no \
+                     noise level to sample a posterior with (add an e_sd column)",
+                    data.source
+                )))
+            }
             (Some(l), true) => {
                 let s2 = l.s2;
                 Some(mcmc::sample(
