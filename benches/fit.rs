@@ -49,8 +49,10 @@ fn main() {
         ("least squares, direct engine", "direct", false),
         ("lsq + 10,000 posterior samples, table", "table", true),
     ] {
-        let mut run = FitRun::default();
-        run.evaluator = evaluator.into();
+        let mut run = FitRun {
+            evaluator: evaluator.into(),
+            ..FitRun::default()
+        };
         run.methods.mcmc = mcmc;
         let mut times = Vec::new();
         let mut last = None;
