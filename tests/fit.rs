@@ -82,16 +82,15 @@ fn master_table_matches_direct_evaluation() {
     }
 }
 
-/// Round trip with coverage: 200 noisy sets from a known truth; the 68% intervals of
-/// alpha and ln v_c0 from the Jacobian covariance hold in about 68% of repeats.
-#[test]
-fn round_trip_coverage() {
-    let s = spec(0.3, 0.0, None);
-    let (clean, [v_c0, _], _) = synth::synthetic(&s).unwrap();
-    let ev = Evaluator::Table(master_table(BreakRule::Marshall, 1.5).unwrap());
+/// Coverage of the Jacobian 68% intervals of alpha and ln v_c0 over `n` noisy
+/// repeats of the synthetic set `s` (noise sd 0.01; a measured sticking velocity with
+/// 3% noise when `v_stick`).
+fn coverage(s: &SyntheticSpec, v_stick: bool, n: u64) -> (f64, f64) {
+    let (clean, [v_c0, v_s], _) = synth::synthetic(s).unwrap();
+    let ev = Evaluator::Table(master_table(s.known.rule, 1.5).unwrap());
     let sd = 0.01;
     let noise = Normal::new(0.0, sd).unwrap();
-    let n = 200;
+    let vs_noise = Normal::new(0.0, 0.03 * v_s).unwrap();
     let (mut hit_a, mut hit_v) = (0, 0);
     let settings = LsqSettings {
         starts: 2,
@@ -111,17 +110,49 @@ fn round_trip_coverage() {
                 }
             })
             .collect();
-        let d = FitData::new(clean.v_in.clone(), e, Some(vec![sd; 20]), None, "rt").unwrap();
+        let m = v_stick.then(|| Measured {
+            value: v_s + vs_noise.sample(&mut rng),
+            sd: 0.03 * v_s,
+        });
+        let d = FitData::new(
+            clean.v_in.clone(),
+            e,
+            Some(vec![sd; clean.v_in.len()]),
+            m,
+            "rt",
+        )
+        .unwrap();
         let p = Problem::new(&d, &ev, Bounds::for_data(&d, 1.5));
         let f = lsq::fit(&p, None, &settings).unwrap();
-        hit_a += usize::from((f.alpha - 0.3).abs() <= f.sd_alpha);
+        hit_a += usize::from((f.alpha - s.alpha).abs() <= f.sd_alpha);
         hit_v += usize::from((f.ln_v_c0 - v_c0.ln()).abs() <= f.sd_ln_v_c0);
     }
-    let (fa, fv) = (hit_a as f64 / n as f64, hit_v as f64 / n as f64);
-    eprintln!("68% coverage over {n} seeds: alpha {fa}, ln v_c0 {fv}");
-    // Binomial(200, 0.68): sd 0.033; 3 sd either side.
-    assert!((0.58..=0.78).contains(&fa), "alpha coverage {fa}");
-    assert!((0.58..=0.78).contains(&fv), "v_c0 coverage {fv}");
+    (hit_a as f64 / n as f64, hit_v as f64 / n as f64)
+}
+
+/// Round trip with coverage: 200 noisy sets from a known truth; the 68% intervals of
+/// alpha and ln v_c0 from the Jacobian covariance hold in about 68% of repeats
+/// (marshall and a wall; lammps, a particle pair and a measured sticking velocity).
+#[test]
+fn round_trip_coverage() {
+    let mut pair = spec(0.6, 0.0, None);
+    pair.known = KnownProperties::new(
+        Particle::new(1e-6, 1050.0, 3e9, 0.33).unwrap(),
+        Partner::Particle,
+        BreakRule::Lammps,
+    );
+    pair.surface_energy = 0.02;
+    for (s, v_stick) in [(spec(0.3, 0.0, None), false), (pair, true)] {
+        let n = 200;
+        let (fa, fv) = coverage(&s, v_stick, n);
+        eprintln!(
+            "68% coverage over {n} seeds ({:?}): alpha {fa}, ln v_c0 {fv}",
+            s.known.rule
+        );
+        // Binomial(200, 0.68): sd 0.033; 3 sd either side.
+        assert!((0.58..=0.78).contains(&fa), "alpha coverage {fa}");
+        assert!((0.58..=0.78).contains(&fv), "v_c0 coverage {fv}");
+    }
 }
 
 /// The report recovers the truth and names gamma and E as not separately
@@ -512,4 +543,29 @@ fn misfit_flags() {
     assert!(assess(&alternating, 100.0, 18, false)
         .chi2_p_value
         .is_none());
+}
+
+/// Study options: `method = "staged"` alone reports the staged result without
+/// uncertainties; `fit.v_stick` overrides the data file and needs its sd.
+#[test]
+fn study_options() {
+    let path = root().join("studies/fit_synthetic_silica_on_si.toml");
+    let mut spec = FitSpec::read(&path).unwrap();
+    spec.fit.method = "staged".into();
+    let dir = temp_dir("staged");
+    let out = OutputDir::create(&dir).unwrap();
+    let prov = Provenance::new("fit", serde_json::json!({}), serde_json::json!({}), vec![]);
+    let r = run_fit_study(&spec, path.parent().unwrap(), &out, &prov).unwrap();
+    assert_eq!(r.best.source, "staged");
+    assert!(r.lsq.is_none() && r.posterior.is_none() && r.best.sd_alpha.is_none());
+    assert!(!dir.join("posterior.csv").exists() && dir.join("fit.svg").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+    spec.fit.v_stick = Some(0.1417);
+    let e = jkrdem::study::fit::report::study_data(&spec, path.parent().unwrap()).unwrap_err();
+    assert!(e.to_string().contains("v_stick_sd"));
+    spec.fit.v_stick_sd = Some(0.005);
+    let d = jkrdem::study::fit::report::study_data(&spec, path.parent().unwrap()).unwrap();
+    assert_eq!(d.v_stick.unwrap().value, 0.1417);
+    spec.fit.method = "bogus".into();
+    assert_eq!(spec.methods().unwrap_err().exit_code(), 2);
 }
