@@ -1,7 +1,7 @@
 //! `jkrdem`: the command line. A thin shell over the library: parse, run, print.
 
 use clap::{Parser, Subcommand};
-use jkrdem::cli::{impact_csv, sticking_csv, ImpactArgs};
+use jkrdem::cli::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
 use jkrdem::engine::sticking::DEFAULT_REL_TOL;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,6 +31,22 @@ enum Command {
         /// Relative tolerance of the search.
         #[arg(long, default_value_t = DEFAULT_REL_TOL, allow_hyphen_values = true)]
         rel_tol: f64,
+    },
+    /// Fit damping and the identifiable combination gamma^(5/6) E^(-1/3) to restitution
+    /// data: a fit study (`kind = "fit"`), or `--data FILE.csv` with the known properties
+    /// as flags (CSV rows name,value,sd on stdout).
+    Fit {
+        /// The study file (TOML), or none with --data.
+        #[arg(required_unless_present = "data", conflicts_with = "data")]
+        study: Option<PathBuf>,
+        /// Measured data (header v_in,e or v_in,e,e_sd).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        #[command(flatten)]
+        known: KnownArgs,
+        /// Output folder of a study (default: the study's `output`, else out/<name>).
+        #[arg(long, conflicts_with = "data")]
+        output: Option<PathBuf>,
     },
     /// Run a reduction study (`kind = "reduce"`): how far can the stiffness go?
     Reduce {
@@ -99,6 +115,11 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
+        Command::Fit { study: Some(study), output, .. } => run_kind(&study, output.as_deref(), true, Some("fit")),
+        Command::Fit { study: None, data, known, .. } => {
+            let data = data.expect("clap requires a study or --data");
+            quick_fit_csv(&data, &known).map(|s| print!("{s}"))
+        }
         Command::Reduce { study, output } => run_kind(&study, output.as_deref(), true, Some("reduce")),
         Command::Run { study, output, quiet } => run_kind(&study, output.as_deref(), !quiet, None),
     };

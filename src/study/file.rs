@@ -114,7 +114,7 @@ pub fn expect_kind(path: &Path, kind: &str) -> Result<()> {
 }
 
 /// The study kinds `jkrdem run` knows.
-pub const KINDS: &[&str] = &["impact_sweep", "reduce"];
+pub const KINDS: &[&str] = &["impact_sweep", "fit", "reduce"];
 
 /// Run the study file at `path`. All inputs are checked before the output folder
 /// is created, and every file is written atomically.
@@ -129,10 +129,38 @@ pub fn run_study(path: &Path, output_override: Option<&Path>, progress: bool) ->
             let prov = Provenance::new(study.kind.clone(), study.inputs_json(), plan.contact_options(), vec![]);
             plan.run(&out, &prov)
         }
+        "fit" => run_fit(&study, output_override),
         "reduce" => {
             let spec: super::reduce::ReduceStudy = study.parse()?;
             super::reduce::run(&spec, &study.output_dir(output_override), study.inputs_json())
         }
         k => Err(Error::Input(format!("{}: invalid kind = \"{k}\": allowed {}", path.display(), KINDS.join(", ")))),
     }
+}
+
+/// A fit study: data and settings are checked, and the fit is done, before the output
+/// folder is created; then every file is written atomically.
+fn run_fit(study: &StudyFile, output_override: Option<&Path>) -> Result<StudyOutcome> {
+    use super::fit::report::{fit_data, study_data, study_run, write_outputs};
+    let spec = super::fit::FitSpec::from_toml(&study.text, &study.path.display().to_string())?;
+    let data = study_data(&spec, &study.base_dir())?;
+    let (known, run) = study_run(&spec)?;
+    let mut o = fit_data(&data, &known, &run)?;
+    let options = serde_json::json!({
+        "break_rule": known.rule.name(),
+        "damping": "eta_N = alpha sqrt(m* (4/3) E a)",
+        "fit": spec.fit,
+        "model": "e = Phi(alpha, v / v_c0) of the impact engine (docs/fit.md)",
+    });
+    let prov = Provenance::new("fit", study.inputs_json(), options, vec![spec.fit.seed]);
+    let out = OutputDir::create(study.output_dir(output_override))?;
+    o.report.name = spec.name.clone();
+    o.report.provenance = Some(prov.clone());
+    write_outputs(&o, &out, &prov)?;
+    let files = ["fit.json", "fit_curve.csv", "fit.svg", "posterior.csv"]
+        .iter()
+        .map(|f| out.file(f))
+        .filter(|f| f.exists())
+        .collect();
+    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: super::fit::summary_text(&o.report) })
 }
