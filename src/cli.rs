@@ -150,3 +150,78 @@ pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
     let v = sticking_velocity(&model, &integ, rel_tol)?;
     Ok(format!("v_crit\n{v}\n"))
 }
+
+/// The known properties for `jkrdem fit --data`: the flags of `jkrdem impact` without
+/// the fitted ones (`--surface-energy`, `--damping`, `--restitution`). `--youngs` is the
+/// modulus the user chooses for the DEM set.
+#[derive(Debug, Clone, Args)]
+pub struct KnownArgs {
+    /// Particle radius [m].
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    /// Particle density [kg/m^3].
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: Option<f64>,
+    /// The Young's modulus chosen for the DEM set [Pa].
+    #[arg(long, allow_hyphen_values = true)]
+    pub youngs: Option<f64>,
+    /// Particle Poisson ratio [-].
+    #[arg(long, allow_hyphen_values = true)]
+    pub poisson: Option<f64>,
+    /// Wall Young's modulus [Pa] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
+    pub wall_youngs: Option<f64>,
+    /// Wall Poisson ratio [-] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
+    pub wall_poisson: Option<f64>,
+    /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
+    #[arg(long, value_enum)]
+    pub partner: Option<PartnerArg>,
+    /// Break rule.
+    #[arg(long = "break", value_enum, default_value = "marshall")]
+    pub break_rule: BreakArg,
+}
+
+/// `jkrdem fit --data FILE`: CSV rows `name,value,sd`.
+pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
+    use crate::study::fit::{quick_fit, FitData, KnownProperties};
+    let need = |v: Option<f64>, flag: &str| v.ok_or_else(|| InvalidParam::new(flag, "missing", "required with --data"));
+    let particle = Particle::new(
+        need(k.radius, "--radius")?,
+        need(k.density, "--density")?,
+        need(k.youngs, "--youngs")?,
+        need(k.poisson, "--poisson")?,
+    )
+    .map_err(InvalidParam::as_flag)?;
+    let partner = partner_from(k.partner, k.wall_youngs, k.wall_poisson)?;
+    let rule = match k.break_rule {
+        BreakArg::Marshall => BreakRule::Marshall,
+        BreakArg::Lammps => BreakRule::Lammps,
+    };
+    let d = FitData::read(data)?;
+    let rows = quick_fit(&d, &KnownProperties::new(particle, partner, rule))?;
+    let mut s = String::from("name,value,sd\n");
+    for (n, v, sd) in rows {
+        s.push_str(&format!("{n},{v},{sd}\n"));
+    }
+    Ok(s)
+}
+
+/// The partner from `--partner` and the wall flags.
+fn partner_from(p: Option<PartnerArg>, wy: Option<f64>, wp: Option<f64>) -> Result<Partner, InvalidParam> {
+    let wall = match (wy, wp) {
+        (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(InvalidParam::as_flag)?),
+        _ => None,
+    };
+    match (p, wall) {
+        (Some(PartnerArg::Particle), Some(_)) | (Some(PartnerArg::RigidWall), Some(_)) => {
+            Err(InvalidParam::new("--wall-youngs", wy.unwrap_or(0.0), "only with --partner wall"))
+        }
+        (Some(PartnerArg::Particle), None) => Ok(Partner::Particle),
+        (Some(PartnerArg::Wall), None) => {
+            Err(InvalidParam::new("--wall-youngs", "missing", "needed with --partner wall"))
+        }
+        (_, Some(w)) => Ok(w),
+        (_, None) => Ok(Partner::RigidWall),
+    }
+}

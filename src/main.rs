@@ -1,7 +1,7 @@
 //! `jkrdem`: the command line. A thin shell over the library: parse, run, print.
 
 use clap::{Parser, Subcommand};
-use jkrdem::cli::{impact_csv, sticking_csv, ImpactArgs};
+use jkrdem::cli::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
 use jkrdem::engine::sticking::DEFAULT_REL_TOL;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,7 +32,31 @@ enum Command {
         #[arg(long, default_value_t = DEFAULT_REL_TOL, allow_hyphen_values = true)]
         rel_tol: f64,
     },
-    /// Run a study file; results go into the output folder it names.
+    /// Fit damping and the identifiable combination gamma^(5/6) E^(-1/3) to restitution
+    /// data: a fit study (`kind = "fit"`), or `--data FILE.csv` with the known properties
+    /// as flags (CSV rows name,value,sd on stdout).
+    Fit {
+        /// The study file (TOML), or none with --data.
+        #[arg(required_unless_present = "data", conflicts_with = "data")]
+        study: Option<PathBuf>,
+        /// Measured data (header v_in,e or v_in,e,e_sd).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        #[command(flatten)]
+        known: KnownArgs,
+        /// Output folder of a study (default: the study's `output`, else out/<name>).
+        #[arg(long, conflicts_with = "data")]
+        output: Option<PathBuf>,
+    },
+    /// Run a reduction study (`kind = "reduce"`): how far can the stiffness go?
+    Reduce {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Output folder (default: the study's `output`, else out/<name>).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Run a study file of any kind; results go into the output folder it names.
     Run {
         /// The study file (TOML).
         study: PathBuf,
@@ -64,6 +88,19 @@ fn print_outcome(o: jkrdem::study::StudyOutcome) {
     }
 }
 
+/// Run a study (checking its kind if the subcommand names one) and say where the results went.
+fn run_kind(
+    study: &std::path::Path,
+    output: Option<&std::path::Path>,
+    progress: bool,
+    kind: Option<&str>,
+) -> jkrdem::Result<()> {
+    if let Some(k) = kind {
+        jkrdem::study::file::expect_kind(study, k)?;
+    }
+    jkrdem::study::run_study(study, output, progress).map(print_outcome)
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -91,11 +128,16 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
-        Command::Run { study, output, quiet, shard } => match shard {
-            None => jkrdem::study::run_study(&study, output.as_deref(), !quiet),
-            Some(s) => jkrdem::study::uq::run_file(&study, output.as_deref(), !quiet, Some(&s)),
+        Command::Fit { study: Some(study), output, .. } => run_kind(&study, output.as_deref(), true, Some("fit")),
+        Command::Fit { study: None, data, known, .. } => {
+            let data = data.expect("clap requires a study or --data");
+            quick_fit_csv(&data, &known).map(|s| print!("{s}"))
         }
-        .map(print_outcome),
+        Command::Reduce { study, output } => run_kind(&study, output.as_deref(), true, Some("reduce")),
+        Command::Run { study, output, quiet, shard: None } => run_kind(&study, output.as_deref(), !quiet, None),
+        Command::Run { study, output, quiet, shard: Some(s) } => {
+            jkrdem::study::uq::run_file(&study, output.as_deref(), !quiet, Some(&s)).map(print_outcome)
+        }
         Command::Merge { study, output } => jkrdem::study::uq::merge_file(&study, output.as_deref()).map(print_outcome),
     };
     match result {

@@ -205,3 +205,118 @@ fn bad_study_files_are_refused_and_write_nothing() {
     }
     assert_bad(&jkrdem(&["run", d.join("missing.toml").to_str().unwrap()]), "missing.toml");
 }
+
+#[test]
+fn parameter_grid_runs_every_combination() {
+    let d = tmp_dir("grid");
+    let study = d.join("g.toml");
+    let text = format!("{STUDY}\n[grid]\nsurface_energy = [0.02, 0.05]\ndamping = [0.1, 0.3, 0.6]\n");
+    std::fs::write(&study, &text).unwrap();
+    let outdir = d.join("res");
+    let out = jkrdem(&["run", study.to_str().unwrap(), "--output", outdir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(outdir.join("impacts.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(lines.next(), Some("set,surface_energy,damping,v_in,v_out,e,stuck,max_overlap,contact_time,steps"));
+    assert_eq!(lines.count(), 6 * 20);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(outdir.join("summary.json")).unwrap()).unwrap();
+    let sets = json["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 6);
+    let vs = |k: usize| sets[k]["sticking_velocity"].as_f64().unwrap();
+    // Order: damping varies fastest. Sticking velocity rises with damping and with gamma
+    // (v_c0 ~ gamma^(5/6), times a damping factor of alpha alone).
+    assert!(vs(0) < vs(1) && vs(1) < vs(2));
+    for k in 0..3 {
+        let ratio = vs(k + 3) / vs(k);
+        assert!((ratio / (0.05f64 / 0.02).powf(5.0 / 6.0) - 1.0).abs() < 1e-4, "set {k}: {ratio}");
+    }
+    // A bad grid value is refused by its grid name.
+    std::fs::write(&study, format!("{STUDY}\n[grid]\nsurface_energy = [0.02, -1.0]\n")).unwrap();
+    let out = jkrdem(&["run", study.to_str().unwrap(), "--output", d.join("bad").to_str().unwrap()]);
+    assert_bad(&out, "grid.surface_energy");
+    assert!(!d.join("bad").exists());
+}
+
+#[test]
+fn fit_from_data_prints_name_value_sd() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/data/synthetic_silica_on_si.csv");
+    let base = ["fit", "--data", data, "--radius", "2.5e-6", "--density", "2500", "--poisson", "0.17"];
+    let wall = ["--wall-youngs", "1.82e11", "--wall-poisson", "0.3"];
+    let out = jkrdem(&[&base[..], &["--youngs", "7e10"], &wall[..]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = String::from_utf8(out.stdout).unwrap();
+    let mut l = s.lines();
+    assert_eq!(l.next(), Some("name,value,sd"));
+    let rows: Vec<(String, f64, f64)> = l
+        .map(|r| {
+            let f: Vec<&str> = r.split(',').collect();
+            (f[0].to_string(), f[1].parse().unwrap(), f[2].parse().unwrap())
+        })
+        .collect();
+    let get = |n: &str| rows.iter().find(|r| r.0 == n).unwrap_or_else(|| panic!("row {n}")).clone();
+    // The file's header states the truth: alpha 0.2, gamma 0.05 J/m^2 at E = 7e10 Pa.
+    let (a, g) = (get("alpha"), get("surface_energy"));
+    assert!((a.1 - 0.2).abs() < 4.0 * a.2, "alpha {a:?}");
+    assert!((g.1 - 0.05).abs() < 4.0 * g.2, "gamma {g:?}");
+    get("v_c0");
+    // At a 100 times softer chosen modulus, gamma follows gamma ~ E^(2/5): the same data.
+    let out = jkrdem(&[&base[..], &["--youngs", "7e8", "--wall-youngs", "1.82e9", "--wall-poisson", "0.3"]].concat());
+    let s = String::from_utf8(out.stdout).unwrap();
+    let g2: f64 =
+        s.lines().find(|r| r.starts_with("surface_energy,")).unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!((g2 / g.1 / 1e-2f64.powf(0.4) - 1.0).abs() < 1e-6, "{g2} vs {}", g.1);
+    // Missing properties and unusable data are refused.
+    assert_bad(&jkrdem(&base), "--youngs");
+    let d = tmp_dir("fitbad");
+    let bad = d.join("bad.csv");
+    std::fs::write(&bad, "v_in,e\n0.1,0\n0.2,0\n0.3,0\n").unwrap();
+    let out = jkrdem(&[
+        "fit",
+        "--data",
+        bad.to_str().unwrap(),
+        "--radius",
+        "2.5e-6",
+        "--density",
+        "2500",
+        "--youngs",
+        "7e10",
+        "--poisson",
+        "0.17",
+    ]);
+    assert_bad(&out, "stuck");
+    std::fs::write(&bad, "v_in,e\n0.1,0.5\n0.2,1.5\n0.3,0.7\n").unwrap();
+    let out = jkrdem(&[
+        "fit",
+        "--data",
+        bad.to_str().unwrap(),
+        "--radius",
+        "2.5e-6",
+        "--density",
+        "2500",
+        "--youngs",
+        "7e10",
+        "--poisson",
+        "0.17",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn fit_study_writes_its_report() {
+    let d = tmp_dir("fitstudy");
+    let study = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/fit_synthetic_silica_on_si.toml");
+    let outdir = d.join("res");
+    let out = jkrdem(&["fit", study, "--output", outdir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("NOT determined"));
+    for f in ["fit.json", "fit_curve.csv", "fit.svg"] {
+        assert!(outdir.join(f).exists(), "{f}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(outdir.join("fit.json")).unwrap()).unwrap();
+    assert_eq!(json["provenance"]["tool"], "jkrdem");
+    // jkrdem fit refuses a study of another kind.
+    let q = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/quickstart.toml");
+    assert_bad(&jkrdem(&["fit", q, "--output", d.join("x").to_str().unwrap()]), "kind");
+}

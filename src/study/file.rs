@@ -100,8 +100,21 @@ pub struct StudyOutcome {
     pub summary: String,
 }
 
+/// Refuse a study file whose `kind` is not `kind` (for `jkrdem reduce`, `jkrdem pack`, ...).
+pub fn expect_kind(path: &Path, kind: &str) -> Result<()> {
+    let study = load(path)?;
+    if study.kind != kind {
+        return Err(Error::Input(format!(
+            "{}: invalid kind = \"{}\": allowed \"{kind}\" for this command (use jkrdem run for any kind)",
+            path.display(),
+            study.kind
+        )));
+    }
+    Ok(())
+}
+
 /// The study kinds `jkrdem run` knows.
-pub const KINDS: &[&str] = &["impact_sweep", "uncertainty"];
+pub const KINDS: &[&str] = &["impact_sweep", "fit", "reduce", "uncertainty"];
 
 /// Run the study file at `path`. All inputs are checked before the output folder
 /// is created, and every file is written atomically.
@@ -116,7 +129,39 @@ pub fn run_study(path: &Path, output_override: Option<&Path>, progress: bool) ->
             let prov = Provenance::new(study.kind.clone(), study.inputs_json(), plan.contact_options(), vec![]);
             plan.run(&out, &prov)
         }
+        "fit" => run_fit(&study, output_override),
+        "reduce" => {
+            let spec: super::reduce::ReduceStudy = study.parse()?;
+            super::reduce::run(&spec, &study.output_dir(output_override), study.inputs_json())
+        }
         "uncertainty" => super::uq::run_file(path, output_override, progress, None),
         k => Err(Error::Input(format!("{}: invalid kind = \"{k}\": allowed {}", path.display(), KINDS.join(", ")))),
     }
+}
+
+/// A fit study: data and settings are checked, and the fit is done, before the output
+/// folder is created; then every file is written atomically.
+fn run_fit(study: &StudyFile, output_override: Option<&Path>) -> Result<StudyOutcome> {
+    use super::fit::report::{fit_data, study_data, study_run, write_outputs};
+    let spec = super::fit::FitSpec::from_toml(&study.text, &study.path.display().to_string())?;
+    let data = study_data(&spec, &study.base_dir())?;
+    let (known, run) = study_run(&spec)?;
+    let mut o = fit_data(&data, &known, &run)?;
+    let options = serde_json::json!({
+        "break_rule": known.rule.name(),
+        "damping": "eta_N = alpha sqrt(m* (4/3) E a)",
+        "fit": spec.fit,
+        "model": "e = Phi(alpha, v / v_c0) of the impact engine (docs/fit.md)",
+    });
+    let prov = Provenance::new("fit", study.inputs_json(), options, vec![spec.fit.seed]);
+    let out = OutputDir::create(study.output_dir(output_override))?;
+    o.report.name = spec.name.clone();
+    o.report.provenance = Some(prov.clone());
+    write_outputs(&o, &out, &prov)?;
+    let files = ["fit.json", "fit_curve.csv", "fit.svg", "posterior.csv"]
+        .iter()
+        .map(|f| out.file(f))
+        .filter(|f| f.exists())
+        .collect();
+    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: super::fit::summary_text(&o.report) })
 }
