@@ -269,14 +269,22 @@ fn sticking_reduction_leaves_the_sticking_velocity_unchanged() {
             .replace("kind = \"rigid_wall\"", "kind = \"wall\"\nyoungs = 1.82e11\npoisson = 0.3")
     );
     let plain = summary(&run(&dir, &base, None).unwrap());
-    std::fs::remove_dir_all(dir.join("out")).unwrap();
-    let reduced =
-        summary(&run(&dir, &format!("{base}\n[reduction]\nlaw = \"sticking\"\nlambda = 0.01\n"), None).unwrap());
+    let with = |law: &str| {
+        std::fs::remove_dir_all(dir.join("out")).unwrap();
+        summary(&run(&dir, &format!("{base}\n[reduction]\nlaw = \"{law}\"\nlambda = 0.01\n"), None).unwrap())
+    };
+    let mean = |s: &Value, o: &str| s["observables"][o]["mean"].as_f64().unwrap();
+    let reduced = with("sticking");
     for o in ["sticking_velocity", "e_at_5.0"] {
-        let (a, b) =
-            (plain["observables"][o]["mean"].as_f64().unwrap(), reduced["observables"][o]["mean"].as_f64().unwrap());
+        let (a, b) = (mean(&plain, o), mean(&reduced, o));
         assert!(a > 0.0 && (a / b - 1.0).abs() < 1e-5, "{o}: {a} vs {b}");
     }
+    // `fast` changes only friction and rolling on top of `sticking`: impacts identical.
+    assert_eq!(mean(&with("fast"), "sticking_velocity"), mean(&reduced, "sticking_velocity"));
+    // `linear` (gamma_r = lambda gamma) lowers every sticking velocity by lambda^(1/2)
+    // (v ∝ gamma^(5/6) E^(-1/3), model.md §5), so the mean too.
+    let lin = mean(&with("linear"), "sticking_velocity") / mean(&plain, "sticking_velocity");
+    assert!((lin / 0.1 - 1.0).abs() < 1e-5, "linear: ratio {lin}");
     assert_ne!(plain["reduction_and_scene"], reduced["reduction_and_scene"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }

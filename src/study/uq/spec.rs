@@ -4,7 +4,7 @@
 
 use super::design::{Design, DesignKind};
 use super::dist::{JointDist, Marginal, Posterior};
-use super::reduce::{Identity, Reduction, StickingScaling};
+use super::reduce::{Identity, LawReduction, Reduction};
 use super::run::{Plan, ReportSettings};
 use super::scene::{ImpactObservable, ImpactScene, Ishigami, Scene};
 use crate::error::{Error, InvalidParam, Result};
@@ -46,10 +46,10 @@ pub struct UncertaintyStudy {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReductionSpec {
-    /// `none` (default) or `sticking` (model.md §5; more laws come with the reduce module).
+    /// `none`, `sticking`, `fast` or `linear` (model.md §5, `contact::reduction`).
     pub law: String,
-    /// Stiffness ratio `E_r / E` (law `sticking`).
-    pub lambda: Option<f64>,
+    /// Stiffness ratio `lambda = E_r / E`, in (0, 1].
+    pub lambda: f64,
 }
 
 /// `[[parameter]]`: one uncertain parameter.
@@ -319,15 +319,7 @@ impl UncertaintyStudy {
         let defaults = scene.defaults();
         let reduction: Box<dyn Reduction> = match &self.reduction {
             None => Box::new(Identity),
-            Some(r) => match (r.law.as_str(), r.lambda) {
-                ("none", None) => Box::new(Identity),
-                ("sticking", Some(l)) => Box::new(StickingScaling::new(l)?),
-                ("sticking", None) => return Err(InvalidParam::new("reduction.lambda", "missing", "in (0, 1]").into()),
-                ("none", Some(l)) => {
-                    return Err(InvalidParam::new("reduction.lambda", l, "only with law = \"sticking\"").into())
-                }
-                (o, _) => return Err(InvalidParam::new("reduction.law", o, "none or sticking").into()),
-            },
+            Some(r) => Box::new(LawReduction::new(&r.law, r.lambda)?),
         };
         let mut declared = vec![];
         for p in &self.parameter {
