@@ -440,3 +440,17 @@ fn binary_runs_shards_and_merges() {
     assert_eq!(String::from_utf8_lossy(&o.stderr).lines().count(), 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_drawn_value_out_of_range_is_an_input_error() {
+    let dir = tmp("drawn");
+    let text = format!(
+        "{IMPACT}\n[[parameter]]\nname = \"surface_energy\"\ndist = \"normal\"\nmean = 0.1\nsd = 0.2\n\
+         [design]\nkind = \"mc\"\nsamples = 50\n"
+    );
+    let e = run(&dir, &text, None).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    let msg = e.to_string();
+    assert!(msg.contains("drew a value the scene refuses: invalid surface_energy = -") && !msg.contains('\n'), "{msg}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

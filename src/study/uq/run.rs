@@ -117,8 +117,12 @@ impl Plan {
             q.set(n, *v)?;
         }
         self.reduction.apply(&mut q)?;
+        // A drawn value outside a parameter's range is an input problem: the distribution allows it.
         let out = self.scene.run(&q, p.seed).map_err(|e| match e {
-            Error::Param(ip) => Error::Simulation(format!("sample {} replica {}: {ip}", p.sample, p.replica)),
+            Error::Param(ip) => Error::Input(format!(
+                "sample {} replica {} drew a value the scene refuses: {ip} (bound the distribution: lognormal, uniform or truncated_normal)",
+                p.sample, p.replica
+            )),
             o => o,
         })?;
         if out.len() != self.scene.observable_names().len() {

@@ -107,8 +107,9 @@ pub struct Appender {
 }
 
 impl Appender {
-    /// Open `path` for appending: create it with `preamble` (comment lines) and `header`
-    /// if it has no complete line, else cut off an incomplete last line.
+    /// Open `path` for appending, holding an exclusive lock on it (a second writer is an
+    /// input error): create it with `preamble` (comment lines) and `header` if it has no
+    /// complete line, else cut off an incomplete last line.
     pub fn open(path: &Path, preamble: &str, header: &str) -> Result<Self> {
         let ctx = |e| Error::io(format!("cannot open {}", path.display()), e);
         let bytes = match std::fs::read(path) {
@@ -118,6 +119,16 @@ impl Appender {
         };
         let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let mut file = std::fs::OpenOptions::new().create(true).append(true).open(path).map_err(ctx)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(Error::Input(format!(
+                    "{}: in use by another jkrdem run (one writer per store; shards write their own)",
+                    path.display()
+                )))
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(ctx(e)),
+        }
         if end < bytes.len() {
             file.set_len(end as u64).map_err(ctx)?;
         }
@@ -172,6 +183,7 @@ mod tests {
         drop(f);
         assert_eq!(read(&p, &h, 1, 1).unwrap(), vec![row(0), row(1)]);
         let a = Appender::open(&p, "# c\n", &h).unwrap();
+        assert!(Appender::open(&p, "# c\n", &h).unwrap_err().to_string().contains("in use by another jkrdem run"));
         a.append(&row(2)).unwrap();
         assert_eq!(read(&p, &h, 1, 1).unwrap(), vec![row(0), row(1), row(2)]);
         assert!(read(&p, "key,sample,replica,seed,b,f", 1, 1).is_err());
