@@ -51,8 +51,8 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
 /// Sensitivity of one observable: Sobol' indices per factor (sobol design) or Spearman
 /// rank correlations of each sampled parameter with the replica-mean observable.
 pub enum Sensitivity {
-    /// `(factor, indices)`.
-    Sobol(Vec<(String, SobolIndex)>),
+    /// `(factor, indices)`, and the point estimates' convergence `(n, [(S_i, ST_i)])`.
+    Sobol(Vec<(String, SobolIndex)>, Vec<(usize, Vec<(f64, f64)>)>),
     /// `(parameter, rank correlation)`.
     RankCorrelation(Vec<(String, f64)>),
 }
@@ -62,7 +62,8 @@ pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
     if let Some((fa, fb, fab)) = plan.saltelli_outputs(rows, o) {
         let seed = super::key::derive(plan.design.seed, &[0xb007, o as u64]);
         let idx = sobol_indices(&fa, &fb, &fab, plan.report.bootstrap, seed);
-        return Sensitivity::Sobol(plan.dist.factor_names().into_iter().zip(idx).collect());
+        let conv = super::sobol::convergence(&fa, &fb, &fab);
+        return Sensitivity::Sobol(plan.dist.factor_names().into_iter().zip(idx).collect(), conv);
     }
     let r = plan.replicas;
     let n = rows.len() / r;
@@ -90,9 +91,18 @@ pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
         let st = observable_stats(&groups, &plan.report.quantiles, plan.report.bootstrap, seed);
         let mut v = serde_json::to_value(&st).unwrap_or(Value::Null);
         v["sensitivity"] = match sensitivity(plan, rows, o) {
-            Sensitivity::Sobol(s) => {
-                json!({"method": "sobol (Saltelli 2010 first order, Jansen 1999 total, percentile bootstrap 95% CI)",
-                "indices": s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>()})
+            Sensitivity::Sobol(s, conv) => {
+                let indices: serde_json::Map<_, _> =
+                    s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect();
+                let convergence: Vec<Value> = conv
+                    .iter()
+                    .map(|(n, e)| {
+                        json!({"n": n, "first": e.iter().map(|x| x.0).collect::<Vec<_>>(),
+                               "total": e.iter().map(|x| x.1).collect::<Vec<_>>()})
+                    })
+                    .collect();
+                json!({"method": "sobol (Saltelli 2010 first order, centred; Jansen 1999 total; percentile bootstrap 95% CI)",
+                       "factors": plan.dist.factor_names(), "indices": indices, "convergence": convergence})
             }
             Sensitivity::RankCorrelation(r) => {
                 json!({"method": "spearman rank correlation with the replica-mean observable",
@@ -202,7 +212,7 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
     };
     files.push(out.write("convergence.svg", chart.to_svg(Some(prov))?.as_bytes())?);
     let (title, xlab, mut bars) = match sensitivity(plan, rows, p) {
-        Sensitivity::Sobol(s) => (
+        Sensitivity::Sobol(s, _) => (
             format!("Sobol' indices of {}: (first order: dark, total: light; line: 95% CI of total)", names[p]),
             "index",
             s.into_iter().map(|(n, i)| (n, i.first, i.total, i.total_ci95)).collect::<Vec<_>>(),

@@ -76,6 +76,24 @@ pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize,
         .collect()
 }
 
+/// Point estimates `(n, [(S_i, ST_i)])` from the first `n` rows, `n = 16, 32, 64, ...`
+/// and all rows: the convergence of the indices with sample count.
+pub fn convergence(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> Vec<(usize, Vec<(f64, f64)>)> {
+    let mut ns = vec![];
+    let mut n = 16;
+    while n < fa.len() {
+        ns.push(n);
+        n *= 2;
+    }
+    ns.push(fa.len());
+    ns.into_iter()
+        .map(|n| {
+            let rows: Vec<usize> = (0..n).collect();
+            (n, estimate(fa, fb, fab, &rows))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
