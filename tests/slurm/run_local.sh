@@ -33,8 +33,16 @@ for ((i = 0; i < 1500; i++)); do
 done
 ((i < 1500)) || { scancel "$array" "$merge" || true; log "timeout"; exit 1; }
 log "jobs finished after $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
-scontrol -o show job "$array" | grep -o 'ArrayTaskId=[^ ]* JobState=[^ ]*' | sort || true
-scontrol -o show job "$merge" | grep -o 'JobState=[^ ]* .*ExitCode=[^ ]*' | grep -o 'JobState=[^ ]*\|ExitCode=[^ ]*' || true
+states() { # one line per job (array task): id, state, exit code
+    scontrol -o show job "$1" | awk '{ t = s = e = "?"
+        for (i = 1; i <= NF; i++) {
+            if ($i ~ /^(JobId|ArrayTaskId)=/) t = $i; else if ($i ~ /^JobState=/) s = $i; else if ($i ~ /^ExitCode=/) e = $i
+        }
+        print t, s, e }' | sort
+}
+st=$(states "$array"; states "$merge")
+echo "$st"
+[[ $(grep -c 'JobState=COMPLETED ExitCode=0:0' <<<"$st") == $((N + 1)) ]] || { log "FAILED: not every job completed"; exit 1; }
 cat "$WD"/slurm-*-merge.out
 
 "$JKRDEM" run "$WD/study.toml" --output "$WD/single" --quiet
