@@ -98,9 +98,9 @@ impl ImpactObservable {
     }
 }
 
-/// Impacts of one particle on its partner. Parameters: `surface_energy` [J/m^2],
-/// `damping` (alpha), `youngs` [Pa], `poisson`, `radius` [m], `density` [kg/m^3], and
-/// for an elastic wall `wall_youngs` [Pa].
+/// Impacts of one particle on its partner. Parameters (SI units): `surface_energy`
+/// (J/m^2), `damping` (alpha), `youngs` (Pa), `poisson`, `radius` (m), `density`
+/// (kg/m^3), and for an elastic wall `wall_youngs` (Pa).
 #[derive(Debug, Clone)]
 pub struct ImpactScene {
     /// Base particle.
