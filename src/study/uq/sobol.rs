@@ -120,6 +120,14 @@ mod tests {
             })
             .collect();
         let s = sobol_indices(&fa, &fb, &fab, 300, 1);
+        // Centred estimators: a constant offset (a large mean) changes nothing.
+        let shift = |v: &[f64]| v.iter().map(|x| x + 1e4).collect::<Vec<f64>>();
+        let fab_s: Vec<Vec<f64>> = fab.iter().map(|v| shift(v)).collect();
+        let t = sobol_indices(&shift(&fa), &shift(&fb), &fab_s, 300, 1);
+        for (a, b) in s.iter().zip(&t) {
+            assert!((a.first - b.first).abs() < 1e-6 && (a.total - b.total).abs() < 1e-6, "{a:?} vs {b:?}");
+            assert!((a.first_ci95[1] - b.first_ci95[1]).abs() < 1e-6);
+        }
         // Plain Monte Carlo: the error is within about 4 standard errors, i.e. two
         // widths of the 95% interval (which spans about 4 standard errors).
         for (k, want) in [0.2, 0.8].iter().enumerate() {
