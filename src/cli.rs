@@ -32,13 +32,13 @@ pub enum BreakArg {
 /// The physical parameters of an impact, as flags (SI units).
 #[derive(Debug, Clone, Args)]
 pub struct ImpactArgs {
-    /// Particle radius [m].
+    /// Particle radius \[m\].
     #[arg(long, allow_hyphen_values = true)]
     pub radius: f64,
     /// Particle density [kg/m^3].
     #[arg(long, allow_hyphen_values = true)]
     pub density: f64,
-    /// Particle Young's modulus [Pa].
+    /// Particle Young's modulus \[Pa\].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: f64,
     /// Particle Poisson ratio [-], in (-1, 0.5).
@@ -50,7 +50,7 @@ pub struct ImpactArgs {
     /// Normal damping (`--damping` or `--restitution`).
     #[command(flatten)]
     pub damping: DampingArgs,
-    /// Wall Young's modulus [Pa] (elastic wall).
+    /// Wall Young's modulus \[Pa\] (elastic wall).
     #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
     pub wall_youngs: Option<f64>,
     /// Wall Poisson ratio [-] (elastic wall).
@@ -156,19 +156,19 @@ pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
 /// modulus the user chooses for the DEM set.
 #[derive(Debug, Clone, Args)]
 pub struct KnownArgs {
-    /// Particle radius [m].
+    /// Particle radius \[m\].
     #[arg(long, allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// Particle density [kg/m^3].
     #[arg(long, allow_hyphen_values = true)]
     pub density: Option<f64>,
-    /// The Young's modulus chosen for the DEM set [Pa].
+    /// The Young's modulus chosen for the DEM set \[Pa\].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: Option<f64>,
     /// Particle Poisson ratio [-].
     #[arg(long, allow_hyphen_values = true)]
     pub poisson: Option<f64>,
-    /// Wall Young's modulus [Pa] (elastic wall).
+    /// Wall Young's modulus \[Pa\] (elastic wall).
     #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
     pub wall_youngs: Option<f64>,
     /// Wall Poisson ratio [-] (elastic wall).

@@ -8,11 +8,11 @@ use serde::{Deserialize, Serialize};
 /// A plain value: construct once per pair type, evaluate per contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NormalLaw {
-    /// Pull-off force `F_C = 3 pi gamma R` [N].
+    /// Pull-off force `F_C = 3 pi gamma R` \[N\].
     pub pull_off_force: f64,
-    /// Zero-load contact radius `a0` [m].
+    /// Zero-load contact radius `a0` \[m\].
     pub a0: f64,
-    /// Overlap scale `a0^2 / R` [m].
+    /// Overlap scale `a0^2 / R` \[m\].
     pub overlap_scale: f64,
     /// `alpha sqrt(m* (4/3) E a0)` [kg/s]: `eta_N = this * ah^(1/2)`.
     pub eta_scale: f64,
@@ -27,9 +27,9 @@ pub struct NormalLaw {
 pub struct NormalContact {
     /// Normalised contact radius `ah = a / a0` [-].
     pub ah: f64,
-    /// Contact radius `a` [m].
+    /// Contact radius `a` \[m\].
     pub a: f64,
-    /// Elastic normal force `F_ne`, repulsive positive [N].
+    /// Elastic normal force `F_ne`, repulsive positive \[N\].
     pub force: f64,
     /// Damping coefficient `eta_N` [kg/s]; the damping force is `-eta_N v_n`.
     pub eta: f64,
@@ -58,19 +58,19 @@ impl NormalLaw {
         }
     }
 
-    /// Overlap [m] at which an existing contact is lost (negative): `-delta_C` for
+    /// Overlap \[m\] at which an existing contact is lost (negative): `-delta_C` for
     /// `marshall`, the overlap of the force minimum for `lammps`.
     pub fn break_overlap(&self) -> f64 {
         self.rule.scaled_break_overlap() * self.overlap_scale
     }
 
-    /// Whether a new contact forms at overlap `delta` [m]: on approach at `delta >= 0`.
+    /// Whether a new contact forms at overlap `delta` \[m\]: on approach at `delta >= 0`.
     #[inline]
     pub fn forms(&self, delta: f64) -> bool {
         delta >= 0.0
     }
 
-    /// The attached contact at overlap `delta` [m], or `None` where it is lost
+    /// The attached contact at overlap `delta` \[m\], or `None` where it is lost
     /// (`delta` below [`NormalLaw::break_overlap`]).
     #[inline]
     pub fn attached(&self, delta: f64) -> Option<NormalContact> {

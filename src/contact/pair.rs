@@ -8,11 +8,11 @@ use std::f64::consts::PI;
 /// A spherical particle's material and size (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Particle {
-    /// Radius `r` [m].
+    /// Radius `r` \[m\].
     pub radius: f64,
     /// Density `rho` [kg/m^3].
     pub density: f64,
-    /// Young's modulus `E` [Pa].
+    /// Young's modulus `E` \[Pa\].
     pub youngs: f64,
     /// Poisson ratio `s` [-], in (-1, 0.5).
     pub poisson: f64,
@@ -35,12 +35,12 @@ impl Particle {
         })
     }
 
-    /// Mass `m = rho 4/3 pi r^3` [kg].
+    /// Mass `m = rho 4/3 pi r^3` \[kg\].
     pub fn mass(&self) -> f64 {
         self.density * 4.0 / 3.0 * PI * self.radius.powi(3)
     }
 
-    /// Shear modulus `G = E / (2 (1 + s))` [Pa].
+    /// Shear modulus `G = E / (2 (1 + s))` \[Pa\].
     pub fn shear(&self) -> f64 {
         self.youngs / (2.0 * (1.0 + self.poisson))
     }
@@ -54,7 +54,7 @@ pub enum Partner {
     RigidWall,
     /// A flat elastic wall of infinite mass.
     Wall {
-        /// Young's modulus of the wall [Pa].
+        /// Young's modulus of the wall \[Pa\].
         youngs: f64,
         /// Poisson ratio of the wall [-].
         poisson: f64,
@@ -76,13 +76,13 @@ impl Partner {
 /// Effective quantities of a contact pair, model.md §1 (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pair {
-    /// Effective radius `R = (1/r_i + 1/r_j)^-1` [m] (wall: `r_i`).
+    /// Effective radius `R = (1/r_i + 1/r_j)^-1` \[m\] (wall: `r_i`).
     pub radius: f64,
-    /// Effective mass `m* = (1/m_i + 1/m_j)^-1` [kg] (wall: `m_i`).
+    /// Effective mass `m* = (1/m_i + 1/m_j)^-1` \[kg\] (wall: `m_i`).
     pub mass: f64,
-    /// Effective modulus `1/E = (1-s_i^2)/E_i + (1-s_j^2)/E_j` [Pa].
+    /// Effective modulus `1/E = (1-s_i^2)/E_i + (1-s_j^2)/E_j` \[Pa\].
     pub youngs: f64,
-    /// Effective shear modulus `1/G = (2-s_i)/G_i + (2-s_j)/G_j` [Pa].
+    /// Effective shear modulus `1/G = (2-s_i)/G_i + (2-s_j)/G_j` \[Pa\].
     pub shear: f64,
     /// Surface energy `gamma` of the pair [J/m^2] (work of adhesion `2 gamma`).
     pub surface_energy: f64,
@@ -130,17 +130,17 @@ impl Pair {
         })
     }
 
-    /// Pull-off force `F_C = 3 pi gamma R` [N].
+    /// Pull-off force `F_C = 3 pi gamma R` \[N\].
     pub fn pull_off_force(&self) -> f64 {
         3.0 * PI * self.surface_energy * self.radius
     }
 
-    /// Zero-load contact radius `a0 = (9 pi gamma R^2 / E)^(1/3)` [m].
+    /// Zero-load contact radius `a0 = (9 pi gamma R^2 / E)^(1/3)` \[m\].
     pub fn a0(&self) -> f64 {
         (9.0 * PI * self.surface_energy * self.radius * self.radius / self.youngs).cbrt()
     }
 
-    /// Critical overlap `delta_C = a0^2 / (2 6^(1/3) R)` [m].
+    /// Critical overlap `delta_C = a0^2 / (2 6^(1/3) R)` \[m\].
     pub fn critical_overlap(&self) -> f64 {
         let a0 = self.a0();
         a0 * a0 / (2.0 * 6f64.cbrt() * self.radius)

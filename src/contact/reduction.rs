@@ -64,15 +64,15 @@ impl ReductionLaw {
 /// The parameters a reduction acts on (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MaterialSet {
-    /// Particle Young's modulus [Pa].
+    /// Particle Young's modulus \[Pa\].
     pub youngs: f64,
-    /// Wall Young's modulus [Pa], if there is an elastic wall (reduced with the particle's).
+    /// Wall Young's modulus \[Pa\], if there is an elastic wall (reduced with the particle's).
     pub wall_youngs: Option<f64>,
     /// Surface energy [J/m^2].
     pub surface_energy: f64,
     /// Sliding friction coefficient `mu` [-].
     pub friction: f64,
-    /// Critical rolling angle `theta_crit` [rad] (critical rolling displacement / R).
+    /// Critical rolling angle `theta_crit` \[rad\] (critical rolling displacement / R).
     pub rolling_angle: f64,
 }
 

@@ -268,9 +268,9 @@ pub struct ImpactModel {
     pub rule: BreakRule,
     /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` [m/s].
     pub velocity_scale: f64,
-    /// Time scale `a0^2 / (R V)` [s].
+    /// Time scale `a0^2 / (R V)` \[s\].
     pub time_scale: f64,
-    /// Overlap scale `a0^2 / R` [m].
+    /// Overlap scale `a0^2 / R` \[m\].
     pub overlap_scale: f64,
 }
 
@@ -286,9 +286,9 @@ pub struct Impact {
     pub e: f64,
     /// Whether the particle stays attached.
     pub stuck: bool,
-    /// Largest overlap [m].
+    /// Largest overlap \[m\].
     pub max_overlap: f64,
-    /// Time from first touch to separation, or to the proof of sticking [s].
+    /// Time from first touch to separation, or to the proof of sticking \[s\].
     pub contact_time: f64,
     /// Integration steps.
     pub steps: u64,

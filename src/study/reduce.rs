@@ -64,7 +64,7 @@ pub struct ReduceSpec {
     pub overlap_limit: Option<f64>,
     /// Real sliding friction coefficient, recorded and reduced (default 0.3).
     pub friction: Option<f64>,
-    /// Real critical rolling angle [rad], recorded and reduced (default 0.01).
+    /// Real critical rolling angle \[rad\], recorded and reduced (default 0.01).
     pub rolling_angle: Option<f64>,
 }
 
@@ -110,7 +110,7 @@ pub struct ReduceRow {
     pub max_relative_overlap: f64,
     /// Sticking velocity [m/s].
     pub sticking_velocity: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub wall_time_s: f64,
     /// Integration steps of the run (the impact engine works in scaled units, so this
     /// does not change with lambda).

@@ -10,11 +10,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticleSpec {
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
     /// Density [kg/m^3].
     pub density: f64,
-    /// Young's modulus [Pa].
+    /// Young's modulus \[Pa\].
     pub youngs: f64,
     /// Poisson ratio [-], in (-1, 0.5).
     pub poisson: f64,
@@ -33,7 +33,7 @@ impl ParticleSpec {
 pub struct PartnerSpec {
     /// `rigid_wall`, `wall` (needs `youngs`, `poisson`) or `particle` (an identical particle, head-on).
     pub kind: PartnerKind,
-    /// Wall Young's modulus [Pa] (kind `wall`).
+    /// Wall Young's modulus \[Pa\] (kind `wall`).
     pub youngs: Option<f64>,
     /// Wall Poisson ratio [-] (kind `wall`).
     pub poisson: Option<f64>,

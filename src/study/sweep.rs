@@ -62,11 +62,11 @@ pub struct SweepSpec {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridSpec {
-    /// Particle radii [m].
+    /// Particle radii \[m\].
     pub radius: Option<Vec<f64>>,
     /// Densities [kg/m^3].
     pub density: Option<Vec<f64>>,
-    /// Particle Young's moduli [Pa].
+    /// Particle Young's moduli \[Pa\].
     pub youngs: Option<Vec<f64>>,
     /// Particle Poisson ratios [-].
     pub poisson: Option<Vec<f64>>,
