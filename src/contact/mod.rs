@@ -2,11 +2,17 @@
 //! (and, for the packing engine, the tangential, twisting and rolling resistances).
 
 pub mod damping;
+pub mod full;
+pub mod history;
 pub mod jkr;
 pub mod normal;
 pub mod pair;
+pub mod resistance;
 
 pub use damping::Damping;
 pub use jkr::BreakRule;
 pub use normal::{NormalContact, NormalLaw};
+pub use full::{ContactLaw, ContactLoad, Kinematics};
+pub use history::ContactHistory;
 pub use pair::{Pair, Particle, Partner};
+pub use resistance::Resistance;

@@ -1,0 +1,220 @@
+//! The full contact of the packing engine: JKR normal force (seed Eq. 1a) with
+//! sliding, twisting and rolling spring-dashpot-sliders (seed Eqs. 1b-1d, limits
+//! 3a-3c; model.md §3). Conventions are stated in docs/contact.md.
+
+use super::history::{to_tangent_plane, ContactHistory};
+use super::jkr::BreakRule;
+use super::normal::NormalLaw;
+use super::pair::Pair;
+use super::resistance::Resistance;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Everything needed to evaluate one contact of a pair type: a plain value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLaw {
+    /// Normal JKR law (force, hysteresis, damping).
+    pub normal: NormalLaw,
+    /// Effective radius `R` [m].
+    pub radius: f64,
+    /// Effective mass `m*` [kg].
+    pub mass: f64,
+    /// Effective moment of inertia `I* = (1/I_i + 1/I_j)^-1` [kg m^2] (wall: `I_i`).
+    pub inertia: f64,
+    /// Effective shear modulus `G` [Pa].
+    pub shear: f64,
+    /// Damping coefficient `alpha_t` [-] of the tangential, twisting and rolling dashpots.
+    pub alpha_t: f64,
+    /// Friction coefficient `mu` [-].
+    pub mu: f64,
+    /// Critical rolling angle `theta_crit` [rad].
+    pub theta_crit: f64,
+    /// Pull-off force used in the sliding and rolling limits [N].
+    pub limit_force: f64,
+}
+
+impl ContactLaw {
+    /// The law of `pair` (with moment of inertia `inertia` [kg m^2] as above), normal
+    /// damping `alpha`, break rule `rule` and resistances `res`.
+    pub fn new(pair: &Pair, inertia: f64, alpha: f64, rule: BreakRule, res: &Resistance) -> Self {
+        let normal = NormalLaw::new(pair, alpha, rule);
+        Self {
+            normal,
+            radius: pair.radius,
+            mass: pair.mass,
+            inertia,
+            shear: pair.shear,
+            alpha_t: res.damping.unwrap_or(alpha),
+            mu: res.mu,
+            theta_crit: res.theta_crit,
+            limit_force: res.limit_pull_off_force.unwrap_or(normal.pull_off_force),
+        }
+    }
+
+    /// Tangential stiffness `k_T = 8 G a` [N/m] (seed Eq. 1b).
+    #[inline]
+    pub fn tangential_stiffness(&self, a: f64) -> f64 {
+        8.0 * self.shear * a
+    }
+
+    /// Sliding limit `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|` [N] (seed Eq. 3a),
+    /// `F_L` = [`ContactLaw::limit_force`].
+    #[inline]
+    pub fn sliding_limit(&self, ah: f64) -> f64 {
+        let s = ah * ah.sqrt();
+        self.mu * self.limit_force * (4.0 * (s * s - s) + 2.0).abs()
+    }
+
+    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` [N m] (seed Eq. 3b).
+    #[inline]
+    pub fn twisting_limit(&self, ah: f64) -> f64 {
+        3.0 * PI * ah * self.normal.a0 * self.sliding_limit(ah) / 16.0
+    }
+
+    /// Rolling stiffness `k_R = 4 F_C ah^(3/2)` [N] acting on the rolling displacement
+    /// (seed Eq. 1d).
+    #[inline]
+    pub fn rolling_stiffness(&self, ah: f64) -> f64 {
+        4.0 * self.normal.pull_off_force * ah * ah.sqrt()
+    }
+
+    /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` [N m] (seed Eq. 3c).
+    #[inline]
+    pub fn rolling_limit(&self, ah: f64) -> f64 {
+        4.0 * self.limit_force * ah * ah.sqrt() * self.theta_crit * self.radius
+    }
+}
+
+/// Relative kinematics of a contact, particle `i` against `j` (or a wall).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kinematics {
+    /// Unit normal from the centre of `i` towards `j` (wall: towards the wall).
+    pub n: Vector3<f64>,
+    /// Overlap `delta` [m] (negative in a neck).
+    pub delta: f64,
+    /// Relative translational velocity `v_i - v_j` [m/s].
+    pub dv: Vector3<f64>,
+    /// Angular velocity of `i` [rad/s].
+    pub w_i: Vector3<f64>,
+    /// Angular velocity of `j` [rad/s] (wall: zero).
+    pub w_j: Vector3<f64>,
+    /// Lever arm of `i`, centre to contact plane [m]: `r_i - delta/2` (wall: `r_i - delta`).
+    pub lever_i: f64,
+    /// Lever arm of `j` [m]: `r_j - delta/2` (wall: 0).
+    pub lever_j: f64,
+}
+
+/// Loads of one contact: on `i`; `j` gets `-force` and `torque_j`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactLoad {
+    /// Force on `i` [N].
+    pub force: Vector3<f64>,
+    /// Torque on `i` [N m].
+    pub torque_i: Vector3<f64>,
+    /// Torque on `j` [N m].
+    pub torque_j: Vector3<f64>,
+    /// Normal force on `i` along `-n`, repulsive positive (elastic + damping) [N].
+    pub normal_force: f64,
+    /// Normalised contact radius `ah` [-].
+    pub ah: f64,
+    /// Whether the sliding spring is at its limit this step.
+    pub sliding: bool,
+    /// Whether the twisting spring is at its limit this step.
+    pub twisting: bool,
+    /// Whether the rolling spring is at its limit this step.
+    pub rolling: bool,
+}
+
+/// Advance the springs of an existing contact by `dt` [s] and return its loads, or
+/// `None` where the contact breaks (overlap below the break overlap).
+///
+/// Per spring (model.md §3; docs/contact.md): rotate the stored spring into the
+/// current tangent plane (project and rescale), add `velocity * dt`, form the trial
+/// load `-(k s + eta v)`; above the limit the load is the limit in the trial
+/// direction and the spring is reset to the critical stretch `limit / k`.
+/// - sliding (Eq. 1b): `v_t` = tangential part of `v_i - v_j + (l_i w_i + l_j w_j) x n`,
+///   `k_T = 8 G a`, `eta_T = alpha_t sqrt(m* k_T)`; force on `i` at its contact point.
+/// - twisting (Eq. 1c): `Omega = (w_i - w_j) . n`, stiffness `k_T a^2/2`, damping
+///   `eta_T a^2/2`; torque on `i` `M n`, on `j` `-M n`.
+/// - rolling (Eq. 1d): `v_L = -R (w_i - w_j) x n` (Kuhn & Bagi; Marshall 2009),
+///   `k_R = 4 F_C ah^(3/2)`, `eta_R = alpha_t sqrt(I* k_R / R)`; the rolling
+///   resistance `F_R = k_R zeta + eta_R v_L` gives the couple `n x F_R` on `i` and its
+///   opposite on `j`, `|M_R| = |F_R|`.
+#[inline]
+pub fn evaluate(
+    law: &ContactLaw,
+    hist: &mut ContactHistory,
+    k: &Kinematics,
+    dt: f64,
+) -> Option<ContactLoad> {
+    let nc = law.normal.attached(k.delta)?;
+    let n = k.n;
+    let ah = nc.ah;
+    let a = nc.a;
+    // Relative velocity of the contact points, i against j.
+    let vc = k.dv + (k.w_i * k.lever_i + k.w_j * k.lever_j).cross(&n);
+    let vn = vc.dot(&n);
+    let vt = vc - n * vn;
+    let fn_total = nc.force + nc.eta * vn;
+    let mut load = ContactLoad {
+        force: -n * fn_total,
+        normal_force: fn_total,
+        ah,
+        ..ContactLoad::default()
+    };
+    // Sliding.
+    let kt = law.tangential_stiffness(a);
+    let eta_t = law.alpha_t * (law.mass * kt).sqrt();
+    let fs_crit = law.sliding_limit(ah);
+    let mut s = to_tangent_plane(hist.slide, &n) + vt * dt;
+    let mut ft = -(s * kt + vt * eta_t);
+    let ft_len = ft.norm();
+    if ft_len > fs_crit {
+        ft *= fs_crit / ft_len;
+        s = -ft / kt;
+        load.sliding = true;
+    }
+    hist.slide = s;
+    load.force += ft;
+    let ti = (n * k.lever_i).cross(&ft);
+    let tj = (n * k.lever_j).cross(&ft);
+    // Twisting.
+    let omega_t = (k.w_i - k.w_j).dot(&n);
+    let ktw = 0.5 * kt * a * a;
+    let etw = 0.5 * eta_t * a * a;
+    let mt_crit = law.twisting_limit(ah);
+    let mut phi = hist.twist + omega_t * dt;
+    let mut mt = -(ktw * phi + etw * omega_t);
+    if mt.abs() > mt_crit {
+        mt = mt_crit.copysign(mt);
+        phi = -mt / ktw;
+        load.twisting = true;
+    }
+    hist.twist = phi;
+    // Rolling.
+    let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
+    let kr = law.rolling_stiffness(ah);
+    let eta_r = law.alpha_t * (law.inertia * kr / law.radius).sqrt();
+    let mr_crit = law.rolling_limit(ah);
+    let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
+    let mut fr = z * kr + vl * eta_r;
+    let fr_len = fr.norm();
+    if fr_len > mr_crit {
+        fr *= mr_crit / fr_len;
+        z = fr / kr;
+        load.rolling = true;
+    }
+    hist.roll = z;
+    let mr = n.cross(&fr);
+    load.torque_i = ti + n * mt + mr;
+    load.torque_j = tj - n * mt - mr;
+    Some(load)
+}
+
+/// Elastic energy stored in the normal spring of an attached contact [J]: the work
+/// from snap-in (`delta = 0`), `F_C (a0^2/R) u(x)` (see [`super::jkr::scaled_energy`]).
+pub fn normal_energy(law: &ContactLaw, delta: f64) -> Option<f64> {
+    let x = super::jkr::branch_x(delta / law.normal.overlap_scale)?;
+    Some(law.normal.pull_off_force * law.normal.overlap_scale * super::jkr::scaled_energy(x))
+}

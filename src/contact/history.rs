@@ -1,0 +1,40 @@
+//! Per-contact history of the tangential springs (model.md §3).
+
+use nalgebra::Vector3;
+
+/// The stretched springs of one contact: created zero when the contact forms, kept
+/// while it exists (also at negative overlap) and dropped when it breaks.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactHistory {
+    /// Sliding displacement `xi` [m]: integral of the tangential relative velocity,
+    /// in the tangent plane.
+    pub slide: Vector3<f64>,
+    /// Twisting angle `phi` [rad]: integral of `(omega_i - omega_j) . n`.
+    pub twist: f64,
+    /// Rolling displacement `zeta` [m]: integral of the rolling velocity, in the
+    /// tangent plane.
+    pub roll: Vector3<f64>,
+}
+
+/// Project `s` onto the plane normal to the unit vector `n` and rescale it to its
+/// former length (model.md §3: springs stay in the tangent plane as `n` turns).
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use jkrdem::contact::history::to_tangent_plane;
+/// let s = to_tangent_plane(Vector3::new(1.0, 0.0, 1.0), &Vector3::z());
+/// assert!((s - Vector3::new(2f64.sqrt(), 0.0, 0.0)).norm() < 1e-15);
+/// ```
+#[inline]
+pub fn to_tangent_plane(s: Vector3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
+    let len2 = s.norm_squared();
+    if len2 == 0.0 {
+        return s;
+    }
+    let p = s - n * s.dot(n);
+    let p2 = p.norm_squared();
+    if p2 <= 1e-300 {
+        return Vector3::zeros();
+    }
+    p * (len2 / p2).sqrt()
+}

@@ -1,0 +1,86 @@
+//! Parameters of the sliding, twisting and rolling resistances (model.md §3, seed
+//! Eqs. 1b-1d, 3a-3c), separate from the geometry so that a stiffness-reduction
+//! law can override the limits.
+
+use crate::error::{check, InvalidParam};
+use serde::{Deserialize, Serialize};
+
+/// Friction and rolling parameters of a contact.
+///
+/// Limits (seed Eqs. 3a-3c, with `F_L` the *limit* pull-off force, by default the
+/// pair's own `F_C`):
+/// - sliding `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|`
+/// - twisting `M_T,crit = 3 pi a F_S,crit / 16`
+/// - rolling `M_R,crit = 4 F_L ah^(3/2) theta_crit R`
+///
+/// The "fast" law of model.md §5 evaluates the sliding and rolling limits with the
+/// unreduced pull-off force: set [`Resistance::limit_pull_off_force`] to it (or
+/// scale `mu` and `theta_crit` by `lambda^(-2/5)`, which is equivalent).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resistance {
+    /// Sliding friction coefficient `mu` [-], >= 0. Default 0.3 (Marshall 2009).
+    #[serde(default = "default_mu")]
+    pub mu: f64,
+    /// Critical rolling angle `theta_crit` [rad], >= 0. Default 0.01 (Marshall 2009).
+    #[serde(default = "default_theta")]
+    pub theta_crit: f64,
+    /// Pull-off force `F_L` [N] used in the sliding and rolling limits instead of the
+    /// pair's `F_C`; `None` (default) uses `F_C`. Stiffnesses always use the pair's `F_C`.
+    #[serde(default)]
+    pub limit_pull_off_force: Option<f64>,
+    /// Damping coefficient `alpha_t` [-] of the tangential, twisting and rolling
+    /// dashpots; `None` (default) uses the normal `alpha`. See docs/contact.md.
+    #[serde(default)]
+    pub damping: Option<f64>,
+}
+
+fn default_mu() -> f64 {
+    0.3
+}
+fn default_theta() -> f64 {
+    0.01
+}
+
+impl Default for Resistance {
+    fn default() -> Self {
+        Self {
+            mu: default_mu(),
+            theta_crit: default_theta(),
+            limit_pull_off_force: None,
+            damping: None,
+        }
+    }
+}
+
+impl Resistance {
+    /// No sliding, twisting or rolling resistance (`mu = theta_crit = 0`).
+    pub fn none() -> Self {
+        Self {
+            mu: 0.0,
+            theta_crit: 0.0,
+            limit_pull_off_force: None,
+            damping: None,
+        }
+    }
+
+    /// Check the fields (`mu`, `theta_crit`, `limit_pull_off_force`, `damping`).
+    ///
+    /// ```
+    /// use jkrdem::contact::Resistance;
+    /// assert!(Resistance::default().validate().is_ok());
+    /// let bad = Resistance { mu: -1.0, ..Resistance::default() };
+    /// assert_eq!(bad.validate().unwrap_err().field, "mu");
+    /// ```
+    pub fn validate(&self) -> Result<(), InvalidParam> {
+        check::non_negative("mu", self.mu)?;
+        check::non_negative("theta_crit", self.theta_crit)?;
+        if let Some(f) = self.limit_pull_off_force {
+            check::positive("limit_pull_off_force", f)?;
+        }
+        if let Some(a) = self.damping {
+            check::non_negative("damping", a)?;
+        }
+        Ok(())
+    }
+}
