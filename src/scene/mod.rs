@@ -1,3 +1,4 @@
 //! Scenes: what is simulated. A head-on impact is one-dimensional ([`impact`]).
 
 pub mod impact;
+pub mod packing;

@@ -1,0 +1,171 @@
+//! The deposition run: inject particles into the box at random lateral positions
+//! with downward velocity `U0`, integrate until all are in and the bed is at rest.
+//!
+//! Injection: one particle every `V_p / (phi_in L^2 U0)` seconds (`V_p` of the mean
+//! radius), its centre `insert_gap` diameters plus one radius above the highest
+//! particle that has touched the bed (or the wall), at a uniformly random `(x, y)`
+//! that keeps it clear of every particle by the contact range; if 100 tries fail
+//! the injection waits a tenth of a period. All injected particles move alike until
+//! they touch something, so the stream never collides with itself.
+//!
+//! Rest criterion: after the last injection, the kinetic energy per particle
+//! (translation and rotation) stays below `rest_energy * 0.5 m U0^2` for
+//! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
+//! `settled = false` instead.
+
+use super::engine::{Engine, EngineConfig};
+use super::spec::PackingSpec;
+use crate::error::Result;
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use std::f64::consts::PI;
+
+/// A finished deposition.
+pub struct Deposit {
+    /// The final state.
+    pub engine: Engine,
+    /// Whether the rest criterion was met (false: `max_time` reached).
+    pub settled: bool,
+    /// Wall-clock time of the integration [s].
+    pub wall_time: f64,
+    /// Sum over steps of the number of particles present.
+    pub particle_steps: u64,
+    /// Particles frozen at the end.
+    pub frozen: usize,
+    /// The normalised kinetic energy at the end.
+    pub kinetic_energy_ratio: f64,
+}
+
+/// The engine settings of a (validated) spec.
+pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
+    spec.validate()?;
+    let particle = spec.particle()?;
+    Ok(EngineConfig {
+        particle,
+        surface_energy: spec.contact.surface_energy,
+        wall: spec.wall_partner()?,
+        wall_surface_energy: spec.wall.surface_energy.unwrap_or(spec.contact.surface_energy),
+        alpha: spec.contact.damping.alpha()?,
+        rule: spec.contact.break_rule,
+        resistance: spec.contact.resistance,
+        width: spec.deposition.box_width * 2.0 * particle.radius,
+        dt: spec.time_step(),
+        gravity: spec.deposition.gravity,
+        skin: spec.run.skin * particle.radius,
+        max_overlap: spec.run.max_overlap,
+        range: spec.contact_range_bound(),
+    })
+}
+
+/// Run the deposition of `spec`; `progress` shows an indicatif bar on stderr.
+pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
+    let cfg = engine_config(spec)?;
+    let mut eng = Engine::new(cfg)?;
+    let d = &spec.deposition;
+    let r0 = cfg.particle.radius;
+    let u0 = d.velocity;
+    let tc = spec.collision_time();
+    let vp = 4.0 / 3.0 * PI * r0.powi(3);
+    let period = vp / (d.stream_fraction * cfg.width * cfg.width * u0);
+    let t_inject = period * d.count as f64;
+    let max_time = spec.run.max_time.unwrap_or(10.0 * t_inject + 2e5 * tc);
+    let rest_time = spec.run.rest_time * tc;
+    let e_ref = 0.5 * cfg.particle.mass() * u0 * u0;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(d.seed);
+    let spread = spec.particle.size_spread;
+    let bar = progress.then(|| {
+        let b = indicatif::ProgressBar::new(d.count as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:30} {pos}/{len} particles, {msg} [{elapsed_precise}, eta {eta}]",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let start = std::time::Instant::now();
+    let mut t_next = 0.0;
+    let mut rest_since: Option<f64> = None;
+    let mut particle_steps = 0u64;
+    let mut settled = false;
+    let mut ke_ratio = f64::INFINITY;
+    let mut z_top_touched: f64 = 0.0;
+    loop {
+        if eng.len() < d.count && eng.time >= t_next {
+            let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0)) } else { r0 };
+            let z = z_top_touched + r0 + (2.0 * d.insert_gap * r0) + r;
+            let mut placed = false;
+            for _ in 0..100 {
+                let p = Vector3::new(rng.random::<f64>() * cfg.width, rng.random::<f64>() * cfg.width, z);
+                let clear = (0..eng.len()).all(|j| {
+                    let c = r + eng.r[j] + cfg.range + cfg.skin;
+                    (eng.x[j].z - z).abs() >= c
+                        || super::cells::min_image(eng.x[j] - p, cfg.width).norm_squared() >= c * c
+                });
+                if clear {
+                    eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;
+                    placed = true;
+                    break;
+                }
+            }
+            t_next += if placed { period } else { 0.1 * period };
+            if let Some(b) = &bar {
+                b.set_position(eng.len() as u64);
+            }
+        }
+        eng.step()?;
+        particle_steps += eng.len() as u64;
+        if eng.steps % 20 == 0 {
+            for i in 0..eng.len() {
+                if eng.touched(i) {
+                    z_top_touched = z_top_touched.max(eng.x[i].z);
+                }
+            }
+            if let Some(depth) = spec.run.freeze_depth {
+                let zf = z_top_touched - depth * 2.0 * r0;
+                for i in 0..eng.len() {
+                    if !eng.is_frozen(i)
+                        && eng.touched(i)
+                        && eng.x[i].z < zf
+                        && eng.v[i].norm() < 1e-3 * u0
+                        && eng.w[i].norm() * eng.r[i] < 1e-3 * u0
+                    {
+                        eng.freeze(i);
+                    }
+                }
+            }
+            ke_ratio = eng.kinetic_energy() / (eng.len() as f64 * e_ref);
+            if eng.len() == d.count {
+                if ke_ratio < spec.run.rest_energy {
+                    let since = *rest_since.get_or_insert(eng.time);
+                    if eng.time - since >= rest_time {
+                        settled = true;
+                        break;
+                    }
+                } else {
+                    rest_since = None;
+                }
+            }
+            if let Some(b) = &bar {
+                if eng.steps % 2000 == 0 {
+                    b.set_message(format!("t = {:.3e} s, KE/KE0 = {:.2e}", eng.time, ke_ratio));
+                }
+            }
+        }
+        if eng.time >= max_time {
+            break;
+        }
+    }
+    if let Some(b) = &bar {
+        b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time));
+    }
+    let frozen = (0..eng.len()).filter(|&i| eng.is_frozen(i)).count();
+    Ok(Deposit {
+        engine: eng,
+        settled,
+        wall_time: start.elapsed().as_secs_f64(),
+        particle_steps,
+        frozen,
+        kinetic_energy_ratio: ke_ratio,
+    })
+}

@@ -1,0 +1,637 @@
+//! The particle engine of the deposition: spheres in a box periodic in x and y
+//! above a flat wall at `z = 0`, full JKR contacts ([`crate::contact::full`]),
+//! velocity-Verlet integration of translation and rotation, Verlet pair list from
+//! linked cells, rayon parallelism with a fixed accumulation order (the result does
+//! not depend on the number of threads).
+
+use super::cells::{min_image, pair_candidates};
+use crate::contact::full::{evaluate, normal_energy};
+use crate::contact::{
+    BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner,
+    Resistance,
+};
+use crate::error::{Error, Result};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Resolved engine settings (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineConfig {
+    /// Material of the particles (its radius is the reference radius `r`).
+    pub particle: Particle,
+    /// Particle-particle surface energy [J/m^2].
+    pub surface_energy: f64,
+    /// The bottom wall.
+    pub wall: Partner,
+    /// Particle-wall surface energy [J/m^2].
+    pub wall_surface_energy: f64,
+    /// Normal damping coefficient `alpha` [-].
+    pub alpha: f64,
+    /// Break rule.
+    pub rule: BreakRule,
+    /// Sliding, twisting, rolling resistances.
+    pub resistance: Resistance,
+    /// Box width in x and y [m].
+    pub width: f64,
+    /// Time step [s].
+    pub dt: f64,
+    /// Gravity [m/s^2] along -z.
+    pub gravity: f64,
+    /// Verlet skin [m].
+    pub skin: f64,
+    /// Largest allowed overlap / smaller radius [-].
+    pub max_overlap: f64,
+    /// Upper bound of the contact range `|delta_break|` [m].
+    pub range: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    i: u32,
+    j: u32,
+    law: ContactLaw,
+    hist: ContactHistory,
+    active: bool,
+    load: ContactLoad,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct WallSlot {
+    law: ContactLaw,
+    hist: ContactHistory,
+    active: bool,
+    load: ContactLoad,
+}
+
+/// Energy budget of the system [J].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energy {
+    /// Translational kinetic energy.
+    pub translational: f64,
+    /// Rotational kinetic energy.
+    pub rotational: f64,
+    /// Gravitational potential energy `m g z`.
+    pub gravity: f64,
+    /// Elastic energy of the normal JKR springs, from snap-in (see `normal_energy`).
+    pub normal_elastic: f64,
+}
+
+impl Energy {
+    /// The sum of all terms.
+    pub fn total(&self) -> f64 {
+        self.translational + self.rotational + self.gravity + self.normal_elastic
+    }
+}
+
+/// The particle system and its contacts.
+pub struct Engine {
+    cfg: EngineConfig,
+    /// Positions [m] (x, y wrapped into `[0, width)`).
+    pub x: Vec<Vector3<f64>>,
+    /// Velocities [m/s].
+    pub v: Vec<Vector3<f64>>,
+    /// Angular velocities [rad/s].
+    pub w: Vec<Vector3<f64>>,
+    /// Radii [m].
+    pub r: Vec<f64>,
+    mass: Vec<f64>,
+    inertia: Vec<f64>,
+    f: Vec<Vector3<f64>>,
+    t: Vec<Vector3<f64>>,
+    disp: Vec<Vector3<f64>>,
+    frozen: Vec<bool>,
+    touched: Vec<bool>,
+    slots: Vec<Slot>,
+    walls: Vec<WallSlot>,
+    adj_start: Vec<u32>,
+    adj: Vec<(u32, bool)>,
+    mono_pp: ContactLaw,
+    mono_pw: ContactLaw,
+    need_rebuild: bool,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Contacts broken so far (particle-particle and wall).
+    pub breaks: u64,
+    /// Pair-list rebuilds so far.
+    pub rebuilds: u64,
+}
+
+impl Engine {
+    /// An empty system.
+    pub fn new(cfg: EngineConfig) -> Result<Self> {
+        let r = cfg.particle.radius;
+        let mono_pp = Self::law_pp(&cfg, r, r)?;
+        let mono_pw = Self::law_pw(&cfg, r)?;
+        Ok(Self {
+            cfg,
+            x: Vec::new(),
+            v: Vec::new(),
+            w: Vec::new(),
+            r: Vec::new(),
+            mass: Vec::new(),
+            inertia: Vec::new(),
+            f: Vec::new(),
+            t: Vec::new(),
+            disp: Vec::new(),
+            frozen: Vec::new(),
+            touched: Vec::new(),
+            slots: Vec::new(),
+            walls: Vec::new(),
+            adj_start: vec![0],
+            adj: Vec::new(),
+            mono_pp,
+            mono_pw,
+            need_rebuild: true,
+            time: 0.0,
+            steps: 0,
+            breaks: 0,
+            rebuilds: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &EngineConfig {
+        &self.cfg
+    }
+
+    fn particle(cfg: &EngineConfig, r: f64) -> Particle {
+        Particle { radius: r, ..cfg.particle }
+    }
+
+    fn inertia_of(p: &Particle) -> f64 {
+        0.4 * p.mass() * p.radius * p.radius
+    }
+
+    fn law_pp(cfg: &EngineConfig, ri: f64, rj: f64) -> Result<ContactLaw> {
+        let (pi, pj) = (Self::particle(cfg, ri), Self::particle(cfg, rj));
+        let pair = Pair::particles(&pi, &pj, cfg.surface_energy)?;
+        let inertia = 1.0 / (1.0 / Self::inertia_of(&pi) + 1.0 / Self::inertia_of(&pj));
+        Ok(ContactLaw::new(&pair, inertia, cfg.alpha, cfg.rule, &cfg.resistance))
+    }
+
+    fn law_pw(cfg: &EngineConfig, ri: f64) -> Result<ContactLaw> {
+        let p = Self::particle(cfg, ri);
+        let pair = Pair::new(&p, &cfg.wall, cfg.wall_surface_energy)?;
+        Ok(ContactLaw::new(&pair, Self::inertia_of(&p), cfg.alpha, cfg.rule, &cfg.resistance))
+    }
+
+    /// The particle-particle law of radii `ri`, `rj` [m].
+    pub fn pair_law(&self, ri: f64, rj: f64) -> Result<ContactLaw> {
+        let r0 = self.cfg.particle.radius;
+        if ri == r0 && rj == r0 {
+            Ok(self.mono_pp)
+        } else {
+            Self::law_pp(&self.cfg, ri, rj)
+        }
+    }
+
+    /// The particle-wall law of radius `ri` [m].
+    pub fn wall_law(&self, ri: f64) -> Result<ContactLaw> {
+        if ri == self.cfg.particle.radius {
+            Ok(self.mono_pw)
+        } else {
+            Self::law_pw(&self.cfg, ri)
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Add a particle at `x` [m] with velocity `v` [m/s], radius `r` [m]; returns its index.
+    pub fn add(&mut self, x: Vector3<f64>, v: Vector3<f64>, r: f64) -> Result<usize> {
+        let p = Self::particle(&self.cfg, r);
+        let law = self.wall_law(r)?;
+        let mut x = x;
+        x.x = x.x.rem_euclid(self.cfg.width);
+        x.y = x.y.rem_euclid(self.cfg.width);
+        self.x.push(x);
+        self.v.push(v);
+        self.w.push(Vector3::zeros());
+        self.r.push(r);
+        self.mass.push(p.mass());
+        self.inertia.push(Self::inertia_of(&p));
+        self.f.push(Vector3::new(0.0, 0.0, -p.mass() * self.cfg.gravity));
+        self.t.push(Vector3::zeros());
+        self.disp.push(Vector3::zeros());
+        self.frozen.push(false);
+        self.touched.push(false);
+        self.walls.push(WallSlot {
+            law,
+            hist: ContactHistory::default(),
+            active: false,
+            load: ContactLoad::default(),
+        });
+        self.need_rebuild = true;
+        Ok(self.x.len() - 1)
+    }
+
+    /// Set the angular velocity of particle `i` [rad/s].
+    pub fn set_spin(&mut self, i: usize, w: Vector3<f64>) {
+        self.w[i] = w;
+    }
+
+    /// Mass of particle `i` [kg].
+    pub fn mass(&self, i: usize) -> f64 {
+        self.mass[i]
+    }
+
+    /// Whether particle `i` has ever touched another particle or the wall.
+    pub fn touched(&self, i: usize) -> bool {
+        self.touched[i]
+    }
+
+    /// Whether particle `i` is frozen.
+    pub fn is_frozen(&self, i: usize) -> bool {
+        self.frozen[i]
+    }
+
+    /// Freeze particle `i`: zero velocities, no further integration (still an obstacle).
+    pub fn freeze(&mut self, i: usize) {
+        self.frozen[i] = true;
+        self.v[i] = Vector3::zeros();
+        self.w[i] = Vector3::zeros();
+    }
+
+    /// Force the pair list to be rebuilt before the next step.
+    pub fn request_rebuild(&mut self) {
+        self.need_rebuild = true;
+    }
+
+    /// Number of active particle-particle and particle-wall contacts.
+    pub fn contact_count(&self) -> (usize, usize) {
+        (
+            self.slots.iter().filter(|s| s.active).count(),
+            self.walls.iter().filter(|s| s.active).count(),
+        )
+    }
+
+    /// Active particle-particle contacts as `(i, j, overlap [m])`.
+    pub fn contacts(&self) -> Vec<(usize, usize, f64)> {
+        self.slots
+            .iter()
+            .filter(|s| s.active)
+            .map(|s| {
+                let (i, j) = (s.i as usize, s.j as usize);
+                let d = min_image(self.x[j] - self.x[i], self.cfg.width).norm();
+                (i, j, self.r[i] + self.r[j] - d)
+            })
+            .collect()
+    }
+
+    /// Whether particle `i` touches the wall.
+    pub fn wall_contact(&self, i: usize) -> bool {
+        self.walls[i].active
+    }
+
+    /// Per-particle numbers of particle-particle and of wall contacts.
+    pub fn contact_numbers(&self) -> (Vec<u32>, Vec<u32>) {
+        let mut pp = vec![0u32; self.len()];
+        for s in self.slots.iter().filter(|s| s.active) {
+            pp[s.i as usize] += 1;
+            pp[s.j as usize] += 1;
+        }
+        let pw = self.walls.iter().map(|s| s.active as u32).collect();
+        (pp, pw)
+    }
+
+    /// The history of the contact `i`-`j` if it is active.
+    pub fn history(&self, i: usize, j: usize) -> Option<ContactHistory> {
+        let (a, b) = (i.min(j) as u32, i.max(j) as u32);
+        self.slots
+            .binary_search_by(|s| (s.i, s.j).cmp(&(a, b)))
+            .ok()
+            .map(|k| &self.slots[k])
+            .filter(|s| s.active)
+            .map(|s| s.hist)
+    }
+
+    /// Total force and torque on particle `i` from the last evaluation.
+    pub fn load(&self, i: usize) -> (Vector3<f64>, Vector3<f64>) {
+        (self.f[i], self.t[i])
+    }
+
+    /// Kinetic energy (translation + rotation) [J].
+    pub fn kinetic_energy(&self) -> f64 {
+        (0..self.len())
+            .map(|i| 0.5 * (self.mass[i] * self.v[i].norm_squared() + self.inertia[i] * self.w[i].norm_squared()))
+            .sum()
+    }
+
+    /// The energy budget [J].
+    pub fn energy(&self) -> Energy {
+        let mut e = Energy {
+            translational: 0.0,
+            rotational: 0.0,
+            gravity: 0.0,
+            normal_elastic: 0.0,
+        };
+        for i in 0..self.len() {
+            e.translational += 0.5 * self.mass[i] * self.v[i].norm_squared();
+            e.rotational += 0.5 * self.inertia[i] * self.w[i].norm_squared();
+            e.gravity += self.mass[i] * self.cfg.gravity * self.x[i].z;
+            if self.walls[i].active {
+                e.normal_elastic += normal_energy(&self.walls[i].law, self.r[i] - self.x[i].z).unwrap_or(0.0);
+            }
+        }
+        for s in self.slots.iter().filter(|s| s.active) {
+            let (i, j) = (s.i as usize, s.j as usize);
+            let delta = self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
+            e.normal_elastic += normal_energy(&s.law, delta).unwrap_or(0.0);
+        }
+        e
+    }
+
+    /// Rebuild the pair list, carrying every contact history over.
+    fn rebuild(&mut self) -> Result<()> {
+        let extra = self.cfg.range + self.cfg.skin;
+        let cand = pair_candidates(&self.x, &self.r, self.cfg.width, extra);
+        let old = std::mem::take(&mut self.slots);
+        let mut slots = Vec::with_capacity(cand.len());
+        let mut k = 0;
+        for &(i, j) in &cand {
+            while k < old.len() && (old[k].i, old[k].j) < (i, j) {
+                if old[k].active {
+                    return Err(self.lost(&old[k]));
+                }
+                k += 1;
+            }
+            if k < old.len() && (old[k].i, old[k].j) == (i, j) {
+                slots.push(old[k]);
+                k += 1;
+            } else {
+                slots.push(Slot {
+                    i,
+                    j,
+                    law: self.pair_law(self.r[i as usize], self.r[j as usize])?,
+                    hist: ContactHistory::default(),
+                    active: false,
+                    load: ContactLoad::default(),
+                });
+            }
+        }
+        if let Some(s) = old[k..].iter().find(|s| s.active) {
+            return Err(self.lost(s));
+        }
+        self.slots = slots;
+        // Adjacency in pair order (deterministic gather).
+        let n = self.len();
+        let mut start = vec![0u32; n + 1];
+        for s in &self.slots {
+            start[s.i as usize + 1] += 1;
+            start[s.j as usize + 1] += 1;
+        }
+        for p in 0..n {
+            start[p + 1] += start[p];
+        }
+        let mut fill = start.clone();
+        let mut adj = vec![(0u32, false); start[n] as usize];
+        for (k, s) in self.slots.iter().enumerate() {
+            adj[fill[s.i as usize] as usize] = (k as u32, true);
+            fill[s.i as usize] += 1;
+            adj[fill[s.j as usize] as usize] = (k as u32, false);
+            fill[s.j as usize] += 1;
+        }
+        self.adj_start = start;
+        self.adj = adj;
+        for d in &mut self.disp {
+            *d = Vector3::zeros();
+        }
+        self.need_rebuild = false;
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    fn lost(&self, s: &Slot) -> Error {
+        Error::Simulation(format!(
+            "the active contact {}-{} fell out of the neighbour list (skin {:.3e} m too small for the motion)",
+            s.i, s.j, self.cfg.skin
+        ))
+    }
+
+    /// Evaluate all contacts and sum forces and torques per particle.
+    fn forces(&mut self) -> Result<()> {
+        let dt = self.cfg.dt;
+        let width = self.cfg.width;
+        let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
+        let (breaks_pp, max_ov_pp) = self
+            .slots
+            .par_iter_mut()
+            .map(|s| {
+                let (i, j) = (s.i as usize, s.j as usize);
+                if frozen[i] && frozen[j] {
+                    s.load = ContactLoad::default();
+                    return (0u64, 0.0f64);
+                }
+                let d = min_image(x[j] - x[i], width);
+                let dist = d.norm();
+                let delta = r[i] + r[j] - dist;
+                if !s.active {
+                    if delta >= 0.0 {
+                        s.active = true;
+                        s.hist = ContactHistory::default();
+                    } else {
+                        s.load = ContactLoad::default();
+                        return (0, 0.0);
+                    }
+                }
+                let k = Kinematics {
+                    n: d / dist,
+                    delta,
+                    dv: v[i] - v[j],
+                    w_i: w[i],
+                    w_j: w[j],
+                    lever_i: r[i] - 0.5 * delta,
+                    lever_j: r[j] - 0.5 * delta,
+                };
+                match evaluate(&s.law, &mut s.hist, &k, dt) {
+                    Some(l) => {
+                        s.load = l;
+                        (0, delta / r[i].min(r[j]))
+                    }
+                    None => {
+                        s.active = false;
+                        s.hist = ContactHistory::default();
+                        s.load = ContactLoad::default();
+                        (1, 0.0)
+                    }
+                }
+            })
+            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        let (breaks_w, max_ov_w) = self
+            .walls
+            .par_iter_mut()
+            .enumerate()
+            .map(|(i, s)| {
+                if frozen[i] {
+                    s.load = ContactLoad::default();
+                    return (0u64, 0.0f64);
+                }
+                let delta = r[i] - x[i].z;
+                if !s.active {
+                    if delta >= 0.0 {
+                        s.active = true;
+                        s.hist = ContactHistory::default();
+                    } else {
+                        s.load = ContactLoad::default();
+                        return (0, 0.0);
+                    }
+                }
+                let k = Kinematics {
+                    n: -Vector3::z(),
+                    delta,
+                    dv: v[i],
+                    w_i: w[i],
+                    w_j: Vector3::zeros(),
+                    lever_i: r[i] - delta,
+                    lever_j: 0.0,
+                };
+                match evaluate(&s.law, &mut s.hist, &k, dt) {
+                    Some(l) => {
+                        s.load = l;
+                        (0, delta / r[i])
+                    }
+                    None => {
+                        s.active = false;
+                        s.hist = ContactHistory::default();
+                        s.load = ContactLoad::default();
+                        (1, 0.0)
+                    }
+                }
+            })
+            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        self.breaks += breaks_pp + breaks_w;
+        let max_ov = max_ov_pp.max(max_ov_w);
+        if !(max_ov <= self.cfg.max_overlap) {
+            return Err(Error::Simulation(format!(
+                "overlap {:.4} of the radius exceeds the limit max_overlap = {} at t = {:.6e} s (step {}): reduce run.time_step_factor or check the material",
+                max_ov, self.cfg.max_overlap, self.time, self.steps
+            )));
+        }
+        let (slots, walls, adj, start) = (&self.slots, &self.walls, &self.adj, &self.adj_start);
+        let g = self.cfg.gravity;
+        let mass = &self.mass;
+        let touched = &mut self.touched;
+        let bad = self
+            .f
+            .par_iter_mut()
+            .zip(self.t.par_iter_mut())
+            .zip(touched.par_iter_mut())
+            .enumerate()
+            .map(|(p, ((f, t), touched))| {
+                let mut fp = Vector3::new(0.0, 0.0, -mass[p] * g);
+                let mut tp = Vector3::zeros();
+                for &(k, is_i) in &adj[start[p] as usize..start[p + 1] as usize] {
+                    let s = &slots[k as usize];
+                    if !s.active {
+                        continue;
+                    }
+                    *touched = true;
+                    if is_i {
+                        fp += s.load.force;
+                        tp += s.load.torque_i;
+                    } else {
+                        fp -= s.load.force;
+                        tp += s.load.torque_j;
+                    }
+                }
+                let ws = &walls[p];
+                if ws.active {
+                    *touched = true;
+                    fp += ws.load.force;
+                    tp += ws.load.torque_i;
+                }
+                *f = fp;
+                *t = tp;
+                !(fp.iter().all(|c| c.is_finite()) && tp.iter().all(|c| c.is_finite()))
+            })
+            .any(|b| b);
+        if bad {
+            return Err(Error::Simulation(format!(
+                "non-finite force or torque at t = {:.6e} s (step {})",
+                self.time, self.steps
+            )));
+        }
+        Ok(())
+    }
+
+    /// Advance one velocity-Verlet step of `dt`: half kick, drift, forces, half kick
+    /// (translation and rotation alike; the forces see the half-step velocities).
+    ///
+    /// Stops with `Error::Simulation` on non-finite values, an overlap beyond
+    /// `max_overlap` of the radius, or a particle moving more than half the skin in
+    /// one step (contacts could be missed).
+    pub fn step(&mut self) -> Result<()> {
+        if self.need_rebuild {
+            self.rebuild()?;
+            self.forces()?;
+        }
+        let dt = self.cfg.dt;
+        let width = self.cfg.width;
+        let half_skin = 0.5 * self.cfg.skin;
+        let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
+        let max_disp2 = self
+            .x
+            .par_iter_mut()
+            .zip(self.v.par_iter_mut())
+            .zip(self.w.par_iter_mut())
+            .zip(self.disp.par_iter_mut())
+            .enumerate()
+            .map(|(i, (((x, v), w), disp))| {
+                if frozen[i] {
+                    return 0.0;
+                }
+                *v += f[i] * (0.5 * dt / mass[i]);
+                *w += t[i] * (0.5 * dt / inertia[i]);
+                let dx = *v * dt;
+                *x += dx;
+                x.x = x.x.rem_euclid(width);
+                x.y = x.y.rem_euclid(width);
+                *disp += dx;
+                let step2 = dx.norm_squared();
+                if !(step2 <= half_skin * half_skin) {
+                    return f64::INFINITY;
+                }
+                disp.norm_squared()
+            })
+            .reduce(|| 0.0, f64::max);
+        if max_disp2 == f64::INFINITY {
+            let i = (0..self.len())
+                .find(|&i| !((self.v[i] * dt).norm() <= half_skin))
+                .unwrap_or(0);
+            return Err(Error::Simulation(format!(
+                "particle {i} moved {:.3e} m in one step, more than half the skin ({:.3e} m): contacts could be missed (t = {:.6e} s, step {}); reduce run.time_step_factor or raise run.skin",
+                (self.v[i] * dt).norm(),
+                half_skin,
+                self.time,
+                self.steps
+            )));
+        }
+        if max_disp2 > half_skin * half_skin {
+            self.rebuild()?;
+        }
+        self.forces()?;
+        let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
+        self.v
+            .par_iter_mut()
+            .zip(self.w.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (v, w))| {
+                if !frozen[i] {
+                    *v += f[i] * (0.5 * dt / mass[i]);
+                    *w += t[i] * (0.5 * dt / inertia[i]);
+                }
+            });
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+}

@@ -1,0 +1,335 @@
+//! The deposition study: what a `kind = "packing"` study file holds (one TOML
+//! table per section), with units, defaults and checks.
+
+use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
+use crate::error::{check, InvalidParam};
+use serde::{Deserialize, Serialize};
+
+/// A deposition study. Deserialised from TOML (see `studies/pack_small.toml`); every
+/// section and field but `name` and `deposition.count` has a default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingSpec {
+    /// Study kind; must be `"packing"` when present.
+    #[serde(default)]
+    pub kind: Option<String>,
+    /// Study name (used in outputs).
+    pub name: String,
+    /// Particle material and size.
+    #[serde(default)]
+    pub particle: ParticleSpec,
+    /// Contact law.
+    #[serde(default)]
+    pub contact: ContactSpec,
+    /// The bottom wall.
+    #[serde(default)]
+    pub wall: WallSpec,
+    /// Box, injection and seed.
+    pub deposition: DepositionSpec,
+    /// Time stepping, stopping and safety limits.
+    #[serde(default)]
+    pub run: RunSpec,
+    /// Structure analysis.
+    #[serde(default)]
+    pub structure: StructureSpec,
+}
+
+/// Particle material (SI units). Defaults: a 5 um silica-like sphere.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ParticleSpec {
+    /// Radius `r` [m] (mean radius when polydisperse). Default 5e-6.
+    pub radius: f64,
+    /// Density `rho` [kg/m^3]. Default 2500.
+    pub density: f64,
+    /// Young's modulus `E` [Pa]. Default 7e10.
+    pub youngs: f64,
+    /// Poisson ratio [-]. Default 0.17.
+    pub poisson: f64,
+    /// Polydispersity: radii uniform in `r (1 -+ size_spread)`, in [0, 0.5). Default 0
+    /// (monodisperse).
+    pub size_spread: f64,
+}
+
+impl Default for ParticleSpec {
+    fn default() -> Self {
+        Self {
+            radius: 5e-6,
+            density: 2500.0,
+            youngs: 7e10,
+            poisson: 0.17,
+            size_spread: 0.0,
+        }
+    }
+}
+
+/// Contact law parameters (model.md §2-3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactSpec {
+    /// Surface energy `gamma` [J/m^2] (work of adhesion `2 gamma`). Default 0.05.
+    pub surface_energy: f64,
+    /// Normal damping, `{ restitution = e }` or `{ alpha = a }`. Default `restitution = 0.9`.
+    pub damping: Damping,
+    /// Break rule, `"marshall"` (default) or `"lammps"`.
+    pub break_rule: BreakRule,
+    /// Sliding, twisting and rolling resistances (`mu`, `theta_crit`,
+    /// `limit_pull_off_force`, `damping`; see [`Resistance`]).
+    pub resistance: Resistance,
+}
+
+impl Default for ContactSpec {
+    fn default() -> Self {
+        Self {
+            surface_energy: 0.05,
+            damping: Damping::Restitution(0.9),
+            break_rule: BreakRule::Marshall,
+            resistance: Resistance::default(),
+        }
+    }
+}
+
+/// The bottom wall at `z = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallSpec {
+    /// Young's modulus of the wall [Pa]; absent (default): a rigid wall.
+    pub youngs: Option<f64>,
+    /// Poisson ratio of the wall [-]; default 0.17 when `youngs` is given.
+    pub poisson: Option<f64>,
+    /// Particle-wall surface energy [J/m^2]; absent (default): the particles'.
+    pub surface_energy: Option<f64>,
+}
+
+/// The deposition: box, injection stream, seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepositionSpec {
+    /// Number of particles to inject, >= 1 (required).
+    pub count: usize,
+    /// Box width in x and y, in particle diameters `2 r` (periodic). Default 10.
+    #[serde(default = "d_box")]
+    pub box_width: f64,
+    /// Injection speed `U0` [m/s], downwards. Default 0.5.
+    #[serde(default = "d_u0")]
+    pub velocity: f64,
+    /// Volume fraction of the injected stream `phi_in` [-], in (0, 0.3]: one particle
+    /// every `V_p / (phi_in L^2 U0)` seconds. Small values approach one-by-one
+    /// deposition. Default 0.05.
+    #[serde(default = "d_stream")]
+    pub stream_fraction: f64,
+    /// Clearance between the highest particle that has touched the bed and the bottom
+    /// of a new particle, in diameters, >= 0. Default 1.
+    #[serde(default = "d_gap")]
+    pub insert_gap: f64,
+    /// Gravity [m/s^2] along -z, >= 0. Default 0 (off).
+    #[serde(default)]
+    pub gravity: f64,
+    /// Random seed (lateral positions, radii). Default 1.
+    #[serde(default = "d_seed")]
+    pub seed: u64,
+}
+
+fn d_box() -> f64 {
+    10.0
+}
+fn d_u0() -> f64 {
+    0.5
+}
+fn d_stream() -> f64 {
+    0.05
+}
+fn d_gap() -> f64 {
+    1.0
+}
+fn d_seed() -> u64 {
+    1
+}
+
+/// Time stepping, stopping criterion and failure limits.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunSpec {
+    /// `f_c` of `dt = f_c t_c`, `t_c = r (rho^2 / (E^2 U0))^(1/5)` (model.md §4), in
+    /// (0, 0.5]. Default 0.05 (about 100 steps per Hertz contact).
+    pub time_step_factor: f64,
+    /// Verlet skin, in radii, in (0, 1]: neighbour pairs are kept up to
+    /// `r_i + r_j + |delta_break| + skin`, rebuilt when a particle moved `skin/2`. Default 0.3.
+    pub skin: f64,
+    /// Largest allowed overlap as a fraction of the smaller radius, in (0, 1); beyond it
+    /// the run stops with an error. Default 0.2.
+    pub max_overlap: f64,
+    /// At rest when the kinetic energy (translation + rotation) per particle is below
+    /// `rest_energy * 0.5 m U0^2` ... Default 1e-4.
+    pub rest_energy: f64,
+    /// ... for `rest_time` collision times `t_c` without interruption. Default 2000.
+    pub rest_time: f64,
+    /// Hard limit on simulated time [s]; reaching it ends the run with
+    /// `settled = false`. Default: 10 times the injection time plus 2e5 `t_c`.
+    pub max_time: Option<f64>,
+    /// Freeze particles (no integration, still obstacles) whose centre lies more than
+    /// `freeze_depth` diameters below the highest particle that touched the bed and
+    /// whose speed is below 1e-3 U0. Default: absent (off).
+    pub freeze_depth: Option<f64>,
+}
+
+impl Default for RunSpec {
+    fn default() -> Self {
+        Self {
+            time_step_factor: 0.05,
+            skin: 0.3,
+            max_overlap: 0.2,
+            rest_energy: 1e-4,
+            rest_time: 2000.0,
+            max_time: None,
+            freeze_depth: None,
+        }
+    }
+}
+
+/// Structure analysis of the final packing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StructureSpec {
+    /// Bulk slab starts this many mean diameters above the wall. Default 3.
+    pub bottom_margin: f64,
+    /// Bulk slab ends this many mean diameters below the highest particle centre. Default 3.
+    pub top_margin: f64,
+    /// Bins of the local packing fraction histogram on [0, 1]. Default 20.
+    pub bins: usize,
+}
+
+impl Default for StructureSpec {
+    fn default() -> Self {
+        Self {
+            bottom_margin: 3.0,
+            top_margin: 3.0,
+            bins: 20,
+        }
+    }
+}
+
+impl PackingSpec {
+    /// Parse a study from TOML text (errors are `Error::Input`).
+    pub fn from_toml(text: &str) -> crate::Result<Self> {
+        let s: Self = toml::from_str(text)
+            .map_err(|e| crate::Error::Input(format!("packing study: {e}")))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The particle of mean radius.
+    pub fn particle(&self) -> Result<Particle, InvalidParam> {
+        let p = &self.particle;
+        Particle::new(p.radius, p.density, p.youngs, p.poisson).map_err(|e| e.in_section("particle"))
+    }
+
+    /// The wall partner.
+    pub fn wall_partner(&self) -> Result<Partner, InvalidParam> {
+        match self.wall.youngs {
+            None => Ok(Partner::RigidWall),
+            Some(e) => Partner::wall(e, self.wall.poisson.unwrap_or(0.17)).map_err(|e| e.in_section("wall")),
+        }
+    }
+
+    /// Adhesion number `Ad = gamma / (rho U0^2 r)` [-] (model.md §7: `w / (2 rho U0^2 R)`
+    /// with `w = 2 gamma` and `R` the particle radius).
+    pub fn adhesion_number(&self) -> f64 {
+        self.contact.surface_energy
+            / (self.particle.density * self.deposition.velocity.powi(2) * self.particle.radius)
+    }
+
+    /// Collision time `t_c = r (rho^2 / (E^2 U0))^(1/5)` [s] (model.md §4, seed Sec. 2.2).
+    pub fn collision_time(&self) -> f64 {
+        let p = &self.particle;
+        p.radius * (p.density.powi(2) / (p.youngs.powi(2) * self.deposition.velocity)).powf(0.2)
+    }
+
+    /// Time step `dt = f_c t_c` [s].
+    pub fn time_step(&self) -> f64 {
+        self.run.time_step_factor * self.collision_time()
+    }
+
+    /// Check every field; the error names `section.field`, the value and the range.
+    pub fn validate(&self) -> Result<(), InvalidParam> {
+        if let Some(k) = &self.kind {
+            if k != "packing" {
+                return Err(InvalidParam::new("kind", k, "\"packing\""));
+            }
+        }
+        self.particle()?;
+        check::open_range("size_spread", self.particle.size_spread, -1e-300, 0.5)
+            .map_err(|e| e.in_section("particle"))?;
+        let c = &self.contact;
+        let sec = |e: InvalidParam| e.in_section("contact");
+        check::positive("surface_energy", c.surface_energy).map_err(sec)?;
+        c.damping.alpha().map_err(sec)?;
+        c.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
+        self.wall_partner()?;
+        if let Some(g) = self.wall.surface_energy {
+            check::positive("surface_energy", g).map_err(|e| e.in_section("wall"))?;
+        }
+        let d = &self.deposition;
+        let sec = |e: InvalidParam| e.in_section("deposition");
+        if d.count == 0 {
+            return Err(sec(InvalidParam::new("count", 0, ">= 1")));
+        }
+        check::positive("velocity", d.velocity).map_err(sec)?;
+        if !(d.stream_fraction.is_finite() && d.stream_fraction > 0.0 && d.stream_fraction <= 0.3) {
+            return Err(sec(InvalidParam::new("stream_fraction", d.stream_fraction, "in (0, 0.3]")));
+        }
+        check::non_negative("insert_gap", d.insert_gap).map_err(sec)?;
+        check::non_negative("gravity", d.gravity).map_err(sec)?;
+        let r = &self.run;
+        let sec = |e: InvalidParam| e.in_section("run");
+        if !(r.time_step_factor > 0.0 && r.time_step_factor <= 0.5) {
+            return Err(sec(InvalidParam::new("time_step_factor", r.time_step_factor, "in (0, 0.5]")));
+        }
+        if !(r.skin > 0.0 && r.skin <= 1.0) {
+            return Err(sec(InvalidParam::new("skin", r.skin, "in (0, 1]")));
+        }
+        check::open_range("max_overlap", r.max_overlap, 0.0, 1.0).map_err(sec)?;
+        check::positive("rest_energy", r.rest_energy).map_err(sec)?;
+        check::non_negative("rest_time", r.rest_time).map_err(sec)?;
+        if let Some(t) = r.max_time {
+            check::positive("max_time", t).map_err(sec)?;
+        }
+        if let Some(f) = r.freeze_depth {
+            check::positive("freeze_depth", f).map_err(sec)?;
+        }
+        let s = &self.structure;
+        let sec = |e: InvalidParam| e.in_section("structure");
+        check::non_negative("bottom_margin", s.bottom_margin).map_err(sec)?;
+        check::non_negative("top_margin", s.top_margin).map_err(sec)?;
+        if s.bins == 0 || s.bins > 10_000 {
+            return Err(sec(InvalidParam::new("bins", s.bins, "in [1, 10000]")));
+        }
+        // Box wide enough for three linked cells (unique minimum image).
+        let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
+        let cell = 2.0 * rmax + self.run.skin * self.particle.radius + self.contact_range_bound();
+        let width = d.box_width * 2.0 * self.particle.radius;
+        if !(d.box_width.is_finite() && width >= 3.0 * cell) {
+            return Err(InvalidParam::new(
+                "deposition.box_width",
+                d.box_width,
+                format!(">= {:.3} diameters (three neighbour cells)", 3.0 * cell / (2.0 * self.particle.radius)),
+            ));
+        }
+        Ok(())
+    }
+
+    /// An upper bound of the contact range `|delta_break|` [m] over all pairs.
+    pub(crate) fn contact_range_bound(&self) -> f64 {
+        let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
+        let p = Particle { radius: rmax, ..self.particle().unwrap_or(Particle { radius: rmax, density: 1.0, youngs: 1.0, poisson: 0.0 }) };
+        let gw = self.wall.surface_energy.unwrap_or(self.contact.surface_energy).max(self.contact.surface_energy);
+        let mut range: f64 = 0.0;
+        for partner in [Partner::Particle, self.wall_partner().unwrap_or(Partner::RigidWall), Partner::RigidWall] {
+            if let Ok(pair) = crate::contact::Pair::new(&p, &partner, gw) {
+                let law = crate::contact::NormalLaw::new(&pair, 0.0, self.contact.break_rule);
+                range = range.max(law.break_overlap().abs());
+            }
+        }
+        range
+    }
+}

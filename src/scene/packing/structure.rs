@@ -1,0 +1,186 @@
+//! Structure of a packing (model.md §7): bulk packing fraction, coordination
+//! numbers, contact-number distribution and the local packing fraction of
+//! per-particle (radical) Voronoi cells from voro++ (`voro_rs`), periodic in x, y.
+//!
+//! Bulk slab: particle centres with `bottom_margin d < z < z_top - top_margin d`,
+//! `d` the mean diameter and `z_top` the highest centre: this drops the ordered
+//! layers at the wall and the loose, still growing top.
+//! - `packing_fraction = sum_slab V_p / (L^2 (z_hi - z_lo))` (centres counted in the slab)
+//! - `packing_fraction_voronoi = sum_slab V_p / sum_slab V_cell`
+//! - contact number of a particle: its attached contacts (JKR necks at negative
+//!   overlap included), particle-particle only; wall contacts are counted apart.
+//! - rattler: a slab particle with fewer than 2 contacts (particle + wall).
+
+use crate::error::{Error, Result};
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::f64::consts::PI;
+use voro_rs::prelude::*;
+
+/// Structure measures of a packing.
+#[derive(Debug, Clone, Serialize)]
+pub struct Structure {
+    /// Bulk packing fraction from the slab volume [-].
+    pub packing_fraction: f64,
+    /// Bulk packing fraction from the Voronoi cells of slab particles [-].
+    pub packing_fraction_voronoi: f64,
+    /// Mean particle-particle contact number over slab particles [-].
+    pub coordination_number: f64,
+    /// Same, over slab particles that are not rattlers [-].
+    pub coordination_number_no_rattlers: f64,
+    /// Fraction of slab particles that are rattlers [-].
+    pub rattler_fraction: f64,
+    /// Number of particle-wall contacts.
+    pub wall_contacts: usize,
+    /// Slab bounds `[z_lo, z_hi]` [m].
+    pub slab: [f64; 2],
+    /// Particles in the slab.
+    pub slab_count: usize,
+    /// Highest particle centre [m].
+    pub top: f64,
+    /// Whether each particle is in the slab.
+    #[serde(skip)]
+    pub in_slab: Vec<bool>,
+    /// Local packing fraction `V_p / V_cell` of every particle [-].
+    #[serde(skip)]
+    pub local_fraction: Vec<f64>,
+    /// Fraction of slab particles with `k` contacts, `k = 0, 1, ...`.
+    pub contact_distribution: Vec<f64>,
+    /// Histogram bin edges of the slab local packing fraction.
+    pub local_fraction_edges: Vec<f64>,
+    /// Fraction of slab particles per bin.
+    pub local_fraction_hist: Vec<f64>,
+}
+
+/// Voronoi cell volumes [m^3] of spheres at `x` with radii `r` in the box
+/// `[0, width)^2 x [0, z_max]`, periodic in x and y, radical (power) tessellation.
+pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) -> Result<Vec<f64>> {
+    let n = x.len();
+    let rmean = r.iter().sum::<f64>() / n.max(1) as f64;
+    let nxy = ((width / (2.0 * rmean)).ceil() as i32).max(1);
+    let nz = ((z_max / (2.0 * rmean)).ceil() as i32).max(1);
+    let mut con = ContainerRad::new([0.0, 0.0, 0.0], [width, width, z_max], [nxy, nxy, nz], [true, true, false]);
+    for (i, (p, &ri)) in x.iter().zip(r).enumerate() {
+        let z = p.z.clamp(1e-12 * z_max, z_max * (1.0 - 1e-12));
+        con.put(i as i32, [p.x.rem_euclid(width), p.y.rem_euclid(width), z], ri);
+    }
+    let mut vol = vec![f64::NAN; n];
+    let mut lp = LoopAll::of_container_rad(&mut con);
+    if lp.start() {
+        loop {
+            let id = lp.particle_id() as usize;
+            let cell: Option<VoroCellSgl> = con.compute_cell(&mut lp);
+            if let Some(mut c) = cell {
+                if id < n {
+                    vol[id] = c.volume();
+                }
+            }
+            if !lp.inc() {
+                break;
+            }
+        }
+    }
+    if let Some(i) = vol.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Simulation(format!("voro++ computed no cell for particle {i}")));
+    }
+    Ok(vol)
+}
+
+/// Analyse a packing: positions `x` [m], radii `r` [m], particle-particle contact
+/// numbers `pp` and wall contacts `pw` per particle, box width [m], slab margins in
+/// mean diameters and histogram bins.
+#[allow(clippy::too_many_arguments)]
+pub fn analyze(
+    x: &[Vector3<f64>],
+    r: &[f64],
+    pp: &[u32],
+    pw: &[u32],
+    width: f64,
+    bottom_margin: f64,
+    top_margin: f64,
+    bins: usize,
+) -> Result<Structure> {
+    let n = x.len();
+    if n == 0 {
+        return Err(Error::Simulation("no particles to analyse".into()));
+    }
+    let d = 2.0 * r.iter().sum::<f64>() / n as f64;
+    let top = x.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = (bottom_margin * d, top - top_margin * d);
+    if hi <= lo {
+        return Err(Error::Simulation(format!(
+            "the bed (top centre at {:.2} d) is too thin for a bulk slab between {bottom_margin} d above the wall and {top_margin} d below the top: inject more particles or lower structure.bottom_margin / top_margin",
+            top / d
+        )));
+    }
+    let in_slab: Vec<bool> = x.iter().map(|p| p.z > lo && p.z < hi).collect();
+    let vp: Vec<f64> = r.iter().map(|ri| 4.0 / 3.0 * PI * ri.powi(3)).collect();
+    let vol = voronoi_volumes(x, r, width, top + 2.0 * d)?;
+    let local: Vec<f64> = vp.iter().zip(&vol).map(|(a, b)| a / b).collect();
+    let idx: Vec<usize> = (0..n).filter(|&i| in_slab[i]).collect();
+    let ns = idx.len();
+    let sum_vp: f64 = idx.iter().map(|&i| vp[i]).sum();
+    let sum_vc: f64 = idx.iter().map(|&i| vol[i]).sum();
+    let z_all = idx.iter().map(|&i| pp[i] as f64).sum::<f64>() / ns as f64;
+    let non_rattlers: Vec<usize> = idx.iter().copied().filter(|&i| pp[i] + pw[i] >= 2).collect();
+    let z_nr = non_rattlers.iter().map(|&i| pp[i] as f64).sum::<f64>() / non_rattlers.len().max(1) as f64;
+    let kmax = idx.iter().map(|&i| pp[i] as usize).max().unwrap_or(0);
+    let mut dist = vec![0.0; kmax + 1];
+    for &i in &idx {
+        dist[pp[i] as usize] += 1.0 / ns as f64;
+    }
+    let edges: Vec<f64> = (0..=bins).map(|k| k as f64 / bins as f64).collect();
+    let mut hist = vec![0.0; bins];
+    for &i in &idx {
+        let b = ((local[i] * bins as f64).floor() as usize).min(bins - 1);
+        hist[b] += 1.0 / ns as f64;
+    }
+    Ok(Structure {
+        packing_fraction: sum_vp / (width * width * (hi - lo)),
+        packing_fraction_voronoi: sum_vp / sum_vc,
+        coordination_number: z_all,
+        coordination_number_no_rattlers: z_nr,
+        rattler_fraction: 1.0 - non_rattlers.len() as f64 / ns as f64,
+        wall_contacts: pw.iter().map(|&k| k as usize).sum(),
+        slab: [lo, hi],
+        slab_count: ns,
+        top,
+        in_slab,
+        local_fraction: local,
+        contact_distribution: dist,
+        local_fraction_edges: edges,
+        local_fraction_hist: hist,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simple_cubic_lattice_has_the_closed_form_fraction() {
+        // Spheres of radius 0.5 on a unit cubic lattice: V_cell = 1, phi = pi/6.
+        let m = 6;
+        let mut x = Vec::new();
+        for i in 0..m {
+            for j in 0..m {
+                for k in 0..10 {
+                    x.push(Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5));
+                }
+            }
+        }
+        let n = x.len();
+        let r = vec![0.5; n];
+        let vol = voronoi_volumes(&x, &r, m as f64, 10.0).unwrap();
+        assert!(vol.iter().all(|v| (v - 1.0).abs() < 1e-9), "{:?}", &vol[..5]);
+        let pp = vec![6u32; n];
+        let pw = vec![0u32; n];
+        let s = analyze(&x, &r, &pp, &pw, m as f64, 3.0, 3.0, 20).unwrap();
+        assert!((s.packing_fraction_voronoi - PI / 6.0).abs() < 1e-9);
+        // Slab (3, 9.5 - 3): layers at 3.5, 4.5, 5.5 -> 3 layers in a height 3.5.
+        assert_eq!(s.slab_count, 3 * m * m);
+        assert!((s.packing_fraction - 3.0 * PI / 6.0 / 3.5).abs() < 1e-9);
+        assert_eq!(s.coordination_number, 6.0);
+        assert_eq!(s.contact_distribution[6], 1.0);
+    }
+}
