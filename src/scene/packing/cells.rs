@@ -82,6 +82,17 @@ pub fn pair_candidates(x: &[Vector3<f64>], r: &[f64], width: f64, extra: f64) ->
     pairs
 }
 
+/// Wrap a coordinate into `[0, width)` (also when `rem_euclid` rounds up to `width`).
+#[inline]
+pub fn wrap(c: f64, width: f64) -> f64 {
+    let w = c.rem_euclid(width);
+    if w >= width {
+        0.0
+    } else {
+        w
+    }
+}
+
 /// Minimum image of a separation in a box periodic in x and y of width `width` [m].
 #[inline]
 pub fn min_image(mut d: Vector3<f64>, width: f64) -> Vector3<f64> {

@@ -4,7 +4,7 @@
 //! linked cells, rayon parallelism with a fixed accumulation order (the result does
 //! not depend on the number of threads).
 
-use super::cells::{min_image, pair_candidates};
+use super::cells::{min_image, pair_candidates, wrap};
 use crate::contact::full::{evaluate, normal_energy};
 use crate::contact::{
     BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner,
@@ -74,12 +74,15 @@ pub struct Energy {
     pub gravity: f64,
     /// Elastic energy of the normal JKR springs, from snap-in (see `normal_energy`).
     pub normal_elastic: f64,
+    /// Energy in the sliding, twisting and rolling springs at the current contact
+    /// radius: `k_T |xi|^2 / 2 + (k_T a^2 / 2) phi^2 / 2 + k_R |zeta|^2 / (2 R)`.
+    pub springs: f64,
 }
 
 impl Energy {
     /// The sum of all terms.
     pub fn total(&self) -> f64 {
-        self.translational + self.rotational + self.gravity + self.normal_elastic
+        self.translational + self.rotational + self.gravity + self.normal_elastic + self.springs
     }
 }
 
@@ -211,8 +214,8 @@ impl Engine {
         let p = Self::particle(&self.cfg, r);
         let law = self.wall_law(r)?;
         let mut x = x;
-        x.x = x.x.rem_euclid(self.cfg.width);
-        x.y = x.y.rem_euclid(self.cfg.width);
+        x.x = wrap(x.x, self.cfg.width);
+        x.y = wrap(x.y, self.cfg.width);
         self.x.push(x);
         self.v.push(v);
         self.w.push(Vector3::zeros());
@@ -333,24 +336,34 @@ impl Engine {
             rotational: 0.0,
             gravity: 0.0,
             normal_elastic: 0.0,
+            springs: 0.0,
         };
         for i in 0..self.len() {
             e.translational += 0.5 * self.mass[i] * self.v[i].norm_squared();
             e.rotational += 0.5 * self.inertia[i] * self.w[i].norm_squared();
             e.gravity += self.mass[i] * self.cfg.gravity * self.x[i].z;
-            if self.walls[i].active {
-                e.normal_elastic += normal_energy(&self.walls[i].law, self.r[i] - self.x[i].z).unwrap_or(0.0);
+            let ws = &self.walls[i];
+            if ws.active {
+                let delta = self.r[i] - self.x[i].z;
+                e.normal_elastic += normal_energy(&ws.law, delta).unwrap_or(0.0);
+                e.springs += spring_energy(&ws.law, &ws.hist, delta);
             }
         }
         for s in self.slots.iter().filter(|s| s.active) {
             let (i, j) = (s.i as usize, s.j as usize);
             let delta = self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
             e.normal_elastic += normal_energy(&s.law, delta).unwrap_or(0.0);
+            e.springs += spring_energy(&s.law, &s.hist, delta);
         }
         e
     }
 
-    /// Rebuild the pair list, carrying every contact history over.
+    /// Rebuild the pair list now (it is otherwise rebuilt when a particle moved half the
+    /// skin, or after insertions), carrying every contact history over.
+    pub fn rebuild_neighbours(&mut self) -> Result<()> {
+        self.rebuild()
+    }
+
     fn rebuild(&mut self) -> Result<()> {
         let extra = self.cfg.range + self.cfg.skin;
         let cand = pair_candidates(&self.x, &self.r, self.cfg.width, extra);
@@ -593,8 +606,8 @@ impl Engine {
                 *w += t[i] * (0.5 * dt / inertia[i]);
                 let dx = *v * dt;
                 *x += dx;
-                x.x = x.x.rem_euclid(width);
-                x.y = x.y.rem_euclid(width);
+                x.x = wrap(x.x, width);
+                x.y = wrap(x.y, width);
                 *disp += dx;
                 let step2 = dx.norm_squared();
                 if !(step2 <= half_skin * half_skin) {
@@ -633,5 +646,18 @@ impl Engine {
         self.time += dt;
         self.steps += 1;
         Ok(())
+    }
+}
+
+/// Spring energy of one contact [J] (see [`Energy::springs`]).
+fn spring_energy(law: &ContactLaw, h: &ContactHistory, delta: f64) -> f64 {
+    match law.normal.attached(delta) {
+        None => 0.0,
+        Some(c) => {
+            let kt = law.tangential_stiffness(c.a);
+            0.5 * kt * h.slide.norm_squared()
+                + 0.25 * kt * c.a * c.a * h.twist * h.twist
+                + 0.5 * law.rolling_stiffness(c.ah) * h.roll.norm_squared() / law.radius
+        }
     }
 }

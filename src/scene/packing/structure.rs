@@ -56,13 +56,16 @@ pub struct Structure {
 /// `[0, width)^2 x [0, z_max]`, periodic in x and y, radical (power) tessellation.
 pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) -> Result<Vec<f64>> {
     let n = x.len();
-    let rmean = r.iter().sum::<f64>() / n.max(1) as f64;
-    let nxy = ((width / (2.0 * rmean)).ceil() as i32).max(1);
-    let nz = ((z_max / (2.0 * rmean)).ceil() as i32).max(1);
-    let mut con = ContainerRad::new([0.0, 0.0, 0.0], [width, width, z_max], [nxy, nxy, nz], [true, true, false]);
+    // voro++ works with absolute tolerances: compute in units of the mean diameter.
+    let unit = 2.0 * r.iter().sum::<f64>() / n.max(1) as f64;
+    let (w, zm) = (width / unit, z_max / unit);
+    let nxy = (w.ceil() as i32).max(1);
+    let nz = (zm.ceil() as i32).max(1);
+    let mut con = ContainerRad::new([0.0, 0.0, 0.0], [w, w, zm], [nxy, nxy, nz], [true, true, false]);
     for (i, (p, &ri)) in x.iter().zip(r).enumerate() {
-        let z = p.z.clamp(1e-12 * z_max, z_max * (1.0 - 1e-12));
-        con.put(i as i32, [p.x.rem_euclid(width), p.y.rem_euclid(width), z], ri);
+        let z = (p.z / unit).clamp(1e-9 * zm, zm * (1.0 - 1e-9));
+        let (px, py) = (super::cells::wrap(p.x / unit, w), super::cells::wrap(p.y / unit, w));
+        con.put(i as i32, [px, py, z], ri / unit);
     }
     let mut vol = vec![f64::NAN; n];
     let mut lp = LoopAll::of_container_rad(&mut con);
@@ -72,7 +75,7 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
             let cell: Option<VoroCellSgl> = con.compute_cell(&mut lp);
             if let Some(mut c) = cell {
                 if id < n {
-                    vol[id] = c.volume();
+                    vol[id] = c.volume() * unit.powi(3);
                 }
             }
             if !lp.inc() {
@@ -125,16 +128,17 @@ pub fn analyze(
     let non_rattlers: Vec<usize> = idx.iter().copied().filter(|&i| pp[i] + pw[i] >= 2).collect();
     let z_nr = non_rattlers.iter().map(|&i| pp[i] as f64).sum::<f64>() / non_rattlers.len().max(1) as f64;
     let kmax = idx.iter().map(|&i| pp[i] as usize).max().unwrap_or(0);
-    let mut dist = vec![0.0; kmax + 1];
+    let mut counts = vec![0usize; kmax + 1];
     for &i in &idx {
-        dist[pp[i] as usize] += 1.0 / ns as f64;
+        counts[pp[i] as usize] += 1;
     }
+    let dist: Vec<f64> = counts.iter().map(|&c| c as f64 / ns as f64).collect();
     let edges: Vec<f64> = (0..=bins).map(|k| k as f64 / bins as f64).collect();
-    let mut hist = vec![0.0; bins];
+    let mut hcount = vec![0usize; bins];
     for &i in &idx {
-        let b = ((local[i] * bins as f64).floor() as usize).min(bins - 1);
-        hist[b] += 1.0 / ns as f64;
+        hcount[((local[i] * bins as f64).floor() as usize).min(bins - 1)] += 1;
     }
+    let hist: Vec<f64> = hcount.iter().map(|&c| c as f64 / ns as f64).collect();
     Ok(Structure {
         packing_fraction: sum_vp / (width * width * (hi - lo)),
         packing_fraction_voronoi: sum_vp / sum_vc,
