@@ -1,0 +1,125 @@
+//! The sliding, twisting and rolling resistances reach their limits (seed Eqs. 3a-3c)
+//! and turn irreversible there. Scene: one particle-particle contact at a fixed
+//! overlap, driven at constant relative velocity, then reversed.
+
+use jkrdem::contact::full::{evaluate, ContactLaw, Kinematics};
+use jkrdem::contact::{BreakRule, ContactHistory, Pair, Particle, Resistance};
+use nalgebra::Vector3;
+
+fn law(res: Resistance) -> ContactLaw {
+    let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+    let pair = Pair::particles(&p, &p, 0.05).unwrap();
+    let i = 0.4 * p.mass() * 25e-12;
+    ContactLaw::new(&pair, i / 2.0, 0.0, BreakRule::Marshall, &res)
+}
+
+fn kin(law: &ContactLaw, dv: Vector3<f64>, w_i: Vector3<f64>) -> Kinematics {
+    // Overlap of half the equilibrium overlap.
+    let delta = 0.5 * law.normal.overlap_scale / 3.0;
+    Kinematics { n: Vector3::z(), delta, dv, w_i, w_j: Vector3::zeros(), lever_i: 5e-6, lever_j: 5e-6 }
+}
+
+/// Drive `steps` steps forward, then `back` steps in reverse; returns the magnitudes
+/// of the load and whether the limit flag was set at each step.
+fn drive(
+    law: &ContactLaw,
+    dv: Vector3<f64>,
+    w: Vector3<f64>,
+    steps: usize,
+    back: usize,
+    dt: f64,
+    pick: impl Fn(&jkrdem::contact::ContactLoad) -> (f64, bool),
+) -> Vec<(f64, bool)> {
+    let mut h = ContactHistory::default();
+    let mut out = Vec::new();
+    for k in 0..steps + back {
+        let s = if k < steps { 1.0 } else { -1.0 };
+        let l = evaluate(law, &mut h, &kin(law, dv * s, w * s), dt).unwrap();
+        out.push(pick(&l));
+    }
+    out
+}
+
+#[test]
+fn sliding_starts_at_the_critical_force() {
+    let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
+    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let kt = law.tangential_stiffness(c.a);
+    let fcrit = law.sliding_limit(c.ah);
+    // Closed form of Eq. 3a.
+    let s = c.ah.powf(1.5);
+    assert!((fcrit - 0.3 * law.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs()).abs() < 1e-12 * fcrit);
+    let (u, dt) = (1e-3, 1e-9);
+    let n_lim = (fcrit / (kt * u * dt)).ceil() as usize;
+    let r = drive(&law, Vector3::x() * u, Vector3::zeros(), n_lim + 20, 5, dt, |l| (l.force.x, l.sliding));
+    for (k, &(fx, sl)) in r.iter().enumerate().take(n_lim - 1) {
+        let want = -kt * u * dt * (k + 1) as f64;
+        assert!((fx - want).abs() < 1e-9 * fcrit, "step {k}: {fx} vs {want}");
+        assert!(!sl);
+    }
+    for &(fx, sl) in &r[n_lim..n_lim + 20] {
+        assert!(sl);
+        assert!((fx + fcrit).abs() < 1e-12 * fcrit);
+    }
+    // Irreversible: after reversal the spring unloads from the critical stretch.
+    let (fx, sl) = r[n_lim + 20];
+    assert!(!sl);
+    assert!((fx - (-fcrit + kt * u * dt)).abs() < 1e-9 * fcrit);
+}
+
+#[test]
+fn twisting_turns_irreversible_at_the_critical_moment() {
+    let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
+    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let ktw = 0.5 * law.tangential_stiffness(c.a) * c.a * c.a;
+    let mcrit = law.twisting_limit(c.ah);
+    assert!((mcrit - 3.0 * std::f64::consts::PI * c.a * law.sliding_limit(c.ah) / 16.0).abs() < 1e-12 * mcrit);
+    let (om, dt) = (1e2, 1e-9);
+    let n_lim = (mcrit / (ktw * om * dt)).ceil() as usize;
+    let r = drive(&law, Vector3::zeros(), Vector3::z() * om, n_lim + 10, 1, dt, |l| (l.torque_i.z, l.twisting));
+    for (k, &(m, t)) in r.iter().enumerate().take(n_lim - 1) {
+        assert!((m + ktw * om * dt * (k + 1) as f64).abs() < 1e-9 * mcrit, "step {k}");
+        assert!(!t);
+    }
+    for &(m, t) in &r[n_lim..n_lim + 10] {
+        assert!(t && (m + mcrit).abs() < 1e-12 * mcrit);
+    }
+    let (m, t) = r[n_lim + 10];
+    assert!(!t && (m - (-mcrit + ktw * om * dt)).abs() < 1e-9 * mcrit);
+}
+
+#[test]
+fn rolling_turns_irreversible_at_the_critical_moment() {
+    let theta = 0.01;
+    let law = law(Resistance { mu: 0.0, theta_crit: theta, ..Resistance::default() });
+    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let kr = law.rolling_stiffness(c.ah);
+    let mcrit = law.rolling_limit(c.ah);
+    assert!((mcrit - 4.0 * law.normal.pull_off_force * c.ah.powf(1.5) * theta * law.radius).abs() < 1e-12 * mcrit);
+    // Spin about y: v_L = -R w x n = -R w (y x z) = -R w x_hat; couple n x (k_R zeta) along -y.
+    let (om, dt) = (1e2, 1e-9);
+    let n_lim = (theta / (om * dt)).ceil() as usize; // critical rolling angle theta_crit
+    let r = drive(&law, Vector3::zeros(), Vector3::y() * om, n_lim + 10, 1, dt, |l| (l.torque_i.y, l.rolling));
+    for (k, &(m, rl)) in r.iter().enumerate().take(n_lim - 1) {
+        let want = -kr * law.radius * om * dt * (k + 1) as f64;
+        assert!((m - want).abs() < 1e-9 * mcrit, "step {k}: {m} vs {want}");
+        assert!(!rl);
+    }
+    for &(m, rl) in &r[n_lim..n_lim + 10] {
+        assert!(rl && (m + mcrit).abs() < 1e-12 * mcrit);
+    }
+    let (m, rl) = r[n_lim + 10];
+    assert!(!rl && (m - (-mcrit + kr * law.radius * om * dt)).abs() < 1e-9 * mcrit);
+}
+
+#[test]
+fn limit_pull_off_force_overrides_only_the_limits() {
+    let base = law(Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() });
+    let fc = base.normal.pull_off_force;
+    let fast = law(Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: Some(10.0 * fc), damping: None });
+    let ah = 1.2;
+    assert!((fast.sliding_limit(ah) - 10.0 * base.sliding_limit(ah)).abs() < 1e-12 * fast.sliding_limit(ah));
+    assert!((fast.rolling_limit(ah) - 10.0 * base.rolling_limit(ah)).abs() < 1e-12 * fast.rolling_limit(ah));
+    assert_eq!(fast.rolling_stiffness(ah), base.rolling_stiffness(ah));
+    assert_eq!(fast.tangential_stiffness(1e-7), base.tangential_stiffness(1e-7));
+}
