@@ -59,6 +59,11 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
 
 /// Run the deposition of `spec`; `progress` shows an indicatif bar on stderr.
 pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
+    // Run the loop on a rayon worker: the engine's parallel loops then start cheaply.
+    rayon::scope(|_| deposit_in_pool(spec, progress))
+}
+
+fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     let cfg = engine_config(spec)?;
     let mut eng = Engine::new(cfg)?;
     let d = &spec.deposition;

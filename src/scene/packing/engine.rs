@@ -14,6 +14,9 @@ use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
+/// Smallest chunk of work handed to a rayon task (particles or pairs).
+const MIN_LEN: usize = 512;
+
 /// Resolved engine settings (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EngineConfig {
@@ -438,6 +441,7 @@ impl Engine {
         let (breaks_pp, max_ov_pp) = self
             .slots
             .par_iter_mut()
+            .with_min_len(MIN_LEN)
             .map(|s| {
                 let (i, j) = (s.i as usize, s.j as usize);
                 if frozen[i] && frozen[j] {
@@ -482,6 +486,7 @@ impl Engine {
         let (breaks_w, max_ov_w) = self
             .walls
             .par_iter_mut()
+            .with_min_len(MIN_LEN)
             .enumerate()
             .map(|(i, s)| {
                 if frozen[i] {
@@ -538,6 +543,7 @@ impl Engine {
             .par_iter_mut()
             .zip(self.t.par_iter_mut())
             .zip(touched.par_iter_mut())
+            .with_min_len(MIN_LEN)
             .enumerate()
             .map(|(p, ((f, t), touched))| {
                 let mut fp = Vector3::new(0.0, 0.0, -mass[p] * g);
@@ -597,6 +603,7 @@ impl Engine {
             .zip(self.v.par_iter_mut())
             .zip(self.w.par_iter_mut())
             .zip(self.disp.par_iter_mut())
+            .with_min_len(MIN_LEN)
             .enumerate()
             .map(|(i, (((x, v), w), disp))| {
                 if frozen[i] {
@@ -636,6 +643,7 @@ impl Engine {
         self.v
             .par_iter_mut()
             .zip(self.w.par_iter_mut())
+            .with_min_len(MIN_LEN)
             .enumerate()
             .for_each(|(i, (v, w))| {
                 if !frozen[i] {
