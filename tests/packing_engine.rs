@@ -81,3 +81,128 @@ fn energy_scene() {
     }
     assert!(prev < 0.5 * e0, "lost too little: {:.3}", prev / e0);
 }
+
+/// Collide particle 1 into particle 0 (or particle 0 into the wall) and return the
+/// normal restitution `-(v_rel . n)_out / (v_rel . n)_in`, `n` the line of centres at
+/// formation and at break.
+fn engine_restitution(cfg: EngineConfig, u: f64, offset: f64, wall: bool) -> f64 {
+    let mut eng = Engine::new(cfg).unwrap();
+    let w = cfg.width;
+    let rel = |e: &Engine| -> (f64, Vector3<f64>) {
+        if wall {
+            (e.v[0].dot(&-Vector3::z()), -Vector3::z())
+        } else {
+            let d = jkrdem::scene::packing::cells::min_image(e.x[1] - e.x[0], w);
+            let n = d / d.norm();
+            ((e.v[0] - e.v[1]).dot(&n), n)
+        }
+    };
+    if wall {
+        eng.add(Vector3::new(0.5 * w, 0.5 * w, 1.2 * R), Vector3::new(0.0, 0.0, -u), R).unwrap();
+    } else {
+        // Far from the wall: nothing else to touch.
+        eng.add(Vector3::new(0.5 * w, 0.5 * w, 6.0 * R), Vector3::new(0.0, 0.0, 0.5 * u), R).unwrap();
+        eng.add(Vector3::new(0.5 * w + offset * 2.0 * R, 0.5 * w, 8.3 * R), Vector3::new(0.0, 0.0, -0.5 * u), R).unwrap();
+    }
+    let active = |e: &Engine| {
+        let (pp, pw) = e.contact_count();
+        if wall {
+            pw > 0
+        } else {
+            pp > 0
+        }
+    };
+    let mut v_in = None;
+    for _ in 0..200_000 {
+        let was = active(&eng);
+        let before = rel(&eng).0;
+        eng.step().unwrap();
+        let now = active(&eng);
+        if !was && now {
+            v_in = Some(before);
+        }
+        if was && !now {
+            let v_out = rel(&eng).0;
+            return -v_out / v_in.unwrap();
+        }
+    }
+    panic!("no separation");
+}
+
+#[test]
+fn normal_restitution_matches_the_impact_solver() {
+    rayon::scope(|_| {
+        let gamma = 2e-4;
+        let alpha = Damping::Restitution(0.8).alpha().unwrap();
+        let u = 0.5;
+        let p = Particle::new(R, 2500.0, 1e7, 0.2).unwrap();
+        let integ = Integrator::default();
+        let want_pp = ImpactModel::new(p, Partner::Particle, gamma, Damping::Alpha(alpha), BreakRule::Marshall)
+            .unwrap()
+            .impact(u, &integ)
+            .unwrap()
+            .e;
+        let want_pw = ImpactModel::new(p, Partner::RigidWall, gamma, Damping::Alpha(alpha), BreakRule::Marshall)
+            .unwrap()
+            .impact(u, &integ)
+            .unwrap()
+            .e;
+        assert!(want_pp > 0.3 && want_pp < 0.8, "{want_pp}");
+        let res = Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None };
+        let cfg = config(gamma, alpha, res, 0.0, 0.005);
+        let head_on = engine_restitution(cfg, u, 0.0, false);
+        assert!((head_on / want_pp - 1.0).abs() < 5e-4, "head-on {head_on} vs {want_pp}");
+        let wall = engine_restitution(cfg, u, 0.0, true);
+        assert!((wall / want_pw - 1.0).abs() < 5e-4, "wall {wall} vs {want_pw}");
+        // Oblique: impact parameter 0.3 d; the normal turns a little during contact.
+        let oblique = engine_restitution(cfg, u * (1.0f64 - 0.09).sqrt().recip(), 0.3, false);
+        eprintln!("e: head-on {head_on} wall {wall} oblique {oblique}; 1D {want_pp} {want_pw}");
+        assert!((oblique / want_pp - 1.0).abs() < 2e-3, "oblique {oblique} vs {want_pp}");
+    });
+}
+
+#[test]
+fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None };
+    let cfg = config(0.01, 0.0, res, 0.0, 0.02);
+    let mut eng = Engine::new(cfg).unwrap();
+    let w = cfg.width;
+    let c = Vector3::new(0.5 * w, 0.5 * w, 5.0 * R);
+    // Touching at zero overlap, with a tangential relative velocity to load the springs.
+    eng.add(c, Vector3::new(0.0, 0.01, 0.0), R).unwrap();
+    eng.add(c + Vector3::x() * 2.0 * R, Vector3::new(0.0, -0.01, 0.0), R).unwrap();
+    eng.set_spin(0, Vector3::new(0.0, 0.0, 1e3));
+    for _ in 0..20 {
+        eng.step().unwrap();
+    }
+    let h = eng.history(0, 1).expect("contact formed");
+    assert!(h.slide.norm() > 0.0 && h.roll.norm() > 0.0 && h.twist == 0.0);
+    // Pull apart to half the critical overlap (a neck), at rest.
+    let law = eng.pair_law(R, R).unwrap();
+    let neck = 0.5 * law.normal.break_overlap();
+    for i in 0..2 {
+        eng.v[i] = Vector3::zeros();
+        eng.w[i] = Vector3::zeros();
+    }
+    eng.x[1] = eng.x[0] + Vector3::x() * (2.0 * R - neck);
+    let h = eng.history(0, 1).unwrap();
+    for _ in 0..3 {
+        eng.rebuild_neighbours().unwrap();
+        assert_eq!(eng.history(0, 1), Some(h), "history changed by a rebuild");
+    }
+    eng.step().unwrap();
+    assert!(eng.history(0, 1).is_some(), "neck lost");
+    let (f0, _) = eng.load(0);
+    assert!(f0.x > 0.0, "neck force not attractive: {f0:?}");
+    // A pair that never touched, at the same negative overlap, does not attract.
+    let mut fresh = Engine::new(cfg).unwrap();
+    fresh.add(c, Vector3::zeros(), R).unwrap();
+    fresh.add(c + Vector3::x() * (2.0 * R - neck), Vector3::zeros(), R).unwrap();
+    fresh.step().unwrap();
+    assert!(fresh.history(0, 1).is_none());
+    assert_eq!(fresh.load(0).0.norm(), 0.0);
+    // Beyond the break overlap the neck is lost.
+    eng.x[1] = eng.x[0] + Vector3::x() * (2.0 * R - 1.01 * law.normal.break_overlap());
+    eng.step().unwrap();
+    assert!(eng.history(0, 1).is_none());
+}
