@@ -16,7 +16,15 @@ fn law(res: Resistance) -> ContactLaw {
 fn kin(law: &ContactLaw, dv: Vector3<f64>, w_i: Vector3<f64>) -> Kinematics {
     // Overlap of half the equilibrium overlap.
     let delta = 0.5 * law.normal.overlap_scale / 3.0;
-    Kinematics { n: Vector3::z(), delta, dv, w_i, w_j: Vector3::zeros(), lever_i: 5e-6, lever_j: 5e-6 }
+    Kinematics {
+        n: Vector3::z(),
+        delta,
+        dv,
+        w_i,
+        w_j: Vector3::zeros(),
+        lever_i: 5e-6,
+        lever_j: 5e-6,
+    }
 }
 
 /// Drive `steps` steps forward, then `back` steps in reverse; returns the magnitudes
@@ -42,16 +50,34 @@ fn drive(
 
 #[test]
 fn sliding_starts_at_the_critical_force() {
-    let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let law = law(Resistance {
+        mu: 0.3,
+        theta_crit: 0.0,
+        ..Resistance::default()
+    });
+    let c = law
+        .normal
+        .attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta)
+        .unwrap();
     let kt = law.tangential_stiffness(c.a);
     let fcrit = law.sliding_limit(c.ah);
     // Closed form of Eq. 3a.
     let s = c.ah.powf(1.5);
-    assert!((fcrit - 0.3 * law.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs()).abs() < 1e-12 * fcrit);
+    assert!(
+        (fcrit - 0.3 * law.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs()).abs()
+            < 1e-12 * fcrit
+    );
     let (u, dt) = (1e-3, 1e-9);
     let n_lim = (fcrit / (kt * u * dt)).ceil() as usize;
-    let r = drive(&law, Vector3::x() * u, Vector3::zeros(), n_lim + 20, 5, dt, |l| (l.force.x, l.sliding));
+    let r = drive(
+        &law,
+        Vector3::x() * u,
+        Vector3::zeros(),
+        n_lim + 20,
+        5,
+        dt,
+        |l| (l.force.x, l.sliding),
+    );
     for (k, &(fx, sl)) in r.iter().enumerate().take(n_lim - 1) {
         let want = -kt * u * dt * (k + 1) as f64;
         assert!((fx - want).abs() < 1e-9 * fcrit, "step {k}: {fx} vs {want}");
@@ -69,16 +95,37 @@ fn sliding_starts_at_the_critical_force() {
 
 #[test]
 fn twisting_turns_irreversible_at_the_critical_moment() {
-    let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let law = law(Resistance {
+        mu: 0.3,
+        theta_crit: 0.0,
+        ..Resistance::default()
+    });
+    let c = law
+        .normal
+        .attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta)
+        .unwrap();
     let ktw = 0.5 * law.tangential_stiffness(c.a) * c.a * c.a;
     let mcrit = law.twisting_limit(c.ah);
-    assert!((mcrit - 3.0 * std::f64::consts::PI * c.a * law.sliding_limit(c.ah) / 16.0).abs() < 1e-12 * mcrit);
+    assert!(
+        (mcrit - 3.0 * std::f64::consts::PI * c.a * law.sliding_limit(c.ah) / 16.0).abs()
+            < 1e-12 * mcrit
+    );
     let (om, dt) = (1e2, 1e-9);
     let n_lim = (mcrit / (ktw * om * dt)).ceil() as usize;
-    let r = drive(&law, Vector3::zeros(), Vector3::z() * om, n_lim + 10, 1, dt, |l| (l.torque_i.z, l.twisting));
+    let r = drive(
+        &law,
+        Vector3::zeros(),
+        Vector3::z() * om,
+        n_lim + 10,
+        1,
+        dt,
+        |l| (l.torque_i.z, l.twisting),
+    );
     for (k, &(m, t)) in r.iter().enumerate().take(n_lim - 1) {
-        assert!((m + ktw * om * dt * (k + 1) as f64).abs() < 1e-9 * mcrit, "step {k}");
+        assert!(
+            (m + ktw * om * dt * (k + 1) as f64).abs() < 1e-9 * mcrit,
+            "step {k}"
+        );
         assert!(!t);
     }
     for &(m, t) in &r[n_lim..n_lim + 10] {
@@ -91,15 +138,33 @@ fn twisting_turns_irreversible_at_the_critical_moment() {
 #[test]
 fn rolling_turns_irreversible_at_the_critical_moment() {
     let theta = 0.01;
-    let law = law(Resistance { mu: 0.0, theta_crit: theta, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let law = law(Resistance {
+        mu: 0.0,
+        theta_crit: theta,
+        ..Resistance::default()
+    });
+    let c = law
+        .normal
+        .attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta)
+        .unwrap();
     let kr = law.rolling_stiffness(c.ah);
     let mcrit = law.rolling_limit(c.ah);
-    assert!((mcrit - 4.0 * law.normal.pull_off_force * c.ah.powf(1.5) * theta * law.radius).abs() < 1e-12 * mcrit);
+    assert!(
+        (mcrit - 4.0 * law.normal.pull_off_force * c.ah.powf(1.5) * theta * law.radius).abs()
+            < 1e-12 * mcrit
+    );
     // Spin about y: v_L = -R w x n = -R w (y x z) = -R w x_hat; couple n x (k_R zeta) along -y.
     let (om, dt) = (1e2, 1e-9);
     let n_lim = (theta / (om * dt)).ceil() as usize; // critical rolling angle theta_crit
-    let r = drive(&law, Vector3::zeros(), Vector3::y() * om, n_lim + 10, 1, dt, |l| (l.torque_i.y, l.rolling));
+    let r = drive(
+        &law,
+        Vector3::zeros(),
+        Vector3::y() * om,
+        n_lim + 10,
+        1,
+        dt,
+        |l| (l.torque_i.y, l.rolling),
+    );
     for (k, &(m, rl)) in r.iter().enumerate().take(n_lim - 1) {
         let want = -kr * law.radius * om * dt * (k + 1) as f64;
         assert!((m - want).abs() < 1e-9 * mcrit, "step {k}: {m} vs {want}");
@@ -114,12 +179,30 @@ fn rolling_turns_irreversible_at_the_critical_moment() {
 
 #[test]
 fn limit_pull_off_force_overrides_only_the_limits() {
-    let base = law(Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() });
+    let base = law(Resistance {
+        mu: 0.3,
+        theta_crit: 0.01,
+        ..Resistance::default()
+    });
     let fc = base.normal.pull_off_force;
-    let fast = law(Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: Some(10.0 * fc), damping: None });
+    let fast = law(Resistance {
+        mu: 0.3,
+        theta_crit: 0.01,
+        limit_pull_off_force: Some(10.0 * fc),
+        damping: None,
+    });
     let ah = 1.2;
-    assert!((fast.sliding_limit(ah) - 10.0 * base.sliding_limit(ah)).abs() < 1e-12 * fast.sliding_limit(ah));
-    assert!((fast.rolling_limit(ah) - 10.0 * base.rolling_limit(ah)).abs() < 1e-12 * fast.rolling_limit(ah));
+    assert!(
+        (fast.sliding_limit(ah) - 10.0 * base.sliding_limit(ah)).abs()
+            < 1e-12 * fast.sliding_limit(ah)
+    );
+    assert!(
+        (fast.rolling_limit(ah) - 10.0 * base.rolling_limit(ah)).abs()
+            < 1e-12 * fast.rolling_limit(ah)
+    );
     assert_eq!(fast.rolling_stiffness(ah), base.rolling_stiffness(ah));
-    assert_eq!(fast.tangential_stiffness(1e-7), base.tangential_stiffness(1e-7));
+    assert_eq!(
+        fast.tangential_stiffness(1e-7),
+        base.tangential_stiffness(1e-7)
+    );
 }

@@ -33,9 +33,19 @@ fn gas(eng: &mut Engine, n: usize, u: f64, seed: u64) {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let w = eng.config().width;
     while eng.len() < n {
-        let p = Vector3::new(rng.random::<f64>() * w, rng.random::<f64>() * w, R * (1.5 + 8.0 * rng.random::<f64>()));
-        if (0..eng.len()).all(|j| jkrdem::scene::packing::cells::min_image(eng.x[j] - p, w).norm() > 2.2 * R) {
-            let v = Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5) * (2.0 * u);
+        let p = Vector3::new(
+            rng.random::<f64>() * w,
+            rng.random::<f64>() * w,
+            R * (1.5 + 8.0 * rng.random::<f64>()),
+        );
+        if (0..eng.len())
+            .all(|j| jkrdem::scene::packing::cells::min_image(eng.x[j] - p, w).norm() > 2.2 * R)
+        {
+            let v = Vector3::new(
+                rng.random::<f64>() - 0.5,
+                rng.random::<f64>() - 0.5,
+                rng.random::<f64>() - 0.5,
+            ) * (2.0 * u);
             eng.add(p, v, R).unwrap();
         }
     }
@@ -61,12 +71,20 @@ fn energy_scene() {
         worst = worst.max((eng.energy().total() - e0).abs() / e0);
     }
     assert!(eng.breaks > 50, "only {} collisions", eng.breaks);
-    eprintln!("elastic: {} collisions, worst relative energy error {worst:.2e}", eng.breaks);
+    eprintln!(
+        "elastic: {} collisions, worst relative energy error {worst:.2e}",
+        eng.breaks
+    );
     assert!(worst < 1e-5, "relative energy error {worst:.2e}");
 
     // Dissipative: damping (e = 0.7), friction, rolling resistance, adhesion.
     let alpha = Damping::Restitution(0.7).alpha().unwrap();
-    let res = Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None };
+    let res = Resistance {
+        mu: 0.3,
+        theta_crit: 0.01,
+        limit_pull_off_force: None,
+        damping: None,
+    };
     let mut eng = Engine::new(config(1e-4, alpha, res, g, 0.02)).unwrap();
     gas(&mut eng, 30, 0.5, 7);
     let e0 = eng.energy().total();
@@ -76,7 +94,10 @@ fn energy_scene() {
             eng.step().unwrap();
         }
         let e = eng.energy().total();
-        assert!(e <= prev + 1e-3 * e0, "energy rose from {prev:.4e} to {e:.4e}");
+        assert!(
+            e <= prev + 1e-3 * e0,
+            "energy rose from {prev:.4e} to {e:.4e}"
+        );
         prev = e;
     }
     assert!(prev < 0.5 * e0, "lost too little: {:.3}", prev / e0);
@@ -98,11 +119,26 @@ fn engine_restitution(cfg: EngineConfig, u: f64, offset: f64, wall: bool) -> f64
         }
     };
     if wall {
-        eng.add(Vector3::new(0.5 * w, 0.5 * w, 1.2 * R), Vector3::new(0.0, 0.0, -u), R).unwrap();
+        eng.add(
+            Vector3::new(0.5 * w, 0.5 * w, 1.2 * R),
+            Vector3::new(0.0, 0.0, -u),
+            R,
+        )
+        .unwrap();
     } else {
         // Far from the wall: nothing else to touch.
-        eng.add(Vector3::new(0.5 * w, 0.5 * w, 6.0 * R), Vector3::new(0.0, 0.0, 0.5 * u), R).unwrap();
-        eng.add(Vector3::new(0.5 * w + offset * 2.0 * R, 0.5 * w, 8.3 * R), Vector3::new(0.0, 0.0, -0.5 * u), R).unwrap();
+        eng.add(
+            Vector3::new(0.5 * w, 0.5 * w, 6.0 * R),
+            Vector3::new(0.0, 0.0, 0.5 * u),
+            R,
+        )
+        .unwrap();
+        eng.add(
+            Vector3::new(0.5 * w + offset * 2.0 * R, 0.5 * w, 8.3 * R),
+            Vector3::new(0.0, 0.0, -0.5 * u),
+            R,
+        )
+        .unwrap();
     }
     let active = |e: &Engine| {
         let (pp, pw) = e.contact_count();
@@ -137,40 +173,72 @@ fn normal_restitution_matches_the_impact_solver() {
         let u = 0.5;
         let p = Particle::new(R, 2500.0, 1e7, 0.2).unwrap();
         let integ = Integrator::default();
-        let want_pp = ImpactModel::new(p, Partner::Particle, gamma, Damping::Alpha(alpha), BreakRule::Marshall)
-            .unwrap()
-            .impact(u, &integ)
-            .unwrap()
-            .e;
-        let want_pw = ImpactModel::new(p, Partner::RigidWall, gamma, Damping::Alpha(alpha), BreakRule::Marshall)
-            .unwrap()
-            .impact(u, &integ)
-            .unwrap()
-            .e;
+        let want_pp = ImpactModel::new(
+            p,
+            Partner::Particle,
+            gamma,
+            Damping::Alpha(alpha),
+            BreakRule::Marshall,
+        )
+        .unwrap()
+        .impact(u, &integ)
+        .unwrap()
+        .e;
+        let want_pw = ImpactModel::new(
+            p,
+            Partner::RigidWall,
+            gamma,
+            Damping::Alpha(alpha),
+            BreakRule::Marshall,
+        )
+        .unwrap()
+        .impact(u, &integ)
+        .unwrap()
+        .e;
         assert!(want_pp > 0.3 && want_pp < 0.8, "{want_pp}");
-        let res = Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None };
+        let res = Resistance {
+            mu: 0.3,
+            theta_crit: 0.01,
+            limit_pull_off_force: None,
+            damping: None,
+        };
         let cfg = config(gamma, alpha, res, 0.0, 0.005);
         let head_on = engine_restitution(cfg, u, 0.0, false);
-        assert!((head_on / want_pp - 1.0).abs() < 5e-4, "head-on {head_on} vs {want_pp}");
+        assert!(
+            (head_on / want_pp - 1.0).abs() < 5e-4,
+            "head-on {head_on} vs {want_pp}"
+        );
         let wall = engine_restitution(cfg, u, 0.0, true);
-        assert!((wall / want_pw - 1.0).abs() < 5e-4, "wall {wall} vs {want_pw}");
+        assert!(
+            (wall / want_pw - 1.0).abs() < 5e-4,
+            "wall {wall} vs {want_pw}"
+        );
         // Oblique: impact parameter 0.3 d; the normal turns a little during contact.
         let oblique = engine_restitution(cfg, u * (1.0f64 - 0.09).sqrt().recip(), 0.3, false);
         eprintln!("e: head-on {head_on} wall {wall} oblique {oblique}; 1D {want_pp} {want_pw}");
-        assert!((oblique / want_pp - 1.0).abs() < 2e-3, "oblique {oblique} vs {want_pp}");
+        assert!(
+            (oblique / want_pp - 1.0).abs() < 2e-3,
+            "oblique {oblique} vs {want_pp}"
+        );
     });
 }
 
 #[test]
 fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
-    let res = Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None };
+    let res = Resistance {
+        mu: 0.3,
+        theta_crit: 0.01,
+        limit_pull_off_force: None,
+        damping: None,
+    };
     let cfg = config(0.01, 0.0, res, 0.0, 0.02);
     let mut eng = Engine::new(cfg).unwrap();
     let w = cfg.width;
     let c = Vector3::new(0.5 * w, 0.5 * w, 5.0 * R);
     // Touching at zero overlap, with a tangential relative velocity to load the springs.
     eng.add(c, Vector3::new(0.0, 0.01, 0.0), R).unwrap();
-    eng.add(c + Vector3::x() * 2.0 * R, Vector3::new(0.0, -0.01, 0.0), R).unwrap();
+    eng.add(c + Vector3::x() * 2.0 * R, Vector3::new(0.0, -0.01, 0.0), R)
+        .unwrap();
     eng.set_spin(0, Vector3::new(0.0, 0.0, 1e3));
     for _ in 0..20 {
         eng.step().unwrap();
@@ -197,7 +265,9 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     // A pair that never touched, at the same negative overlap, does not attract.
     let mut fresh = Engine::new(cfg).unwrap();
     fresh.add(c, Vector3::zeros(), R).unwrap();
-    fresh.add(c + Vector3::x() * (2.0 * R - neck), Vector3::zeros(), R).unwrap();
+    fresh
+        .add(c + Vector3::x() * (2.0 * R - neck), Vector3::zeros(), R)
+        .unwrap();
     fresh.step().unwrap();
     assert!(fresh.history(0, 1).is_none());
     assert_eq!(fresh.load(0).0.norm(), 0.0);

@@ -10,9 +10,9 @@ pub mod pair;
 pub mod resistance;
 
 pub use damping::Damping;
-pub use jkr::BreakRule;
-pub use normal::{NormalContact, NormalLaw};
 pub use full::{ContactLaw, ContactLoad, Kinematics};
 pub use history::ContactHistory;
+pub use jkr::BreakRule;
+pub use normal::{NormalContact, NormalLaw};
 pub use pair::{Pair, Particle, Partner};
 pub use resistance::Resistance;

@@ -47,7 +47,13 @@ pub fn pair_candidates(x: &[Vector3<f64>], r: &[f64], width: f64, extra: f64) ->
         .map(|i| {
             let (cx, cy, cz) = cell_of(&x[i]);
             let mut out = Vec::new();
-            let xs: &[isize] = if nx >= 3 { &[-1, 0, 1] } else if nx == 2 { &[0, 1] } else { &[0] };
+            let xs: &[isize] = if nx >= 3 {
+                &[-1, 0, 1]
+            } else if nx == 2 {
+                &[0, 1]
+            } else {
+                &[0]
+            };
             for dz in -1isize..=1 {
                 let z = cz as isize + dz;
                 if z < 0 || z >= nz as isize {
@@ -111,7 +117,13 @@ mod tests {
         let mut rng = rand::rngs::StdRng::seed_from_u64(3);
         let w = 10.0;
         let x: Vec<Vector3<f64>> = (0..400)
-            .map(|_| Vector3::new(rng.random::<f64>() * w, rng.random::<f64>() * w, rng.random::<f64>() * 6.0))
+            .map(|_| {
+                Vector3::new(
+                    rng.random::<f64>() * w,
+                    rng.random::<f64>() * w,
+                    rng.random::<f64>() * 6.0,
+                )
+            })
             .collect();
         let r: Vec<f64> = (0..400).map(|_| 0.4 + 0.2 * rng.random::<f64>()).collect();
         let got = pair_candidates(&x, &r, w, 0.3);

@@ -44,7 +44,10 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
         particle,
         surface_energy: spec.contact.surface_energy,
         wall: spec.wall_partner()?,
-        wall_surface_energy: spec.wall.surface_energy.unwrap_or(spec.contact.surface_energy),
+        wall_surface_energy: spec
+            .wall
+            .surface_energy
+            .unwrap_or(spec.contact.surface_energy),
         alpha: spec.contact.damping.alpha()?,
         rule: spec.contact.break_rule,
         resistance: spec.contact.resistance,
@@ -97,11 +100,19 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     let mut z_top_touched: f64 = 0.0;
     loop {
         if eng.len() < d.count && eng.time >= t_next {
-            let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0)) } else { r0 };
+            let r = if spread > 0.0 {
+                r0 * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0))
+            } else {
+                r0
+            };
             let z = z_top_touched + r0 + (2.0 * d.insert_gap * r0) + r;
             let mut placed = false;
             for _ in 0..100 {
-                let p = Vector3::new(rng.random::<f64>() * cfg.width, rng.random::<f64>() * cfg.width, z);
+                let p = Vector3::new(
+                    rng.random::<f64>() * cfg.width,
+                    rng.random::<f64>() * cfg.width,
+                    z,
+                );
                 let clear = (0..eng.len()).all(|j| {
                     let c = r + eng.r[j] + cfg.range + cfg.skin;
                     (eng.x[j].z - z).abs() >= c

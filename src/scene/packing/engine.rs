@@ -114,6 +114,7 @@ pub struct Engine {
     mono_pp: ContactLaw,
     mono_pw: ContactLaw,
     need_rebuild: bool,
+    chunk: usize,
     /// Simulated time [s].
     pub time: f64,
     /// Steps taken.
@@ -150,6 +151,7 @@ impl Engine {
             mono_pp,
             mono_pw,
             need_rebuild: true,
+            chunk: MIN_LEN,
             time: 0.0,
             steps: 0,
             breaks: 0,
@@ -163,7 +165,10 @@ impl Engine {
     }
 
     fn particle(cfg: &EngineConfig, r: f64) -> Particle {
-        Particle { radius: r, ..cfg.particle }
+        Particle {
+            radius: r,
+            ..cfg.particle
+        }
     }
 
     fn inertia_of(p: &Particle) -> f64 {
@@ -174,13 +179,25 @@ impl Engine {
         let (pi, pj) = (Self::particle(cfg, ri), Self::particle(cfg, rj));
         let pair = Pair::particles(&pi, &pj, cfg.surface_energy)?;
         let inertia = 1.0 / (1.0 / Self::inertia_of(&pi) + 1.0 / Self::inertia_of(&pj));
-        Ok(ContactLaw::new(&pair, inertia, cfg.alpha, cfg.rule, &cfg.resistance))
+        Ok(ContactLaw::new(
+            &pair,
+            inertia,
+            cfg.alpha,
+            cfg.rule,
+            &cfg.resistance,
+        ))
     }
 
     fn law_pw(cfg: &EngineConfig, ri: f64) -> Result<ContactLaw> {
         let p = Self::particle(cfg, ri);
         let pair = Pair::new(&p, &cfg.wall, cfg.wall_surface_energy)?;
-        Ok(ContactLaw::new(&pair, Self::inertia_of(&p), cfg.alpha, cfg.rule, &cfg.resistance))
+        Ok(ContactLaw::new(
+            &pair,
+            Self::inertia_of(&p),
+            cfg.alpha,
+            cfg.rule,
+            &cfg.resistance,
+        ))
     }
 
     /// The particle-particle law of radii `ri`, `rj` [m].
@@ -225,7 +242,8 @@ impl Engine {
         self.r.push(r);
         self.mass.push(p.mass());
         self.inertia.push(Self::inertia_of(&p));
-        self.f.push(Vector3::new(0.0, 0.0, -p.mass() * self.cfg.gravity));
+        self.f
+            .push(Vector3::new(0.0, 0.0, -p.mass() * self.cfg.gravity));
         self.t.push(Vector3::zeros());
         self.disp.push(Vector3::zeros());
         self.frozen.push(false);
@@ -265,6 +283,12 @@ impl Engine {
         self.frozen[i] = true;
         self.v[i] = Vector3::zeros();
         self.w[i] = Vector3::zeros();
+    }
+
+    /// Smallest number of particles or pairs per rayon task (default 512). Results do
+    /// not depend on it, nor on the number of threads.
+    pub fn set_parallel_chunk(&mut self, chunk: usize) {
+        self.chunk = chunk.max(1);
     }
 
     /// Force the pair list to be rebuilt before the next step.
@@ -328,7 +352,10 @@ impl Engine {
     /// Kinetic energy (translation + rotation) [J].
     pub fn kinetic_energy(&self) -> f64 {
         (0..self.len())
-            .map(|i| 0.5 * (self.mass[i] * self.v[i].norm_squared() + self.inertia[i] * self.w[i].norm_squared()))
+            .map(|i| {
+                0.5 * (self.mass[i] * self.v[i].norm_squared()
+                    + self.inertia[i] * self.w[i].norm_squared())
+            })
             .sum()
     }
 
@@ -354,7 +381,8 @@ impl Engine {
         }
         for s in self.slots.iter().filter(|s| s.active) {
             let (i, j) = (s.i as usize, s.j as usize);
-            let delta = self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
+            let delta =
+                self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
             e.normal_elastic += normal_energy(&s.law, delta).unwrap_or(0.0);
             e.springs += spring_energy(&s.law, &s.hist, delta);
         }
@@ -437,11 +465,12 @@ impl Engine {
     fn forces(&mut self) -> Result<()> {
         let dt = self.cfg.dt;
         let width = self.cfg.width;
+        let chunk = self.chunk;
         let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
         let (breaks_pp, max_ov_pp) = self
             .slots
             .par_iter_mut()
-            .with_min_len(MIN_LEN)
+            .with_min_len(chunk)
             .map(|s| {
                 let (i, j) = (s.i as usize, s.j as usize);
                 if frozen[i] && frozen[j] {
@@ -486,7 +515,7 @@ impl Engine {
         let (breaks_w, max_ov_w) = self
             .walls
             .par_iter_mut()
-            .with_min_len(MIN_LEN)
+            .with_min_len(chunk)
             .enumerate()
             .map(|(i, s)| {
                 if frozen[i] {
@@ -543,7 +572,7 @@ impl Engine {
             .par_iter_mut()
             .zip(self.t.par_iter_mut())
             .zip(touched.par_iter_mut())
-            .with_min_len(MIN_LEN)
+            .with_min_len(chunk)
             .enumerate()
             .map(|(p, ((f, t), touched))| {
                 let mut fp = Vector3::new(0.0, 0.0, -mass[p] * g);
@@ -595,15 +624,17 @@ impl Engine {
         }
         let dt = self.cfg.dt;
         let width = self.cfg.width;
+        let chunk = self.chunk;
         let half_skin = 0.5 * self.cfg.skin;
-        let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
+        let (mass, inertia, frozen, f, t) =
+            (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
         let max_disp2 = self
             .x
             .par_iter_mut()
             .zip(self.v.par_iter_mut())
             .zip(self.w.par_iter_mut())
             .zip(self.disp.par_iter_mut())
-            .with_min_len(MIN_LEN)
+            .with_min_len(chunk)
             .enumerate()
             .map(|(i, (((x, v), w), disp))| {
                 if frozen[i] {
@@ -639,11 +670,12 @@ impl Engine {
             self.rebuild()?;
         }
         self.forces()?;
-        let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
+        let (mass, inertia, frozen, f, t) =
+            (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
         self.v
             .par_iter_mut()
             .zip(self.w.par_iter_mut())
-            .with_min_len(MIN_LEN)
+            .with_min_len(chunk)
             .enumerate()
             .for_each(|(i, (v, w))| {
                 if !frozen[i] {

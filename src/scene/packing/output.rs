@@ -64,7 +64,16 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
     let e = &dep.engine;
     let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
-    let st = analyze(&e.x, &e.r, &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
+    let st = analyze(
+        &e.x,
+        &e.r,
+        &pp,
+        &pw,
+        e.config().width,
+        s.bottom_margin,
+        s.top_margin,
+        s.bins,
+    )?;
     Ok(PackingSummary {
         name: spec.name.clone(),
         count: e.len(),
@@ -93,7 +102,12 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
 
 /// Run the deposition study `spec` and write its files into `out`; `prov` heads every
 /// file; `progress` shows a progress bar. Returns the summary.
-pub fn run_packing(spec: &PackingSpec, out: &OutputDir, prov: &Provenance, progress: bool) -> Result<PackingSummary> {
+pub fn run_packing(
+    spec: &PackingSpec,
+    out: &OutputDir,
+    prov: &Provenance,
+    progress: bool,
+) -> Result<PackingSummary> {
     let dep = deposit(spec, progress)?;
     let sum = summarize(spec, &dep)?;
     write_outputs(&dep, &sum, out, prov)?;
@@ -101,7 +115,12 @@ pub fn run_packing(spec: &PackingSpec, out: &OutputDir, prov: &Provenance, progr
 }
 
 /// Write the files of a finished run.
-pub fn write_outputs(dep: &Deposit, sum: &PackingSummary, out: &OutputDir, prov: &Provenance) -> Result<()> {
+pub fn write_outputs(
+    dep: &Deposit,
+    sum: &PackingSummary,
+    out: &OutputDir,
+    prov: &Provenance,
+) -> Result<()> {
     let e = &dep.engine;
     let st = &sum.structure;
     let (pp, pw) = e.contact_numbers();
@@ -124,7 +143,17 @@ pub fn write_outputs(dep: &Deposit, sum: &PackingSummary, out: &OutputDir, prov:
         "particles.csv",
         table::render(
             Some(prov),
-            &["id", "x", "y", "z", "radius", "contacts", "wall_contacts", "local_packing_fraction", "in_slab"],
+            &[
+                "id",
+                "x",
+                "y",
+                "z",
+                "radius",
+                "contacts",
+                "wall_contacts",
+                "local_packing_fraction",
+                "in_slab",
+            ],
             &rows,
         )
         .as_bytes(),
@@ -135,23 +164,52 @@ pub fn write_outputs(dep: &Deposit, sum: &PackingSummary, out: &OutputDir, prov:
         #[serde(flatten)]
         summary: &'a PackingSummary,
     }
-    out.write_json("summary.json", &Json { provenance: prov, summary: sum })?;
-    let cn: Vec<Vec<f64>> = st.contact_distribution.iter().enumerate().map(|(k, f)| vec![k as f64, *f]).collect();
-    out.write("contact_number_distribution.csv", table::render(Some(prov), &["contacts", "fraction"], &cn).as_bytes())?;
+    out.write_json(
+        "summary.json",
+        &Json {
+            provenance: prov,
+            summary: sum,
+        },
+    )?;
+    let cn: Vec<Vec<f64>> = st
+        .contact_distribution
+        .iter()
+        .enumerate()
+        .map(|(k, f)| vec![k as f64, *f])
+        .collect();
+    out.write(
+        "contact_number_distribution.csv",
+        table::render(Some(prov), &["contacts", "fraction"], &cn).as_bytes(),
+    )?;
     let lf: Vec<Vec<f64>> = st
         .local_fraction_hist
         .iter()
         .enumerate()
-        .map(|(k, f)| vec![st.local_fraction_edges[k], st.local_fraction_edges[k + 1], *f])
+        .map(|(k, f)| {
+            vec![
+                st.local_fraction_edges[k],
+                st.local_fraction_edges[k + 1],
+                *f,
+            ]
+        })
         .collect();
     out.write(
         "local_packing_fraction_distribution.csv",
         table::render(Some(prov), &["bin_lo", "bin_hi", "fraction"], &lf).as_bytes(),
     )?;
-    let edges: Vec<f64> = (0..=st.contact_distribution.len()).map(|k| k as f64 - 0.5).collect();
+    let edges: Vec<f64> = (0..=st.contact_distribution.len())
+        .map(|k| k as f64 - 0.5)
+        .collect();
     out.write(
         "contact_number_distribution.svg",
-        histogram_svg("Contact number (bulk slab)", "contacts per particle", &edges, &st.contact_distribution, Some(prov))?.as_bytes(),
+        histogram_svg(
+            "Contact number (bulk slab)",
+            "contacts per particle",
+            &edges,
+            &st.contact_distribution,
+            Some(prov),
+        )?
+        .as_bytes(),
     )?;
     out.write(
         "local_packing_fraction_distribution.svg",

@@ -212,8 +212,8 @@ impl Default for StructureSpec {
 impl PackingSpec {
     /// Parse a study from TOML text (errors are `Error::Input`).
     pub fn from_toml(text: &str) -> crate::Result<Self> {
-        let s: Self = toml::from_str(text)
-            .map_err(|e| crate::Error::Input(format!("packing study: {e}")))?;
+        let s: Self =
+            toml::from_str(text).map_err(|e| crate::Error::Input(format!("packing study: {e}")))?;
         s.validate()?;
         Ok(s)
     }
@@ -221,14 +221,16 @@ impl PackingSpec {
     /// The particle of mean radius.
     pub fn particle(&self) -> Result<Particle, InvalidParam> {
         let p = &self.particle;
-        Particle::new(p.radius, p.density, p.youngs, p.poisson).map_err(|e| e.in_section("particle"))
+        Particle::new(p.radius, p.density, p.youngs, p.poisson)
+            .map_err(|e| e.in_section("particle"))
     }
 
     /// The wall partner.
     pub fn wall_partner(&self) -> Result<Partner, InvalidParam> {
         match self.wall.youngs {
             None => Ok(Partner::RigidWall),
-            Some(e) => Partner::wall(e, self.wall.poisson.unwrap_or(0.17)).map_err(|e| e.in_section("wall")),
+            Some(e) => Partner::wall(e, self.wall.poisson.unwrap_or(0.17))
+                .map_err(|e| e.in_section("wall")),
         }
     }
 
@@ -264,7 +266,9 @@ impl PackingSpec {
         let sec = |e: InvalidParam| e.in_section("contact");
         check::positive("surface_energy", c.surface_energy).map_err(sec)?;
         c.damping.alpha().map_err(sec)?;
-        c.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
+        c.resistance
+            .validate()
+            .map_err(|e| e.in_section("contact.resistance"))?;
         self.wall_partner()?;
         if let Some(g) = self.wall.surface_energy {
             check::positive("surface_energy", g).map_err(|e| e.in_section("wall"))?;
@@ -276,14 +280,22 @@ impl PackingSpec {
         }
         check::positive("velocity", d.velocity).map_err(sec)?;
         if !(d.stream_fraction.is_finite() && d.stream_fraction > 0.0 && d.stream_fraction <= 0.3) {
-            return Err(sec(InvalidParam::new("stream_fraction", d.stream_fraction, "in (0, 0.3]")));
+            return Err(sec(InvalidParam::new(
+                "stream_fraction",
+                d.stream_fraction,
+                "in (0, 0.3]",
+            )));
         }
         check::non_negative("insert_gap", d.insert_gap).map_err(sec)?;
         check::non_negative("gravity", d.gravity).map_err(sec)?;
         let r = &self.run;
         let sec = |e: InvalidParam| e.in_section("run");
         if !(r.time_step_factor > 0.0 && r.time_step_factor <= 0.5) {
-            return Err(sec(InvalidParam::new("time_step_factor", r.time_step_factor, "in (0, 0.5]")));
+            return Err(sec(InvalidParam::new(
+                "time_step_factor",
+                r.time_step_factor,
+                "in (0, 0.5]",
+            )));
         }
         if !(r.skin > 0.0 && r.skin <= 1.0) {
             return Err(sec(InvalidParam::new("skin", r.skin, "in (0, 1]")));
@@ -312,7 +324,10 @@ impl PackingSpec {
             return Err(InvalidParam::new(
                 "deposition.box_width",
                 d.box_width,
-                format!(">= {:.3} diameters (three neighbour cells)", 3.0 * cell / (2.0 * self.particle.radius)),
+                format!(
+                    ">= {:.3} diameters (three neighbour cells)",
+                    3.0 * cell / (2.0 * self.particle.radius)
+                ),
             ));
         }
         Ok(())
@@ -321,10 +336,26 @@ impl PackingSpec {
     /// An upper bound of the contact range `|delta_break|` [m] over all pairs.
     pub(crate) fn contact_range_bound(&self) -> f64 {
         let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
-        let p = Particle { radius: rmax, ..self.particle().unwrap_or(Particle { radius: rmax, density: 1.0, youngs: 1.0, poisson: 0.0 }) };
-        let gw = self.wall.surface_energy.unwrap_or(self.contact.surface_energy).max(self.contact.surface_energy);
+        let p = Particle {
+            radius: rmax,
+            ..self.particle().unwrap_or(Particle {
+                radius: rmax,
+                density: 1.0,
+                youngs: 1.0,
+                poisson: 0.0,
+            })
+        };
+        let gw = self
+            .wall
+            .surface_energy
+            .unwrap_or(self.contact.surface_energy)
+            .max(self.contact.surface_energy);
         let mut range: f64 = 0.0;
-        for partner in [Partner::Particle, self.wall_partner().unwrap_or(Partner::RigidWall), Partner::RigidWall] {
+        for partner in [
+            Partner::Particle,
+            self.wall_partner().unwrap_or(Partner::RigidWall),
+            Partner::RigidWall,
+        ] {
             if let Ok(pair) = crate::contact::Pair::new(&p, &partner, gw) {
                 let law = crate::contact::NormalLaw::new(&pair, 0.0, self.contact.break_rule);
                 range = range.max(law.break_overlap().abs());

@@ -61,10 +61,18 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
     let (w, zm) = (width / unit, z_max / unit);
     let nxy = (w.ceil() as i32).max(1);
     let nz = (zm.ceil() as i32).max(1);
-    let mut con = ContainerRad::new([0.0, 0.0, 0.0], [w, w, zm], [nxy, nxy, nz], [true, true, false]);
+    let mut con = ContainerRad::new(
+        [0.0, 0.0, 0.0],
+        [w, w, zm],
+        [nxy, nxy, nz],
+        [true, true, false],
+    );
     for (i, (p, &ri)) in x.iter().zip(r).enumerate() {
         let z = (p.z / unit).clamp(1e-9 * zm, zm * (1.0 - 1e-9));
-        let (px, py) = (super::cells::wrap(p.x / unit, w), super::cells::wrap(p.y / unit, w));
+        let (px, py) = (
+            super::cells::wrap(p.x / unit, w),
+            super::cells::wrap(p.y / unit, w),
+        );
         con.put(i as i32, [px, py, z], ri / unit);
     }
     let mut vol = vec![f64::NAN; n];
@@ -84,7 +92,9 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
         }
     }
     if let Some(i) = vol.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Simulation(format!("voro++ computed no cell for particle {i}")));
+        return Err(Error::Simulation(format!(
+            "voro++ computed no cell for particle {i}"
+        )));
     }
     Ok(vol)
 }
@@ -125,8 +135,13 @@ pub fn analyze(
     let sum_vp: f64 = idx.iter().map(|&i| vp[i]).sum();
     let sum_vc: f64 = idx.iter().map(|&i| vol[i]).sum();
     let z_all = idx.iter().map(|&i| pp[i] as f64).sum::<f64>() / ns as f64;
-    let non_rattlers: Vec<usize> = idx.iter().copied().filter(|&i| pp[i] + pw[i] >= 2).collect();
-    let z_nr = non_rattlers.iter().map(|&i| pp[i] as f64).sum::<f64>() / non_rattlers.len().max(1) as f64;
+    let non_rattlers: Vec<usize> = idx
+        .iter()
+        .copied()
+        .filter(|&i| pp[i] + pw[i] >= 2)
+        .collect();
+    let z_nr =
+        non_rattlers.iter().map(|&i| pp[i] as f64).sum::<f64>() / non_rattlers.len().max(1) as f64;
     let kmax = idx.iter().map(|&i| pp[i] as usize).max().unwrap_or(0);
     let mut counts = vec![0usize; kmax + 1];
     for &i in &idx {
@@ -176,7 +191,11 @@ mod tests {
         let n = x.len();
         let r = vec![0.5; n];
         let vol = voronoi_volumes(&x, &r, m as f64, 10.0).unwrap();
-        assert!(vol.iter().all(|v| (v - 1.0).abs() < 1e-9), "{:?}", &vol[..5]);
+        assert!(
+            vol.iter().all(|v| (v - 1.0).abs() < 1e-9),
+            "{:?}",
+            &vol[..5]
+        );
         let pp = vec![6u32; n];
         let pw = vec![0u32; n];
         let s = analyze(&x, &r, &pp, &pw, m as f64, 3.0, 3.0, 20).unwrap();

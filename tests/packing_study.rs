@@ -1,0 +1,218 @@
+//! Deposition studies: structure against the published trend, determinism,
+//! failure checks and input validation.
+
+use jkrdem::contact::{BreakRule, Particle, Partner, Resistance};
+use jkrdem::scene::packing::engine::{Engine, EngineConfig};
+use jkrdem::scene::packing::output::summarize;
+use jkrdem::scene::packing::{deposit, PackingSpec};
+use nalgebra::Vector3;
+
+/// A small, fast deposition at adhesion number `ad`: 250 spheres in a 5 d box,
+/// reduced modulus, a dense stream, and strong gravity so that the weakly adhesive
+/// particles that rebound come back (U0^2 / 2g = 10 d).
+fn small_spec(ad: f64) -> PackingSpec {
+    let gamma = ad * 2500.0 * 0.25 * 5e-6;
+    PackingSpec::from_toml(&format!(
+        r#"
+kind = "packing"
+name = "test"
+[particle]
+youngs = 1e7
+[contact]
+surface_energy = {gamma}
+damping = {{ restitution = 0.5 }}
+[deposition]
+count = 250
+box_width = 5.0
+stream_fraction = 0.3
+gravity = 1250.0
+[run]
+time_step_factor = 0.1
+rest_time = 200
+rest_energy = 1e-3
+max_time = 2e-3
+[structure]
+bottom_margin = 2.0
+top_margin = 2.0
+"#
+    ))
+    .unwrap()
+}
+
+#[test]
+fn packing_fraction_and_coordination_fall_with_adhesion() {
+    let mut last = (1.0, 10.0);
+    for ad in [0.01, 1.0, 10.0] {
+        let spec = small_spec(ad);
+        assert!((spec.adhesion_number() - ad).abs() < 1e-12 * ad);
+        let dep = deposit(&spec, false).unwrap();
+        assert!(dep.settled, "Ad = {ad} did not settle");
+        let s = summarize(&spec, &dep).unwrap();
+        eprintln!(
+            "Ad = {ad}: phi = {:.4} (voronoi {:.4}), Z = {:.3}, slab {} particles",
+            s.packing_fraction,
+            s.packing_fraction_voronoi,
+            s.coordination_number,
+            s.structure.slab_count
+        );
+        // Published ranges (model.md §7): phi 0.135-0.639, Z 2.11-6.40.
+        assert!(
+            s.packing_fraction > 0.135 && s.packing_fraction < 0.639,
+            "phi {}",
+            s.packing_fraction
+        );
+        assert!(
+            s.coordination_number > 2.11 && s.coordination_number < 6.40,
+            "Z {}",
+            s.coordination_number
+        );
+        assert!(
+            s.packing_fraction < last.0 && s.coordination_number < last.1,
+            "no fall at Ad = {ad}"
+        );
+        assert!((s.packing_fraction_voronoi / s.packing_fraction - 1.0).abs() < 0.05);
+        let total: f64 = s.structure.contact_distribution.iter().sum();
+        assert!((total - 1.0).abs() < 1e-12);
+        last = (s.packing_fraction, s.coordination_number);
+    }
+}
+
+fn gas_config() -> EngineConfig {
+    let r = 5e-6;
+    EngineConfig {
+        particle: Particle::new(r, 2500.0, 1e7, 0.2).unwrap(),
+        surface_energy: 1e-3,
+        wall: Partner::RigidWall,
+        wall_surface_energy: 1e-3,
+        alpha: 0.3,
+        rule: BreakRule::Marshall,
+        resistance: Resistance::default(),
+        width: 8.0 * r,
+        dt: 4e-9,
+        gravity: 2500.0,
+        skin: 0.3 * r,
+        max_overlap: 0.2,
+        range: 0.05 * r,
+    }
+}
+
+fn run_gas(threads: usize) -> Vec<Vector3<f64>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut e = Engine::new(gas_config()).unwrap();
+        e.set_parallel_chunk(4);
+        let r = 5e-6;
+        for k in 0..48 {
+            let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
+            let x = Vector3::new(
+                (i + 0.5) * 2.0 * r,
+                (j + 0.5) * 2.0 * r,
+                (l + 0.6) * 2.3 * r,
+            );
+            let v =
+                Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
+            e.add(x, v, r).unwrap();
+        }
+        for _ in 0..3000 {
+            e.step().unwrap();
+        }
+        assert!(e.contact_count().0 > 10);
+        e.x.iter()
+            .chain(e.v.iter())
+            .chain(e.w.iter())
+            .copied()
+            .collect()
+    })
+}
+
+#[test]
+fn results_do_not_depend_on_the_number_of_threads() {
+    assert_eq!(run_gas(1), run_gas(2));
+}
+
+#[test]
+fn failures_stop_the_run_with_a_named_limit() {
+    let r = 5e-6;
+    let two = |cfg: EngineConfig, u: f64| {
+        let mut e = Engine::new(cfg).unwrap();
+        let c = Vector3::new(4.0 * r, 4.0 * r, 6.0 * r);
+        e.add(c, Vector3::new(0.0, 0.0, u), r).unwrap();
+        e.add(c + Vector3::z() * 2.2 * r, Vector3::new(0.0, 0.0, -u), r)
+            .unwrap();
+        let mut out = Ok(());
+        for _ in 0..20_000 {
+            out = e.step();
+            if out.is_err() {
+                break;
+            }
+        }
+        out.unwrap_err().to_string()
+    };
+    let cfg = EngineConfig {
+        gravity: 0.0,
+        ..gas_config()
+    };
+    let msg = two(
+        EngineConfig {
+            max_overlap: 1e-3,
+            ..cfg
+        },
+        0.5,
+    );
+    assert!(msg.contains("max_overlap"), "{msg}");
+    let msg = two(cfg, 1e3);
+    assert!(msg.contains("half the skin"), "{msg}");
+    let mut e = Engine::new(cfg).unwrap();
+    e.add(
+        Vector3::new(4.0 * r, 4.0 * r, 6.0 * r),
+        Vector3::new(f64::NAN, 0.0, 0.0),
+        r,
+    )
+    .unwrap();
+    let msg = e.step().unwrap_err().to_string();
+    assert!(msg.starts_with("simulation failed"), "{msg}");
+}
+
+#[test]
+fn bad_input_names_field_value_and_range() {
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/pack_small.toml"
+    ))
+    .unwrap();
+    let spec = PackingSpec::from_toml(&base).unwrap();
+    assert_eq!(spec.deposition.count, 1000);
+    assert!((spec.adhesion_number() - 1.0).abs() < 1e-12);
+    let cases = [
+        ("count = 1000", "count = 0", "deposition.count"),
+        ("velocity = 0.5 ", "velocity = -0.5 ", "deposition.velocity"),
+        ("mu = 0.3", "mu = -0.3", "contact.resistance.mu"),
+        (
+            "time_step_factor = 0.1",
+            "time_step_factor = 0.9",
+            "run.time_step_factor",
+        ),
+        ("box_width = 8.0", "box_width = 2.0", "deposition.box_width"),
+        ("radius = 5e-6", "radius = 0.0", "particle.radius"),
+        (
+            "stream_fraction = 0.1",
+            "stream_fraction = 0.5",
+            "deposition.stream_fraction",
+        ),
+    ];
+    for (from, to, field) in cases {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        let err = PackingSpec::from_toml(&text).unwrap_err().to_string();
+        assert!(
+            err.contains(field) && err.contains("allowed"),
+            "{field}: {err}"
+        );
+    }
+    let err = PackingSpec::from_toml(&base.replacen("kind = \"packing\"", "kind = \"impact\"", 1))
+        .unwrap_err();
+    assert!(err.to_string().contains("kind"));
+}
