@@ -557,7 +557,7 @@ impl Engine {
             .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
         self.breaks += breaks_pp + breaks_w;
         let max_ov = max_ov_pp.max(max_ov_w);
-        if !(max_ov <= self.cfg.max_overlap) {
+        if max_ov.is_nan() || max_ov > self.cfg.max_overlap {
             return Err(Error::Simulation(format!(
                 "overlap {:.4} of the radius exceeds the limit max_overlap = {} at t = {:.6e} s (step {}): reduce run.time_step_factor or check the material",
                 max_ov, self.cfg.max_overlap, self.time, self.steps
@@ -648,7 +648,7 @@ impl Engine {
                 x.y = wrap(x.y, width);
                 *disp += dx;
                 let step2 = dx.norm_squared();
-                if !(step2 <= half_skin * half_skin) {
+                if step2.is_nan() || step2 > half_skin * half_skin {
                     return f64::INFINITY;
                 }
                 disp.norm_squared()
@@ -656,7 +656,10 @@ impl Engine {
             .reduce(|| 0.0, f64::max);
         if max_disp2 == f64::INFINITY {
             let i = (0..self.len())
-                .find(|&i| !((self.v[i] * dt).norm() <= half_skin))
+                .find(|&i| {
+                    let s = (self.v[i] * dt).norm();
+                    s.is_nan() || s > half_skin
+                })
                 .unwrap_or(0);
             return Err(Error::Simulation(format!(
                 "particle {i} moved {:.3e} m in one step, more than half the skin ({:.3e} m): contacts could be missed (t = {:.6e} s, step {}); reduce run.time_step_factor or raise run.skin",

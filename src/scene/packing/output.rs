@@ -228,10 +228,10 @@ pub fn write_outputs(
         e.len(),
         st.top + 2.0 * e.config().particle.radius
     );
-    for i in 0..e.len() {
+    for (i, x) in e.x.iter().enumerate() {
         xyz.push_str(&format!(
             "P {} {} {} {} {} {}\n",
-            e.x[i].x, e.x[i].y, e.x[i].z, e.r[i], pp[i], st.local_fraction[i]
+            x.x, x.y, x.z, e.r[i], pp[i], st.local_fraction[i]
         ));
     }
     out.write("packing.xyz", xyz.as_bytes())?;
