@@ -206,3 +206,30 @@ fn limit_pull_off_force_overrides_only_the_limits() {
         base.tangential_stiffness(1e-7)
     );
 }
+
+#[test]
+fn warm_started_branch_solve_matches_the_closed_form() {
+    use jkrdem::contact::full::solve_x;
+    use jkrdem::contact::jkr::{branch_x, scaled_overlap, G_END};
+    for rule in [BreakRule::Marshall, BreakRule::Lammps] {
+        let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+        let pair = Pair::particles(&p, &p, 0.05).unwrap();
+        let law = ContactLaw::new(&pair, 1e-20, 0.1, rule, &Resistance::default());
+        for k in 0..=2000 {
+            let d = G_END + (3.0 - G_END) * (k as f64 / 2000.0).powi(2);
+            let exact = branch_x(d).filter(|&x| x >= rule.x_break());
+            for &rel in &[0.0, 1e-6, -1e-4, 1e-2] {
+                let prev = exact.map_or(0.9, |x| x * (1.0 + rel));
+                let got = solve_x(&law, d, if rel == 0.0 { 0.0 } else { prev });
+                match (exact, got) {
+                    (Some(a), Some(b)) => assert!((a - b).abs() <= 4e-15 * a, "d {d}: {a} vs {b}"),
+                    (None, None) => {}
+                    _ => panic!("{rule:?} d {d}: {exact:?} vs {got:?}"),
+                }
+            }
+        }
+        // Just beyond the break overlap the contact is lost.
+        let db = scaled_overlap(rule.x_break());
+        assert!(solve_x(&law, db - 1e-12, 0.9).is_none());
+    }
+}

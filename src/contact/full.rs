@@ -3,7 +3,7 @@
 //! 3a-3c; model.md §3). Conventions are stated in docs/contact.md.
 
 use super::history::{to_tangent_plane, ContactHistory};
-use super::jkr::BreakRule;
+use super::jkr::{self, BreakRule, X_END};
 use super::normal::NormalLaw;
 use super::pair::Pair;
 use super::resistance::Resistance;
@@ -32,6 +32,12 @@ pub struct ContactLaw {
     pub theta_crit: f64,
     /// Pull-off force used in the sliding and rolling limits [N].
     pub limit_force: f64,
+    /// `alpha_t sqrt(m* 8 G a0)` [kg/s]: `eta_T = this * ah^(1/2)`.
+    pub eta_t_scale: f64,
+    /// `alpha_t sqrt(I* 4 F_C / R)` [kg m/s]: `eta_R = this * ah^(3/4)`.
+    pub eta_r_scale: f64,
+    /// Scaled overlap `delta R / a0^2` at which the contact breaks.
+    pub scaled_break: f64,
 }
 
 impl ContactLaw {
@@ -39,13 +45,17 @@ impl ContactLaw {
     /// damping `alpha`, break rule `rule` and resistances `res`.
     pub fn new(pair: &Pair, inertia: f64, alpha: f64, rule: BreakRule, res: &Resistance) -> Self {
         let normal = NormalLaw::new(pair, alpha, rule);
+        let alpha_t = res.damping.unwrap_or(alpha);
         Self {
+            eta_t_scale: alpha_t * (pair.mass * 8.0 * pair.shear * normal.a0).sqrt(),
+            eta_r_scale: alpha_t * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+            scaled_break: rule.scaled_break_overlap(),
             normal,
             radius: pair.radius,
             mass: pair.mass,
             inertia,
             shear: pair.shear,
-            alpha_t: res.damping.unwrap_or(alpha),
+            alpha_t,
             mu: res.mu,
             theta_crit: res.theta_crit,
             limit_force: res.limit_pull_off_force.unwrap_or(normal.pull_off_force),
@@ -148,10 +158,19 @@ pub fn evaluate(
     k: &Kinematics,
     dt: f64,
 ) -> Option<ContactLoad> {
-    let nc = law.normal.attached(k.delta)?;
+    let x = solve_x(law, k.delta / law.normal.overlap_scale, hist.x)?;
+    hist.x = x;
     let n = k.n;
-    let ah = nc.ah;
-    let a = nc.a;
+    let x3 = x * x * x;
+    let ah = x * x;
+    let a = ah * law.normal.a0;
+    let f_scaled = 4.0 * x3 * (x3 - 1.0);
+    let nc = super::normal::NormalContact {
+        ah,
+        a,
+        force: law.normal.pull_off_force * f_scaled,
+        eta: law.normal.eta_scale * x,
+    };
     // Relative velocity of the contact points, i against j.
     let vc = k.dv + (k.w_i * k.lever_i + k.w_j * k.lever_j).cross(&n);
     let vn = vc.dot(&n);
@@ -165,8 +184,8 @@ pub fn evaluate(
     };
     // Sliding.
     let kt = law.tangential_stiffness(a);
-    let eta_t = law.alpha_t * (law.mass * kt).sqrt();
-    let fs_crit = law.sliding_limit(ah);
+    let eta_t = law.eta_t_scale * x;
+    let fs_crit = law.mu * law.limit_force * (f_scaled + 2.0).abs();
     let mut s = to_tangent_plane(hist.slide, &n) + vt * dt;
     let mut ft = -(s * kt + vt * eta_t);
     let ft_len = ft.norm();
@@ -183,7 +202,7 @@ pub fn evaluate(
     let omega_t = (k.w_i - k.w_j).dot(&n);
     let ktw = 0.5 * kt * a * a;
     let etw = 0.5 * eta_t * a * a;
-    let mt_crit = law.twisting_limit(ah);
+    let mt_crit = 3.0 * PI * a * fs_crit / 16.0;
     let mut phi = hist.twist + omega_t * dt;
     let mut mt = -(ktw * phi + etw * omega_t);
     if mt.abs() > mt_crit {
@@ -194,9 +213,9 @@ pub fn evaluate(
     hist.twist = phi;
     // Rolling.
     let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
-    let kr = law.rolling_stiffness(ah);
-    let eta_r = law.alpha_t * (law.inertia * kr / law.radius).sqrt();
-    let mr_crit = law.rolling_limit(ah);
+    let kr = 4.0 * law.normal.pull_off_force * x3;
+    let eta_r = law.eta_r_scale * x * x.sqrt();
+    let mr_crit = 4.0 * law.limit_force * x3 * law.theta_crit * law.radius;
     let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
     let mut fr = z * kr + vl * eta_r;
     let fr_len = fr.norm();
@@ -210,6 +229,34 @@ pub fn evaluate(
     load.torque_i = ti + n * mt + mr;
     load.torque_j = tj - n * mt - mr;
     Some(load)
+}
+
+/// `x = ah^(1/2)` on the attached branch at scaled overlap `d` (model.md §2), or `None`
+/// below the break overlap. Warm start from the previous `x_prev` (> 0): Newton steps
+/// on `x^4 - (2/3) x = d`, accepted once a step is below `1e-9 x` (quadratic
+/// convergence: the error left is below 1e-16 relative) and away from the branch
+/// end; otherwise the closed-form solve [`jkr::branch_x`].
+#[inline]
+pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
+    if d < law.scaled_break {
+        return None;
+    }
+    if x_prev > X_END + 0.1 {
+        let mut x = x_prev;
+        for _ in 0..4 {
+            let x3 = x * x * x;
+            let step = (x * (x3 - 2.0 / 3.0) - d) / (4.0 * x3 - 2.0 / 3.0);
+            x -= step;
+            if step.abs() <= 1e-9 * x {
+                if x > X_END + 0.05 {
+                    return Some(x);
+                }
+                break;
+            }
+        }
+    }
+    let x = jkr::branch_x(d)?;
+    (x >= law.normal.rule.x_break()).then_some(x)
 }
 
 /// Elastic energy stored in the normal spring of an attached contact [J]: the work

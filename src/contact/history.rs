@@ -14,6 +14,9 @@ pub struct ContactHistory {
     /// Rolling displacement `zeta` [m]: integral of the rolling velocity, in the
     /// tangent plane.
     pub roll: Vector3<f64>,
+    /// `x = ah^(1/2)` at the last evaluation (0 before the first): the warm start of
+    /// the attached-branch solve.
+    pub x: f64,
 }
 
 /// Project `s` onto the plane normal to the unit vector `n` and rescale it to its

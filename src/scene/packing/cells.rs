@@ -102,9 +102,25 @@ pub fn wrap(c: f64, width: f64) -> f64 {
 /// Minimum image of a separation in a box periodic in x and y of width `width` [m].
 #[inline]
 pub fn min_image(mut d: Vector3<f64>, width: f64) -> Vector3<f64> {
-    d.x -= width * (d.x / width).round();
-    d.y -= width * (d.y / width).round();
+    d.x = shift(d.x, width);
+    d.y = shift(d.y, width);
     d
+}
+
+/// Minimum image of one periodic component: positions are wrapped into
+/// `[0, width)`, so one conditional shift suffices there.
+#[inline]
+fn shift(c: f64, width: f64) -> f64 {
+    let h = 0.5 * width;
+    if c.abs() > width {
+        c - width * (c / width).round()
+    } else if c > h {
+        c - width
+    } else if c < -h {
+        c + width
+    } else {
+        c
+    }
 }
 
 #[cfg(test)]

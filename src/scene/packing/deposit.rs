@@ -91,6 +91,17 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
         );
         b
     });
+    if let Some(phi0) = d.cloud_fraction {
+        let mut rng_r = rand::rngs::StdRng::seed_from_u64(d.seed ^ 0x5eed);
+        for p in super::cloud::rsa_cloud(d.count, r0 * (1.0 + spread), cfg.width, phi0, d.seed)? {
+            let r = if spread > 0.0 {
+                r0 * (1.0 + spread * (2.0 * rng_r.random::<f64>() - 1.0))
+            } else {
+                r0
+            };
+            eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;
+        }
+    }
     let start = std::time::Instant::now();
     let mut t_next = 0.0;
     let mut rest_since: Option<f64> = None;

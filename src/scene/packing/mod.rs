@@ -4,6 +4,7 @@
 //! ([`structure`]) and output files ([`output`]).
 
 pub mod cells;
+pub mod cloud;
 pub mod deposit;
 pub mod engine;
 pub mod output;

@@ -125,6 +125,11 @@ pub struct DepositionSpec {
     /// Gravity [m/s^2] along -z, >= 0. Default 0 (off).
     #[serde(default)]
     pub gravity: f64,
+    /// Instead of a stream: start all particles at once as a random non-overlapping
+    /// cloud of this volume fraction, in (0, 0.35], all moving at `-U0` (the LAMMPS
+    /// peer benchmark's scene, `benches/pack/in.pack`). Default: absent (stream).
+    #[serde(default)]
+    pub cloud_fraction: Option<f64>,
     /// Random seed (lateral positions, radii). Default 1.
     #[serde(default = "d_seed")]
     pub seed: u64,
@@ -288,6 +293,11 @@ impl PackingSpec {
         }
         check::non_negative("insert_gap", d.insert_gap).map_err(sec)?;
         check::non_negative("gravity", d.gravity).map_err(sec)?;
+        if let Some(f) = d.cloud_fraction {
+            if !(f > 0.0 && f <= 0.35) {
+                return Err(sec(InvalidParam::new("cloud_fraction", f, "in (0, 0.35]")));
+            }
+        }
         let r = &self.run;
         let sec = |e: InvalidParam| e.in_section("run");
         if !(r.time_step_factor > 0.0 && r.time_step_factor <= 0.5) {
