@@ -25,9 +25,9 @@ fn main() {
     );
     match run_packing(&spec, &out, &prov, true) {
         Ok(s) => println!(
-            "phi = {:.4} (voronoi {:.4}), Z = {:.3} (no rattlers {:.3}), Ad = {:.4}, settled {}, steps {}, {:.3e} particle-steps/s",
+            "phi = {:.4} (voronoi {:.4}), Z = {:.3} (no rattlers {:.3}), Ad = {:.4}, settled {}, steps {}, {:.3e} particle-steps/s, packed window {:.3e} particle-steps/s",
             s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers,
-            s.adhesion_number, s.settled, s.steps, s.particle_steps_per_s
+            s.adhesion_number, s.settled, s.steps, s.particle_steps_per_s, s.packed_particle_steps_per_s
         ),
         Err(e) => {
             eprintln!("{e}");

@@ -9,7 +9,7 @@
 //! they touch something, so the stream never collides with itself.
 //!
 //! Rest criterion: after the last injection, the kinetic energy per particle
-//! (translation and rotation) stays below `rest_energy * 0.5 m U0^2` for
+//! (translation and rotation, or translation only) stays below `rest_energy * 0.5 m U0^2` for
 //! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
 //! `settled = false` instead.
 
@@ -32,6 +32,8 @@ pub struct Deposit {
     pub particle_steps: u64,
     /// Particles frozen at the end.
     pub frozen: usize,
+    /// Wall-clock time of the `extra_steps` window [s] (0 without one).
+    pub extra_wall_time: f64,
     /// The normalised kinetic energy at the end.
     pub kinetic_energy_ratio: f64,
 }
@@ -161,7 +163,12 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
                     }
                 }
             }
-            ke_ratio = eng.kinetic_energy() / (eng.len() as f64 * e_ref);
+            let ke = if spec.run.rest_includes_rotation {
+                eng.kinetic_energy()
+            } else {
+                eng.translational_energy()
+            };
+            ke_ratio = ke / (eng.len() as f64 * e_ref);
             if eng.len() == d.count {
                 if ke_ratio < spec.run.rest_energy {
                     let since = *rest_since.get_or_insert(eng.time);
@@ -183,6 +190,12 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
             break;
         }
     }
+    let wall_time = start.elapsed().as_secs_f64();
+    let extra = std::time::Instant::now();
+    for _ in 0..spec.run.extra_steps {
+        eng.step()?;
+    }
+    let extra_wall_time = extra.elapsed().as_secs_f64();
     if let Some(b) = &bar {
         b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time));
     }
@@ -190,9 +203,10 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     Ok(Deposit {
         engine: eng,
         settled,
-        wall_time: start.elapsed().as_secs_f64(),
+        wall_time,
         particle_steps,
         frozen,
+        extra_wall_time,
         kinetic_energy_ratio: ke_ratio,
     })
 }

@@ -359,6 +359,11 @@ impl Engine {
             .sum()
     }
 
+    /// Translational kinetic energy [J].
+    pub fn translational_energy(&self) -> f64 {
+        (0..self.len()).map(|i| 0.5 * self.mass[i] * self.v[i].norm_squared()).sum()
+    }
+
     /// The energy budget [J].
     pub fn energy(&self) -> Energy {
         let mut e = Energy {

@@ -49,6 +49,10 @@ pub struct PackingSummary {
     pub wall_time: f64,
     /// Particle-steps per second of wall time.
     pub particle_steps_per_s: f64,
+    /// Particle-steps per second of the `extra_steps` packed-bed window (0 without one).
+    pub packed_particle_steps_per_s: f64,
+    /// Steps of the packed-bed window.
+    pub extra_steps: u64,
     /// Rayon threads used.
     pub threads: usize,
     /// Pair-list rebuilds.
@@ -87,12 +91,18 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
         structure: st,
         settled: dep.settled,
         kinetic_energy_ratio: dep.kinetic_energy_ratio,
-        steps: e.steps,
+        steps: e.steps - spec.run.extra_steps,
         dt: e.config().dt,
         collision_time: spec.collision_time(),
         simulated_time: e.time,
         wall_time: dep.wall_time,
         particle_steps_per_s: dep.particle_steps as f64 / dep.wall_time.max(1e-9),
+        packed_particle_steps_per_s: if spec.run.extra_steps > 0 {
+            (spec.run.extra_steps * e.len() as u64) as f64 / dep.extra_wall_time.max(1e-9)
+        } else {
+            0.0
+        },
+        extra_steps: spec.run.extra_steps,
         threads: rayon::current_num_threads(),
         rebuilds: e.rebuilds,
         breaks: e.breaks,

@@ -169,9 +169,15 @@ pub struct RunSpec {
     pub rest_energy: f64,
     /// ... for `rest_time` collision times `t_c` without interruption. Default 2000.
     pub rest_time: f64,
+    /// Whether the rest criterion counts rotational kinetic energy. Default true
+    /// (false: translation only, as LAMMPS's `ke`).
+    pub rest_includes_rotation: bool,
     /// Hard limit on simulated time [s]; reaching it ends the run with
     /// `settled = false`. Default: 10 times the injection time plus 2e5 `t_c`.
     pub max_time: Option<f64>,
+    /// Steps run after the end of the deposition with the packed bed, timed apart
+    /// (throughput of a packed bed, as `npacked` of the LAMMPS peer input). Default 0.
+    pub extra_steps: u64,
     /// Freeze particles (no integration, still obstacles) whose centre lies more than
     /// `freeze_depth` diameters below the highest particle that touched the bed and
     /// whose speed is below 1e-3 U0. Default: absent (off).
@@ -186,7 +192,9 @@ impl Default for RunSpec {
             max_overlap: 0.2,
             rest_energy: 1e-4,
             rest_time: 2000.0,
+            rest_includes_rotation: true,
             max_time: None,
+            extra_steps: 0,
             freeze_depth: None,
         }
     }
