@@ -190,6 +190,7 @@ fn limit_pull_off_force_overrides_only_the_limits() {
         theta_crit: 0.01,
         limit_pull_off_force: Some(10.0 * fc),
         damping: None,
+        rolling_damping: None,
     });
     let ah = 1.2;
     assert!(

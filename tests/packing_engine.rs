@@ -84,6 +84,7 @@ fn energy_scene() {
         theta_crit: 0.01,
         limit_pull_off_force: None,
         damping: None,
+        rolling_damping: None,
     };
     let mut eng = Engine::new(config(1e-4, alpha, res, g, 0.02)).unwrap();
     gas(&mut eng, 30, 0.5, 7);
@@ -201,6 +202,7 @@ fn normal_restitution_matches_the_impact_solver() {
             theta_crit: 0.01,
             limit_pull_off_force: None,
             damping: None,
+            rolling_damping: None,
         };
         let cfg = config(gamma, alpha, res, 0.0, 0.005);
         let head_on = engine_restitution(cfg, u, 0.0, false);
@@ -230,6 +232,7 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
         theta_crit: 0.01,
         limit_pull_off_force: None,
         damping: None,
+        rolling_damping: None,
     };
     let cfg = config(0.01, 0.0, res, 0.0, 0.02);
     let mut eng = Engine::new(cfg).unwrap();

@@ -41,6 +41,8 @@ break_rule = "lammps"
 [contact.resistance]
 mu = 0.5
 theta_crit = 0.05
+damping = 0.0642          # eta_T = eta_N at ah = 1 (LAMMPS mindlin damping 1.0)
+rolling_damping = 1.0     # ~ LAMMPS sds g_roll = 0.5 x critical
 [wall]
 youngs = $(python3 -c "print(7e10*$EFAC)")
 poisson = 0.17

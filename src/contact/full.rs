@@ -34,7 +34,8 @@ pub struct ContactLaw {
     pub limit_force: f64,
     /// `alpha_t sqrt(m* 8 G a0)` [kg/s]: `eta_T = this * ah^(1/2)`.
     pub eta_t_scale: f64,
-    /// `alpha_t sqrt(I* 4 F_C / R)` [kg m/s]: `eta_R = this * ah^(3/4)`.
+    /// `alpha_r sqrt(I* 4 F_C / R)` [kg m/s] (`alpha_r`: `Resistance::rolling_damping`,
+    /// default `alpha_t`): `eta_R = this * ah^(3/4)`.
     pub eta_r_scale: f64,
     /// Scaled overlap `delta R / a0^2` at which the contact breaks.
     pub scaled_break: f64,
@@ -48,7 +49,7 @@ impl ContactLaw {
         let alpha_t = res.damping.unwrap_or(alpha);
         Self {
             eta_t_scale: alpha_t * (pair.mass * 8.0 * pair.shear * normal.a0).sqrt(),
-            eta_r_scale: alpha_t * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+            eta_r_scale: res.rolling_damping.unwrap_or(alpha_t) * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
             scaled_break: rule.scaled_break_overlap(),
             normal,
             radius: pair.radius,

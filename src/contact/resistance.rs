@@ -33,6 +33,10 @@ pub struct Resistance {
     /// dashpots; `None` (default) uses the normal `alpha`. See docs/contact.md.
     #[serde(default)]
     pub damping: Option<f64>,
+    /// Damping coefficient of the rolling dashpot alone [-]; `None` (default) uses
+    /// `damping` (or the normal `alpha`).
+    #[serde(default)]
+    pub rolling_damping: Option<f64>,
 }
 
 fn default_mu() -> f64 {
@@ -49,6 +53,7 @@ impl Default for Resistance {
             theta_crit: default_theta(),
             limit_pull_off_force: None,
             damping: None,
+            rolling_damping: None,
         }
     }
 }
@@ -61,6 +66,7 @@ impl Resistance {
             theta_crit: 0.0,
             limit_pull_off_force: None,
             damping: None,
+            rolling_damping: None,
         }
     }
 
@@ -80,6 +86,9 @@ impl Resistance {
         }
         if let Some(a) = self.damping {
             check::non_negative("damping", a)?;
+        }
+        if let Some(a) = self.rolling_damping {
+            check::non_negative("rolling_damping", a)?;
         }
         Ok(())
     }
