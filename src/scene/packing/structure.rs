@@ -3,7 +3,8 @@
 //! per-particle (radical) Voronoi cells from voro++ (`voro_rs`), periodic in x, y.
 //!
 //! Bulk slab: particle centres with `bottom_margin d < z < z_top - top_margin d`,
-//! `d` the mean diameter and `z_top` the highest centre: this drops the ordered
+//! `d` the mean diameter and `z_top` the highest centre of a particle with at least
+//! one contact (a free particle above the bed does not move the slab): this drops the ordered
 //! layers at the wall and the loose, still growing top.
 //! - `packing_fraction = sum_slab V_p / (L^2 (z_hi - z_lo))` (centres counted in the slab)
 //! - `packing_fraction_voronoi = sum_slab V_p / sum_slab V_cell`
@@ -36,7 +37,7 @@ pub struct Structure {
     pub slab: [f64; 2],
     /// Particles in the slab.
     pub slab_count: usize,
-    /// Highest particle centre [m].
+    /// Highest centre of a particle with contacts (the bed top) [m].
     pub top: f64,
     /// Whether each particle is in the slab.
     #[serde(skip)]
@@ -118,7 +119,12 @@ pub fn analyze(
         return Err(Error::Simulation("no particles to analyse".into()));
     }
     let d = 2.0 * r.iter().sum::<f64>() / n as f64;
-    let top = x.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
+    let all_top = x.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
+    let bed_top = (0..n)
+        .filter(|&i| pp[i] + pw[i] > 0)
+        .map(|i| x[i].z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let top = if bed_top.is_finite() { bed_top } else { all_top };
     let (lo, hi) = (bottom_margin * d, top - top_margin * d);
     if hi <= lo {
         return Err(Error::Simulation(format!(
@@ -128,7 +134,7 @@ pub fn analyze(
     }
     let in_slab: Vec<bool> = x.iter().map(|p| p.z > lo && p.z < hi).collect();
     let vp: Vec<f64> = r.iter().map(|ri| 4.0 / 3.0 * PI * ri.powi(3)).collect();
-    let vol = voronoi_volumes(x, r, width, top + 2.0 * d)?;
+    let vol = voronoi_volumes(x, r, width, all_top + 2.0 * d)?;
     let local: Vec<f64> = vp.iter().zip(&vol).map(|(a, b)| a / b).collect();
     let idx: Vec<usize> = (0..n).filter(|&i| in_slab[i]).collect();
     let ns = idx.len();
