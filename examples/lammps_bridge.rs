@@ -123,11 +123,29 @@ fn main() {
             // jkrdem particles.csv re-analysed: WIDTH [m], BOTTOM, TOP margins [d].
             let t = jkrdem::io::table::read_numeric(std::path::Path::new(&a[2])).expect("csv");
             let c = |n: &str| t.column(n).unwrap_or_else(|| panic!("no column {n}"));
-            let pos: Vec<Vector3<f64>> = t.rows.iter().map(|r| Vector3::new(r[c("x")], r[c("y")], r[c("z")])).collect();
+            let pos: Vec<Vector3<f64>> = t
+                .rows
+                .iter()
+                .map(|r| Vector3::new(r[c("x")], r[c("y")], r[c("z")]))
+                .collect();
             let r: Vec<f64> = t.rows.iter().map(|row| row[c("radius")]).collect();
             let pp: Vec<u32> = t.rows.iter().map(|row| row[c("contacts")] as u32).collect();
-            let pw: Vec<u32> = t.rows.iter().map(|row| row[c("wall_contacts")] as u32).collect();
-            let s = analyze(&pos, &r, &pp, &pw, a[3].parse().unwrap(), a[4].parse().unwrap(), a[5].parse().unwrap(), 20).expect("analyze");
+            let pw: Vec<u32> = t
+                .rows
+                .iter()
+                .map(|row| row[c("wall_contacts")] as u32)
+                .collect();
+            let s = analyze(
+                &pos,
+                &r,
+                &pp,
+                &pw,
+                a[3].parse().unwrap(),
+                a[4].parse().unwrap(),
+                a[5].parse().unwrap(),
+                20,
+            )
+            .expect("analyze");
             println!(
                 "{{\"packing_fraction\": {}, \"packing_fraction_voronoi\": {}, \"coordination_number\": {}, \"coordination_number_no_rattlers\": {}, \"slab_count\": {}}}",
                 s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers, s.slab_count

@@ -5,7 +5,8 @@ use jkrdem::scene::packing::{deposit, PackingSpec};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let spec = PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).expect("study")).expect("spec");
+    let spec =
+        PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).expect("study")).expect("spec");
     let window: u64 = a[2].parse().expect("window");
     let t0 = std::time::Instant::now();
     let mut dep = deposit(&spec, false).expect("deposit");
@@ -18,7 +19,10 @@ fn main() {
         dep.particle_steps as f64 / dep.wall_time
     );
     for threads in [1usize, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
         let eng = &mut dep.engine;
         let t = pool.install(|| {
             let t = std::time::Instant::now();

@@ -226,11 +226,17 @@ fn polydisperse_stream_and_cloud_scenes_run() {
     spec.structure.top_margin = 1.0;
     let dep = deposit(&spec, false).unwrap();
     let r = &dep.engine.r;
-    let (lo, hi) = r.iter().fold((f64::MAX, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
+    let (lo, hi) = r
+        .iter()
+        .fold((f64::MAX, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
     assert!(lo >= 0.8 * 5e-6 && hi <= 1.2 * 5e-6 && hi - lo > 0.2 * 5e-6);
     let s = summarize(&spec, &dep).unwrap();
     assert!(s.packing_fraction > 0.2 && s.packing_fraction < 0.7);
-    assert!(s.structure.local_fraction.iter().all(|f| *f > 0.0 && *f < 1.0));
+    assert!(s
+        .structure
+        .local_fraction
+        .iter()
+        .all(|f| *f > 0.0 && *f < 1.0));
     // Cloud start (the LAMMPS peer scene): all particles in at t = 0.
     let mut spec = small_spec(1.0);
     spec.deposition.count = 120;

@@ -49,7 +49,8 @@ impl ContactLaw {
         let alpha_t = res.damping.unwrap_or(alpha);
         Self {
             eta_t_scale: alpha_t * (pair.mass * 8.0 * pair.shear * normal.a0).sqrt(),
-            eta_r_scale: res.rolling_damping.unwrap_or(alpha_t) * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+            eta_r_scale: res.rolling_damping.unwrap_or(alpha_t)
+                * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
             scaled_break: rule.scaled_break_overlap(),
             normal,
             radius: pair.radius,

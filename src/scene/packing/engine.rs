@@ -52,10 +52,29 @@ pub struct EngineConfig {
 struct Slot {
     i: u32,
     j: u32,
-    law: ContactLaw,
-    hist: ContactHistory,
+    /// Index into `Engine::pair_laws` (0: the monodisperse law).
+    law: u32,
     active: bool,
-    load: ContactLoad,
+    hist: ContactHistory,
+    load: PairLoad,
+}
+
+/// The part of a contact's loads the gather needs.
+#[derive(Debug, Clone, Copy, Default)]
+struct PairLoad {
+    force: Vector3<f64>,
+    torque_i: Vector3<f64>,
+    torque_j: Vector3<f64>,
+}
+
+impl From<ContactLoad> for PairLoad {
+    fn from(l: ContactLoad) -> Self {
+        Self {
+            force: l.force,
+            torque_i: l.torque_i,
+            torque_j: l.torque_j,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -108,6 +127,7 @@ pub struct Engine {
     frozen: Vec<bool>,
     touched: Vec<bool>,
     slots: Vec<Slot>,
+    pair_laws: Vec<ContactLaw>,
     walls: Vec<WallSlot>,
     adj_start: Vec<u32>,
     adj: Vec<(u32, bool)>,
@@ -145,6 +165,7 @@ impl Engine {
             frozen: Vec::new(),
             touched: Vec::new(),
             slots: Vec::new(),
+            pair_laws: vec![mono_pp],
             walls: Vec::new(),
             adj_start: vec![0],
             adj: Vec::new(),
@@ -361,7 +382,9 @@ impl Engine {
 
     /// Translational kinetic energy [J].
     pub fn translational_energy(&self) -> f64 {
-        (0..self.len()).map(|i| 0.5 * self.mass[i] * self.v[i].norm_squared()).sum()
+        (0..self.len())
+            .map(|i| 0.5 * self.mass[i] * self.v[i].norm_squared())
+            .sum()
     }
 
     /// The energy budget [J].
@@ -388,8 +411,9 @@ impl Engine {
             let (i, j) = (s.i as usize, s.j as usize);
             let delta =
                 self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
-            e.normal_elastic += normal_energy(&s.law, delta).unwrap_or(0.0);
-            e.springs += spring_energy(&s.law, &s.hist, delta);
+            let law = &self.pair_laws[s.law as usize];
+            e.normal_elastic += normal_energy(law, delta).unwrap_or(0.0);
+            e.springs += spring_energy(law, &s.hist, delta);
         }
         e
     }
@@ -404,6 +428,8 @@ impl Engine {
         let extra = self.cfg.range + self.cfg.skin;
         let cand = pair_candidates(&self.x, &self.r, self.cfg.width, extra);
         let old = std::mem::take(&mut self.slots);
+        let old_laws = std::mem::replace(&mut self.pair_laws, vec![self.mono_pp]);
+        let r0 = self.cfg.particle.radius;
         let mut slots = Vec::with_capacity(cand.len());
         let mut k = 0;
         for &(i, j) in &cand {
@@ -414,16 +440,28 @@ impl Engine {
                 k += 1;
             }
             if k < old.len() && (old[k].i, old[k].j) == (i, j) {
-                slots.push(old[k]);
+                let mut s = old[k];
+                if s.law != 0 {
+                    self.pair_laws.push(old_laws[s.law as usize]);
+                    s.law = (self.pair_laws.len() - 1) as u32;
+                }
+                slots.push(s);
                 k += 1;
             } else {
+                let (ri, rj) = (self.r[i as usize], self.r[j as usize]);
+                let law = if ri == r0 && rj == r0 {
+                    0
+                } else {
+                    self.pair_laws.push(Self::law_pp(&self.cfg, ri, rj)?);
+                    (self.pair_laws.len() - 1) as u32
+                };
                 slots.push(Slot {
                     i,
                     j,
-                    law: self.pair_law(self.r[i as usize], self.r[j as usize])?,
-                    hist: ContactHistory::default(),
+                    law,
                     active: false,
-                    load: ContactLoad::default(),
+                    hist: ContactHistory::default(),
+                    load: PairLoad::default(),
                 });
             }
         }
@@ -472,6 +510,7 @@ impl Engine {
         let width = self.cfg.width;
         let chunk = self.chunk;
         let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
+        let laws = &self.pair_laws;
         let (breaks_pp, max_ov_pp) = self
             .slots
             .par_iter_mut()
@@ -479,21 +518,23 @@ impl Engine {
             .map(|s| {
                 let (i, j) = (s.i as usize, s.j as usize);
                 if frozen[i] && frozen[j] {
-                    s.load = ContactLoad::default();
+                    s.load = PairLoad::default();
                     return (0u64, 0.0f64);
                 }
+                // Inactive slots keep a stale load: the gather skips them.
                 let d = min_image(x[j] - x[i], width);
-                let dist = d.norm();
-                let delta = r[i] + r[j] - dist;
+                let d2 = d.norm_squared();
+                let rs = r[i] + r[j];
                 if !s.active {
-                    if delta >= 0.0 {
+                    if d2 <= rs * rs {
                         s.active = true;
                         s.hist = ContactHistory::default();
                     } else {
-                        s.load = ContactLoad::default();
                         return (0, 0.0);
                     }
                 }
+                let dist = d2.sqrt();
+                let delta = rs - dist;
                 let k = Kinematics {
                     n: d / dist,
                     delta,
@@ -503,15 +544,15 @@ impl Engine {
                     lever_i: r[i] - 0.5 * delta,
                     lever_j: r[j] - 0.5 * delta,
                 };
-                match evaluate(&s.law, &mut s.hist, &k, dt) {
+                match evaluate(&laws[s.law as usize], &mut s.hist, &k, dt) {
                     Some(l) => {
-                        s.load = l;
+                        s.load = l.into();
                         (0, delta / r[i].min(r[j]))
                     }
                     None => {
                         s.active = false;
                         s.hist = ContactHistory::default();
-                        s.load = ContactLoad::default();
+                        s.load = PairLoad::default();
                         (1, 0.0)
                     }
                 }

@@ -124,7 +124,11 @@ pub fn analyze(
         .filter(|&i| pp[i] + pw[i] > 0)
         .map(|i| x[i].z)
         .fold(f64::NEG_INFINITY, f64::max);
-    let top = if bed_top.is_finite() { bed_top } else { all_top };
+    let top = if bed_top.is_finite() {
+        bed_top
+    } else {
+        all_top
+    };
     let (lo, hi) = (bottom_margin * d, top - top_margin * d);
     if hi <= lo {
         return Err(Error::Simulation(format!(
