@@ -505,102 +505,108 @@ impl Engine {
     }
 
     /// Evaluate all contacts and sum forces and torques per particle.
-    fn forces(&mut self) -> Result<()> {
+    /// With `kick`, finish the step's second half kick in the same loop.
+    fn forces(&mut self, kick: bool) -> Result<()> {
         let dt = self.cfg.dt;
         let width = self.cfg.width;
         let chunk = self.chunk;
         let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
         let laws = &self.pair_laws;
-        let (breaks_pp, max_ov_pp) = self
-            .slots
-            .par_iter_mut()
-            .with_min_len(chunk)
-            .map(|s| {
-                let (i, j) = (s.i as usize, s.j as usize);
-                if frozen[i] && frozen[j] {
-                    s.load = PairLoad::default();
-                    return (0u64, 0.0f64);
-                }
-                // Inactive slots keep a stale load: the gather skips them.
-                let d = min_image(x[j] - x[i], width);
-                let d2 = d.norm_squared();
-                let rs = r[i] + r[j];
-                if !s.active {
-                    if d2 <= rs * rs {
-                        s.active = true;
-                        s.hist = ContactHistory::default();
-                    } else {
-                        return (0, 0.0);
-                    }
-                }
-                let dist = d2.sqrt();
-                let delta = rs - dist;
-                let k = Kinematics {
-                    n: d / dist,
-                    delta,
-                    dv: v[i] - v[j],
-                    w_i: w[i],
-                    w_j: w[j],
-                    lever_i: r[i] - 0.5 * delta,
-                    lever_j: r[j] - 0.5 * delta,
-                };
-                match evaluate(&laws[s.law as usize], &mut s.hist, &k, dt) {
-                    Some(l) => {
-                        s.load = l.into();
-                        (0, delta / r[i].min(r[j]))
-                    }
-                    None => {
-                        s.active = false;
-                        s.hist = ContactHistory::default();
-                        s.load = PairLoad::default();
-                        (1, 0.0)
-                    }
-                }
-            })
-            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
-        let (breaks_w, max_ov_w) = self
-            .walls
-            .par_iter_mut()
-            .with_min_len(chunk)
-            .enumerate()
-            .map(|(i, s)| {
-                if frozen[i] {
-                    s.load = ContactLoad::default();
-                    return (0u64, 0.0f64);
-                }
-                let delta = r[i] - x[i].z;
-                if !s.active {
-                    if delta >= 0.0 {
-                        s.active = true;
-                        s.hist = ContactHistory::default();
-                    } else {
-                        s.load = ContactLoad::default();
-                        return (0, 0.0);
-                    }
-                }
-                let k = Kinematics {
-                    n: -Vector3::z(),
-                    delta,
-                    dv: v[i],
-                    w_i: w[i],
-                    w_j: Vector3::zeros(),
-                    lever_i: r[i] - delta,
-                    lever_j: 0.0,
-                };
-                match evaluate(&s.law, &mut s.hist, &k, dt) {
-                    Some(l) => {
-                        s.load = l;
-                        (0, delta / r[i])
-                    }
-                    None => {
-                        s.active = false;
-                        s.hist = ContactHistory::default();
-                        s.load = ContactLoad::default();
-                        (1, 0.0)
-                    }
-                }
-            })
-            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        let (slots_mut, walls_mut) = (&mut self.slots, &mut self.walls);
+        let ((breaks_pp, max_ov_pp), (breaks_w, max_ov_w)) = rayon::join(
+            || {
+                slots_mut
+                    .par_iter_mut()
+                    .with_min_len(chunk)
+                    .map(|s| {
+                        let (i, j) = (s.i as usize, s.j as usize);
+                        if frozen[i] && frozen[j] {
+                            s.load = PairLoad::default();
+                            return (0u64, 0.0f64);
+                        }
+                        // Inactive slots keep a stale load: the gather skips them.
+                        let d = min_image(x[j] - x[i], width);
+                        let d2 = d.norm_squared();
+                        let rs = r[i] + r[j];
+                        if !s.active {
+                            if d2 <= rs * rs {
+                                s.active = true;
+                                s.hist = ContactHistory::default();
+                            } else {
+                                return (0, 0.0);
+                            }
+                        }
+                        let dist = d2.sqrt();
+                        let delta = rs - dist;
+                        let k = Kinematics {
+                            n: d / dist,
+                            delta,
+                            dv: v[i] - v[j],
+                            w_i: w[i],
+                            w_j: w[j],
+                            lever_i: r[i] - 0.5 * delta,
+                            lever_j: r[j] - 0.5 * delta,
+                        };
+                        match evaluate(&laws[s.law as usize], &mut s.hist, &k, dt) {
+                            Some(l) => {
+                                s.load = l.into();
+                                (0, delta / r[i].min(r[j]))
+                            }
+                            None => {
+                                s.active = false;
+                                s.hist = ContactHistory::default();
+                                s.load = PairLoad::default();
+                                (1, 0.0)
+                            }
+                        }
+                    })
+                    .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
+            },
+            || {
+                walls_mut
+                    .par_iter_mut()
+                    .with_min_len(chunk)
+                    .enumerate()
+                    .map(|(i, s)| {
+                        if frozen[i] {
+                            s.load = ContactLoad::default();
+                            return (0u64, 0.0f64);
+                        }
+                        let delta = r[i] - x[i].z;
+                        if !s.active {
+                            if delta >= 0.0 {
+                                s.active = true;
+                                s.hist = ContactHistory::default();
+                            } else {
+                                s.load = ContactLoad::default();
+                                return (0, 0.0);
+                            }
+                        }
+                        let k = Kinematics {
+                            n: -Vector3::z(),
+                            delta,
+                            dv: v[i],
+                            w_i: w[i],
+                            w_j: Vector3::zeros(),
+                            lever_i: r[i] - delta,
+                            lever_j: 0.0,
+                        };
+                        match evaluate(&s.law, &mut s.hist, &k, dt) {
+                            Some(l) => {
+                                s.load = l;
+                                (0, delta / r[i])
+                            }
+                            None => {
+                                s.active = false;
+                                s.hist = ContactHistory::default();
+                                s.load = ContactLoad::default();
+                                (1, 0.0)
+                            }
+                        }
+                    })
+                    .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
+            },
+        );
         self.breaks += breaks_pp + breaks_w;
         let max_ov = max_ov_pp.max(max_ov_w);
         if max_ov.is_nan() || max_ov > self.cfg.max_overlap {
@@ -611,16 +617,19 @@ impl Engine {
         }
         let (slots, walls, adj, start) = (&self.slots, &self.walls, &self.adj, &self.adj_start);
         let g = self.cfg.gravity;
-        let mass = &self.mass;
+        let (mass, inertia, frozen) = (&self.mass, &self.inertia, &self.frozen);
+        let dt = self.cfg.dt;
         let touched = &mut self.touched;
         let bad = self
             .f
             .par_iter_mut()
             .zip(self.t.par_iter_mut())
             .zip(touched.par_iter_mut())
+            .zip(self.v.par_iter_mut())
+            .zip(self.w.par_iter_mut())
             .with_min_len(chunk)
             .enumerate()
-            .map(|(p, ((f, t), touched))| {
+            .map(|(p, ((((f, t), touched), v), w))| {
                 let mut fp = Vector3::new(0.0, 0.0, -mass[p] * g);
                 let mut tp = Vector3::zeros();
                 for &(k, is_i) in &adj[start[p] as usize..start[p + 1] as usize] {
@@ -645,6 +654,10 @@ impl Engine {
                 }
                 *f = fp;
                 *t = tp;
+                if kick && !frozen[p] {
+                    *v += fp * (0.5 * dt / mass[p]);
+                    *w += tp * (0.5 * dt / inertia[p]);
+                }
                 !(fp.iter().all(|c| c.is_finite()) && tp.iter().all(|c| c.is_finite()))
             })
             .any(|b| b);
@@ -666,7 +679,7 @@ impl Engine {
     pub fn step(&mut self) -> Result<()> {
         if self.need_rebuild {
             self.rebuild()?;
-            self.forces()?;
+            self.forces(false)?;
         }
         let dt = self.cfg.dt;
         let width = self.cfg.width;
@@ -718,20 +731,7 @@ impl Engine {
         if max_disp2 > half_skin * half_skin {
             self.rebuild()?;
         }
-        self.forces()?;
-        let (mass, inertia, frozen, f, t) =
-            (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
-        self.v
-            .par_iter_mut()
-            .zip(self.w.par_iter_mut())
-            .with_min_len(chunk)
-            .enumerate()
-            .for_each(|(i, (v, w))| {
-                if !frozen[i] {
-                    *v += f[i] * (0.5 * dt / mass[i]);
-                    *w += t[i] * (0.5 * dt / inertia[i]);
-                }
-            });
+        self.forces(true)?;
         self.time += dt;
         self.steps += 1;
         Ok(())
