@@ -48,6 +48,17 @@ enum Command {
         #[arg(long, conflicts_with = "data")]
         output: Option<PathBuf>,
     },
+    /// Run a deposition packing study (`kind = "packing"`), with a progress bar.
+    Pack {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Output folder (default: the study's `output`, else out/<name>).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Run a reduction study (`kind = "reduce"`): how far can the stiffness go?
     Reduce {
         /// The study file (TOML).
@@ -133,6 +144,7 @@ fn main() -> ExitCode {
             let data = data.expect("clap requires a study or --data");
             quick_fit_csv(&data, &known).map(|s| print!("{s}"))
         }
+        Command::Pack { study, output, quiet } => run_kind(&study, output.as_deref(), !quiet, Some("packing")),
         Command::Reduce { study, output } => run_kind(&study, output.as_deref(), true, Some("reduce")),
         Command::Run { study, output, quiet, shard: None } => run_kind(&study, output.as_deref(), !quiet, None),
         Command::Run { study, output, quiet, shard: Some(s) } => {

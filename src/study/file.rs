@@ -114,7 +114,7 @@ pub fn expect_kind(path: &Path, kind: &str) -> Result<()> {
 }
 
 /// The study kinds `jkrdem run` knows.
-pub const KINDS: &[&str] = &["impact_sweep", "fit", "reduce", "uncertainty"];
+pub const KINDS: &[&str] = &["impact_sweep", "fit", "packing", "reduce", "uncertainty"];
 
 /// Run the study file at `path`. All inputs are checked before the output folder
 /// is created, and every file is written atomically.
@@ -130,6 +130,7 @@ pub fn run_study(path: &Path, output_override: Option<&Path>, progress: bool) ->
             plan.run(&out, &prov)
         }
         "fit" => run_fit(&study, output_override),
+        "packing" => run_pack(&study, output_override, progress),
         "reduce" => {
             let spec: super::reduce::ReduceStudy = study.parse()?;
             super::reduce::run(&spec, &study.output_dir(output_override), study.inputs_json())
@@ -164,4 +165,52 @@ fn run_fit(study: &StudyFile, output_override: Option<&Path>) -> Result<StudyOut
         .filter(|f| f.exists())
         .collect();
     Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: super::fit::summary_text(&o.report) })
+}
+
+/// A packing study: checked, run, then the output folder is created and every file
+/// written atomically (a failed run leaves nothing behind).
+fn run_pack(study: &StudyFile, output_override: Option<&Path>, progress: bool) -> Result<StudyOutcome> {
+    use crate::scene::packing::{deposit, output::summarize, output::write_outputs, PackingSpec};
+    let spec: PackingSpec = study.parse()?;
+    spec.validate()?;
+    let options = packing_contact_options(&spec);
+    let prov = Provenance::new("packing", study.inputs_json(), options, vec![spec.deposition.seed]);
+    let dep = deposit(&spec, progress)?;
+    let sum = summarize(&spec, &dep)?;
+    let out = OutputDir::create(study.output_dir(output_override))?;
+    write_outputs(&dep, &sum, &out, &prov)?;
+    let files = std::fs::read_dir(out.path())
+        .map(|d| {
+            let mut v: Vec<PathBuf> = d.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.is_file()).collect();
+            v.sort();
+            v
+        })
+        .unwrap_or_default();
+    let summary = format!(
+        "{} particles, Ad = {:.4}: packing fraction {:.4}, coordination number {:.3} ({:.3} without rattlers), {} steps in {:.1} s ({:.3e} particle-steps/s){}",
+        sum.count,
+        sum.adhesion_number,
+        sum.packing_fraction,
+        sum.coordination_number,
+        sum.coordination_number_no_rattlers,
+        sum.steps,
+        sum.wall_time,
+        sum.particle_steps_per_s,
+        if sum.settled { "" } else { "; NOT settled by max_time" }
+    );
+    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary })
+}
+
+/// The contact-law options of a packing spec, for provenance records.
+pub fn packing_contact_options(spec: &crate::scene::packing::PackingSpec) -> serde_json::Value {
+    serde_json::json!({
+        "normal": "JKR (Marshall 2009 form), model.md §2",
+        "break_rule": spec.contact.break_rule.name(),
+        "damping": spec.contact.damping,
+        "normal_damping": "eta_N = alpha sqrt(m* (4/3) E a)",
+        "resistance": spec.contact.resistance,
+        "conventions": "docs/contact.md",
+        "time_step_factor": spec.run.time_step_factor,
+        "time_step": spec.time_step(),
+    })
 }
