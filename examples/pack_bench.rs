@@ -8,9 +8,14 @@ fn main() {
     let spec =
         PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).expect("study")).expect("spec");
     let window: u64 = a[2].parse().expect("window");
+    // Optional third argument: the engine's parallel chunk (default 64).
+    let chunk: Option<usize> = a.get(3).map(|c| c.parse().expect("chunk"));
     let t0 = std::time::Instant::now();
     let mut dep = deposit(&spec, false).expect("deposit");
     let n = dep.engine.len() as u64;
+    if let Some(c) = chunk {
+        dep.engine.set_parallel_chunk(c);
+    }
     println!(
         "deposition: N {n}, steps {}, settled {}, wall {:.1} s, {:.3e} particle-steps/s",
         dep.engine.steps,

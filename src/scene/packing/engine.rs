@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Smallest chunk of work handed to a rayon task (particles or pairs).
-const MIN_LEN: usize = 512;
+const MIN_LEN: usize = 64;
 
 /// Resolved engine settings (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -306,7 +306,7 @@ impl Engine {
         self.w[i] = Vector3::zeros();
     }
 
-    /// Smallest number of particles or pairs per rayon task (default 512). Results do
+    /// Smallest number of particles or pairs per rayon task (default 64). Results do
     /// not depend on it, nor on the number of threads.
     pub fn set_parallel_chunk(&mut self, chunk: usize) {
         self.chunk = chunk.max(1);
