@@ -111,6 +111,7 @@ fn reduce_study_finds_the_largest_safe_lambda() {
     let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let json = json["impacts"].clone();
     let ans = json["answer"].as_array().unwrap();
     let get = |law: &str| ans.iter().find(|a| a["law"] == law).unwrap().clone();
     let rows = json["rows"].as_array().unwrap();
@@ -164,4 +165,83 @@ fn too_large_step_is_caught_with_its_cause() {
         }
     }
     assert!(caught >= 3, "a step of 6.4 must fail in most impacts");
+}
+
+const PACKING_STUDY: &str = r#"
+kind = "reduce"
+name = "rp"
+[reduce]
+laws = ["fast", "none"]
+lambdas = [0.1]
+[packing]
+seeds = [1, 2]
+[packing.particle]
+radius = 2.5e-6
+density = 2500.0
+youngs = 7.0e7
+poisson = 0.17
+[packing.contact]
+surface_energy = 0.05
+damping = { alpha = 0.2 }
+[packing.deposition]
+count = 60
+box_width = 4.0
+velocity = 1.0
+cloud_fraction = 0.25
+gravity = 9.81
+[packing.run]
+time_step_factor = 0.1
+rest_time = 200
+[packing.structure]
+bottom_margin = 0.5
+top_margin = 0.5
+[stability]
+time_step_factors = [0.05, 0.1, 0.3, 0.5]
+"#;
+
+#[test]
+fn packing_reduction_compares_laws_over_seeds() {
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-pack-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("p.toml");
+    std::fs::write(&f, PACKING_STUDY).unwrap();
+    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    for name in ["reduce_packing.csv", "tradeoff_packing.svg", "stability_packing.svg", "reduce.json"] {
+        assert!(out.output.join(name).exists(), "{name}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let p = &json["packing"];
+    let rows = p["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4, "two laws x (real + one factor)");
+    let row = |law: &str, lam: f64| rows.iter().find(|r| r["law"] == law && r["lambda"] == lam).unwrap().clone();
+    // The real rows are the reference: no error, KS distance 0, speed-up 1.
+    for law in ["fast", "none"] {
+        let r = row(law, 1.0);
+        assert_eq!(r["error_packing_fraction"], 0.0);
+        assert_eq!(r["ks_local_fraction"], 0.0);
+        assert_eq!(r["speedup_steps"], 1.0);
+        assert!(r["packing_fraction"].as_f64().unwrap() > 0.1 && r["packing_fraction"].as_f64().unwrap() < 0.7);
+        assert_eq!(r["runs"].as_array().unwrap().len(), 2);
+    }
+    // Overlaps: the fast law keeps impacts self-similar, so contact lengths grow as
+    // lambda^(-2/5) = 2.5; under `none` the JKR lengths a0^2/R grow as lambda^(-2/3) = 4.6.
+    let ov = |law: &str, lam: f64| row(law, lam)["max_relative_overlap"].as_f64().unwrap();
+    let (fast, none) = (ov("fast", 0.1) / ov("fast", 1.0), ov("none", 0.1) / ov("none", 1.0));
+    assert!((1.5..4.0).contains(&fast), "fast overlap ratio {fast}");
+    assert!(none > fast, "none {none} vs fast {fast}");
+    assert_eq!(p["answer"].as_array().unwrap().len(), 2);
+    // The time-step sweep stops at a diagnosed failure or runs every factor.
+    let st = p["stability"].as_array().unwrap();
+    assert!(!st.is_empty());
+    if let Some(f) = st.iter().find_map(|s| s["failure"].as_str()) {
+        assert!(f.contains("limit") || f.contains("non-finite") || f.contains("overlap") || f.contains("moved"), "{f}");
+    }
+    // Bad packing inputs are refused before anything runs.
+    let bad = PACKING_STUDY.replace("seeds = [1, 2]", "seeds = [1]");
+    std::fs::write(&f, bad).unwrap();
+    let e = jkrdem::study::run_study(&f, Some(&dir.join("bad")), false).unwrap_err();
+    assert!(e.to_string().contains("packing.seeds") && e.exit_code() == 2, "{e}");
+    assert!(!dir.join("bad").exists());
 }

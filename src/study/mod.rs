@@ -7,6 +7,7 @@
 pub mod file;
 pub mod fit;
 pub mod reduce;
+pub mod reduce_packing;
 pub mod spec;
 pub mod sweep;
 pub mod uq;

@@ -33,19 +33,22 @@ pub struct ReduceStudy {
     pub name: String,
     /// Output folder (default `out/<name>`).
     pub output: Option<String>,
-    /// The particle, with its real properties.
-    pub particle: ParticleSpec,
+    /// The particle of the impact scene, with its real properties.
+    pub particle: Option<ParticleSpec>,
     /// What it hits (real properties; an elastic wall's modulus is reduced with the particle's).
-    pub partner: PartnerSpec,
-    /// The real contact law.
-    pub contact: ContactSpec,
+    pub partner: Option<PartnerSpec>,
+    /// The real contact law of the impact scene.
+    pub contact: Option<ContactSpec>,
     /// Integrator (optional).
     pub integrator: Option<IntegratorSpec>,
     /// Laws, factors, tolerance.
     pub reduce: ReduceSpec,
-    /// The impact scene.
-    pub impacts: ImpactSceneSpec,
-    /// Optional stability sweep of the integrator step.
+    /// The impact scene (needs `[particle]`, `[partner]`, `[contact]`).
+    pub impacts: Option<ImpactSceneSpec>,
+    /// The packing scene: `seeds = [...]` and the sections of a packing study, with real
+    /// properties (see [`super::reduce_packing`]).
+    pub packing: Option<toml::Table>,
+    /// Optional stability sweeps of the time step.
     pub stability: Option<StabilitySpec>,
 }
 
@@ -59,6 +62,10 @@ pub struct ReduceSpec {
     pub lambdas: Vec<f64>,
     /// Largest acceptable error (default 0.01).
     pub tolerance: Option<f64>,
+    /// Packing scene: largest acceptable difference of the mean packing fraction and
+    /// coordination number from the real runs, in units of the real runs' seed-to-seed
+    /// standard deviation (default 2).
+    pub packing_tolerance: Option<f64>,
     /// Largest acceptable overlap / radius at the highest speed (default 0.05: JKR is a
     /// small-strain theory, and deep overlaps make spurious multi-body contacts).
     pub overlap_limit: Option<f64>,
@@ -84,9 +91,12 @@ pub struct ImpactSceneSpec {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StabilitySpec {
-    /// Step parameters `h` (> 0; the default integrator uses 0.2). Larger values are tried
-    /// until the engine reports a failure.
-    pub steps: Vec<f64>,
+    /// Impact integrator step parameters `h` (> 0; the default integrator uses 0.2),
+    /// tried in increasing order until the engine reports a failure.
+    pub steps: Option<Vec<f64>>,
+    /// Packing time-step factors `f_c` (`dt = f_c t_c`), tried in increasing order on the
+    /// real-property deposition (first seed) until the engine reports a failure.
+    pub time_step_factors: Option<Vec<f64>>,
 }
 
 /// One (law, lambda) row of the results.
@@ -133,10 +143,12 @@ struct Plan {
 
 impl ReduceStudy {
     fn plan(&self) -> Result<Plan> {
-        let particle = self.particle.build()?;
-        let partner = self.partner.build()?;
-        self.contact.damping()?.alpha().map_err(|e| e.in_section("contact"))?;
-        check::positive("surface_energy", self.contact.surface_energy).map_err(|e| e.in_section("contact"))?;
+        let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [impacts]");
+        let particle = self.particle.as_ref().ok_or_else(|| missing("particle"))?.build()?;
+        let partner = self.partner.as_ref().ok_or_else(|| missing("partner"))?.build()?;
+        let contact = self.contact.ok_or_else(|| missing("contact"))?;
+        contact.damping()?.alpha().map_err(|e| e.in_section("contact"))?;
+        check::positive("surface_energy", contact.surface_energy).map_err(|e| e.in_section("contact"))?;
         let integ = IntegratorSpec::build(self.integrator.as_ref())?;
         let r = &self.reduce;
         let sec = |e: InvalidParam| e.in_section("reduce");
@@ -166,11 +178,12 @@ impl ReduceStudy {
         let real = MaterialSet {
             youngs: particle.youngs,
             wall_youngs,
-            surface_energy: self.contact.surface_energy,
+            surface_energy: contact.surface_energy,
             friction,
             rolling_angle,
         };
-        let i = &self.impacts;
+        let default_impacts = ImpactSceneSpec { from: None, to: None, count: None };
+        let i = self.impacts.as_ref().unwrap_or(&default_impacts);
         let isec = |e: InvalidParam| e.in_section("impacts");
         let from = check::positive("from", i.from.unwrap_or(0.5)).map_err(isec)?;
         let to = check::positive("to", i.to.unwrap_or(100.0)).map_err(isec)?;
@@ -181,19 +194,19 @@ impl ReduceStudy {
         if !(2..=100_000).contains(&count) {
             return Err(InvalidParam::new("impacts.count", count, "in [2, 100000]").into());
         }
-        let stability = match &self.stability {
+        let stability = match self.stability.as_ref().and_then(|s| s.steps.as_ref()) {
             None => vec![],
-            Some(s) => {
-                for &h in &s.steps {
+            Some(steps) => {
+                for &h in steps {
                     check::positive("steps", h).map_err(|e| e.in_section("stability"))?;
                 }
-                s.steps.clone()
+                steps.clone()
             }
         };
         Ok(Plan {
             particle,
             partner,
-            contact: self.contact,
+            contact,
             integ,
             laws,
             lambdas,
@@ -227,14 +240,103 @@ impl Plan {
     }
 }
 
-/// Run a reduction study from its parsed file.
-pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_json::Value) -> Result<StudyOutcome> {
-    let plan = study.plan()?;
-    let real_model = plan.model(&plan.real)?;
-    let options = super::sweep::contact_options(&real_model, &plan.integ);
-    let out = OutputDir::create(out_dir)?;
-    let prov = Provenance::new("reduce", prov_inputs, options, vec![]);
+/// What one scene of a reduction study produced: files to write, JSON, summary text.
+struct Part {
+    files: Vec<(String, Vec<u8>)>,
+    json: serde_json::Value,
+    text: String,
+}
 
+/// Run a reduction study from its parsed file: every scene is computed first, then the
+/// output folder is created and every file written atomically.
+pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_json::Value) -> Result<StudyOutcome> {
+    if study.impacts.is_none() && study.packing.is_none() {
+        return Err(
+            InvalidParam::new("impacts/packing", "missing", "at least one scene: [impacts] or [packing]").into()
+        );
+    }
+    let plan = if study.impacts.is_some() { Some(study.plan()?) } else { None };
+    let packing = match &study.packing {
+        Some(t) => Some(super::reduce_packing::PackingScene::from_table(t)?),
+        None => None,
+    };
+    let common = study.common()?;
+    let mut options = serde_json::Map::new();
+    if let Some(p) = &plan {
+        options.insert("impacts".into(), super::sweep::contact_options(&p.model(&p.real)?, &p.integ));
+    }
+    if let Some(p) = &packing {
+        options.insert("packing".into(), super::file::packing_contact_options(&p.base));
+    }
+    let seeds = packing.as_ref().map(|p| p.seeds.clone()).unwrap_or_default();
+    let prov = Provenance::new("reduce", prov_inputs, serde_json::Value::Object(options), seeds);
+    let mut parts = Vec::new();
+    if let Some(p) = &plan {
+        parts.push(("impacts", impact_part(p, &prov)?));
+    }
+    if let Some(p) = &packing {
+        let factors = study.stability.as_ref().and_then(|s| s.time_step_factors.clone()).unwrap_or_default();
+        parts.push(("packing", packing_part(p, &common, &factors, &prov)?));
+    }
+    let out = OutputDir::create(out_dir)?;
+    let mut files = Vec::new();
+    let mut summary = serde_json::Map::new();
+    summary.insert("provenance".into(), serde_json::to_value(&prov).unwrap_or_default());
+    let mut text = Vec::new();
+    for (name, part) in parts {
+        for (f, bytes) in &part.files {
+            files.push(out.write(f, bytes)?);
+        }
+        summary.insert(name.into(), part.json);
+        text.push(format!("{name}:\n{}", part.text));
+    }
+    files.push(out.write_json("reduce.json", &serde_json::Value::Object(summary))?);
+    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text.join("\n") })
+}
+
+/// The settings every scene shares.
+pub struct Common {
+    /// Laws.
+    pub laws: Vec<ReductionLaw>,
+    /// Factors, 1 first, decreasing.
+    pub lambdas: Vec<f64>,
+    /// Packing tolerance in units of the real runs' seed-to-seed sd.
+    pub packing_tolerance: f64,
+    /// Overlap limit.
+    pub overlap_limit: f64,
+}
+
+impl ReduceStudy {
+    fn common(&self) -> Result<Common> {
+        let r = &self.reduce;
+        let sec = |e: InvalidParam| e.in_section("reduce");
+        let mut lambdas = vec![1.0];
+        if r.lambdas.is_empty() {
+            return Err(InvalidParam::new("reduce.lambdas", "[]", "at least one factor in (0, 1]").into());
+        }
+        for &l in &r.lambdas {
+            Reduction::new(ReductionLaw::None, l).map_err(|e| e.in_section("reduce"))?;
+            if !lambdas.contains(&l) {
+                lambdas.push(l);
+            }
+        }
+        lambdas.sort_by(|a, b| b.total_cmp(a));
+        let laws = r.laws.clone().unwrap_or_else(|| ReductionLaw::ALL.to_vec());
+        if laws.is_empty() {
+            return Err(InvalidParam::new("reduce.laws", "[]", "at least one of none, sticking, fast, linear").into());
+        }
+        Ok(Common {
+            laws,
+            lambdas,
+            packing_tolerance: check::positive("packing_tolerance", r.packing_tolerance.unwrap_or(2.0)).map_err(sec)?,
+            overlap_limit: check::positive("overlap_limit", r.overlap_limit.unwrap_or(0.05)).map_err(sec)?,
+        })
+    }
+}
+
+/// The impact scene: every law and factor against the real run.
+fn impact_part(plan: &Plan, prov: &Provenance) -> Result<Part> {
+    let real_model = plan.model(&plan.real)?;
     let v_s_real = sticking_velocity(&real_model, &plan.integ, DEFAULT_REL_TOL)?;
     let speeds: Vec<f64> = plan.speeds_rel.iter().map(|k| k * v_s_real).collect();
     let (real_imp, _, real_wall) = plan.run_set(&plan.real, &speeds, &plan.integ)?;
@@ -304,13 +406,13 @@ pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_js
             r.steps
         ));
     }
-    let mut files = vec![out.write("reduce.csv", csv.as_bytes())?];
+    let mut files = vec![("reduce.csv".to_string(), csv.into_bytes())];
 
     // Stability sweep of the integrator step on the real-property impacts.
-    let stability = stability_sweep(&plan, &speeds)?;
+    let stability = stability_sweep(plan, &speeds)?;
     if !stability.is_empty() {
         let rows_s: Vec<Vec<f64>> = stability.iter().map(|s| vec![s.step, s.error.unwrap_or(f64::NAN)]).collect();
-        files.push(out.write("stability.csv", table::render(Some(&prov), &["step", "error"], &rows_s).as_bytes())?);
+        files.push(("stability.csv".into(), table::render(Some(prov), &["step", "error"], &rows_s).into_bytes()));
         let pts: Vec<(f64, f64)> = stability.iter().filter_map(|s| s.error.map(|e| (s.step, e.max(1e-16)))).collect();
         let mut series = vec![Series::new("max |e - e_ref| (reference: step / 16)", pts, Style::Line)];
         if let Some(f) = stability.iter().find(|s| s.failure.is_some()) {
@@ -324,7 +426,7 @@ pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_js
             log_y: true,
             series,
         };
-        files.push(out.write("stability.svg", chart.to_svg(Some(&prov))?.as_bytes())?);
+        files.push(("stability.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
     }
 
     // Trade-off chart: error against speed-up, one line per law.
@@ -353,10 +455,9 @@ pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_js
         log_y: true,
         series,
     };
-    files.push(out.write("tradeoff.svg", chart.to_svg(Some(&prov))?.as_bytes())?);
+    files.push(("tradeoff.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
 
     let summary = json!({
-        "provenance": prov,
         "real_sticking_velocity": v_s_real,
         "speeds_over_sticking_velocity": plan.speeds_rel,
         "tolerance": plan.tolerance,
@@ -366,7 +467,6 @@ pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_js
         "reductions": records,
         "stability": stability,
     });
-    files.push(out.write_json("reduce.json", &summary)?);
     let text = answer
         .iter()
         .map(|a| match a.smallest_lambda {
@@ -384,7 +484,7 @@ pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_js
         })
         .collect::<Vec<_>>()
         .join("\n");
-    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text })
+    Ok(Part { files, json: summary, text })
 }
 
 /// For one law: the largest reduction meeting the tolerance.
@@ -461,4 +561,213 @@ fn stability_sweep(plan: &Plan, speeds: &[f64]) -> Result<Vec<StabilityPoint>> {
         }
     }
     Ok(out)
+}
+
+/// The answer of the packing scene for one law.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingAnswer {
+    /// Law name.
+    pub law: &'static str,
+    /// Smallest tested lambda such that it and every larger tested lambda keep the packing
+    /// fraction and coordination number within the tolerance (in real seed-to-seed sd),
+    /// the final overlaps within the limit, and every run settled.
+    pub smallest_lambda: Option<f64>,
+    /// Measured speed-up in steps there.
+    pub speedup_steps: Option<f64>,
+    /// The first failing lambda and why.
+    pub first_failure: Option<(f64, String)>,
+}
+
+/// The packing answer per law (rows per law in decreasing lambda).
+pub fn packing_answer(
+    rows: &[super::reduce_packing::PackingRow],
+    laws: &[ReductionLaw],
+    tol: f64,
+    overlap_limit: f64,
+) -> Vec<PackingAnswer> {
+    laws.iter()
+        .map(|l| {
+            let (mut best, mut fail) = (None, None);
+            for r in rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0) {
+                let why = if !r.settled {
+                    Some("a run did not settle".to_string())
+                } else if r.error_packing_fraction.is_nan() || r.error_packing_fraction > tol {
+                    Some(format!("packing fraction off by {:.2} sd > {tol}", r.error_packing_fraction))
+                } else if r.error_coordination.is_nan() || r.error_coordination > tol {
+                    Some(format!("coordination number off by {:.2} sd > {tol}", r.error_coordination))
+                } else if r.max_relative_overlap > overlap_limit {
+                    Some(format!("overlap/radius {:.4} > limit {overlap_limit}", r.max_relative_overlap))
+                } else {
+                    None
+                };
+                match why {
+                    None => best = Some((r.lambda, r.speedup_steps)),
+                    Some(w) => {
+                        fail = Some((r.lambda, w));
+                        break;
+                    }
+                }
+            }
+            PackingAnswer {
+                law: l.name(),
+                smallest_lambda: best.map(|b| b.0),
+                speedup_steps: best.map(|b| b.1),
+                first_failure: fail,
+            }
+        })
+        .collect()
+}
+
+/// One point of the packing time-step sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingStability {
+    /// Time-step factor `f_c`.
+    pub time_step_factor: f64,
+    /// Packing fraction and coordination number, if the run succeeded.
+    pub result: Option<(f64, f64)>,
+    /// Steps, if it succeeded.
+    pub steps: Option<u64>,
+    /// The engine's diagnosis, if it failed.
+    pub failure: Option<String>,
+}
+
+/// The packing scene: every law and factor over the seeds, against the real runs.
+fn packing_part(
+    scene: &super::reduce_packing::PackingScene,
+    c: &Common,
+    factors: &[f64],
+    prov: &Provenance,
+) -> Result<Part> {
+    use super::reduce_packing::{compare, run_one};
+    for &f in factors {
+        if !(f.is_finite() && f > 0.0 && f <= 0.5) {
+            return Err(InvalidParam::new("stability.time_step_factors", f, "in (0, 0.5]").into());
+        }
+    }
+    let rows = compare(scene, &c.laws, &c.lambdas)?;
+    let answer = packing_answer(&rows, &c.laws, c.packing_tolerance, c.overlap_limit);
+    let mut csv = prov.csv_comment();
+    csv.push_str("law,lambda,packing_fraction,packing_fraction_sd,coordination_number,coordination_number_sd,error_packing_fraction,error_coordination,ks_contact_number,ks_local_fraction,ks_critical,max_relative_overlap,steps,speedup_steps,speedup_expected,wall_time_s,settled\n");
+    for r in &rows {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            r.law,
+            r.lambda,
+            r.packing_fraction,
+            r.packing_fraction_sd,
+            r.coordination_number,
+            r.coordination_number_sd,
+            r.error_packing_fraction,
+            r.error_coordination,
+            r.ks_contact_number,
+            r.ks_local_fraction,
+            r.ks_critical,
+            r.max_relative_overlap,
+            r.steps,
+            r.speedup_steps,
+            r.speedup_expected,
+            r.wall_time_s,
+            r.settled as u8
+        ));
+    }
+    let mut files = vec![("reduce_packing.csv".to_string(), csv.into_bytes())];
+    let max_speedup = rows.iter().map(|r| r.speedup_steps).fold(1.0, f64::max);
+    let series: Vec<Series> = c
+        .laws
+        .iter()
+        .map(|l| {
+            let pts = rows
+                .iter()
+                .filter(|r| r.law == l.name() && r.lambda < 1.0)
+                .map(|r| (r.speedup_steps, r.error_packing_fraction.max(r.error_coordination).max(1e-3)))
+                .collect();
+            Series::new(l.name(), pts, Style::Line)
+        })
+        .chain(std::iter::once(Series::new(
+            format!("tolerance {} sd", c.packing_tolerance),
+            vec![(1.0, c.packing_tolerance), (max_speedup, c.packing_tolerance)],
+            Style::Dashed,
+        )))
+        .collect();
+    let chart = Chart {
+        title: "Packings: error against measured speed-up (floor 1e-3)".into(),
+        x_label: "speed-up in steps (real / reduced)".into(),
+        y_label: "max(|d phi|, |d Z|) / real seed-to-seed sd".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    };
+    files.push(("tradeoff_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+
+    // Time-step sweep on the real-property deposition (first seed), up to the failure.
+    let mut stab = Vec::new();
+    let mut fs = factors.to_vec();
+    fs.sort_by(f64::total_cmp);
+    let real = scene.real();
+    for f in fs {
+        let mut sc = scene.clone();
+        sc.base.run.time_step_factor = f;
+        match run_one(&sc, &real, scene.seeds[0]) {
+            Ok(r) => stab.push(PackingStability {
+                time_step_factor: f,
+                result: Some((r.packing_fraction, r.coordination_number)),
+                steps: Some(r.steps),
+                failure: None,
+            }),
+            Err(crate::Error::Simulation(m)) => {
+                stab.push(PackingStability { time_step_factor: f, result: None, steps: None, failure: Some(m) });
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    if let Some(first) = stab.first().and_then(|s| s.result) {
+        let pts: Vec<(f64, f64)> = stab
+            .iter()
+            .filter_map(|s| s.result.map(|(p, _)| (s.time_step_factor, (p - first.0).abs().max(1e-6))))
+            .collect();
+        let mut series = vec![Series::new("|phi - phi(smallest f_c)|", pts, Style::Line)];
+        if let Some(f) = stab.iter().find(|s| s.failure.is_some()) {
+            series.push(Series::new(
+                format!("failure at f_c = {}", f.time_step_factor),
+                vec![(f.time_step_factor, 0.1)],
+                Style::Points,
+            ));
+        }
+        let chart = Chart {
+            title: "Packing: error against time-step factor, up to failure (floor 1e-6)".into(),
+            x_label: "time-step factor f_c".into(),
+            y_label: "|d phi|".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        files.push(("stability_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+    }
+    let text = answer
+        .iter()
+        .map(|a| match a.smallest_lambda {
+            Some(l) => format!(
+                "{}: safe down to lambda = {l:e} (speed-up {:.2} in steps){}",
+                a.law,
+                a.speedup_steps.unwrap_or(f64::NAN),
+                a.first_failure.as_ref().map(|f| format!("; at {:e}: {}", f.0, f.1)).unwrap_or_default()
+            ),
+            None => format!(
+                "{}: no tested reduction is safe{}",
+                a.law,
+                a.first_failure.as_ref().map(|f| format!(" (at {:e}: {})", f.0, f.1)).unwrap_or_default()
+            ),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let json = json!({
+        "tolerance_sd": c.packing_tolerance,
+        "overlap_limit": c.overlap_limit,
+        "seeds": scene.seeds,
+        "rows": rows,
+        "answer": answer,
+        "stability": stab,
+    });
+    Ok(Part { files, json, text })
 }

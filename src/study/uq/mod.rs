@@ -10,6 +10,7 @@
 pub mod design;
 pub mod dist;
 pub mod key;
+pub mod packing;
 pub mod reduce;
 pub mod report;
 pub mod run;

@@ -201,10 +201,7 @@ fn scene_from(table: &toml::Table) -> Result<Box<dyn Scene>> {
             crate::error::check::non_negative("scene.noise", noise)?;
             Ok(Box::new(Ishigami { a: s.a.unwrap_or(7.0), b: s.b.unwrap_or(0.1), noise }))
         }
-        "packing" => Err(Error::Input(
-            "[scene] kind = \"packing\": the packing engine is not part of this build yet; allowed impact, ishigami"
-                .into(),
-        )),
+        "packing" => Ok(Box::new(super::packing::PackingScene::from_table(table)?)),
         k => Err(InvalidParam::new("scene.kind", format!("\"{k}\""), "impact, ishigami or packing").into()),
     }
 }
