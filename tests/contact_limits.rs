@@ -116,13 +116,8 @@ fn rolling_turns_irreversible_at_the_critical_moment() {
 fn limit_pull_off_force_overrides_only_the_limits() {
     let base = law(Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() });
     let fc = base.normal.pull_off_force;
-    let fast = law(Resistance {
-        mu: 0.3,
-        theta_crit: 0.01,
-        limit_pull_off_force: Some(10.0 * fc),
-        damping: None,
-        rolling_damping: None,
-    });
+    let fast =
+        law(Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: Some(10.0 * fc), ..Resistance::default() });
     let ah = 1.2;
     assert!((fast.sliding_limit(ah) - 10.0 * base.sliding_limit(ah)).abs() < 1e-12 * fast.sliding_limit(ah));
     assert!((fast.rolling_limit(ah) - 10.0 * base.rolling_limit(ah)).abs() < 1e-12 * fast.rolling_limit(ah));
@@ -155,4 +150,68 @@ fn warm_started_branch_solve_matches_the_closed_form() {
         let db = scaled_overlap(rule.x_break());
         assert!(solve_x(&law, db - 1e-12, 0.9).is_none());
     }
+}
+
+#[test]
+fn constant_rolling_spring_and_rolling_friction_follow_lammps_sds() {
+    // Peer-mapping options: k_R = k_roll R (constant), limit mu_r F_L |F_ne/F_C + 2| R.
+    let (k_roll, mu_r) = (209.4, 0.1);
+    let seed = law(Resistance { mu: 0.0, theta_crit: 0.01, ..Resistance::default() });
+    let sds = law(Resistance {
+        mu: 0.0,
+        theta_crit: 0.01,
+        rolling_stiffness: Some(k_roll),
+        rolling_friction: Some(mu_r),
+        rolling_damping: Some(0.8),
+        ..Resistance::default()
+    });
+    let r = sds.radius;
+    for ah in [0.7, 1.0, 1.5] {
+        assert_eq!(sds.rolling_stiffness(ah), k_roll * r);
+        let s = ah * f64::sqrt(ah);
+        let want = mu_r * sds.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs() * r;
+        assert!((sds.rolling_limit(ah) - want).abs() < 1e-12 * want);
+    }
+    // The seed law is unchanged by default and differs from the constant spring.
+    assert!(
+        (seed.rolling_stiffness(1.0) - 4.0 * seed.normal.pull_off_force).abs() < 1e-12 * seed.rolling_stiffness(1.0)
+    );
+    // Elastic rolling: couple k_roll R (R w dt k) per step, damping alpha_r sqrt(I* k_roll).
+    let (om, dt) = (1e2, 1e-9);
+    let r_loads = drive(&sds, Vector3::zeros(), Vector3::y() * om, 3, 0, dt, |l| (l.torque_i.y, l.rolling));
+    let c = sds.normal.attached(kin(&sds, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let eta = sds.eta_r_scale;
+    assert!((eta - 0.8 * (sds.inertia * k_roll).sqrt()).abs() < 1e-12 * eta);
+    for (k, &(m, rl)) in r_loads.iter().enumerate() {
+        let want = -(k_roll * r * r * om * dt * (k + 1) as f64 + eta * r * om);
+        assert!((m - want).abs() < 1e-9 * want.abs(), "step {k}: {m} vs {want}");
+        assert!(!rl && want.abs() < sds.rolling_limit(c.ah));
+    }
+}
+
+#[test]
+fn rolling_and_twisting_can_be_switched_off() {
+    let full = law(Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() });
+    let off = law(Resistance { mu: 0.3, theta_crit: 0.01, rolling: false, twisting: false, ..Resistance::default() });
+    // Spin about y (rolling) and about z = n (twisting), no translation: the sliding
+    // force alone remains, from the contact-point velocity of the spin about y.
+    let w = Vector3::new(0.0, 1e2, 1e2);
+    let k = kin(&full, Vector3::zeros(), w);
+    let (mut h1, mut h2) = (ContactHistory::default(), ContactHistory::default());
+    for _ in 0..5 {
+        let a = evaluate(&full, &mut h1, &k, 1e-9).unwrap();
+        let b = evaluate(&off, &mut h2, &k, 1e-9).unwrap();
+        assert_eq!(a.force, b.force);
+        // The sliding torque l_i n x F_t is all that is left.
+        let ts = (Vector3::z() * k.lever_i).cross(&b.force);
+        assert!(ts.norm() > 0.0 && (b.torque_i - ts).norm() <= 1e-12 * ts.norm());
+        // The full law adds the rolling couple (along y) and the twisting couple (z).
+        assert!((a.torque_i - b.torque_i).y.abs() > 0.0);
+        assert!(a.torque_i.z.abs() > 0.0 && b.torque_i.z == 0.0);
+    }
+    assert_eq!(h2.roll, Vector3::zeros());
+    assert_eq!(h2.twist, 0.0);
+    assert_eq!(off.rolling_stiffness(1.0), 0.0);
+    assert_eq!(off.rolling_limit(1.0), 0.0);
+    assert_eq!(off.twisting_limit(1.0), 0.0);
 }

@@ -19,6 +19,7 @@ fn config(gamma: f64, alpha: f64, res: Resistance, gravity: f64, dt_factor: f64)
         alpha,
         rule: BreakRule::Marshall,
         resistance: res,
+        wall_resistance: None,
         width: 12.0 * R,
         dt: dt_factor * tc,
         gravity,
@@ -67,8 +68,7 @@ fn energy_scene() {
 
     // Dissipative: damping (e = 0.7), friction, rolling resistance, adhesion.
     let alpha = Damping::Restitution(0.7).alpha().unwrap();
-    let res =
-        Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
     let mut eng = Engine::new(config(1e-4, alpha, res, g, 0.02)).unwrap();
     gas(&mut eng, 30, 0.5, 7);
     let e0 = eng.energy().total();
@@ -151,8 +151,7 @@ fn normal_restitution_matches_the_impact_solver() {
             .unwrap()
             .e;
         assert!(want_pp > 0.3 && want_pp < 0.8, "{want_pp}");
-        let res =
-            Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+        let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
         let cfg = config(gamma, alpha, res, 0.0, 0.005);
         let head_on = engine_restitution(cfg, u, 0.0, false);
         assert!((head_on / want_pp - 1.0).abs() < 5e-4, "head-on {head_on} vs {want_pp}");
@@ -167,8 +166,7 @@ fn normal_restitution_matches_the_impact_solver() {
 
 #[test]
 fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
-    let res =
-        Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
     let cfg = config(0.01, 0.0, res, 0.0, 0.02);
     let mut eng = Engine::new(cfg).unwrap();
     let w = cfg.width;

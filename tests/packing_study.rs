@@ -73,6 +73,7 @@ fn gas_config() -> EngineConfig {
         alpha: 0.3,
         rule: BreakRule::Marshall,
         resistance: Resistance::default(),
+        wall_resistance: None,
         width: 8.0 * r,
         dt: 4e-9,
         gravity: 2500.0,
@@ -181,4 +182,27 @@ fn polydisperse_stream_and_cloud_scenes_run() {
     spec.run.max_time = Some(1e-5);
     let dep = deposit(&spec, false).unwrap();
     assert_eq!(dep.engine.len(), 120);
+}
+
+#[test]
+fn wall_resistance_overrides_the_particles_at_the_wall_only() {
+    let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml")).unwrap();
+    let spec = PackingSpec::from_toml(&base).unwrap();
+    assert!(spec.wall.resistance.is_none());
+    let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
+    let e = Engine::new(cfg).unwrap();
+    let r = cfg.particle.radius;
+    assert!(e.wall_law(r).unwrap().rolling && e.wall_law(r).unwrap().twisting);
+    let text = format!("{base}\n[wall.resistance]\nmu = 0.5\nrolling = false\ntwisting = false\n");
+    let spec = PackingSpec::from_toml(&text).unwrap();
+    let w = spec.wall.resistance.unwrap();
+    assert!(!w.rolling && !w.twisting && w.mu == 0.5);
+    let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
+    let e = Engine::new(cfg).unwrap();
+    let (pw, pp) = (e.wall_law(r).unwrap(), e.pair_law(r, r).unwrap());
+    assert!(!pw.rolling && !pw.twisting && pw.mu == 0.5);
+    assert!(pp.rolling && pp.twisting && pp.mu == spec.contact.resistance.mu);
+    let bad = format!("{base}\n[wall.resistance]\nrolling_stiffness = -1.0\n");
+    let err = PackingSpec::from_toml(&bad).unwrap_err().to_string();
+    assert!(err.contains("wall.resistance.rolling_stiffness"), "{err}");
 }

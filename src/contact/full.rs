@@ -35,10 +35,21 @@ pub struct ContactLaw {
     /// `alpha_t sqrt(m* 8 G a0)` [kg/s]: `eta_T = this * ah^(1/2)`.
     pub eta_t_scale: f64,
     /// `alpha_r sqrt(I* 4 F_C / R)` [kg m/s] (`alpha_r`: `Resistance::rolling_damping`,
-    /// default `alpha_t`): `eta_R = this * ah^(3/4)`.
+    /// default `alpha_t`): `eta_R = this * ah^(3/4)`; with a constant rolling spring
+    /// `k_roll`, `alpha_r sqrt(I* k_roll)`, and `eta_R = this`.
     pub eta_r_scale: f64,
     /// Scaled overlap `delta R / a0^2` at which the contact breaks.
     pub scaled_break: f64,
+    /// Constant rolling spring `k_roll` [N/m] (`Resistance::rolling_stiffness`), or
+    /// `None`: the seed's `k_R = 4 F_C ah^(3/2)`.
+    pub rolling_k: Option<f64>,
+    /// Rolling friction `mu_r` [-] (`Resistance::rolling_friction`), or `None`: the
+    /// seed's rolling limit.
+    pub rolling_mu: Option<f64>,
+    /// Whether the rolling resistance acts.
+    pub rolling: bool,
+    /// Whether the twisting resistance acts.
+    pub twisting: bool,
 }
 
 impl ContactLaw {
@@ -50,7 +61,14 @@ impl ContactLaw {
         Self {
             eta_t_scale: alpha_t * (pair.mass * 8.0 * pair.shear * normal.a0).sqrt(),
             eta_r_scale: res.rolling_damping.unwrap_or(alpha_t)
-                * (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+                * match res.rolling_stiffness {
+                    Some(k) => (inertia * k).sqrt(),
+                    None => (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+                },
+            rolling_k: res.rolling_stiffness,
+            rolling_mu: res.rolling_friction,
+            rolling: res.rolling,
+            twisting: res.twisting,
             scaled_break: rule.scaled_break_overlap(),
             normal,
             radius: pair.radius,
@@ -78,23 +96,43 @@ impl ContactLaw {
         self.mu * self.limit_force * (4.0 * (s * s - s) + 2.0).abs()
     }
 
-    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` [N m] (seed Eq. 3b).
+    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` [N m] (seed Eq. 3b); 0 without
+    /// twisting resistance.
     #[inline]
     pub fn twisting_limit(&self, ah: f64) -> f64 {
+        if !self.twisting {
+            return 0.0;
+        }
         3.0 * PI * ah * self.normal.a0 * self.sliding_limit(ah) / 16.0
     }
 
     /// Rolling stiffness `k_R = 4 F_C ah^(3/2)` [N] acting on the rolling displacement
-    /// (seed Eq. 1d).
+    /// (seed Eq. 1d), or `k_roll R` with a constant rolling spring; 0 without rolling
+    /// resistance.
     #[inline]
     pub fn rolling_stiffness(&self, ah: f64) -> f64 {
-        4.0 * self.normal.pull_off_force * ah * ah.sqrt()
+        if !self.rolling {
+            return 0.0;
+        }
+        match self.rolling_k {
+            Some(k) => k * self.radius,
+            None => 4.0 * self.normal.pull_off_force * ah * ah.sqrt(),
+        }
     }
 
-    /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` [N m] (seed Eq. 3c).
+    /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` [N m] (seed Eq. 3c), or
+    /// `mu_r F_L |4 (ah^3 - ah^(3/2)) + 2| R` with a rolling friction `mu_r`; 0 without
+    /// rolling resistance.
     #[inline]
     pub fn rolling_limit(&self, ah: f64) -> f64 {
-        4.0 * self.limit_force * ah * ah.sqrt() * self.theta_crit * self.radius
+        if !self.rolling {
+            return 0.0;
+        }
+        let s = ah * ah.sqrt();
+        match self.rolling_mu {
+            Some(mu_r) => mu_r * self.limit_force * (4.0 * (s * s - s) + 2.0).abs() * self.radius,
+            None => 4.0 * self.limit_force * s * self.theta_crit * self.radius,
+        }
     }
 }
 
@@ -191,33 +229,44 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
     let ti = (n * k.lever_i).cross(&ft);
     let tj = (n * k.lever_j).cross(&ft);
     // Twisting.
-    let omega_t = (k.w_i - k.w_j).dot(&n);
-    let ktw = 0.5 * kt * a * a;
-    let etw = 0.5 * eta_t * a * a;
-    let mt_crit = 3.0 * PI * a * fs_crit / 16.0;
-    let mut phi = hist.twist + omega_t * dt;
-    let mut mt = -(ktw * phi + etw * omega_t);
-    if mt.abs() > mt_crit {
-        mt = mt_crit.copysign(mt);
-        phi = -mt / ktw;
-        load.twisting = true;
+    let mut mt = 0.0;
+    if law.twisting {
+        let omega_t = (k.w_i - k.w_j).dot(&n);
+        let ktw = 0.5 * kt * a * a;
+        let etw = 0.5 * eta_t * a * a;
+        let mt_crit = 3.0 * PI * a * fs_crit / 16.0;
+        let mut phi = hist.twist + omega_t * dt;
+        mt = -(ktw * phi + etw * omega_t);
+        if mt.abs() > mt_crit {
+            mt = mt_crit.copysign(mt);
+            phi = -mt / ktw;
+            load.twisting = true;
+        }
+        hist.twist = phi;
     }
-    hist.twist = phi;
     // Rolling.
-    let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
-    let kr = 4.0 * law.normal.pull_off_force * x3;
-    let eta_r = law.eta_r_scale * x * x.sqrt();
-    let mr_crit = 4.0 * law.limit_force * x3 * law.theta_crit * law.radius;
-    let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
-    let mut fr = z * kr + vl * eta_r;
-    let fr_len = fr.norm();
-    if fr_len > mr_crit {
-        fr *= mr_crit / fr_len;
-        z = fr / kr;
-        load.rolling = true;
+    let mut mr = Vector3::zeros();
+    if law.rolling {
+        let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
+        let (kr, eta_r) = match law.rolling_k {
+            Some(k_roll) => (k_roll * law.radius, law.eta_r_scale),
+            None => (4.0 * law.normal.pull_off_force * x3, law.eta_r_scale * x * x.sqrt()),
+        };
+        let mr_crit = match law.rolling_mu {
+            Some(mu_r) => mu_r * law.limit_force * (f_scaled + 2.0).abs() * law.radius,
+            None => 4.0 * law.limit_force * x3 * law.theta_crit * law.radius,
+        };
+        let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
+        let mut fr = z * kr + vl * eta_r;
+        let fr_len = fr.norm();
+        if fr_len > mr_crit {
+            fr *= mr_crit / fr_len;
+            z = fr / kr;
+            load.rolling = true;
+        }
+        hist.roll = z;
+        mr = n.cross(&fr);
     }
-    hist.roll = z;
-    let mr = n.cross(&fr);
     load.torque_i = ti + n * mt + mr;
     load.torque_j = tj - n * mt - mr;
     Some(load)

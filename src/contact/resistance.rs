@@ -37,6 +37,31 @@ pub struct Resistance {
     /// `damping` (or the normal `alpha`).
     #[serde(default)]
     pub rolling_damping: Option<f64>,
+    /// Peer-mapping option, off by default: a constant rolling spring `k_roll` [N/m]
+    /// (LAMMPS `rolling sds`), i.e. `k_R = k_roll R` [N] instead of the seed's
+    /// `4 F_C ah^(3/2)`; the rolling dashpot is then the constant
+    /// `alpha_r sqrt(I* k_roll)` [kg m/s]. `None` (default): the seed law (Eq. 1d).
+    #[serde(default)]
+    pub rolling_stiffness: Option<f64>,
+    /// Peer-mapping option, off by default: a rolling friction coefficient `mu_r` [-]
+    /// (LAMMPS `sds`): rolling limit `M_R,crit = mu_r F_L |4 (ah^3 - ah^(3/2)) + 2| R`
+    /// [N m] instead of the seed's `4 F_L ah^(3/2) theta_crit R`. `None` (default):
+    /// the seed limit (Eq. 3c).
+    #[serde(default)]
+    pub rolling_friction: Option<f64>,
+    /// Whether the rolling resistance acts at all. Default true; false (a peer-mapping
+    /// option, e.g. a LAMMPS `wall/gran` wall, which has none): no rolling couple.
+    #[serde(default = "yes")]
+    pub rolling: bool,
+    /// Whether the twisting resistance acts at all. Default true; false (a peer-mapping
+    /// option, e.g. a LAMMPS `wall/gran` wall without a twisting model): no twisting
+    /// couple.
+    #[serde(default = "yes")]
+    pub twisting: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn default_mu() -> f64 {
@@ -54,6 +79,10 @@ impl Default for Resistance {
             limit_pull_off_force: None,
             damping: None,
             rolling_damping: None,
+            rolling_stiffness: None,
+            rolling_friction: None,
+            rolling: true,
+            twisting: true,
         }
     }
 }
@@ -61,10 +90,11 @@ impl Default for Resistance {
 impl Resistance {
     /// No sliding, twisting or rolling resistance (`mu = theta_crit = 0`).
     pub fn none() -> Self {
-        Self { mu: 0.0, theta_crit: 0.0, limit_pull_off_force: None, damping: None, rolling_damping: None }
+        Self { mu: 0.0, theta_crit: 0.0, ..Self::default() }
     }
 
-    /// Check the fields (`mu`, `theta_crit`, `limit_pull_off_force`, `damping`).
+    /// Check the fields (`mu`, `theta_crit`, `limit_pull_off_force`, `damping`,
+    /// `rolling_damping`, `rolling_stiffness`, `rolling_friction`).
     ///
     /// ```
     /// use jkrdem::contact::Resistance;
@@ -83,6 +113,12 @@ impl Resistance {
         }
         if let Some(a) = self.rolling_damping {
             check::non_negative("rolling_damping", a)?;
+        }
+        if let Some(k) = self.rolling_stiffness {
+            check::positive("rolling_stiffness", k)?;
+        }
+        if let Some(m) = self.rolling_friction {
+            check::non_negative("rolling_friction", m)?;
         }
         Ok(())
     }

@@ -50,6 +50,7 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
         alpha: spec.contact.damping.alpha()?,
         rule: spec.contact.break_rule,
         resistance: spec.contact.resistance,
+        wall_resistance: spec.wall.resistance,
         width: spec.deposition.box_width * 2.0 * particle.radius,
         dt: spec.time_step(),
         gravity: spec.deposition.gravity,

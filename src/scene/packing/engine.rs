@@ -33,6 +33,8 @@ pub struct EngineConfig {
     pub rule: BreakRule,
     /// Sliding, twisting, rolling resistances.
     pub resistance: Resistance,
+    /// Resistances of the particle-wall contacts; `None`: `resistance`.
+    pub wall_resistance: Option<Resistance>,
     /// Box width in x and y [m].
     pub width: f64,
     /// Time step [s].
@@ -198,7 +200,8 @@ impl Engine {
     fn law_pw(cfg: &EngineConfig, ri: f64) -> Result<ContactLaw> {
         let p = Self::particle(cfg, ri);
         let pair = Pair::new(&p, &cfg.wall, cfg.wall_surface_energy)?;
-        Ok(ContactLaw::new(&pair, Self::inertia_of(&p), cfg.alpha, cfg.rule, &cfg.resistance))
+        let res = cfg.wall_resistance.unwrap_or(cfg.resistance);
+        Ok(ContactLaw::new(&pair, Self::inertia_of(&p), cfg.alpha, cfg.rule, &res))
     }
 
     /// The particle-particle law of radii `ri`, `rj` [m].

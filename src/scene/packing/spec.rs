@@ -93,6 +93,11 @@ pub struct WallSpec {
     pub poisson: Option<f64>,
     /// Particle-wall surface energy [J/m^2]; absent (default): the particles'.
     pub surface_energy: Option<f64>,
+    /// Sliding, twisting and rolling resistances of the particle-wall contacts (a
+    /// table like `[contact.resistance]`); absent (default): the particles'. A
+    /// peer-mapping option: e.g. `rolling = false, twisting = false` for a LAMMPS
+    /// `wall/gran` wall with `tangential mindlin` only.
+    pub resistance: Option<Resistance>,
 }
 
 /// The deposition: box, injection stream, seed.
@@ -267,6 +272,9 @@ impl PackingSpec {
         c.damping.alpha().map_err(sec)?;
         c.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
         self.wall_partner()?;
+        if let Some(r) = &self.wall.resistance {
+            r.validate().map_err(|e| e.in_section("wall.resistance"))?;
+        }
         if let Some(g) = self.wall.surface_energy {
             check::positive("surface_energy", g).map_err(|e| e.in_section("wall"))?;
         }
