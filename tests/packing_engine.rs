@@ -209,3 +209,36 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     eng.step().unwrap();
     assert!(eng.history(0, 1).is_none());
 }
+
+/// A sphere launched sliding on the wall (no spin) must end rolling without slip at
+/// `5/7` of its speed, spinning forwards: angular momentum about the contact point is
+/// conserved by friction and gravity. Guards the sign of the wall's tangential force
+/// and torque (the lift-off study, docs/performance-packing.md); wall without rolling
+/// and twisting resistance, as a LAMMPS `wall/gran` wall.
+#[test]
+fn sliding_sphere_on_the_wall_ends_rolling_at_five_sevenths() {
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
+    let wall_res = Resistance { rolling: false, twisting: false, ..res };
+    let g = 1e4;
+    let cfg = EngineConfig { wall_resistance: Some(wall_res), ..config(1e-9, 0.3, res, g, 0.1) };
+    let mut e = Engine::new(cfg).unwrap();
+    let p = cfg.particle;
+    // Hertz equilibrium overlap under the weight (rigid wall: E* = E / (1 - nu^2)).
+    let es = p.youngs / (1.0 - p.poisson * p.poisson);
+    let delta = (3.0 * p.mass() * g / (4.0 * es * R.sqrt())).powf(2.0 / 3.0);
+    let v0 = 0.01;
+    e.add(Vector3::new(6.0 * R, 6.0 * R, R - delta), Vector3::new(v0, 0.0, 0.0), R).unwrap();
+    let lever = R - delta;
+    let l0 = p.mass() * v0 * lever;
+    while e.time < 2e-4 {
+        e.step().unwrap();
+    }
+    assert!(e.wall_contact(0), "the sphere left the wall");
+    let (v, w) = (e.v[0], e.w[0]);
+    // Angular momentum about the contact point, m v l + I w.
+    let i = 0.4 * p.mass() * R * R;
+    let l = p.mass() * v.x * lever + i * w.y;
+    assert!((l / l0 - 1.0).abs() < 1e-3, "L {l} vs {l0}");
+    assert!((v.x / (5.0 / 7.0 * v0) - 1.0).abs() < 2e-3, "v {} vs {}", v.x, 5.0 / 7.0 * v0);
+    assert!(w.y > 0.0 && (w.y * lever / v.x - 1.0).abs() < 1e-3, "no-slip: w r {} vs v {}", w.y * lever, v.x);
+}
