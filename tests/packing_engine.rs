@@ -19,6 +19,7 @@ fn config(gamma: f64, alpha: f64, res: Resistance, gravity: f64, dt_factor: f64)
         alpha,
         rule: BreakRule::Marshall,
         resistance: res,
+        wall_resistance: None,
         width: 12.0 * R,
         dt: dt_factor * tc,
         gravity,
@@ -67,8 +68,7 @@ fn energy_scene() {
 
     // Dissipative: damping (e = 0.7), friction, rolling resistance, adhesion.
     let alpha = Damping::Restitution(0.7).alpha().unwrap();
-    let res =
-        Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
     let mut eng = Engine::new(config(1e-4, alpha, res, g, 0.02)).unwrap();
     gas(&mut eng, 30, 0.5, 7);
     let e0 = eng.energy().total();
@@ -151,8 +151,7 @@ fn normal_restitution_matches_the_impact_solver() {
             .unwrap()
             .e;
         assert!(want_pp > 0.3 && want_pp < 0.8, "{want_pp}");
-        let res =
-            Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+        let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
         let cfg = config(gamma, alpha, res, 0.0, 0.005);
         let head_on = engine_restitution(cfg, u, 0.0, false);
         assert!((head_on / want_pp - 1.0).abs() < 5e-4, "head-on {head_on} vs {want_pp}");
@@ -167,8 +166,7 @@ fn normal_restitution_matches_the_impact_solver() {
 
 #[test]
 fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
-    let res =
-        Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: None, damping: None, rolling_damping: None };
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
     let cfg = config(0.01, 0.0, res, 0.0, 0.02);
     let mut eng = Engine::new(cfg).unwrap();
     let w = cfg.width;
@@ -210,4 +208,37 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     eng.x[1] = eng.x[0] + Vector3::x() * (2.0 * R - 1.01 * law.normal.break_overlap());
     eng.step().unwrap();
     assert!(eng.history(0, 1).is_none());
+}
+
+/// A sphere launched sliding on the wall (no spin) must end rolling without slip at
+/// `5/7` of its speed, spinning forwards: angular momentum about the contact point is
+/// conserved by friction and gravity. Guards the sign of the wall's tangential force
+/// and torque (the lift-off study, docs/performance-packing.md); wall without rolling
+/// and twisting resistance, as a LAMMPS `wall/gran` wall.
+#[test]
+fn sliding_sphere_on_the_wall_ends_rolling_at_five_sevenths() {
+    let res = Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() };
+    let wall_res = Resistance { rolling: false, twisting: false, ..res };
+    let g = 1e4;
+    let cfg = EngineConfig { wall_resistance: Some(wall_res), ..config(1e-9, 0.3, res, g, 0.1) };
+    let mut e = Engine::new(cfg).unwrap();
+    let p = cfg.particle;
+    // Hertz equilibrium overlap under the weight (rigid wall: E* = E / (1 - nu^2)).
+    let es = p.youngs / (1.0 - p.poisson * p.poisson);
+    let delta = (3.0 * p.mass() * g / (4.0 * es * R.sqrt())).powf(2.0 / 3.0);
+    let v0 = 0.01;
+    e.add(Vector3::new(6.0 * R, 6.0 * R, R - delta), Vector3::new(v0, 0.0, 0.0), R).unwrap();
+    let lever = R - delta;
+    let l0 = p.mass() * v0 * lever;
+    while e.time < 2e-4 {
+        e.step().unwrap();
+    }
+    assert!(e.wall_contact(0), "the sphere left the wall");
+    let (v, w) = (e.v[0], e.w[0]);
+    // Angular momentum about the contact point, m v l + I w.
+    let i = 0.4 * p.mass() * R * R;
+    let l = p.mass() * v.x * lever + i * w.y;
+    assert!((l / l0 - 1.0).abs() < 1e-3, "L {l} vs {l0}");
+    assert!((v.x / (5.0 / 7.0 * v0) - 1.0).abs() < 2e-3, "v {} vs {}", v.x, 5.0 / 7.0 * v0);
+    assert!(w.y > 0.0 && (w.y * lever / v.x - 1.0).abs() < 1e-3, "no-slip: w r {} vs v {}", w.y * lever, v.x);
 }
