@@ -213,7 +213,7 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
 /// A sphere launched sliding on the wall (no spin) must end rolling without slip at
 /// `5/7` of its speed, spinning forwards: angular momentum about the contact point is
 /// conserved by friction and gravity. Guards the sign of the wall's tangential force
-/// and torque (the lift-off study, docs/performance-packing.md); wall without rolling
+/// and torque (the lift-off study, docs/performance.md (packing section)); wall without rolling
 /// and twisting resistance, as a LAMMPS `wall/gran` wall.
 #[test]
 fn sliding_sphere_on_the_wall_ends_rolling_at_five_sevenths() {
