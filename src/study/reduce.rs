@@ -152,25 +152,10 @@ impl ReduceStudy {
         let integ = IntegratorSpec::build(self.integrator.as_ref())?;
         let r = &self.reduce;
         let sec = |e: InvalidParam| e.in_section("reduce");
-        let mut lambdas = vec![1.0];
-        if r.lambdas.is_empty() {
-            return Err(InvalidParam::new("reduce.lambdas", "[]", "at least one factor in (0, 1]").into());
-        }
-        for &l in &r.lambdas {
-            Reduction::new(ReductionLaw::None, l).map_err(|e| e.in_section("reduce"))?;
-            if !lambdas.contains(&l) {
-                lambdas.push(l);
-            }
-        }
-        lambdas.sort_by(|a, b| b.total_cmp(a));
+        let Common { laws, lambdas, overlap_limit, .. } = self.common()?;
         let tolerance = check::positive("tolerance", r.tolerance.unwrap_or(0.01)).map_err(sec)?;
-        let overlap_limit = check::positive("overlap_limit", r.overlap_limit.unwrap_or(0.05)).map_err(sec)?;
         let friction = check::non_negative("friction", r.friction.unwrap_or(0.3)).map_err(sec)?;
         let rolling_angle = check::non_negative("rolling_angle", r.rolling_angle.unwrap_or(0.01)).map_err(sec)?;
-        let laws = r.laws.clone().unwrap_or_else(|| ReductionLaw::ALL.to_vec());
-        if laws.is_empty() {
-            return Err(InvalidParam::new("reduce.laws", "[]", "at least one of none, sticking, fast, linear").into());
-        }
         let wall_youngs = match partner {
             Partner::Wall { youngs, .. } => Some(youngs),
             _ => None,
