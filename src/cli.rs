@@ -41,7 +41,7 @@ pub struct ImpactArgs {
     /// Particle Young's modulus \[Pa\].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: f64,
-    /// Particle Poisson ratio [-], in (-1, 0.5).
+    /// Particle Poisson ratio \[-\], in (-1, 0.5).
     #[arg(long, allow_hyphen_values = true)]
     pub poisson: f64,
     /// Surface energy gamma of the pair [J/m^2] (work of adhesion 2 gamma).
@@ -50,18 +50,9 @@ pub struct ImpactArgs {
     /// Normal damping (`--damping` or `--restitution`).
     #[command(flatten)]
     pub damping: DampingArgs,
-    /// Wall Young's modulus \[Pa\] (elastic wall).
-    #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
-    pub wall_youngs: Option<f64>,
-    /// Wall Poisson ratio [-] (elastic wall).
-    #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
-    pub wall_poisson: Option<f64>,
-    /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
-    #[arg(long, value_enum)]
-    pub partner: Option<PartnerArg>,
-    /// Break rule.
-    #[arg(long = "break", value_enum, default_value = "marshall")]
-    pub break_rule: BreakArg,
+    /// The partner and the break rule.
+    #[command(flatten)]
+    pub contact: PartnerArgs,
     /// Integrator step parameter h in (0, 1].
     #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
@@ -79,13 +70,27 @@ pub struct DampingArgs {
     pub restitution: Option<f64>,
 }
 
-impl ImpactArgs {
-    /// The checked particle (errors name the flag).
-    pub fn particle(&self) -> Result<Particle, InvalidParam> {
-        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(InvalidParam::as_flag)
-    }
+/// What the particle hits and how contacts break: shared by `impact`, `sticking` and
+/// `fit --data`.
+#[derive(Debug, Clone, Args)]
+pub struct PartnerArgs {
+    /// Wall Young's modulus \[Pa\] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
+    pub wall_youngs: Option<f64>,
+    /// Wall Poisson ratio \[-\] (elastic wall).
+    #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
+    pub wall_poisson: Option<f64>,
+    /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
+    #[arg(long, value_enum)]
+    pub partner: Option<PartnerArg>,
+    /// Break rule.
+    #[arg(long = "break", value_enum, default_value = "marshall")]
+    pub break_rule: BreakArg,
+}
 
-    /// The checked partner.
+impl PartnerArgs {
+    /// The checked partner: `--partner particle`, an elastic wall from the wall flags, or a
+    /// rigid wall.
     pub fn partner(&self) -> Result<Partner, InvalidParam> {
         let wall = match (self.wall_youngs, self.wall_poisson) {
             (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(InvalidParam::as_flag)?),
@@ -104,6 +109,21 @@ impl ImpactArgs {
         }
     }
 
+    /// The break rule.
+    pub fn rule(&self) -> BreakRule {
+        match self.break_rule {
+            BreakArg::Marshall => BreakRule::Marshall,
+            BreakArg::Lammps => BreakRule::Lammps,
+        }
+    }
+}
+
+impl ImpactArgs {
+    /// The checked particle (errors name the flag).
+    pub fn particle(&self) -> Result<Particle, InvalidParam> {
+        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(InvalidParam::as_flag)
+    }
+
     /// The checked model.
     pub fn model(&self) -> Result<ImpactModel> {
         let damping = match (self.damping.damping, self.damping.restitution) {
@@ -111,13 +131,10 @@ impl ImpactArgs {
             (None, Some(e)) => Damping::Restitution(e),
             (None, None) => unreachable!("clap requires one of --damping, --restitution"),
         };
-        let rule = match self.break_rule {
-            BreakArg::Marshall => BreakRule::Marshall,
-            BreakArg::Lammps => BreakRule::Lammps,
-        };
         let particle = self.particle()?;
-        let partner = self.partner()?;
-        Ok(ImpactModel::new(particle, partner, self.surface_energy, damping, rule).map_err(InvalidParam::as_flag)?)
+        let partner = self.contact.partner()?;
+        Ok(ImpactModel::new(particle, partner, self.surface_energy, damping, self.contact.rule())
+            .map_err(InvalidParam::as_flag)?)
     }
 
     /// The checked integrator.
@@ -165,21 +182,12 @@ pub struct KnownArgs {
     /// The Young's modulus chosen for the DEM set \[Pa\].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: Option<f64>,
-    /// Particle Poisson ratio [-].
+    /// Particle Poisson ratio \[-\].
     #[arg(long, allow_hyphen_values = true)]
     pub poisson: Option<f64>,
-    /// Wall Young's modulus \[Pa\] (elastic wall).
-    #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
-    pub wall_youngs: Option<f64>,
-    /// Wall Poisson ratio [-] (elastic wall).
-    #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
-    pub wall_poisson: Option<f64>,
-    /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
-    #[arg(long, value_enum)]
-    pub partner: Option<PartnerArg>,
-    /// Break rule.
-    #[arg(long = "break", value_enum, default_value = "marshall")]
-    pub break_rule: BreakArg,
+    /// The partner and the break rule.
+    #[command(flatten)]
+    pub contact: PartnerArgs,
 }
 
 /// `jkrdem fit --data FILE`: CSV rows `name,value,sd`.
@@ -193,35 +201,12 @@ pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
         need(k.poisson, "--poisson")?,
     )
     .map_err(InvalidParam::as_flag)?;
-    let partner = partner_from(k.partner, k.wall_youngs, k.wall_poisson)?;
-    let rule = match k.break_rule {
-        BreakArg::Marshall => BreakRule::Marshall,
-        BreakArg::Lammps => BreakRule::Lammps,
-    };
+    let partner = k.contact.partner()?;
     let d = FitData::read(data)?;
-    let rows = quick_fit(&d, &KnownProperties::new(particle, partner, rule))?;
+    let rows = quick_fit(&d, &KnownProperties::new(particle, partner, k.contact.rule()))?;
     let mut s = String::from("name,value,sd\n");
     for (n, v, sd) in rows {
         s.push_str(&format!("{n},{v},{sd}\n"));
     }
     Ok(s)
-}
-
-/// The partner from `--partner` and the wall flags.
-fn partner_from(p: Option<PartnerArg>, wy: Option<f64>, wp: Option<f64>) -> Result<Partner, InvalidParam> {
-    let wall = match (wy, wp) {
-        (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(InvalidParam::as_flag)?),
-        _ => None,
-    };
-    match (p, wall) {
-        (Some(PartnerArg::Particle), Some(_)) | (Some(PartnerArg::RigidWall), Some(_)) => {
-            Err(InvalidParam::new("--wall-youngs", wy.unwrap_or(0.0), "only with --partner wall"))
-        }
-        (Some(PartnerArg::Particle), None) => Ok(Partner::Particle),
-        (Some(PartnerArg::Wall), None) => {
-            Err(InvalidParam::new("--wall-youngs", "missing", "needed with --partner wall"))
-        }
-        (_, Some(w)) => Ok(w),
-        (_, None) => Ok(Partner::RigidWall),
-    }
 }

@@ -20,7 +20,7 @@ enum Command {
     Impact {
         #[command(flatten)]
         args: ImpactArgs,
-        /// Incident speeds [m/s], comma separated.
+        /// Incident speeds \[m/s\], comma separated.
         #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
         velocity: Vec<f64>,
     },

@@ -4,7 +4,7 @@ use crate::error::{check, InvalidParam};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Damping coefficient `alpha` [-] that gives Hertzian restitution `e` (model.md §2, *derived*):
+/// Damping coefficient `alpha` \[-\] that gives Hertzian restitution `e` (model.md §2, *derived*):
 /// `alpha = -sqrt(5) ln(e) / sqrt(pi^2 + ln(e)^2)`.
 ///
 /// ```

@@ -16,21 +16,21 @@ use std::f64::consts::PI;
 pub struct ContactLaw {
     /// Normal JKR law (force, hysteresis, damping).
     pub normal: NormalLaw,
-    /// Effective radius `R` [m].
+    /// Effective radius `R` \[m\].
     pub radius: f64,
-    /// Effective mass `m*` [kg].
+    /// Effective mass `m*` \[kg\].
     pub mass: f64,
-    /// Effective moment of inertia `I* = (1/I_i + 1/I_j)^-1` [kg m^2] (wall: `I_i`).
+    /// Effective moment of inertia `I* = (1/I_i + 1/I_j)^-1` \[kg m^2\] (wall: `I_i`).
     pub inertia: f64,
-    /// Effective shear modulus `G` [Pa].
+    /// Effective shear modulus `G` \[Pa\].
     pub shear: f64,
-    /// Damping coefficient `alpha_t` [-] of the tangential, twisting and rolling dashpots.
+    /// Damping coefficient `alpha_t` \[-\] of the tangential, twisting and rolling dashpots.
     pub alpha_t: f64,
-    /// Friction coefficient `mu` [-].
+    /// Friction coefficient `mu` \[-\].
     pub mu: f64,
-    /// Critical rolling angle `theta_crit` [rad].
+    /// Critical rolling angle `theta_crit` \[rad\].
     pub theta_crit: f64,
-    /// Pull-off force used in the sliding and rolling limits [N].
+    /// Pull-off force used in the sliding and rolling limits \[N\].
     pub limit_force: f64,
     /// `alpha_t sqrt(m* 8 G a0)` [kg/s]: `eta_T = this * ah^(1/2)`.
     pub eta_t_scale: f64,
@@ -40,10 +40,10 @@ pub struct ContactLaw {
     pub eta_r_scale: f64,
     /// Scaled overlap `delta R / a0^2` at which the contact breaks.
     pub scaled_break: f64,
-    /// Constant rolling spring `k_roll` [N/m] (`Resistance::rolling_stiffness`), or
+    /// Constant rolling spring `k_roll` \[N/m\] (`Resistance::rolling_stiffness`), or
     /// `None`: the seed's `k_R = 4 F_C ah^(3/2)`.
     pub rolling_k: Option<f64>,
-    /// Rolling friction `mu_r` [-] (`Resistance::rolling_friction`), or `None`: the
+    /// Rolling friction `mu_r` \[-\] (`Resistance::rolling_friction`), or `None`: the
     /// seed's rolling limit.
     pub rolling_mu: Option<f64>,
     /// Whether the rolling resistance acts.
@@ -53,7 +53,7 @@ pub struct ContactLaw {
 }
 
 impl ContactLaw {
-    /// The law of `pair` (with moment of inertia `inertia` [kg m^2] as above), normal
+    /// The law of `pair` (with moment of inertia `inertia` \[kg m^2\] as above), normal
     /// damping `alpha`, break rule `rule` and resistances `res`.
     pub fn new(pair: &Pair, inertia: f64, alpha: f64, rule: BreakRule, res: &Resistance) -> Self {
         let normal = NormalLaw::new(pair, alpha, rule);
@@ -82,13 +82,13 @@ impl ContactLaw {
         }
     }
 
-    /// Tangential stiffness `k_T = 8 G a` [N/m] (seed Eq. 1b).
+    /// Tangential stiffness `k_T = 8 G a` \[N/m\] (seed Eq. 1b).
     #[inline]
     pub fn tangential_stiffness(&self, a: f64) -> f64 {
         8.0 * self.shear * a
     }
 
-    /// Sliding limit `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|` [N] (seed Eq. 3a),
+    /// Sliding limit `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|` \[N\] (seed Eq. 3a),
     /// `F_L` = [`ContactLaw::limit_force`].
     #[inline]
     pub fn sliding_limit(&self, ah: f64) -> f64 {
@@ -96,7 +96,7 @@ impl ContactLaw {
         self.mu * self.limit_force * (4.0 * (s * s - s) + 2.0).abs()
     }
 
-    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` [N m] (seed Eq. 3b); 0 without
+    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` \[N m\] (seed Eq. 3b); 0 without
     /// twisting resistance.
     #[inline]
     pub fn twisting_limit(&self, ah: f64) -> f64 {
@@ -106,7 +106,7 @@ impl ContactLaw {
         3.0 * PI * ah * self.normal.a0 * self.sliding_limit(ah) / 16.0
     }
 
-    /// Rolling stiffness `k_R = 4 F_C ah^(3/2)` [N] acting on the rolling displacement
+    /// Rolling stiffness `k_R = 4 F_C ah^(3/2)` \[N\] acting on the rolling displacement
     /// (seed Eq. 1d), or `k_roll R` with a constant rolling spring; 0 without rolling
     /// resistance.
     #[inline]
@@ -120,7 +120,7 @@ impl ContactLaw {
         }
     }
 
-    /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` [N m] (seed Eq. 3c), or
+    /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` \[N m\] (seed Eq. 3c), or
     /// `mu_r F_L |4 (ah^3 - ah^(3/2)) + 2| R` with a rolling friction `mu_r`; 0 without
     /// rolling resistance.
     #[inline]
@@ -141,32 +141,32 @@ impl ContactLaw {
 pub struct Kinematics {
     /// Unit normal from the centre of `i` towards `j` (wall: towards the wall).
     pub n: Vector3<f64>,
-    /// Overlap `delta` [m] (negative in a neck).
+    /// Overlap `delta` \[m\] (negative in a neck).
     pub delta: f64,
-    /// Relative translational velocity `v_i - v_j` [m/s].
+    /// Relative translational velocity `v_i - v_j` \[m/s\].
     pub dv: Vector3<f64>,
     /// Angular velocity of `i` [rad/s].
     pub w_i: Vector3<f64>,
     /// Angular velocity of `j` [rad/s] (wall: zero).
     pub w_j: Vector3<f64>,
-    /// Lever arm of `i`, centre to contact plane [m]: `r_i - delta/2` (wall: `r_i - delta`).
+    /// Lever arm of `i`, centre to contact plane \[m\]: `r_i - delta/2` (wall: `r_i - delta`).
     pub lever_i: f64,
-    /// Lever arm of `j` [m]: `r_j - delta/2` (wall: 0).
+    /// Lever arm of `j` \[m\]: `r_j - delta/2` (wall: 0).
     pub lever_j: f64,
 }
 
 /// Loads of one contact: on `i`; `j` gets `-force` and `torque_j`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactLoad {
-    /// Force on `i` [N].
+    /// Force on `i` \[N\].
     pub force: Vector3<f64>,
-    /// Torque on `i` [N m].
+    /// Torque on `i` \[N m\].
     pub torque_i: Vector3<f64>,
-    /// Torque on `j` [N m].
+    /// Torque on `j` \[N m\].
     pub torque_j: Vector3<f64>,
-    /// Normal force on `i` along `-n`, repulsive positive (elastic + damping) [N].
+    /// Normal force on `i` along `-n`, repulsive positive (elastic + damping) \[N\].
     pub normal_force: f64,
-    /// Normalised contact radius `ah` [-].
+    /// Normalised contact radius `ah` \[-\].
     pub ah: f64,
     /// Whether the sliding spring is at its limit this step.
     pub sliding: bool,
@@ -176,7 +176,7 @@ pub struct ContactLoad {
     pub rolling: bool,
 }
 
-/// Advance the springs of an existing contact by `dt` [s] and return its loads, or
+/// Advance the springs of an existing contact by `dt` \[s\] and return its loads, or
 /// `None` where the contact breaks (overlap below the break overlap).
 ///
 /// Per spring (model.md §3; docs/contact.md): rotate the stored spring into the
@@ -300,7 +300,7 @@ pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
     (x >= law.normal.rule.x_break()).then_some(x)
 }
 
-/// Elastic energy stored in the normal spring of an attached contact [J]: the work
+/// Elastic energy stored in the normal spring of an attached contact \[J\]: the work
 /// from snap-in (`delta = 0`), `F_C (a0^2/R) u(x)` (see [`super::jkr::scaled_energy`]).
 pub fn normal_energy(law: &ContactLaw, delta: f64) -> Option<f64> {
     let x = super::jkr::branch_x(delta / law.normal.overlap_scale)?;

@@ -6,12 +6,12 @@ use nalgebra::Vector3;
 /// while it exists (also at negative overlap) and dropped when it breaks.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactHistory {
-    /// Sliding displacement `xi` [m]: integral of the tangential relative velocity,
+    /// Sliding displacement `xi` \[m\]: integral of the tangential relative velocity,
     /// in the tangent plane.
     pub slide: Vector3<f64>,
-    /// Twisting angle `phi` [rad]: integral of `(omega_i - omega_j) . n`.
+    /// Twisting angle `phi` \[rad\]: integral of `(omega_i - omega_j) . n`.
     pub twist: f64,
-    /// Rolling displacement `zeta` [m]: integral of the rolling velocity, in the
+    /// Rolling displacement `zeta` \[m\]: integral of the rolling velocity, in the
     /// tangent plane.
     pub roll: Vector3<f64>,
     /// `x = ah^(1/2)` at the last evaluation (0 before the first): the warm start of

@@ -16,7 +16,7 @@ pub struct NormalLaw {
     pub overlap_scale: f64,
     /// `alpha sqrt(m* (4/3) E a0)` [kg/s]: `eta_N = this * ah^(1/2)`.
     pub eta_scale: f64,
-    /// Damping coefficient `alpha` [-].
+    /// Damping coefficient `alpha` \[-\].
     pub alpha: f64,
     /// Break rule.
     pub rule: BreakRule,
@@ -25,7 +25,7 @@ pub struct NormalLaw {
 /// The state of an attached contact at one overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalContact {
-    /// Normalised contact radius `ah = a / a0` [-].
+    /// Normalised contact radius `ah = a / a0` \[-\].
     pub ah: f64,
     /// Contact radius `a` \[m\].
     pub a: f64,

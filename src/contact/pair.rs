@@ -14,7 +14,7 @@ pub struct Particle {
     pub density: f64,
     /// Young's modulus `E` \[Pa\].
     pub youngs: f64,
-    /// Poisson ratio `s` [-], in (-1, 0.5).
+    /// Poisson ratio `s` \[-\], in (-1, 0.5).
     pub poisson: f64,
 }
 
@@ -56,7 +56,7 @@ pub enum Partner {
     Wall {
         /// Young's modulus of the wall \[Pa\].
         youngs: f64,
-        /// Poisson ratio of the wall [-].
+        /// Poisson ratio of the wall \[-\].
         poisson: f64,
     },
     /// A second, identical particle (head-on impact; velocities are relative).

@@ -70,7 +70,7 @@ pub struct MaterialSet {
     pub wall_youngs: Option<f64>,
     /// Surface energy [J/m^2].
     pub surface_energy: f64,
-    /// Sliding friction coefficient `mu` [-].
+    /// Sliding friction coefficient `mu` \[-\].
     pub friction: f64,
     /// Critical rolling angle `theta_crit` \[rad\] (critical rolling displacement / R).
     pub rolling_angle: f64,

@@ -19,33 +19,33 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Resistance {
-    /// Sliding friction coefficient `mu` [-], >= 0. Default 0.3 (Marshall 2009).
+    /// Sliding friction coefficient `mu` \[-\], >= 0. Default 0.3 (Marshall 2009).
     #[serde(default = "default_mu")]
     pub mu: f64,
-    /// Critical rolling angle `theta_crit` [rad], >= 0. Default 0.01 (Marshall 2009).
+    /// Critical rolling angle `theta_crit` \[rad\], >= 0. Default 0.01 (Marshall 2009).
     #[serde(default = "default_theta")]
     pub theta_crit: f64,
-    /// Pull-off force `F_L` [N] used in the sliding and rolling limits instead of the
+    /// Pull-off force `F_L` \[N\] used in the sliding and rolling limits instead of the
     /// pair's `F_C`; `None` (default) uses `F_C`. Stiffnesses always use the pair's `F_C`.
     #[serde(default)]
     pub limit_pull_off_force: Option<f64>,
-    /// Damping coefficient `alpha_t` [-] of the tangential, twisting and rolling
+    /// Damping coefficient `alpha_t` \[-\] of the tangential, twisting and rolling
     /// dashpots; `None` (default) uses the normal `alpha`. See docs/contact.md.
     #[serde(default)]
     pub damping: Option<f64>,
-    /// Damping coefficient of the rolling dashpot alone [-]; `None` (default) uses
+    /// Damping coefficient of the rolling dashpot alone \[-\]; `None` (default) uses
     /// `damping` (or the normal `alpha`).
     #[serde(default)]
     pub rolling_damping: Option<f64>,
-    /// Peer-mapping option, off by default: a constant rolling spring `k_roll` [N/m]
-    /// (LAMMPS `rolling sds`), i.e. `k_R = k_roll R` [N] instead of the seed's
+    /// Peer-mapping option, off by default: a constant rolling spring `k_roll` \[N/m\]
+    /// (LAMMPS `rolling sds`), i.e. `k_R = k_roll R` \[N\] instead of the seed's
     /// `4 F_C ah^(3/2)`; the rolling dashpot is then the constant
     /// `alpha_r sqrt(I* k_roll)` [kg m/s]. `None` (default): the seed law (Eq. 1d).
     #[serde(default)]
     pub rolling_stiffness: Option<f64>,
-    /// Peer-mapping option, off by default: a rolling friction coefficient `mu_r` [-]
+    /// Peer-mapping option, off by default: a rolling friction coefficient `mu_r` \[-\]
     /// (LAMMPS `sds`): rolling limit `M_R,crit = mu_r F_L |4 (ah^3 - ah^(3/2)) + 2| R`
-    /// [N m] instead of the seed's `4 F_L ah^(3/2) theta_crit R`. `None` (default):
+    /// \[N m\] instead of the seed's `4 F_L ah^(3/2) theta_crit R`. `None` (default):
     /// the seed limit (Eq. 3c).
     #[serde(default)]
     pub rolling_friction: Option<f64>,

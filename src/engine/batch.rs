@@ -5,12 +5,12 @@ use crate::error::Result;
 use crate::scene::impact::{Impact, ImpactModel, Integrator};
 use rayon::prelude::*;
 
-/// One impact to run: a model and an incident speed [m/s].
+/// One impact to run: a model and an incident speed \[m/s\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImpactJob {
     /// The impact problem.
     pub model: ImpactModel,
-    /// Incident speed [m/s].
+    /// Incident speed \[m/s\].
     pub v_in: f64,
 }
 
@@ -30,12 +30,12 @@ pub fn run_jobs(jobs: &[ImpactJob], integ: &Integrator) -> Result<Vec<Impact>> {
     jobs.par_iter().map(|j| j.model.impact(j.v_in, integ)).collect()
 }
 
-/// Run one model over a list of speeds [m/s] in parallel; results in input order.
+/// Run one model over a list of speeds \[m/s\] in parallel; results in input order.
 pub fn sweep(model: &ImpactModel, velocities: &[f64], integ: &Integrator) -> Result<Vec<Impact>> {
     velocities.par_iter().map(|&v| model.impact(v, integ)).collect()
 }
 
-/// A grid of speeds: `count` points from `from` to `to` [m/s], linear or logarithmic.
+/// A grid of speeds: `count` points from `from` to `to` \[m/s\], linear or logarithmic.
 ///
 /// ```
 /// let v = jkrdem::engine::batch::grid(1.0, 100.0, 3, true);

@@ -48,7 +48,7 @@ pub fn scaled_sticking_velocity(alpha: f64, rule: BreakRule, integ: &Integrator,
     Ok(0.5 * (lo + hi))
 }
 
-/// Sticking velocity [m/s] of an impact model.
+/// Sticking velocity \[m/s\] of an impact model.
 pub fn sticking_velocity(model: &ImpactModel, integ: &Integrator, rel_tol: f64) -> Result<f64> {
     Ok(scaled_sticking_velocity(model.alpha, model.rule, integ, rel_tol)? * model.velocity_scale)
 }

@@ -153,19 +153,19 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
         steps += 1;
         if v > 0.0 && vn <= 0.0 {
             // Maximum of x inside the step: where v = 0.
-            let ym = locate(a2, (x, v, t), h, v, vn, |y| y.1);
+            let (_, ym) = locate(a2, (x, v, t), h, v, vn, |y| y.1);
             x_max = x_max.max(ym.0).max(x).max(xn);
         }
         if vn < 0.0 && xn <= xb {
-            let yb = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
+            let (_, yb) = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
             return Ok(ScaledImpact { e: -yb.1 / v_hat, stuck: false, x_max, time: yb.2, steps });
         }
         if v < 0.0 && vn >= 0.0 {
             // A minimum of x inside the step: the break may lie before it (a turning point
             // at or beyond x_break, possible where the break force is not zero, `lammps`).
-            let (sm, ym) = locate_len(a2, (x, v, t), h, v, vn, |y| y.1);
+            let (sm, ym) = locate(a2, (x, v, t), h, v, vn, |y| y.1);
             if ym.0 <= xb {
-                let yb = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
+                let (_, yb) = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
                 let e = (-yb.1).max(0.0) / v_hat;
                 return Ok(ScaledImpact { e, stuck: false, x_max, time: yb.2, steps });
             }
@@ -193,20 +193,8 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
 
 /// Locate the zero of `z(rk4(y0, sigma))` inside the step `(0, h]`, where `z` changes
 /// sign from `z0` (at 0) to `z1` (at `h`): Illinois method on the RK4 step length, so
-/// the located state is a fourth-order solution. Returns the state there.
+/// the located state is a fourth-order solution. Returns the step length and the state there.
 fn locate(
-    a2: f64,
-    y0: (f64, f64, f64),
-    h: f64,
-    z0: f64,
-    z1: f64,
-    z: impl Fn((f64, f64, f64)) -> f64,
-) -> (f64, f64, f64) {
-    locate_len(a2, y0, h, z0, z1, z).1
-}
-
-/// As [`locate`], returning also the step length at the zero.
-fn locate_len(
     a2: f64,
     y0: (f64, f64, f64),
     h: f64,
@@ -262,11 +250,11 @@ pub struct ImpactModel {
     pub partner: Partner,
     /// Effective pair quantities.
     pub pair: Pair,
-    /// Damping coefficient `alpha` [-].
+    /// Damping coefficient `alpha` \[-\].
     pub alpha: f64,
     /// Break rule.
     pub rule: BreakRule,
-    /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` [m/s].
+    /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` \[m/s\].
     pub velocity_scale: f64,
     /// Time scale `a0^2 / (R V)` \[s\].
     pub time_scale: f64,
@@ -278,9 +266,9 @@ pub struct ImpactModel {
 /// relative velocities.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Impact {
-    /// Incident normal (relative) speed [m/s].
+    /// Incident normal (relative) speed \[m/s\].
     pub v_in: f64,
-    /// Rebound speed [m/s] (0 when stuck).
+    /// Rebound speed \[m/s\] (0 when stuck).
     pub v_out: f64,
     /// Restitution coefficient `v_out / v_in`.
     pub e: f64,
@@ -328,14 +316,14 @@ impl ImpactModel {
         })
     }
 
-    /// The undamped sticking velocity `v_c0 = sqrt(2 W / m*)` [m/s] of this rule
+    /// The undamped sticking velocity `v_c0 = sqrt(2 W / m*)` \[m/s\] of this rule
     /// (model.md §6; `3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3)` for `marshall`
     /// and a wall).
     pub fn undamped_sticking_velocity(&self) -> f64 {
         (2.0 * self.rule.scaled_pull_off_work()).sqrt() * self.velocity_scale
     }
 
-    /// Solve one impact at incident speed `v_in` [m/s] (field `velocity`, > 0).
+    /// Solve one impact at incident speed `v_in` \[m/s\] (field `velocity`, > 0).
     pub fn impact(&self, v_in: f64, integ: &Integrator) -> Result<Impact> {
         let v_in = check::positive("velocity", v_in)?;
         let r = scaled_impact(self.alpha, self.rule, v_in / self.velocity_scale, integ)?;

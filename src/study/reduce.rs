@@ -118,7 +118,7 @@ pub struct ReduceRow {
     pub error: f64,
     /// Largest overlap / radius at the highest speed.
     pub max_relative_overlap: f64,
-    /// Sticking velocity [m/s].
+    /// Sticking velocity \[m/s\].
     pub sticking_velocity: f64,
     /// Wall time of the run \[s\].
     pub wall_time_s: f64,
@@ -454,22 +454,32 @@ fn impact_part(plan: &Plan, prov: &Provenance) -> Result<Part> {
     });
     let text = answer
         .iter()
-        .map(|a| match a.smallest_lambda {
-            Some(l) => format!(
-                "{}: safe down to lambda = {l:e} (speed-up {:.2}){}",
-                a.law,
-                l.powf(-0.4),
-                a.first_failure.as_ref().map(|f| format!("; at {:e}: {}", f.0, f.1)).unwrap_or_default()
-            ),
-            None => format!(
-                "{}: no tested reduction is safe{}",
-                a.law,
-                a.first_failure.as_ref().map(|f| format!(" (at {:e}: {})", f.0, f.1)).unwrap_or_default()
-            ),
-        })
+        .map(|a| answer_line(a.law, a.smallest_lambda, a.smallest_lambda.map(|l| l.powf(-0.4)), "", &a.first_failure))
         .collect::<Vec<_>>()
         .join("\n");
     Ok(Part { files, json: summary, text })
+}
+
+/// One summary line of a law's answer: its largest safe reduction and speed-up, or that
+/// none is safe, with the first failure as evidence.
+fn answer_line(
+    law: &str,
+    lambda: Option<f64>,
+    speedup: Option<f64>,
+    unit: &str,
+    fail: &Option<(f64, String)>,
+) -> String {
+    match lambda {
+        Some(l) => format!(
+            "{law}: safe down to lambda = {l:e} (speed-up {:.2}{unit}){}",
+            speedup.unwrap_or(f64::NAN),
+            fail.as_ref().map(|f| format!("; at {:e}: {}", f.0, f.1)).unwrap_or_default()
+        ),
+        None => format!(
+            "{law}: no tested reduction is safe{}",
+            fail.as_ref().map(|f| format!(" (at {:e}: {})", f.0, f.1)).unwrap_or_default()
+        ),
+    }
 }
 
 /// For one law: the largest reduction meeting the tolerance.
@@ -731,19 +741,7 @@ fn packing_part(
     }
     let text = answer
         .iter()
-        .map(|a| match a.smallest_lambda {
-            Some(l) => format!(
-                "{}: safe down to lambda = {l:e} (speed-up {:.2} in steps){}",
-                a.law,
-                a.speedup_steps.unwrap_or(f64::NAN),
-                a.first_failure.as_ref().map(|f| format!("; at {:e}: {}", f.0, f.1)).unwrap_or_default()
-            ),
-            None => format!(
-                "{}: no tested reduction is safe{}",
-                a.law,
-                a.first_failure.as_ref().map(|f| format!(" (at {:e}: {})", f.0, f.1)).unwrap_or_default()
-            ),
-        })
+        .map(|a| answer_line(a.law, a.smallest_lambda, a.speedup_steps, " in steps", &a.first_failure))
         .collect::<Vec<_>>()
         .join("\n");
     let json = json!({

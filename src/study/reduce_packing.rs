@@ -86,7 +86,7 @@ pub struct PackingRun {
     pub max_relative_overlap: f64,
     /// Steps.
     pub steps: u64,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall_time_s: f64,
     /// Whether it met the rest criterion.
     pub settled: bool,
@@ -189,7 +189,7 @@ pub struct PackingRow {
     pub speedup_steps: f64,
     /// `lambda^(-2/5)`, the expected speed-up.
     pub speedup_expected: f64,
-    /// Total wall time of the depositions [s].
+    /// Total wall time of the depositions \[s\].
     pub wall_time_s: f64,
     /// All seeds settled.
     pub settled: bool,

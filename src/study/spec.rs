@@ -16,7 +16,7 @@ pub struct ParticleSpec {
     pub density: f64,
     /// Young's modulus \[Pa\].
     pub youngs: f64,
-    /// Poisson ratio [-], in (-1, 0.5).
+    /// Poisson ratio \[-\], in (-1, 0.5).
     pub poisson: f64,
 }
 
@@ -35,7 +35,7 @@ pub struct PartnerSpec {
     pub kind: PartnerKind,
     /// Wall Young's modulus \[Pa\] (kind `wall`).
     pub youngs: Option<f64>,
-    /// Wall Poisson ratio [-] (kind `wall`).
+    /// Wall Poisson ratio \[-\] (kind `wall`).
     pub poisson: Option<f64>,
 }
 

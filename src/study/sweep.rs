@@ -41,9 +41,9 @@ pub struct SweepStudy {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
-    /// Explicit speeds [m/s] (or multiples of the sticking velocity if `relative`).
+    /// Explicit speeds \[m/s\] (or multiples of the sticking velocity if `relative`).
     pub velocities: Option<Vec<f64>>,
-    /// Grid start [m/s] (or multiple of the sticking velocity).
+    /// Grid start \[m/s\] (or multiple of the sticking velocity).
     pub from: Option<f64>,
     /// Grid end.
     pub to: Option<f64>,
@@ -68,7 +68,7 @@ pub struct GridSpec {
     pub density: Option<Vec<f64>>,
     /// Particle Young's moduli \[Pa\].
     pub youngs: Option<Vec<f64>>,
-    /// Particle Poisson ratios [-].
+    /// Particle Poisson ratios \[-\].
     pub poisson: Option<Vec<f64>>,
     /// Surface energies [J/m^2].
     pub surface_energy: Option<Vec<f64>>,

@@ -99,7 +99,7 @@ pub fn wrap(c: f64, width: f64) -> f64 {
     }
 }
 
-/// Minimum image of a separation in a box periodic in x and y of width `width` [m].
+/// Minimum image of a separation in a box periodic in x and y of width `width` \[m\].
 #[inline]
 pub fn min_image(mut d: Vector3<f64>, width: f64) -> Vector3<f64> {
     d.x = shift(d.x, width);

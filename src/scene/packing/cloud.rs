@@ -7,8 +7,8 @@ use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use std::f64::consts::PI;
 
-/// `n` centres of spheres of radius `r` [m] in a box periodic in x, y of width
-/// `width` [m], heights in `[1.05 r, H_c + r]` with `H_c = n V_p / (phi0 L^2)`, so that
+/// `n` centres of spheres of radius `r` \[m\] in a box periodic in x, y of width
+/// `width` \[m\], heights in `[1.05 r, H_c + r]` with `H_c = n V_p / (phi0 L^2)`, so that
 /// the cloud has volume fraction `phi0`; centre distances at least `1.02 (2 r)`.
 pub fn rsa_cloud(n: usize, r: f64, width: f64, phi0: f64, seed: u64) -> Result<Vec<Vector3<f64>>> {
     let d = 2.0 * r;

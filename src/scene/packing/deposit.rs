@@ -26,13 +26,13 @@ pub struct Deposit {
     pub engine: Engine,
     /// Whether the rest criterion was met (false: `max_time` reached).
     pub settled: bool,
-    /// Wall-clock time of the integration [s].
+    /// Wall-clock time of the integration \[s\].
     pub wall_time: f64,
     /// Sum over steps of the number of particles present.
     pub particle_steps: u64,
     /// Particles frozen at the end.
     pub frozen: usize,
-    /// Wall-clock time of the `extra_steps` window [s] (0 without one).
+    /// Wall-clock time of the `extra_steps` window \[s\] (0 without one).
     pub extra_wall_time: f64,
     /// The normalised kinetic energy at the end.
     pub kinetic_energy_ratio: f64,

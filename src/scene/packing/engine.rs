@@ -27,7 +27,7 @@ pub struct EngineConfig {
     pub wall: Partner,
     /// Particle-wall surface energy [J/m^2].
     pub wall_surface_energy: f64,
-    /// Normal damping coefficient `alpha` [-].
+    /// Normal damping coefficient `alpha` \[-\].
     pub alpha: f64,
     /// Break rule.
     pub rule: BreakRule,
@@ -35,17 +35,17 @@ pub struct EngineConfig {
     pub resistance: Resistance,
     /// Resistances of the particle-wall contacts; `None`: `resistance`.
     pub wall_resistance: Option<Resistance>,
-    /// Box width in x and y [m].
+    /// Box width in x and y \[m\].
     pub width: f64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
     /// Gravity [m/s^2] along -z.
     pub gravity: f64,
-    /// Verlet skin [m].
+    /// Verlet skin \[m\].
     pub skin: f64,
-    /// Largest allowed overlap / smaller radius [-].
+    /// Largest allowed overlap / smaller radius \[-\].
     pub max_overlap: f64,
-    /// Upper bound of the contact range `|delta_break|` [m].
+    /// Upper bound of the contact range `|delta_break|` \[m\].
     pub range: f64,
 }
 
@@ -82,7 +82,7 @@ struct WallSlot {
     load: ContactLoad,
 }
 
-/// Energy budget of the system [J].
+/// Energy budget of the system \[J\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Energy {
     /// Translational kinetic energy.
@@ -108,13 +108,13 @@ impl Energy {
 /// The particle system and its contacts.
 pub struct Engine {
     cfg: EngineConfig,
-    /// Positions [m] (x, y wrapped into `[0, width)`).
+    /// Positions \[m\] (x, y wrapped into `[0, width)`).
     pub x: Vec<Vector3<f64>>,
-    /// Velocities [m/s].
+    /// Velocities \[m/s\].
     pub v: Vec<Vector3<f64>>,
     /// Angular velocities [rad/s].
     pub w: Vec<Vector3<f64>>,
-    /// Radii [m].
+    /// Radii \[m\].
     pub r: Vec<f64>,
     mass: Vec<f64>,
     inertia: Vec<f64>,
@@ -132,7 +132,7 @@ pub struct Engine {
     mono_pw: ContactLaw,
     need_rebuild: bool,
     chunk: usize,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Steps taken.
     pub steps: u64,
@@ -204,7 +204,7 @@ impl Engine {
         Ok(ContactLaw::new(&pair, Self::inertia_of(&p), cfg.alpha, cfg.rule, &res))
     }
 
-    /// The particle-particle law of radii `ri`, `rj` [m].
+    /// The particle-particle law of radii `ri`, `rj` \[m\].
     pub fn pair_law(&self, ri: f64, rj: f64) -> Result<ContactLaw> {
         let r0 = self.cfg.particle.radius;
         if ri == r0 && rj == r0 {
@@ -214,7 +214,7 @@ impl Engine {
         }
     }
 
-    /// The particle-wall law of radius `ri` [m].
+    /// The particle-wall law of radius `ri` \[m\].
     pub fn wall_law(&self, ri: f64) -> Result<ContactLaw> {
         if ri == self.cfg.particle.radius {
             Ok(self.mono_pw)
@@ -233,7 +233,7 @@ impl Engine {
         self.x.is_empty()
     }
 
-    /// Add a particle at `x` [m] with velocity `v` [m/s], radius `r` [m]; returns its index.
+    /// Add a particle at `x` \[m\] with velocity `v` \[m/s\], radius `r` \[m\]; returns its index.
     pub fn add(&mut self, x: Vector3<f64>, v: Vector3<f64>, r: f64) -> Result<usize> {
         let p = Self::particle(&self.cfg, r);
         let law = self.wall_law(r)?;
@@ -261,7 +261,7 @@ impl Engine {
         self.w[i] = w;
     }
 
-    /// Mass of particle `i` [kg].
+    /// Mass of particle `i` \[kg\].
     pub fn mass(&self, i: usize) -> f64 {
         self.mass[i]
     }
@@ -299,7 +299,7 @@ impl Engine {
         (self.slots.iter().filter(|s| s.active).count(), self.walls.iter().filter(|s| s.active).count())
     }
 
-    /// Active particle-particle contacts as `(i, j, overlap [m])`.
+    /// Active particle-particle contacts as `(i, j, overlap \[m\])`.
     pub fn contacts(&self) -> Vec<(usize, usize, f64)> {
         self.slots
             .iter()
@@ -344,19 +344,19 @@ impl Engine {
         (self.f[i], self.t[i])
     }
 
-    /// Kinetic energy (translation + rotation) [J].
+    /// Kinetic energy (translation + rotation) \[J\].
     pub fn kinetic_energy(&self) -> f64 {
         (0..self.len())
             .map(|i| 0.5 * (self.mass[i] * self.v[i].norm_squared() + self.inertia[i] * self.w[i].norm_squared()))
             .sum()
     }
 
-    /// Translational kinetic energy [J].
+    /// Translational kinetic energy \[J\].
     pub fn translational_energy(&self) -> f64 {
         (0..self.len()).map(|i| 0.5 * self.mass[i] * self.v[i].norm_squared()).sum()
     }
 
-    /// The energy budget [J].
+    /// The energy budget \[J\].
     pub fn energy(&self) -> Energy {
         let mut e = Energy { translational: 0.0, rotational: 0.0, gravity: 0.0, normal_elastic: 0.0, springs: 0.0 };
         for i in 0..self.len() {
@@ -699,7 +699,7 @@ impl Engine {
     }
 }
 
-/// Spring energy of one contact [J] (see [`Energy::springs`]).
+/// Spring energy of one contact \[J\] (see [`Energy::springs`]).
 fn spring_energy(law: &ContactLaw, h: &ContactHistory, delta: f64) -> f64 {
     match law.normal.attached(delta) {
         None => 0.0,

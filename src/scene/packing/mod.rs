@@ -1,6 +1,6 @@
 //! Deposition of adhesive spheres onto a wall in a laterally periodic box
 //! (issue 4; model.md §7): the engine ([`engine`]), linked cells ([`cells`]), the
-//! study ([`spec`]), the deposition run ([`deposit`]), structure analysis
+//! study ([`spec`]), the deposition run ([`deposit()`]), structure analysis
 //! ([`structure`]) and output files ([`output`]).
 
 pub mod cells;

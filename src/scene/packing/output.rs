@@ -17,17 +17,17 @@ pub struct PackingSummary {
     pub name: String,
     /// Particles injected.
     pub count: usize,
-    /// Adhesion number `Ad = gamma / (rho U0^2 r)` [-] (model.md §7).
+    /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7).
     pub adhesion_number: f64,
-    /// Bulk packing fraction (slab volume) [-].
+    /// Bulk packing fraction (slab volume) \[-\].
     pub packing_fraction: f64,
-    /// Bulk packing fraction from Voronoi cells [-].
+    /// Bulk packing fraction from Voronoi cells \[-\].
     pub packing_fraction_voronoi: f64,
-    /// Mean particle-particle contact number in the slab [-].
+    /// Mean particle-particle contact number in the slab \[-\].
     pub coordination_number: f64,
-    /// Same, rattlers (fewer than 2 contacts) excluded [-].
+    /// Same, rattlers (fewer than 2 contacts) excluded \[-\].
     pub coordination_number_no_rattlers: f64,
-    /// Fraction of rattlers in the slab [-].
+    /// Fraction of rattlers in the slab \[-\].
     pub rattler_fraction: f64,
     /// Particle-wall contacts.
     pub wall_contacts: usize,
@@ -35,17 +35,17 @@ pub struct PackingSummary {
     pub structure: Structure,
     /// Whether the rest criterion was met.
     pub settled: bool,
-    /// Kinetic energy / (N 0.5 m U0^2) at the end [-].
+    /// Kinetic energy / (N 0.5 m U0^2) at the end \[-\].
     pub kinetic_energy_ratio: f64,
     /// Time steps.
     pub steps: u64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt: f64,
-    /// Collision time `t_c` [s].
+    /// Collision time `t_c` \[s\].
     pub collision_time: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub simulated_time: f64,
-    /// Wall-clock time of the integration [s].
+    /// Wall-clock time of the integration \[s\].
     pub wall_time: f64,
     /// Particle-steps per second of wall time.
     pub particle_steps_per_s: f64,

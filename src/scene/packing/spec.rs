@@ -38,13 +38,13 @@ pub struct PackingSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ParticleSpec {
-    /// Radius `r` [m] (mean radius when polydisperse). Default 5e-6.
+    /// Radius `r` \[m\] (mean radius when polydisperse). Default 5e-6.
     pub radius: f64,
     /// Density `rho` [kg/m^3]. Default 2500.
     pub density: f64,
-    /// Young's modulus `E` [Pa]. Default 7e10.
+    /// Young's modulus `E` \[Pa\]. Default 7e10.
     pub youngs: f64,
-    /// Poisson ratio [-]. Default 0.17.
+    /// Poisson ratio \[-\]. Default 0.17.
     pub poisson: f64,
     /// Polydispersity: radii uniform in `r (1 -+ size_spread)`, in [0, 0.5). Default 0
     /// (monodisperse).
@@ -87,9 +87,9 @@ impl Default for ContactSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct WallSpec {
-    /// Young's modulus of the wall [Pa]; absent (default): a rigid wall.
+    /// Young's modulus of the wall \[Pa\]; absent (default): a rigid wall.
     pub youngs: Option<f64>,
-    /// Poisson ratio of the wall [-]; default 0.17 when `youngs` is given.
+    /// Poisson ratio of the wall \[-\]; default 0.17 when `youngs` is given.
     pub poisson: Option<f64>,
     /// Particle-wall surface energy [J/m^2]; absent (default): the particles'.
     pub surface_energy: Option<f64>,
@@ -109,10 +109,10 @@ pub struct DepositionSpec {
     /// Box width in x and y, in particle diameters `2 r` (periodic). Default 10.
     #[serde(default = "d_box")]
     pub box_width: f64,
-    /// Injection speed `U0` [m/s], downwards. Default 0.5.
+    /// Injection speed `U0` \[m/s\], downwards. Default 0.5.
     #[serde(default = "d_u0")]
     pub velocity: f64,
-    /// Volume fraction of the injected stream `phi_in` [-], in (0, 0.3]: one particle
+    /// Volume fraction of the injected stream `phi_in` \[-\], in (0, 0.3]: one particle
     /// every `V_p / (phi_in L^2 U0)` seconds. Small values approach one-by-one
     /// deposition. Default 0.05.
     #[serde(default = "d_stream")]
@@ -171,7 +171,7 @@ pub struct RunSpec {
     /// Whether the rest criterion counts rotational kinetic energy. Default true
     /// (false: translation only, as LAMMPS's `ke`).
     pub rest_includes_rotation: bool,
-    /// Hard limit on simulated time [s]; reaching it ends the run with
+    /// Hard limit on simulated time \[s\]; reaching it ends the run with
     /// `settled = false`. Default: 10 times the injection time plus 2e5 `t_c`.
     pub max_time: Option<f64>,
     /// Steps run after the end of the deposition with the packed bed, timed apart
@@ -239,19 +239,19 @@ impl PackingSpec {
         }
     }
 
-    /// Adhesion number `Ad = gamma / (rho U0^2 r)` [-] (model.md §7: `w / (2 rho U0^2 R)`
+    /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7: `w / (2 rho U0^2 R)`
     /// with `w = 2 gamma` and `R` the particle radius).
     pub fn adhesion_number(&self) -> f64 {
         self.contact.surface_energy / (self.particle.density * self.deposition.velocity.powi(2) * self.particle.radius)
     }
 
-    /// Collision time `t_c = r (rho^2 / (E^2 U0))^(1/5)` [s] (model.md §4, seed Sec. 2.2).
+    /// Collision time `t_c = r (rho^2 / (E^2 U0))^(1/5)` \[s\] (model.md §4, seed Sec. 2.2).
     pub fn collision_time(&self) -> f64 {
         let p = &self.particle;
         p.radius * (p.density.powi(2) / (p.youngs.powi(2) * self.deposition.velocity)).powf(0.2)
     }
 
-    /// Time step `dt = f_c t_c` [s].
+    /// Time step `dt = f_c t_c` \[s\].
     pub fn time_step(&self) -> f64 {
         self.run.time_step_factor * self.collision_time()
     }
@@ -332,7 +332,7 @@ impl PackingSpec {
         Ok(())
     }
 
-    /// An upper bound of the contact range `|delta_break|` [m] over all pairs.
+    /// An upper bound of the contact range `|delta_break|` \[m\] over all pairs.
     pub(crate) fn contact_range_bound(&self) -> f64 {
         let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
         let p = Particle {

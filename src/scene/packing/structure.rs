@@ -21,28 +21,28 @@ use voro_rs::prelude::*;
 /// Structure measures of a packing.
 #[derive(Debug, Clone, Serialize)]
 pub struct Structure {
-    /// Bulk packing fraction from the slab volume [-].
+    /// Bulk packing fraction from the slab volume \[-\].
     pub packing_fraction: f64,
-    /// Bulk packing fraction from the Voronoi cells of slab particles [-].
+    /// Bulk packing fraction from the Voronoi cells of slab particles \[-\].
     pub packing_fraction_voronoi: f64,
-    /// Mean particle-particle contact number over slab particles [-].
+    /// Mean particle-particle contact number over slab particles \[-\].
     pub coordination_number: f64,
-    /// Same, over slab particles that are not rattlers [-].
+    /// Same, over slab particles that are not rattlers \[-\].
     pub coordination_number_no_rattlers: f64,
-    /// Fraction of slab particles that are rattlers [-].
+    /// Fraction of slab particles that are rattlers \[-\].
     pub rattler_fraction: f64,
     /// Number of particle-wall contacts.
     pub wall_contacts: usize,
-    /// Slab bounds `[z_lo, z_hi]` [m].
+    /// Slab bounds `[z_lo, z_hi]` \[m\].
     pub slab: [f64; 2],
     /// Particles in the slab.
     pub slab_count: usize,
-    /// Highest centre of a particle with contacts (the bed top) [m].
+    /// Highest centre of a particle with contacts (the bed top) \[m\].
     pub top: f64,
     /// Whether each particle is in the slab.
     #[serde(skip)]
     pub in_slab: Vec<bool>,
-    /// Local packing fraction `V_p / V_cell` of every particle [-].
+    /// Local packing fraction `V_p / V_cell` of every particle \[-\].
     #[serde(skip)]
     pub local_fraction: Vec<f64>,
     /// Fraction of slab particles with `k` contacts, `k = 0, 1, ...`.
@@ -90,8 +90,8 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
     Ok(vol)
 }
 
-/// Analyse a packing: positions `x` [m], radii `r` [m], particle-particle contact
-/// numbers `pp` and wall contacts `pw` per particle, box width [m], slab margins in
+/// Analyse a packing: positions `x` \[m\], radii `r` \[m\], particle-particle contact
+/// numbers `pp` and wall contacts `pw` per particle, box width \[m\], slab margins in
 /// mean diameters and histogram bins.
 #[allow(clippy::too_many_arguments)]
 pub fn analyze(

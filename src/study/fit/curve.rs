@@ -32,8 +32,8 @@ impl Evaluator {
         Evaluator::Direct { known, integ, impacts: AtomicU64::new(0) }
     }
 
-    /// Restitution [-] at speeds `v` [m/s] for damping `alpha` [-] and undamped sticking
-    /// velocity `v_c0` [m/s]. NaN for an impossible candidate.
+    /// Restitution \[-\] at speeds `v` \[m/s\] for damping `alpha` \[-\] and undamped sticking
+    /// velocity `v_c0` \[m/s\]. NaN for an impossible candidate.
     pub fn curve(&self, alpha: f64, v_c0: f64, v: &[f64]) -> Vec<f64> {
         match self {
             Evaluator::Table(t) => v.iter().map(|&x| t.e(alpha, x / v_c0)).collect(),
@@ -49,7 +49,7 @@ impl Evaluator {
         }
     }
 
-    /// Damping factor `v_s / v_c0` [-] for `alpha` (table or engine).
+    /// Damping factor `v_s / v_c0` \[-\] for `alpha` (table or engine).
     pub fn damping_factor(&self, alpha: f64) -> f64 {
         match self {
             Evaluator::Table(t) => t.damping_factor(alpha),

@@ -1,9 +1,9 @@
 //! The measurement file: restitution against impact speed (docs/fit.md).
 //!
 //! Format: CSV with header `v_in,e` or `v_in,e,e_sd`; `v_in` the normal incident
-//! speed [m/s] (> 0), `e` the restitution coefficient [-] in `[0, 1]` (`e = 0`: the
-//! particle stuck), `e_sd` its standard deviation [-] (> 0). Lines starting with `#`
-//! are comments; one of them may give a measured sticking velocity [m/s] and its
+//! speed \[m/s\] (> 0), `e` the restitution coefficient \[-\] in `[0, 1]` (`e = 0`: the
+//! particle stuck), `e_sd` its standard deviation \[-\] (> 0). Lines starting with `#`
+//! are comments; one of them may give a measured sticking velocity \[m/s\] and its
 //! standard deviation as `# v_stick = 1.2 +- 0.1`.
 
 use crate::error::{Error, InvalidParam, Result};
@@ -23,13 +23,13 @@ pub struct Measured {
 /// Measured restitution data, validated (see the module docs).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FitData {
-    /// Incident speeds [m/s], each > 0.
+    /// Incident speeds \[m/s\], each > 0.
     pub v_in: Vec<f64>,
-    /// Restitution coefficients [-] in `[0, 1]`; 0 marks a stuck particle.
+    /// Restitution coefficients \[-\] in `[0, 1]`; 0 marks a stuck particle.
     pub e: Vec<f64>,
-    /// Standard deviations of `e` [-], if given.
+    /// Standard deviations of `e` \[-\], if given.
     pub e_sd: Option<Vec<f64>>,
-    /// A measured sticking velocity [m/s] with its standard deviation, if given.
+    /// A measured sticking velocity \[m/s\] with its standard deviation, if given.
     pub v_stick: Option<Measured>,
     /// Where the data came from (file name), for messages.
     pub source: String,
@@ -199,12 +199,12 @@ impl FitData {
         self.e_sd.as_ref().map_or(1.0, |s| s[i])
     }
 
-    /// Largest speed at which a particle stuck [m/s] (`None` if none stuck).
+    /// Largest speed at which a particle stuck \[m/s\] (`None` if none stuck).
     pub fn largest_stuck(&self) -> Option<f64> {
         self.v_in.iter().zip(&self.e).filter(|p| *p.1 == 0.0).map(|p| *p.0).reduce(f64::max)
     }
 
-    /// Smallest speed with a rebound [m/s].
+    /// Smallest speed with a rebound \[m/s\].
     pub fn smallest_rebound(&self) -> f64 {
         self.v_in.iter().zip(&self.e).filter(|p| *p.1 > 0.0).map(|p| *p.0).fold(f64::INFINITY, f64::min)
     }

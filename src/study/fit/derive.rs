@@ -25,7 +25,7 @@ pub struct Reduction {
 /// Real and reduced particle-scale resistances (model.md §3, §5), if given.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Resistances {
-    /// Sliding friction coefficient `mu` [-].
+    /// Sliding friction coefficient `mu` \[-\].
     pub friction: Option<f64>,
     /// Critical rolling angle `theta_crit` \[rad\].
     pub rolling: Option<f64>,
@@ -34,9 +34,9 @@ pub struct Resistances {
 /// The DEM parameter set derived from a fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DerivedSet {
-    /// Damping coefficient [-] (the same at every modulus).
+    /// Damping coefficient \[-\] (the same at every modulus).
     pub alpha: f64,
-    /// Undamped sticking velocity [m/s] (the same at every modulus).
+    /// Undamped sticking velocity \[m/s\] (the same at every modulus).
     pub v_c0: f64,
     /// Particle Young's modulus of the chosen set \[Pa\].
     pub youngs: f64,
@@ -70,7 +70,7 @@ pub struct DerivedSet {
     pub time_step_gain: Option<f64>,
 }
 
-/// Derive the parameter set for `known` (chosen modulus) from `alpha`, `v_c0` [m/s]
+/// Derive the parameter set for `known` (chosen modulus) from `alpha`, `v_c0` \[m/s\]
 /// and `sd(ln v_c0)`.
 pub fn derive(
     known: &KnownProperties,

@@ -24,12 +24,12 @@ impl KnownProperties {
         Self { particle, partner, rule }
     }
 
-    /// An impact model with surface energy `gamma` [J/m^2] and damping `alpha` [-].
+    /// An impact model with surface energy `gamma` [J/m^2] and damping `alpha` \[-\].
     pub fn model(&self, gamma: f64, alpha: f64) -> Result<ImpactModel> {
         Ok(ImpactModel::new(self.particle, self.partner, gamma, Damping::Alpha(alpha), self.rule)?)
     }
 
-    /// `v_c0` [m/s] at `gamma = 1 J/m^2`: `v_c0(gamma) = unit_v_c0 * gamma^(5/6)`.
+    /// `v_c0` \[m/s\] at `gamma = 1 J/m^2`: `v_c0(gamma) = unit_v_c0 * gamma^(5/6)`.
     pub fn unit_v_c0(&self) -> Result<f64> {
         Ok(self.model(1.0, 0.0)?.undamped_sticking_velocity())
     }
@@ -39,7 +39,7 @@ impl KnownProperties {
         Ok(self.model(1.0, 0.0)?.pair.youngs)
     }
 
-    /// Surface energy [J/m^2] giving undamped sticking velocity `v_c0` [m/s] at
+    /// Surface energy [J/m^2] giving undamped sticking velocity `v_c0` \[m/s\] at
     /// this modulus: `gamma = (v_c0 / unit_v_c0)^(6/5)` (model.md §6,
     /// `v_c0 = sqrt(2 W / m*) ∝ gamma^(5/6) E^(-1/3)`).
     ///
@@ -62,7 +62,7 @@ impl KnownProperties {
     }
 
     /// The identifiable combination `K = gamma^(5/6) E^(-1/3) = v_c0 / C`
-    /// [J^(5/6) m^(-5/3) Pa^(-1/3)] for undamped sticking velocity `v_c0` [m/s].
+    /// [J^(5/6) m^(-5/3) Pa^(-1/3)] for undamped sticking velocity `v_c0` \[m/s\].
     pub fn combination(&self, v_c0: f64) -> Result<f64> {
         Ok(v_c0 / self.prefactor()?)
     }

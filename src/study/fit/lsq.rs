@@ -43,9 +43,9 @@ impl Default for LsqSettings {
 pub struct StartResult {
     /// Seed of its starting point (`None`: the staged result).
     pub seed: Option<u64>,
-    /// Starting `(alpha, v_c0 [m/s])`.
+    /// Starting `(alpha, v_c0 \[m/s\])`.
     pub from: [f64; 2],
-    /// Final `(alpha, v_c0 [m/s])`.
+    /// Final `(alpha, v_c0 \[m/s\])`.
     pub to: [f64; 2],
     /// Final `chi^2`.
     pub chi2: f64,
@@ -73,11 +73,11 @@ pub struct Profile {
 pub struct LsqFit {
     /// All starts.
     pub starts: Vec<StartResult>,
-    /// Best damping coefficient [-].
+    /// Best damping coefficient \[-\].
     pub alpha: f64,
     /// Best `ln v_c0` (v_c0 in m/s).
     pub ln_v_c0: f64,
-    /// Best undamped sticking velocity [m/s].
+    /// Best undamped sticking velocity \[m/s\].
     pub v_c0: f64,
     /// `chi^2` at the best fit.
     pub chi2: f64,
@@ -89,9 +89,9 @@ pub struct LsqFit {
     pub s2: f64,
     /// Whether `s^2` was estimated from the residuals (no `e_sd` in the data).
     pub noise_from_residuals: bool,
-    /// Model restitution at the data speeds [-].
+    /// Model restitution at the data speeds \[-\].
     pub model_e: Vec<f64>,
-    /// Raw residuals `e_model - e` at the data points [-].
+    /// Raw residuals `e_model - e` at the data points \[-\].
     pub residuals: Vec<f64>,
     /// Weighted residuals (points, then the sticking velocity if measured).
     pub weighted_residuals: Vec<f64>,
@@ -99,7 +99,7 @@ pub struct LsqFit {
     pub covariance: [[f64; 2]; 2],
     /// Correlation of `alpha` and `ln v_c0`.
     pub correlation: f64,
-    /// Standard deviation of `alpha` [-].
+    /// Standard deviation of `alpha` \[-\].
     pub sd_alpha: f64,
     /// Standard deviation of `ln v_c0` (relative sd of v_c0).
     pub sd_ln_v_c0: f64,

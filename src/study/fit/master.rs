@@ -31,11 +31,11 @@ pub const STICK_TOL: f64 = 1e-10;
 /// Grid of the master table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TableSettings {
-    /// Largest tabulated damping coefficient [-] (default 1.5: Hertz restitution 0.058).
+    /// Largest tabulated damping coefficient \[-\] (default 1.5: Hertz restitution 0.058).
     pub alpha_max: f64,
     /// Grid points in `alpha` (default 61).
     pub n_alpha: usize,
-    /// Smallest tabulated `s = v_s / v` [-] (default 1e-3: speeds up to 1000 v_s).
+    /// Smallest tabulated `s = v_s / v` \[-\] (default 1e-3: speeds up to 1000 v_s).
     pub s_min: f64,
     /// Grid points in `ln s` (default 121).
     pub n_s: usize,
@@ -60,7 +60,7 @@ impl Default for TableSettings {
 /// Measured interpolation error of a table against direct evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TableError {
-    /// Largest `|e_table - e_direct|` [-] over all cell centres.
+    /// Largest `|e_table - e_direct|` \[-\] over all cell centres.
     pub max_abs_e: f64,
     /// Root mean square of the same.
     pub rms_e: f64,
@@ -199,12 +199,12 @@ impl MasterTable {
         Ok(())
     }
 
-    /// Whether `alpha` [-] lies on the table.
+    /// Whether `alpha` \[-\] lies on the table.
     pub fn covers_alpha(&self, alpha: f64) -> bool {
         (0.0..=self.settings.alpha_max).contains(&alpha)
     }
 
-    /// Damping factor `u_s(alpha) = v_s / v_c0` [-], interpolated (direct off the table).
+    /// Damping factor `u_s(alpha) = v_s / v_c0` \[-\], interpolated (direct off the table).
     pub fn damping_factor(&self, alpha: f64) -> f64 {
         if !self.covers_alpha(alpha) {
             self.fallback.fetch_add(stick_impacts(), Ordering::Relaxed);
@@ -216,7 +216,7 @@ impl MasterTable {
         (0..4).map(|k| w[k] * self.us[i + k]).sum()
     }
 
-    /// `e = Phi(alpha, u)` [-] at `u = v / v_c0` (module docs); 0 when stuck.
+    /// `e = Phi(alpha, u)` \[-\] at `u = v / v_c0` (module docs); 0 when stuck.
     pub fn e(&self, alpha: f64, u: f64) -> f64 {
         let us = self.damping_factor(alpha);
         if u <= us {

@@ -1,5 +1,5 @@
 //! The weighted least-squares problem in the identifiable parameters
-//! `theta = (alpha, ln v_c0)` (alpha [-], v_c0 [m/s]).
+//! `theta = (alpha, ln v_c0)` (alpha \[-\], v_c0 \[m/s\]).
 //!
 //! Residuals: `r_i = (Phi(alpha, v_i / v_c0) - e_i) / sd_i` for every point (stuck
 //! points have `e_i = 0`), and, with a measured sticking velocity,
@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Box bounds of the fitted parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Bounds {
-    /// `alpha` range [-].
+    /// `alpha` range \[-\].
     pub alpha: (f64, f64),
     /// `ln v_c0` range (v_c0 in m/s).
     pub ln_v_c0: (f64, f64),
@@ -73,13 +73,13 @@ impl<'a> Problem<'a> {
         Self { data, eval, bounds, evals: AtomicU64::new(0) }
     }
 
-    /// Model restitution [-] at the data speeds.
+    /// Model restitution \[-\] at the data speeds.
     pub fn model(&self, theta: [f64; 2]) -> Vec<f64> {
         self.evals.fetch_add(1, Ordering::Relaxed);
         self.eval.curve(theta[0], theta[1].exp(), &self.data.v_in)
     }
 
-    /// Model sticking velocity `v_s = v_c0 u_s(alpha)` [m/s].
+    /// Model sticking velocity `v_s = v_c0 u_s(alpha)` \[m/s\].
     pub fn sticking_velocity(&self, theta: [f64; 2]) -> f64 {
         theta[1].exp() * self.eval.damping_factor(theta[0])
     }

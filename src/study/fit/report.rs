@@ -31,7 +31,7 @@ pub struct FitRun {
     pub lsq: LsqSettings,
     /// Sampler settings.
     pub mcmc: McmcSettings,
-    /// Upper bound of alpha [-].
+    /// Upper bound of alpha \[-\].
     pub alpha_max: f64,
     /// Curve evaluation: `"table"` or `"direct"`.
     pub evaluator: String,
@@ -92,13 +92,13 @@ pub struct DataSummary {
     pub n_rebound: usize,
     /// Stuck points.
     pub n_stuck: usize,
-    /// Measured sticking velocity [m/s].
+    /// Measured sticking velocity \[m/s\].
     pub v_stick: Option<Measured>,
     /// Whether the data gave `e_sd`.
     pub has_e_sd: bool,
-    /// Speeds [m/s].
+    /// Speeds \[m/s\].
     pub v_in: Vec<f64>,
-    /// Restitution [-].
+    /// Restitution \[-\].
     pub e: Vec<f64>,
 }
 
@@ -109,9 +109,9 @@ pub struct PosteriorSummary {
     pub settings: McmcSettings,
     /// Acceptance and evaluation count.
     pub chain: Chain,
-    /// `alpha` [-].
+    /// `alpha` \[-\].
     pub alpha: Marginal,
-    /// `v_c0` [m/s].
+    /// `v_c0` \[m/s\].
     pub v_c0: Marginal,
     /// Surface energy at the chosen modulus [J/m^2].
     pub surface_energy: Marginal,
@@ -124,19 +124,19 @@ pub struct PosteriorSummary {
 pub struct Best {
     /// `"lsq"` or `"staged"`.
     pub source: String,
-    /// Damping coefficient [-].
+    /// Damping coefficient \[-\].
     pub alpha: f64,
-    /// Its sd [-] (null for the staged inversion alone).
+    /// Its sd \[-\] (null for the staged inversion alone).
     pub sd_alpha: Option<f64>,
-    /// Undamped sticking velocity [m/s].
+    /// Undamped sticking velocity \[m/s\].
     pub v_c0: f64,
-    /// Its sd [m/s].
+    /// Its sd \[m/s\].
     pub sd_v_c0: Option<f64>,
-    /// Sticking velocity `v_c0 f(alpha)` [m/s].
+    /// Sticking velocity `v_c0 f(alpha)` \[m/s\].
     pub sticking_velocity: f64,
-    /// Its sd [m/s].
+    /// Its sd \[m/s\].
     pub sd_sticking_velocity: Option<f64>,
-    /// Hertz restitution of `alpha`, the high-speed limit of e [-].
+    /// Hertz restitution of `alpha`, the high-speed limit of e \[-\].
     pub hertz_restitution: f64,
 }
 
@@ -201,7 +201,7 @@ pub struct FitOutcome {
 }
 
 impl FitOutcome {
-    /// Model restitution [-] at speeds `v` [m/s] for `(alpha, v_c0 [m/s])`.
+    /// Model restitution \[-\] at speeds `v` \[m/s\] for `(alpha, v_c0 \[m/s\])`.
     pub fn curve(&self, alpha: f64, v_c0: f64, v: &[f64]) -> Vec<f64> {
         self.evaluator.curve(alpha, v_c0, v)
     }
@@ -646,8 +646,8 @@ pub fn summary_text(r: &FitReport) -> String {
 }
 
 /// The quick fit of `jkrdem fit --data`: staged inversion then least squares, rows
-/// `(name, value, sd)` for `alpha` [-], `v_c0` [m/s], `surface_energy` [J/m^2] at
-/// the chosen modulus, `combination` \[SI\], `sticking_velocity` [m/s] and
+/// `(name, value, sd)` for `alpha` \[-\], `v_c0` \[m/s\], `surface_energy` [J/m^2] at
+/// the chosen modulus, `combination` \[SI\], `sticking_velocity` \[m/s\] and
 /// `reduced_chi2` (sd 0).
 pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<Vec<(String, f64, f64)>> {
     let run = FitRun { lsq: LsqSettings { profiles: false, ..LsqSettings::default() }, ..FitRun::default() };

@@ -18,7 +18,7 @@ pub struct ParticleSpec {
     pub radius: f64,
     /// Density [kg/m^3].
     pub density: f64,
-    /// Poisson ratio [-].
+    /// Poisson ratio \[-\].
     pub poisson: f64,
     /// The Young's modulus the user CHOOSES for the DEM set \[Pa\] (optional with
     /// `real_youngs`: default the real one, or `reduction * real_youngs`).
@@ -37,7 +37,7 @@ pub struct PartnerSpec {
     pub kind: String,
     /// Wall Young's modulus \[Pa\] (`wall` only; real value, scaled by lambda when known).
     pub youngs: Option<f64>,
-    /// Wall Poisson ratio [-] (`wall` only).
+    /// Wall Poisson ratio \[-\] (`wall` only).
     pub poisson: Option<f64>,
 }
 
@@ -48,7 +48,7 @@ pub struct ContactSpec {
     /// `"marshall"` (default) or `"lammps"`.
     #[serde(default)]
     pub break_rule: BreakRule,
-    /// Real sliding friction coefficient [-] (optional; reported reduced).
+    /// Real sliding friction coefficient \[-\] (optional; reported reduced).
     pub friction: Option<f64>,
     /// Real critical rolling angle \[rad\] (optional; reported reduced).
     pub rolling: Option<f64>,
@@ -76,15 +76,15 @@ pub struct FitOptions {
     /// Ensemble steps discarded (default 500).
     #[serde(default = "default_burn_in")]
     pub burn_in: usize,
-    /// Upper bound of alpha [-] (default 1.5).
+    /// Upper bound of alpha \[-\] (default 1.5).
     #[serde(default = "default_alpha_max")]
     pub alpha_max: f64,
     /// `"table"` (default) or `"direct"` curve evaluation.
     #[serde(default = "default_evaluator")]
     pub evaluator: String,
-    /// Measured sticking velocity [m/s] (overrides a `# v_stick` line of the data file).
+    /// Measured sticking velocity \[m/s\] (overrides a `# v_stick` line of the data file).
     pub v_stick: Option<f64>,
-    /// Its standard deviation [m/s] (required with `v_stick`).
+    /// Its standard deviation \[m/s\] (required with `v_stick`).
     pub v_stick_sd: Option<f64>,
 }
 

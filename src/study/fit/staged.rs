@@ -32,52 +32,52 @@ use serde::Serialize;
 pub struct StagedStep {
     /// Iteration (0: the starting point of stages 2-4).
     pub iteration: usize,
-    /// Damping coefficient [-].
+    /// Damping coefficient \[-\].
     pub alpha: f64,
-    /// Damping factor `v_s / v_c0` [-] at this `alpha`.
+    /// Damping factor `v_s / v_c0` \[-\] at this `alpha`.
     pub damping_factor: f64,
-    /// Undamped sticking velocity [m/s].
+    /// Undamped sticking velocity \[m/s\].
     pub v_c0: f64,
-    /// Sticking velocity `v_c0 f(alpha)` [m/s].
+    /// Sticking velocity `v_c0 f(alpha)` \[m/s\].
     pub v_s: f64,
 }
 
 /// The staged inversion and all its intermediate numbers (module docs).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StagedInversion {
-    /// Speeds of the high branch [m/s].
+    /// Speeds of the high branch \[m/s\].
     pub high_branch_v: Vec<f64>,
-    /// Weighted mean restitution of the high branch [-].
+    /// Weighted mean restitution of the high branch \[-\].
     pub high_branch_e_mean: f64,
-    /// Speeds of the low branch [m/s] (unused with a measured `v_s`).
+    /// Speeds of the low branch \[m/s\] (unused with a measured `v_s`).
     pub low_branch_v: Vec<f64>,
-    /// Weighted mean restitution of the low branch [-] (NaN if empty).
+    /// Weighted mean restitution of the low branch \[-\] (NaN if empty).
     pub low_branch_e_mean: f64,
-    /// Stage 2: the Hertz damping coefficient of the high-branch mean [-].
+    /// Stage 2: the Hertz damping coefficient of the high-branch mean \[-\].
     pub alpha_hertz: f64,
     /// Stage 3: `"measured"` or `"located from the points"`.
     pub sticking_source: String,
-    /// Largest speed at which a particle stuck [m/s], if any.
+    /// Largest speed at which a particle stuck \[m/s\], if any.
     pub largest_stuck: Option<f64>,
-    /// Smallest speed with a rebound [m/s].
+    /// Smallest speed with a rebound \[m/s\].
     pub smallest_rebound: f64,
-    /// Stage 3: the sticking velocity [m/s].
+    /// Stage 3: the sticking velocity \[m/s\].
     pub v_s_stage3: f64,
-    /// Stage 4: the damping factor at `alpha_hertz` [-].
+    /// Stage 4: the damping factor at `alpha_hertz` \[-\].
     pub damping_factor_stage4: f64,
-    /// Stage 4: `v_c0 = v_s / f(alpha_hertz)` [m/s].
+    /// Stage 4: `v_c0 = v_s / f(alpha_hertz)` \[m/s\].
     pub v_c0_stage4: f64,
     /// Stage 5 iterations.
     pub iterations: Vec<StagedStep>,
     /// Whether stage 5 converged.
     pub converged: bool,
-    /// Result: damping coefficient [-].
+    /// Result: damping coefficient \[-\].
     pub alpha: f64,
-    /// Result: undamped sticking velocity [m/s].
+    /// Result: undamped sticking velocity \[m/s\].
     pub v_c0: f64,
-    /// Result: damping factor [-].
+    /// Result: damping factor \[-\].
     pub damping_factor: f64,
-    /// Result: sticking velocity [m/s].
+    /// Result: sticking velocity \[m/s\].
     pub v_s: f64,
     /// `chi^2` of the result.
     pub chi2: f64,

@@ -30,7 +30,7 @@ pub struct SyntheticSpec {
     pub known: KnownProperties,
     /// True surface energy [J/m^2].
     pub surface_energy: f64,
-    /// True damping coefficient [-].
+    /// True damping coefficient \[-\].
     pub alpha: f64,
     /// Speeds: `count` points log-spaced from `from * v_s` to `to * v_s`.
     pub from: f64,
@@ -38,7 +38,7 @@ pub struct SyntheticSpec {
     pub to: f64,
     /// Number of points.
     pub count: usize,
-    /// Noise standard deviation of `e` [-] (0: noise-free).
+    /// Noise standard deviation of `e` \[-\] (0: noise-free).
     pub e_sd: f64,
     /// Relative standard deviation of a measured sticking velocity (None: not measured).
     pub v_stick_rel_sd: Option<f64>,
@@ -56,7 +56,7 @@ fn noisy(e: &[f64], sd: f64, rng: &mut StdRng) -> Result<Vec<f64>> {
 }
 
 /// Generate a synthetic set with the engine; returns the data, the true
-/// `(v_c0, v_s)` [m/s] and the header comment lines.
+/// `(v_c0, v_s)` \[m/s\] and the header comment lines.
 pub fn synthetic(spec: &SyntheticSpec) -> Result<(FitData, [f64; 2], Vec<String>)> {
     let integ = Integrator::default();
     let m = spec.known.model(spec.surface_energy, spec.alpha)?;

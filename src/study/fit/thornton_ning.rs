@@ -60,18 +60,18 @@ impl ThorntonNing {
         })
     }
 
-    /// `V_s = 1.84 (Gamma^5 / (rho^3 E*^2 R^5))^(1/6)` [m/s].
+    /// `V_s = 1.84 (Gamma^5 / (rho^3 E*^2 R^5))^(1/6)` \[m/s\].
     pub fn sticking_velocity(&self) -> f64 {
         1.84 * (self.work_of_adhesion.powi(5) / (self.density.powi(3) * self.e_star.powi(2) * self.radius.powi(5)))
             .powf(1.0 / 6.0)
     }
 
-    /// `V_y = 1.56 (p_y^5 / (E*^4 rho))^(1/2)` [m/s].
+    /// `V_y = 1.56 (p_y^5 / (E*^4 rho))^(1/2)` \[m/s\].
     pub fn yield_velocity(&self) -> f64 {
         1.56 * (self.yield_pressure.powi(5) / (self.e_star.powi(4) * self.density)).sqrt()
     }
 
-    /// Plastic restitution `e_p` [-] at speed `v` [m/s] (module docs).
+    /// Plastic restitution `e_p` \[-\] at speed `v` \[m/s\] (module docs).
     ///
     /// ```
     /// use jkrdem::study::fit::thornton_ning::ThorntonNing;
@@ -90,14 +90,14 @@ impl ThorntonNing {
             * (r / (r + 2.0 * (1.2 - r * r / 5.0).sqrt())).powf(0.25)
     }
 
-    /// Restitution `e` [-] at speed `v` [m/s]: `e^2 = e_p^2 - (V_s/V)^2`, 0 if stuck.
+    /// Restitution `e` \[-\] at speed `v` \[m/s\]: `e^2 = e_p^2 - (V_s/V)^2`, 0 if stuck.
     pub fn restitution(&self, v: f64) -> f64 {
         let ep = self.plastic_restitution(v);
         let s = self.sticking_velocity() / v;
         (ep * ep - s * s).max(0.0).sqrt()
     }
 
-    /// The combined sticking velocity [m/s], where `e_p(V) = V_s / V` (bisection).
+    /// The combined sticking velocity \[m/s\], where `e_p(V) = V_s / V` (bisection).
     pub fn combined_sticking_velocity(&self) -> f64 {
         let (mut lo, mut hi) = (self.sticking_velocity(), 1e3 * self.sticking_velocity());
         if self.restitution(hi) == 0.0 {

@@ -66,11 +66,11 @@ pub trait Scene: Sync {
 /// What an [`ImpactScene`] reports.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ImpactObservable {
-    /// The (damped) sticking velocity [m/s] from the engine's bisection.
+    /// The (damped) sticking velocity \[m/s\] from the engine's bisection.
     StickingVelocity,
-    /// The undamped sticking velocity `v_c0` [m/s] (model.md §6, closed form).
+    /// The undamped sticking velocity `v_c0` \[m/s\] (model.md §6, closed form).
     UndampedStickingVelocity,
-    /// Restitution at an incident speed [m/s], with its name as written (`e_at_1.0`).
+    /// Restitution at an incident speed \[m/s\], with its name as written (`e_at_1.0`).
     Restitution(f64, String),
 }
 
