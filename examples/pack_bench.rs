@@ -7,13 +7,13 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let spec = PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).expect("study")).expect("spec");
     let window: u64 = a[2].parse().expect("window");
-    // Optional third argument: the engine's parallel chunk (default 64).
-    let chunk: Option<usize> = a.get(3).map(|c| c.parse().expect("chunk"));
+    // Optional third argument: the engine's partition count (default 2).
+    let parts: Option<usize> = a.get(3).map(|c| c.parse().expect("partitions"));
     let t0 = std::time::Instant::now();
     let mut dep = deposit(&spec, false).expect("deposit");
     let n = dep.engine.len() as u64;
-    if let Some(c) = chunk {
-        dep.engine.set_parallel_chunk(c);
+    if let Some(c) = parts {
+        dep.engine.set_partitions(c);
     }
     println!(
         "deposition: N {n}, steps {}, settled {}, wall {:.1} s, {:.3e} particle-steps/s",
@@ -22,7 +22,13 @@ fn main() {
         t0.elapsed().as_secs_f64(),
         dep.particle_steps as f64 / dep.wall_time
     );
-    for threads in [1usize, 2] {
+    // PACK_BENCH_THREADS="1 2" (default): the thread counts to time.
+    let counts: Vec<usize> = std::env::var("PACK_BENCH_THREADS")
+        .unwrap_or_else(|_| "1 2".into())
+        .split_whitespace()
+        .map(|t| t.parse().expect("thread count"))
+        .collect();
+    for threads in counts {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
         let eng = &mut dep.engine;
         let t = pool.install(|| {

@@ -87,7 +87,7 @@ fn run_gas(threads: usize) -> Vec<Vector3<f64>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
         let mut e = Engine::new(gas_config()).unwrap();
-        e.set_parallel_chunk(4);
+        e.set_partitions(3);
         let r = 5e-6;
         for k in 0..48 {
             let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);

@@ -218,9 +218,9 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
     let fs_crit = law.mu * law.limit_force * (f_scaled + 2.0).abs();
     let mut s = to_tangent_plane(hist.slide, &n) + vt * dt;
     let mut ft = -(s * kt + vt * eta_t);
-    let ft_len = ft.norm();
-    if ft_len > fs_crit {
-        ft *= fs_crit / ft_len;
+    let ft_len2 = ft.norm_squared();
+    if ft_len2 > fs_crit * fs_crit {
+        ft *= fs_crit / ft_len2.sqrt();
         s = -ft / kt;
         load.sliding = true;
     }
@@ -258,9 +258,9 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
         };
         let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
         let mut fr = z * kr + vl * eta_r;
-        let fr_len = fr.norm();
-        if fr_len > mr_crit {
-            fr *= mr_crit / fr_len;
+        let fr_len2 = fr.norm_squared();
+        if fr_len2 > mr_crit * mr_crit {
+            fr *= mr_crit / fr_len2.sqrt();
             z = fr / kr;
             load.rolling = true;
         }
@@ -274,9 +274,10 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
 
 /// `x = ah^(1/2)` on the attached branch at scaled overlap `d` (model.md §2), or `None`
 /// below the break overlap. Warm start from the previous `x_prev` (> 0): Newton steps
-/// on `x^4 - (2/3) x = d`, accepted once a step is below `1e-9 x` (quadratic
-/// convergence: the error left is below 1e-16 relative) and away from the branch
-/// end; otherwise the closed-form solve [`jkr::branch_x`].
+/// on `x^4 - (2/3) x = d`, accepted once a step is below `1e-8 x` and `x` is at least
+/// `X_END + 0.05` from the branch end (there the Newton constant `g''/(2 g')` is at
+/// most 11, so the error left after the step is below `1.1e-15 x`; tested against
+/// [`jkr::branch_x`]); otherwise the closed-form solve [`jkr::branch_x`].
 #[inline]
 pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
     if d < law.scaled_break {
@@ -288,7 +289,7 @@ pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
             let x3 = x * x * x;
             let step = (x * (x3 - 2.0 / 3.0) - d) / (4.0 * x3 - 2.0 / 3.0);
             x -= step;
-            if step.abs() <= 1e-9 * x {
+            if step.abs() <= 1e-8 * x {
                 if x > X_END + 0.05 {
                     return Some(x);
                 }

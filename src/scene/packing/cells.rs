@@ -91,6 +91,13 @@ pub fn pair_candidates(x: &[Vector3<f64>], r: &[f64], width: f64, extra: f64) ->
 /// Wrap a coordinate into `[0, width)` (also when `rem_euclid` rounds up to `width`).
 #[inline]
 pub fn wrap(c: f64, width: f64) -> f64 {
+    // Fast paths, bitwise equal to `rem_euclid` (Sterbenz: `c - width` is exact there).
+    if (0.0..width).contains(&c) {
+        return c;
+    }
+    if (width..2.0 * width).contains(&c) {
+        return c - width;
+    }
     let w = c.rem_euclid(width);
     if w >= width {
         0.0

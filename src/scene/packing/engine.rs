@@ -13,8 +13,8 @@ use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-/// Smallest chunk of work handed to a rayon task (particles or pairs).
-const MIN_LEN: usize = 64;
+/// Default number of parts the contacts are cut into for the parallel evaluation.
+const PARTITIONS: usize = 2;
 
 /// Resolved engine settings (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +49,8 @@ pub struct EngineConfig {
     pub range: f64,
 }
 
+/// One entry of the Verlet pair list (16 bytes: the every-step check of an inactive
+/// entry touches only this; the history of the contact is kept in `Engine::hists`).
 #[derive(Debug, Clone, Copy)]
 struct Slot {
     i: u32,
@@ -56,11 +58,9 @@ struct Slot {
     /// Index into `Engine::pair_laws` (0: the monodisperse law).
     law: u32,
     active: bool,
-    hist: ContactHistory,
-    load: PairLoad,
 }
 
-/// The part of a contact's loads the gather needs.
+/// The part of a contact's loads the particles receive.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairLoad {
     force: Vector3<f64>,
@@ -124,14 +124,16 @@ pub struct Engine {
     frozen: Vec<bool>,
     touched: Vec<bool>,
     slots: Vec<Slot>,
+    /// Contact history per pair-list entry (meaningful where the entry is active).
+    hists: Vec<ContactHistory>,
+    /// One force buffer per part of the contact evaluation after the first.
+    bufs: Vec<PartBuffer>,
     pair_laws: Vec<ContactLaw>,
     walls: Vec<WallSlot>,
-    adj_start: Vec<u32>,
-    adj: Vec<(u32, bool)>,
     mono_pp: ContactLaw,
     mono_pw: ContactLaw,
     need_rebuild: bool,
-    chunk: usize,
+    partitions: usize,
     /// Simulated time \[s\].
     pub time: f64,
     /// Steps taken.
@@ -162,14 +164,14 @@ impl Engine {
             frozen: Vec::new(),
             touched: Vec::new(),
             slots: Vec::new(),
+            hists: Vec::new(),
+            bufs: Vec::new(),
             pair_laws: vec![mono_pp],
             walls: Vec::new(),
-            adj_start: vec![0],
-            adj: Vec::new(),
             mono_pp,
             mono_pw,
             need_rebuild: true,
-            chunk: MIN_LEN,
+            partitions: PARTITIONS,
             time: 0.0,
             steps: 0,
             breaks: 0,
@@ -283,10 +285,11 @@ impl Engine {
         self.w[i] = Vector3::zeros();
     }
 
-    /// Smallest number of particles or pairs per rayon task (default 64). Results do
-    /// not depend on it, nor on the number of threads.
-    pub fn set_parallel_chunk(&mut self, chunk: usize) {
-        self.chunk = chunk.max(1);
+    /// Number of parts (at least 1, default 2) the contacts are cut into, one rayon task
+    /// each: at most this many threads work on the forces. Results depend on it (the
+    /// order of the force sums), never on the number of threads.
+    pub fn set_partitions(&mut self, parts: usize) {
+        self.partitions = parts.max(1);
     }
 
     /// Force the pair list to be rebuilt before the next step.
@@ -334,9 +337,8 @@ impl Engine {
         self.slots
             .binary_search_by(|s| (s.i, s.j).cmp(&(a, b)))
             .ok()
-            .map(|k| &self.slots[k])
-            .filter(|s| s.active)
-            .map(|s| s.hist)
+            .filter(|&k| self.slots[k].active)
+            .map(|k| self.hists[k])
     }
 
     /// Total force and torque on particle `i` from the last evaluation.
@@ -370,12 +372,12 @@ impl Engine {
                 e.springs += spring_energy(&ws.law, &ws.hist, delta);
             }
         }
-        for s in self.slots.iter().filter(|s| s.active) {
+        for (s, h) in self.slots.iter().zip(&self.hists).filter(|(s, _)| s.active) {
             let (i, j) = (s.i as usize, s.j as usize);
             let delta = self.r[i] + self.r[j] - min_image(self.x[j] - self.x[i], self.cfg.width).norm();
             let law = &self.pair_laws[s.law as usize];
             e.normal_elastic += normal_energy(law, delta).unwrap_or(0.0);
-            e.springs += spring_energy(law, &s.hist, delta);
+            e.springs += spring_energy(law, h, delta);
         }
         e
     }
@@ -390,9 +392,11 @@ impl Engine {
         let extra = self.cfg.range + self.cfg.skin;
         let cand = pair_candidates(&self.x, &self.r, self.cfg.width, extra);
         let old = std::mem::take(&mut self.slots);
+        let old_hists = std::mem::take(&mut self.hists);
         let old_laws = std::mem::replace(&mut self.pair_laws, vec![self.mono_pp]);
         let r0 = self.cfg.particle.radius;
         let mut slots = Vec::with_capacity(cand.len());
+        let mut hists = Vec::with_capacity(cand.len());
         let mut k = 0;
         for &(i, j) in &cand {
             while k < old.len() && (old[k].i, old[k].j) < (i, j) {
@@ -408,6 +412,7 @@ impl Engine {
                     s.law = (self.pair_laws.len() - 1) as u32;
                 }
                 slots.push(s);
+                hists.push(old_hists[k]);
                 k += 1;
             } else {
                 let (ri, rj) = (self.r[i as usize], self.r[j as usize]);
@@ -417,40 +422,15 @@ impl Engine {
                     self.pair_laws.push(Self::law_pp(&self.cfg, ri, rj)?);
                     (self.pair_laws.len() - 1) as u32
                 };
-                slots.push(Slot {
-                    i,
-                    j,
-                    law,
-                    active: false,
-                    hist: ContactHistory::default(),
-                    load: PairLoad::default(),
-                });
+                slots.push(Slot { i, j, law, active: false });
+                hists.push(ContactHistory::default());
             }
         }
         if let Some(s) = old[k..].iter().find(|s| s.active) {
             return Err(self.lost(s));
         }
         self.slots = slots;
-        // Adjacency in pair order (deterministic gather).
-        let n = self.len();
-        let mut start = vec![0u32; n + 1];
-        for s in &self.slots {
-            start[s.i as usize + 1] += 1;
-            start[s.j as usize + 1] += 1;
-        }
-        for p in 0..n {
-            start[p + 1] += start[p];
-        }
-        let mut fill = start.clone();
-        let mut adj = vec![(0u32, false); start[n] as usize];
-        for (k, s) in self.slots.iter().enumerate() {
-            adj[fill[s.i as usize] as usize] = (k as u32, true);
-            fill[s.i as usize] += 1;
-            adj[fill[s.j as usize] as usize] = (k as u32, false);
-            fill[s.j as usize] += 1;
-        }
-        self.adj_start = start;
-        self.adj = adj;
+        self.hists = hists;
         for d in &mut self.disp {
             *d = Vector3::zeros();
         }
@@ -467,162 +447,102 @@ impl Engine {
     }
 
     /// Evaluate all contacts and sum forces and torques per particle.
-    /// With `kick`, finish the step's second half kick in the same loop.
+    /// With `kick`, finish the step's second half kick in the same pass.
+    ///
+    /// The pair list and the wall slots are each cut into `partitions` equal parts; each part is evaluated by one task (rayon),
+    /// scattering its loads into a force buffer of its own as it goes (gravity in the
+    /// first). The buffers are then summed in part order. The arithmetic and its order
+    /// depend on the partition count only, never on the number of threads.
     fn forces(&mut self, kick: bool) -> Result<()> {
-        let dt = self.cfg.dt;
-        let width = self.cfg.width;
-        let chunk = self.chunk;
-        let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
+        let n = self.len();
+        let k = self.partitions.max(1);
+        if self.bufs.len() != k - 1 {
+            self.bufs = (1..k).map(|_| PartBuffer::default()).collect();
+        }
+        let (dt, width, g) = (self.cfg.dt, self.cfg.width, self.cfg.gravity);
+        let (x, v, w, r, frozen, mass) = (&self.x, &self.v, &self.w, &self.r, &self.frozen, &self.mass);
         let laws = &self.pair_laws;
-        let (slots_mut, walls_mut) = (&mut self.slots, &mut self.walls);
-        let ((breaks_pp, max_ov_pp), (breaks_w, max_ov_w)) = rayon::join(
-            || {
-                slots_mut
-                    .par_iter_mut()
-                    .with_min_len(chunk)
-                    .map(|s| {
+        // Cut everything at particle indices n p / k.
+        let mut parts = Vec::with_capacity(k);
+        let n_slots = self.slots.len();
+        let (mut slots, mut hists, mut walls) = (&mut self.slots[..], &mut self.hists[..], &mut self.walls[..]);
+        let mut wall_start = 0;
+        // Part 0 sums straight into `f`, `t`, `touched`; parts 1.. into their buffers.
+        let mut targets = vec![(&mut self.f[..], &mut self.t[..], &mut self.touched[..])];
+        targets.extend(self.bufs.iter_mut().map(|b| {
+            b.resize(n);
+            (&mut b.f[..], &mut b.t[..], &mut b.touched[..])
+        }));
+        for (p, buf) in targets.into_iter().enumerate() {
+            let end = if p + 1 == k { n } else { n * (p + 1) / k };
+            let cut = if p + 1 == k { slots.len() } else { n_slots * (p + 1) / k - n_slots * p / k };
+            let (s_now, s_rest) = std::mem::take(&mut slots).split_at_mut(cut);
+            let (h_now, h_rest) = std::mem::take(&mut hists).split_at_mut(cut);
+            let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(end - wall_start);
+            parts.push((s_now, h_now, w_now, wall_start, p == 0, buf));
+            (slots, hists, walls) = (s_rest, h_rest, w_rest);
+            wall_start = end;
+        }
+        let (breaks, max_ov) = parts
+            .into_par_iter()
+            .map(|(slots, hists, walls, w0, first, (bf, bt, btouched))| {
+                if first {
+                    bf.iter_mut().zip(mass).for_each(|(f, m)| *f = Vector3::new(0.0, 0.0, -m * g));
+                } else {
+                    bf.fill(Vector3::zeros());
+                    btouched.fill(false);
+                }
+                bt.fill(Vector3::zeros());
+                let (mut breaks, mut max_ov) = (0u64, 0.0f64);
+                for (s, h) in slots.iter_mut().zip(hists.iter_mut()) {
+                    let (load, b, ov) = pair_step(laws, s, h, x, v, w, r, frozen, width, dt);
+                    breaks += b;
+                    max_ov = max_ov.max(ov);
+                    if s.active {
                         let (i, j) = (s.i as usize, s.j as usize);
-                        if frozen[i] && frozen[j] {
-                            s.load = PairLoad::default();
-                            return (0u64, 0.0f64);
-                        }
-                        // Inactive slots keep a stale load: the gather skips them.
-                        let d = min_image(x[j] - x[i], width);
-                        let d2 = d.norm_squared();
-                        let rs = r[i] + r[j];
-                        if !s.active {
-                            if d2 <= rs * rs {
-                                s.active = true;
-                                s.hist = ContactHistory::default();
-                            } else {
-                                return (0, 0.0);
-                            }
-                        }
-                        let dist = d2.sqrt();
-                        let delta = rs - dist;
-                        let k = Kinematics {
-                            n: d / dist,
-                            delta,
-                            dv: v[i] - v[j],
-                            w_i: w[i],
-                            w_j: w[j],
-                            lever_i: r[i] - 0.5 * delta,
-                            lever_j: r[j] - 0.5 * delta,
-                        };
-                        match evaluate(&laws[s.law as usize], &mut s.hist, &k, dt) {
-                            Some(l) => {
-                                s.load = l.into();
-                                (0, delta / r[i].min(r[j]))
-                            }
-                            None => {
-                                s.active = false;
-                                s.hist = ContactHistory::default();
-                                s.load = PairLoad::default();
-                                (1, 0.0)
-                            }
-                        }
-                    })
-                    .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
-            },
-            || {
-                walls_mut
-                    .par_iter_mut()
-                    .with_min_len(chunk)
-                    .enumerate()
-                    .map(|(i, s)| {
-                        if frozen[i] {
-                            s.load = ContactLoad::default();
-                            return (0u64, 0.0f64);
-                        }
-                        let delta = r[i] - x[i].z;
-                        if !s.active {
-                            if delta >= 0.0 {
-                                s.active = true;
-                                s.hist = ContactHistory::default();
-                            } else {
-                                s.load = ContactLoad::default();
-                                return (0, 0.0);
-                            }
-                        }
-                        let k = Kinematics {
-                            n: -Vector3::z(),
-                            delta,
-                            dv: v[i],
-                            w_i: w[i],
-                            w_j: Vector3::zeros(),
-                            lever_i: r[i] - delta,
-                            lever_j: 0.0,
-                        };
-                        match evaluate(&s.law, &mut s.hist, &k, dt) {
-                            Some(l) => {
-                                s.load = l;
-                                (0, delta / r[i])
-                            }
-                            None => {
-                                s.active = false;
-                                s.hist = ContactHistory::default();
-                                s.load = ContactLoad::default();
-                                (1, 0.0)
-                            }
-                        }
-                    })
-                    .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)))
-            },
-        );
-        self.breaks += breaks_pp + breaks_w;
-        let max_ov = max_ov_pp.max(max_ov_w);
+                        btouched[i] = true;
+                        btouched[j] = true;
+                        bf[i] += load.force;
+                        bt[i] += load.torque_i;
+                        bf[j] -= load.force;
+                        bt[j] += load.torque_j;
+                    }
+                }
+                for (q, ws) in walls.iter_mut().enumerate() {
+                    let i = w0 + q;
+                    let (b, ov) = wall_step(ws, x[i], v[i], w[i], r[i], frozen[i], dt);
+                    breaks += b;
+                    max_ov = max_ov.max(ov);
+                    if ws.active {
+                        btouched[i] = true;
+                        bf[i] += ws.load.force;
+                        bt[i] += ws.load.torque_i;
+                    }
+                }
+                (breaks, max_ov)
+            })
+            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        self.breaks += breaks;
         if max_ov.is_nan() || max_ov > self.cfg.max_overlap {
             return Err(Error::Simulation(format!(
                 "overlap {:.4} of the radius exceeds the limit max_overlap = {} at t = {:.6e} s (step {}): reduce run.time_step_factor or check the material",
                 max_ov, self.cfg.max_overlap, self.time, self.steps
             )));
         }
-        let (slots, walls, adj, start) = (&self.slots, &self.walls, &self.adj, &self.adj_start);
-        let g = self.cfg.gravity;
-        let (mass, inertia, frozen) = (&self.mass, &self.inertia, &self.frozen);
-        let dt = self.cfg.dt;
-        let touched = &mut self.touched;
-        let bad = self
-            .f
-            .par_iter_mut()
-            .zip(self.t.par_iter_mut())
-            .zip(touched.par_iter_mut())
-            .zip(self.v.par_iter_mut())
-            .zip(self.w.par_iter_mut())
-            .with_min_len(chunk)
-            .enumerate()
-            .map(|(p, ((((f, t), touched), v), w))| {
-                let mut fp = Vector3::new(0.0, 0.0, -mass[p] * g);
-                let mut tp = Vector3::zeros();
-                for &(k, is_i) in &adj[start[p] as usize..start[p + 1] as usize] {
-                    let s = &slots[k as usize];
-                    if !s.active {
-                        continue;
-                    }
-                    *touched = true;
-                    if is_i {
-                        fp += s.load.force;
-                        tp += s.load.torque_i;
-                    } else {
-                        fp -= s.load.force;
-                        tp += s.load.torque_j;
-                    }
-                }
-                let ws = &walls[p];
-                if ws.active {
-                    *touched = true;
-                    fp += ws.load.force;
-                    tp += ws.load.torque_i;
-                }
-                *f = fp;
-                *t = tp;
-                if kick && !frozen[p] {
-                    *v += fp * (0.5 * dt / mass[p]);
-                    *w += tp * (0.5 * dt / inertia[p]);
-                }
-                !(fp.iter().all(|c| c.is_finite()) && tp.iter().all(|c| c.is_finite()))
-            })
-            .any(|b| b);
+        let mut bad = false;
+        for p in 0..n {
+            for b in &self.bufs {
+                self.f[p] += b.f[p];
+                self.t[p] += b.t[p];
+                self.touched[p] |= b.touched[p];
+            }
+            let (fp, tp) = (self.f[p], self.t[p]);
+            if kick && !self.frozen[p] {
+                self.v[p] += fp * (0.5 * dt / self.mass[p]);
+                self.w[p] += tp * (0.5 * dt / self.inertia[p]);
+            }
+            bad |= !(fp.iter().all(|c| c.is_finite()) && tp.iter().all(|c| c.is_finite()));
+        }
         if bad {
             return Err(Error::Simulation(format!(
                 "non-finite force or torque at t = {:.6e} s (step {})",
@@ -645,18 +565,10 @@ impl Engine {
         }
         let dt = self.cfg.dt;
         let width = self.cfg.width;
-        let chunk = self.chunk;
         let half_skin = 0.5 * self.cfg.skin;
         let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
-        let max_disp2 = self
-            .x
-            .par_iter_mut()
-            .zip(self.v.par_iter_mut())
-            .zip(self.w.par_iter_mut())
-            .zip(self.disp.par_iter_mut())
-            .with_min_len(chunk)
-            .enumerate()
-            .map(|(i, (((x, v), w), disp))| {
+        let drift =
+            |i: usize, x: &mut Vector3<f64>, v: &mut Vector3<f64>, w: &mut Vector3<f64>, disp: &mut Vector3<f64>| {
                 if frozen[i] {
                     return 0.0;
                 }
@@ -672,8 +584,11 @@ impl Engine {
                     return f64::INFINITY;
                 }
                 disp.norm_squared()
-            })
-            .reduce(|| 0.0, f64::max);
+            };
+        let mut max_disp2 = 0.0f64;
+        for i in 0..self.x.len() {
+            max_disp2 = max_disp2.max(drift(i, &mut self.x[i], &mut self.v[i], &mut self.w[i], &mut self.disp[i]));
+        }
         if max_disp2 == f64::INFINITY {
             let i = (0..self.len())
                 .find(|&i| {
@@ -696,6 +611,117 @@ impl Engine {
         self.time += dt;
         self.steps += 1;
         Ok(())
+    }
+}
+
+/// Advance one pair-list entry by `dt` \[s\]: activate it on touching, evaluate
+/// the contact, break it below the break overlap. Returns its load (zero for a pair of
+/// two frozen particles), 1 if it broke, and its overlap / smaller radius.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn pair_step(
+    laws: &[ContactLaw],
+    s: &mut Slot,
+    h: &mut ContactHistory,
+    x: &[Vector3<f64>],
+    v: &[Vector3<f64>],
+    w: &[Vector3<f64>],
+    r: &[f64],
+    frozen: &[bool],
+    width: f64,
+    dt: f64,
+) -> (PairLoad, u64, f64) {
+    let (i, j) = (s.i as usize, s.j as usize);
+    if frozen[i] && frozen[j] {
+        return (PairLoad::default(), 0, 0.0);
+    }
+    let d = min_image(x[j] - x[i], width);
+    let d2 = d.norm_squared();
+    let rs = r[i] + r[j];
+    if !s.active {
+        if d2 <= rs * rs {
+            s.active = true;
+            *h = ContactHistory::default();
+        } else {
+            return (PairLoad::default(), 0, 0.0);
+        }
+    }
+    let dist = d2.sqrt();
+    let delta = rs - dist;
+    let k = Kinematics {
+        n: d * (1.0 / dist),
+        delta,
+        dv: v[i] - v[j],
+        w_i: w[i],
+        w_j: w[j],
+        lever_i: r[i] - 0.5 * delta,
+        lever_j: r[j] - 0.5 * delta,
+    };
+    match evaluate(&laws[s.law as usize], h, &k, dt) {
+        Some(l) => (l.into(), 0, delta / r[i].min(r[j])),
+        None => {
+            s.active = false;
+            *h = ContactHistory::default();
+            (PairLoad::default(), 1, 0.0)
+        }
+    }
+}
+
+/// Advance the wall contact of one particle (at `x`, velocity `v`, spin `w`, radius
+/// `r`) by `dt` \[s\]; its load is left in the slot. Returns (1 if it broke, overlap / radius).
+#[inline(always)]
+fn wall_step(
+    s: &mut WallSlot,
+    x: Vector3<f64>,
+    v: Vector3<f64>,
+    w: Vector3<f64>,
+    r: f64,
+    frozen: bool,
+    dt: f64,
+) -> (u64, f64) {
+    if frozen {
+        s.load = ContactLoad::default();
+        return (0, 0.0);
+    }
+    let delta = r - x.z;
+    if !s.active {
+        if delta >= 0.0 {
+            s.active = true;
+            s.hist = ContactHistory::default();
+        } else {
+            s.load = ContactLoad::default();
+            return (0, 0.0);
+        }
+    }
+    let k =
+        Kinematics { n: -Vector3::z(), delta, dv: v, w_i: w, w_j: Vector3::zeros(), lever_i: r - delta, lever_j: 0.0 };
+    match evaluate(&s.law, &mut s.hist, &k, dt) {
+        Some(l) => {
+            s.load = l;
+            (0, delta / r)
+        }
+        None => {
+            s.active = false;
+            s.hist = ContactHistory::default();
+            s.load = ContactLoad::default();
+            (1, 0.0)
+        }
+    }
+}
+
+/// The force, torque and touched flags one part of the evaluation sums into.
+#[derive(Debug, Default)]
+struct PartBuffer {
+    f: Vec<Vector3<f64>>,
+    t: Vec<Vector3<f64>>,
+    touched: Vec<bool>,
+}
+
+impl PartBuffer {
+    fn resize(&mut self, n: usize) {
+        self.f.resize(n, Vector3::zeros());
+        self.t.resize(n, Vector3::zeros());
+        self.touched.resize(n, false);
     }
 }
 
