@@ -28,7 +28,7 @@ fn main() {
         .split_whitespace()
         .map(|t| t.parse().expect("thread count"))
         .collect();
-    for threads in counts {
+    for threads in counts.iter().copied() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
         let eng = &mut dep.engine;
         let t = pool.install(|| {
@@ -40,6 +40,22 @@ fn main() {
         });
         println!(
             "packed window: N {n}, threads {threads}, {window} steps, {t:.2} s, {:.3e} particle-steps/s, {:.3e} per thread",
+            (n * window) as f64 / t,
+            (n * window) as f64 / t / threads as f64
+        );
+    }
+    // The same window with a spinning team of each size (Engine::step_in).
+    for threads in counts {
+        let eng = &mut dep.engine;
+        let t = jkrdem::scene::packing::team::Team::scope(threads, |team| {
+            let t = std::time::Instant::now();
+            for _ in 0..window {
+                eng.step_in(team).expect("step");
+            }
+            t.elapsed().as_secs_f64()
+        });
+        println!(
+            "packed window (team): N {n}, threads {threads}, {window} steps, {t:.2} s, {:.3e} particle-steps/s, {:.3e} per thread",
             (n * window) as f64 / t,
             (n * window) as f64 / t / threads as f64
         );

@@ -215,3 +215,30 @@ fn rolling_and_twisting_can_be_switched_off() {
     assert_eq!(off.rolling_limit(1.0), 0.0);
     assert_eq!(off.twisting_limit(1.0), 0.0);
 }
+
+#[test]
+fn rolling_stiffness_factor_scales_the_rolling_spring_and_its_dashpot() {
+    // k_R = c_R 4 F_C ah^(3/2), eta_R by c_R^(1/2); the limit is unchanged.
+    let damped = Resistance { damping: Some(0.3), ..Resistance::default() };
+    let base = law(damped);
+    let c = 6.25;
+    let scaled = law(Resistance { rolling_stiffness_factor: c, ..damped });
+    for ah in [0.7, 1.0, 1.3] {
+        assert!((scaled.rolling_stiffness(ah) / base.rolling_stiffness(ah) - c).abs() < 1e-12);
+        assert_eq!(scaled.rolling_limit(ah), base.rolling_limit(ah));
+    }
+    assert!(base.eta_r_scale > 0.0 && (scaled.eta_r_scale / base.eta_r_scale - c.sqrt()).abs() < 1e-12);
+    // Pure rolling (w_j = -w_i, equal levers: no sliding, no twisting), one step from
+    // rest with no rolling dashpot: the couple is k_R v_L dt, so it scales with c.
+    let undamped =
+        |c: f64| law(Resistance { rolling_stiffness_factor: c, rolling_damping: Some(0.0), ..Resistance::default() });
+    let couple = |l: &ContactLaw| {
+        let w = Vector3::new(0.3, 0.0, 0.0);
+        let k = Kinematics { w_j: -w, ..kin(l, Vector3::zeros(), w) };
+        evaluate(l, &mut ContactHistory::default(), &k, 1e-9).unwrap().torque_i.norm()
+    };
+    let (m1, mc) = (couple(&undamped(1.0)), couple(&undamped(c)));
+    assert!(m1 > 0.0 && (mc / m1 - c).abs() < 1e-12, "{m1} {mc}");
+    let bad = Resistance { rolling_stiffness_factor: 0.0, ..Resistance::default() };
+    assert_eq!(bad.validate().unwrap_err().field, "rolling_stiffness_factor");
+}

@@ -4,6 +4,7 @@
 use jkrdem::contact::{BreakRule, Particle, Partner, Resistance};
 use jkrdem::scene::packing::engine::{Engine, EngineConfig};
 use jkrdem::scene::packing::output::summarize;
+use jkrdem::scene::packing::team::Team;
 use jkrdem::scene::packing::{deposit, PackingSpec};
 use nalgebra::Vector3;
 
@@ -83,7 +84,7 @@ fn gas_config() -> EngineConfig {
     }
 }
 
-fn run_gas(threads: usize) -> Vec<Vector3<f64>> {
+fn run_gas(threads: usize, team: bool) -> Vec<Vector3<f64>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
         let mut e = Engine::new(gas_config()).unwrap();
@@ -95,8 +96,10 @@ fn run_gas(threads: usize) -> Vec<Vector3<f64>> {
             let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
             e.add(x, v, r).unwrap();
         }
-        for _ in 0..3000 {
-            e.step().unwrap();
+        if team {
+            Team::scope(threads, |t| (0..3000).for_each(|_| e.step_in(t).unwrap()));
+        } else {
+            (0..3000).for_each(|_| e.step().unwrap());
         }
         assert!(e.contact_count().0 > 10);
         e.x.iter().chain(e.v.iter()).chain(e.w.iter()).copied().collect()
@@ -105,7 +108,11 @@ fn run_gas(threads: usize) -> Vec<Vector3<f64>> {
 
 #[test]
 fn results_do_not_depend_on_the_number_of_threads() {
-    assert_eq!(run_gas(1), run_gas(2));
+    let one = run_gas(1, false);
+    assert_eq!(one, run_gas(2, false));
+    // A spinning team of 2 and of 3 threads: the same bits.
+    assert_eq!(one, run_gas(2, true));
+    assert_eq!(one, run_gas(3, true));
 }
 
 #[test]

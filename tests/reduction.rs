@@ -6,8 +6,14 @@ use jkrdem::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
 use jkrdem::prelude::*;
 use jkrdem::scene::impact::scaled_impact;
 
-const REAL: MaterialSet =
-    MaterialSet { youngs: 7e10, wall_youngs: Some(2e11), surface_energy: 0.05, friction: 0.3, rolling_angle: 0.01 };
+const REAL: MaterialSet = MaterialSet {
+    youngs: 7e10,
+    wall_youngs: Some(2e11),
+    surface_energy: 0.05,
+    friction: 0.3,
+    rolling_angle: 0.01,
+    rolling_stiffness: 1.0,
+};
 
 #[test]
 fn arithmetic_of_each_law() {
@@ -17,16 +23,18 @@ fn arithmetic_of_each_law() {
             let r = Reduction::new(law, l).unwrap().apply(&REAL);
             assert!((r.set.youngs / REAL.youngs - l).abs() < 1e-15);
             assert!((r.set.wall_youngs.unwrap() / 2e11 - l).abs() < 1e-15);
-            let (g, mu, th) = match law {
-                ReductionLaw::None => (1.0, 1.0, 1.0),
-                ReductionLaw::Sticking => (l.powf(0.4), 1.0, 1.0),
-                ReductionLaw::Fast => (l.powf(0.4), l.powf(-0.4), l.powf(-0.4)),
-                ReductionLaw::Linear => (l, 1.0, 1.0),
+            let (g, mu, th, kr) = match law {
+                ReductionLaw::None => (1.0, 1.0, 1.0, 1.0),
+                ReductionLaw::Sticking => (l.powf(0.4), 1.0, 1.0, 1.0),
+                ReductionLaw::Fast => (l.powf(0.4), l.powf(-0.4), l.powf(-0.4), l.powf(-0.4)),
+                ReductionLaw::FastLimits => (l.powf(0.4), l.powf(-0.4), l.powf(-0.4), 1.0),
+                ReductionLaw::Linear => (l, 1.0, 1.0, 1.0),
             };
             assert!((r.set.surface_energy / (0.05 * g) - 1.0).abs() < 1e-14, "{law:?}");
             assert!((r.set.friction / (0.3 * mu) - 1.0).abs() < 1e-14, "{law:?}");
             assert!((r.set.rolling_angle / (0.01 * th) - 1.0).abs() < 1e-14, "{law:?}");
-            assert_eq!(r.changes.len(), 5);
+            assert!((r.set.rolling_stiffness / kr - 1.0).abs() < 1e-14, "{law:?}");
+            assert_eq!(r.changes.len(), 6);
         }
     }
     // `fast` keeps the sliding and rolling limits mu F_C and F_C theta at their real values.
@@ -35,6 +43,14 @@ fn arithmetic_of_each_law() {
     assert!(
         (r.set.rolling_angle * r.set.surface_energy / (REAL.rolling_angle * REAL.surface_energy) - 1.0).abs() < 1e-13
     );
+    // ... and `fast` also the rolling spring c_R 4 F_C ah^(3/2) (and so its dashpot).
+    assert!((r.set.rolling_stiffness * r.set.surface_energy / REAL.surface_energy - 1.0).abs() < 1e-13);
+    let l = Reduction::new(ReductionLaw::FastLimits, 1e-3).unwrap().apply(&REAL);
+    assert_eq!(
+        (l.set.friction, l.set.rolling_angle, l.set.surface_energy),
+        (r.set.friction, r.set.rolling_angle, r.set.surface_energy)
+    );
+    assert_eq!(l.set.rolling_stiffness, 1.0);
     assert!(Reduction::new(ReductionLaw::Fast, 0.0).is_err());
     assert!(Reduction::new(ReductionLaw::Fast, 1.5).is_err());
 }
@@ -58,7 +74,9 @@ fn sticking_and_fast_keep_impacts_none_and_linear_do_not() {
         let de = e.iter().zip(&e_real).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
         let dvs = (sticking_velocity(&m, &integ, 1e-7).unwrap() / vs - 1.0).abs();
         match law {
-            ReductionLaw::Sticking | ReductionLaw::Fast => assert!(de < 1e-9 && dvs < 1e-6, "{law:?}: {de} {dvs}"),
+            ReductionLaw::Sticking | ReductionLaw::Fast | ReductionLaw::FastLimits => {
+                assert!(de < 1e-9 && dvs < 1e-6, "{law:?}: {de} {dvs}")
+            }
             ReductionLaw::None | ReductionLaw::Linear => assert!(de > 0.1 && dvs > 0.3, "{law:?}: {de} {dvs}"),
         }
     }
@@ -244,4 +262,96 @@ fn packing_reduction_compares_laws_over_seeds() {
     let e = jkrdem::study::run_study(&f, Some(&dir.join("bad")), false).unwrap_err();
     assert!(e.to_string().contains("packing.seeds") && e.exit_code() == 2, "{e}");
     assert!(!dir.join("bad").exists());
+}
+
+/// A stream scene that ends at a fixed simulated time (`max_time`, before it settles).
+const STREAM_STUDY: &str = r#"
+kind = "reduce"
+name = "stream"
+[reduce]
+laws = ["fast", "none"]
+lambdas = [0.1, 0.01]
+[packing]
+seeds = [1, 2]
+[packing.particle]
+radius = 2.5e-6
+density = 2500.0
+youngs = 7.0e8
+poisson = 0.17
+[packing.contact]
+surface_energy = 0.01
+damping = { alpha = 0.2 }
+[packing.deposition]
+count = 30
+box_width = 4.0
+velocity = 0.2
+stream_fraction = 0.3
+[packing.run]
+time_step_factor = 0.1
+rest_time = 1000
+max_time = 1.5e-4
+[packing.structure]
+bottom_margin = 0.5
+top_margin = 0.5
+"#;
+
+#[test]
+fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
+    use jkrdem::study::reduce_packing::PackingScene;
+    // The rest duration and the time limit are carried over in seconds.
+    let table: toml::Table =
+        toml::from_str::<toml::Table>(STREAM_STUDY).unwrap()["packing"].as_table().unwrap().clone();
+    let scene = PackingScene::from_table(&table).unwrap();
+    let real = scene.spec(&scene.real(), 1);
+    for law in [ReductionLaw::Fast, ReductionLaw::None] {
+        let red = scene.spec(&Reduction::new(law, 1e-2).unwrap().apply(&scene.real()).set, 1);
+        let (tr, tl) = (real.collision_time(), red.collision_time());
+        assert!((tl / tr - 1e-2f64.powf(-0.4)).abs() < 1e-9, "t_c grows as lambda^(-2/5)");
+        assert!((red.run.rest_time * tl / (real.run.rest_time * tr) - 1.0).abs() < 1e-12);
+        assert_eq!(red.max_time(), real.max_time());
+    }
+    // The shipped packing reduction studies describe valid scenes.
+    for f in ["studies/reduce_packing.toml", "studies/reduce_packing_quick.toml"] {
+        let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(f)).unwrap();
+        let t: toml::Table = toml::from_str(&text).unwrap();
+        PackingScene::from_table(t["packing"].as_table().unwrap()).unwrap();
+    }
+    // The runs end at the same simulated time: steps fall as lambda^(2/5).
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-stream-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("s.toml");
+    std::fs::write(&f, STREAM_STUDY).unwrap();
+    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    for r in json["packing"]["rows"].as_array().unwrap() {
+        let lam = r["lambda"].as_f64().unwrap();
+        let (got, expect) = (r["speedup_steps"].as_f64().unwrap(), lam.powf(-0.4));
+        assert_eq!(r["speedup_expected"].as_f64().unwrap(), expect);
+        assert!((got / expect - 1.0).abs() < 2e-3, "{} lambda {lam}: speed-up {got} vs {expect}", r["law"]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The paper's finding on the shipped packing scene (studies/reduce_packing.toml,
+/// about 17 minutes on 2 cores; run with `cargo test --release -- --ignored`): at
+/// `lambda = 1e-2`, `fast` keeps the packing fraction and the coordination number
+/// within 2 seed-to-seed sd of the real runs, while `none` moves the packing fraction
+/// by more than 2 sd.
+#[test]
+#[ignore = "17 minutes: the shipped packing reduction study"]
+fn fast_keeps_the_packing_none_does_not() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-paper-{}", std::process::id()));
+    let out = jkrdem::study::run_study(&root.join("studies/reduce_packing.toml"), Some(&dir), false).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let rows = json["packing"]["rows"].as_array().unwrap();
+    let row = |law: &str| rows.iter().find(|r| r["law"] == law && r["lambda"] == 0.01).unwrap();
+    let err = |law: &str, what: &str| row(law)[what].as_f64().unwrap().abs();
+    assert!(err("fast", "error_packing_fraction") < 2.0, "{}", row("fast"));
+    assert!(err("fast", "error_coordination") < 2.0, "{}", row("fast"));
+    assert!(err("none", "error_packing_fraction") > 2.0, "{}", row("none"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

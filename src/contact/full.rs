@@ -43,6 +43,8 @@ pub struct ContactLaw {
     /// Constant rolling spring `k_roll` \[N/m\] (`Resistance::rolling_stiffness`), or
     /// `None`: the seed's `k_R = 4 F_C ah^(3/2)`.
     pub rolling_k: Option<f64>,
+    /// Multiplier `c_R` of the seed's rolling spring (`Resistance::rolling_stiffness_factor`).
+    pub rolling_factor: f64,
     /// Rolling friction `mu_r` \[-\] (`Resistance::rolling_friction`), or `None`: the
     /// seed's rolling limit.
     pub rolling_mu: Option<f64>,
@@ -63,8 +65,9 @@ impl ContactLaw {
             eta_r_scale: res.rolling_damping.unwrap_or(alpha_t)
                 * match res.rolling_stiffness {
                     Some(k) => (inertia * k).sqrt(),
-                    None => (inertia * 4.0 * normal.pull_off_force / pair.radius).sqrt(),
+                    None => (inertia * 4.0 * res.rolling_stiffness_factor * normal.pull_off_force / pair.radius).sqrt(),
                 },
+            rolling_factor: res.rolling_stiffness_factor,
             rolling_k: res.rolling_stiffness,
             rolling_mu: res.rolling_friction,
             rolling: res.rolling,
@@ -106,9 +109,9 @@ impl ContactLaw {
         3.0 * PI * ah * self.normal.a0 * self.sliding_limit(ah) / 16.0
     }
 
-    /// Rolling stiffness `k_R = 4 F_C ah^(3/2)` \[N\] acting on the rolling displacement
-    /// (seed Eq. 1d), or `k_roll R` with a constant rolling spring; 0 without rolling
-    /// resistance.
+    /// Rolling stiffness `k_R = c_R 4 F_C ah^(3/2)` \[N\] acting on the rolling
+    /// displacement (seed Eq. 1d, `c_R` = [`ContactLaw::rolling_factor`], default 1), or
+    /// `k_roll R` with a constant rolling spring; 0 without rolling resistance.
     #[inline]
     pub fn rolling_stiffness(&self, ah: f64) -> f64 {
         if !self.rolling {
@@ -116,7 +119,7 @@ impl ContactLaw {
         }
         match self.rolling_k {
             Some(k) => k * self.radius,
-            None => 4.0 * self.normal.pull_off_force * ah * ah.sqrt(),
+            None => 4.0 * self.rolling_factor * self.normal.pull_off_force * ah * ah.sqrt(),
         }
     }
 
@@ -250,7 +253,7 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
         let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
         let (kr, eta_r) = match law.rolling_k {
             Some(k_roll) => (k_roll * law.radius, law.eta_r_scale),
-            None => (4.0 * law.normal.pull_off_force * x3, law.eta_r_scale * x * x.sqrt()),
+            None => (4.0 * law.rolling_factor * law.normal.pull_off_force * x3, law.eta_r_scale * x * x.sqrt()),
         };
         let mr_crit = match law.rolling_mu {
             Some(mu_r) => mu_r * law.limit_force * (f_scaled + 2.0).abs() * law.radius,

@@ -1,16 +1,24 @@
 //! Stiffness-reduction laws (model.md §5): how a real parameter set becomes a
 //! reduced one when the Young's modulus is reduced by `lambda = E_r / E < 1`.
 //!
-//! | law | `E` | `gamma` | `mu` | `theta_crit` | what it keeps |
-//! |---|---|---|---|---|---|
-//! | `none` | `lambda E` | `gamma` | `mu` | `theta_crit` | nothing (the naive practice) |
-//! | `sticking` | `lambda E` | `gamma lambda^(2/5)` | `mu` | `theta_crit` | binary normal impacts exactly: e(v), sticking velocity |
-//! | `fast` | `lambda E` | `gamma lambda^(2/5)` | `mu lambda^(-2/5)` | `theta_crit lambda^(-2/5)` | impacts, and the sliding and rolling limits at their real values |
-//! | `linear` | `lambda E` | `gamma lambda` | `mu` | `theta_crit` | contact geometry: `a0`, `delta_C` and relative overlaps |
+//! | law | `E` | `gamma` | `mu` | `theta_crit` | rolling spring `c_R` | what it keeps |
+//! |---|---|---|---|---|---|---|
+//! | `none` | `lambda E` | `gamma` | `mu` | `theta_crit` | 1 | nothing (the naive practice) |
+//! | `sticking` | `lambda E` | `gamma lambda^(2/5)` | `mu` | `theta_crit` | 1 | binary normal impacts exactly: e(v), sticking velocity |
+//! | `fast` | `lambda E` | `gamma lambda^(2/5)` | `mu lambda^(-2/5)` | `theta_crit lambda^(-2/5)` | `lambda^(-2/5)` | impacts; the sliding limit and the whole rolling resistance (spring, dashpot, limit) at their real values |
+//! | `fast_limits` | `lambda E` | `gamma lambda^(2/5)` | `mu lambda^(-2/5)` | `theta_crit lambda^(-2/5)` | 1 | impacts, and the sliding and rolling limits at their real values |
+//! | `linear` | `lambda E` | `gamma lambda` | `mu` | `theta_crit` | 1 | contact geometry: `a0`, `delta_C` and relative overlaps |
 //!
-//! `fast` is the paper's "modify rolling and sliding resistances simultaneously",
-//! as reconstructed in model.md §5 (*derived*). Under it the twisting limit
-//! `3 pi a F_S,crit / 16` grows as `lambda^(-1/5)` (the contact radius does).
+//! `fast` is the paper's "modify rolling and sliding resistances simultaneously"
+//! as we reconstruct it: every resistance term of the seed model that carries the
+//! pull-off force `F_C` (sliding limit; rolling spring `4 F_C ah^(3/2)`, its dashpot and
+//! its limit) is evaluated with the real `F_C`. model.md §5 (*derived*) keeps only the
+//! two limits: that is `fast_limits`, kept for comparison; measured on packings
+//! (docs/reduction.md), it reproduces the packing fraction but not the coordination
+//! number at `lambda = 1e-2`, while `fast` reproduces both. The rolling spring
+//! multiplier `c_R` is [`crate::contact::Resistance::rolling_stiffness_factor`].
+//! Under both the twisting limit `3 pi a F_S,crit / 16` grows as `lambda^(-1/5)`
+//! (the contact radius does).
 //! `linear` scales adhesion with stiffness (constant `gamma / E`): it keeps overlaps
 //! small but lowers the sticking velocity as `lambda^(1/2)`. A constant-pull-off-force
 //! law (in the manner of Kobayashi et al. 2013 for force-based adhesion) is not listed
@@ -29,16 +37,24 @@ pub enum ReductionLaw {
     None,
     /// `gamma_r = gamma lambda^(2/5)`: binary impacts reproduced exactly.
     Sticking,
-    /// `sticking` plus `mu_r = mu lambda^(-2/5)`, `theta_r = theta lambda^(-2/5)`.
+    /// `fast_limits` plus the rolling spring (and its dashpot) at the real `F_C`:
+    /// `c_R = lambda^(-2/5)`.
     Fast,
+    /// `sticking` plus `mu_r = mu lambda^(-2/5)`, `theta_r = theta lambda^(-2/5)`.
+    FastLimits,
     /// `gamma_r = gamma lambda`: contact geometry kept.
     Linear,
 }
 
 impl ReductionLaw {
     /// All laws, in report order.
-    pub const ALL: [ReductionLaw; 4] =
-        [ReductionLaw::None, ReductionLaw::Sticking, ReductionLaw::Fast, ReductionLaw::Linear];
+    pub const ALL: [ReductionLaw; 5] = [
+        ReductionLaw::None,
+        ReductionLaw::Sticking,
+        ReductionLaw::Fast,
+        ReductionLaw::FastLimits,
+        ReductionLaw::Linear,
+    ];
 
     /// The name used in study files.
     pub fn name(self) -> &'static str {
@@ -46,17 +62,20 @@ impl ReductionLaw {
             ReductionLaw::None => "none",
             ReductionLaw::Sticking => "sticking",
             ReductionLaw::Fast => "fast",
+            ReductionLaw::FastLimits => "fast_limits",
             ReductionLaw::Linear => "linear",
         }
     }
 
-    /// Exponents `(p_gamma, p_mu, p_theta)`: each parameter is multiplied by `lambda^p`.
-    pub fn exponents(self) -> (f64, f64, f64) {
+    /// Exponents `(p_gamma, p_mu, p_theta, p_roll)`: `gamma`, `mu`, `theta_crit` and the
+    /// rolling spring multiplier `c_R` are each multiplied by `lambda^p`.
+    pub fn exponents(self) -> (f64, f64, f64, f64) {
         match self {
-            ReductionLaw::None => (0.0, 0.0, 0.0),
-            ReductionLaw::Sticking => (0.4, 0.0, 0.0),
-            ReductionLaw::Fast => (0.4, -0.4, -0.4),
-            ReductionLaw::Linear => (1.0, 0.0, 0.0),
+            ReductionLaw::None => (0.0, 0.0, 0.0, 0.0),
+            ReductionLaw::Sticking => (0.4, 0.0, 0.0, 0.0),
+            ReductionLaw::Fast => (0.4, -0.4, -0.4, -0.4),
+            ReductionLaw::FastLimits => (0.4, -0.4, -0.4, 0.0),
+            ReductionLaw::Linear => (1.0, 0.0, 0.0, 0.0),
         }
     }
 }
@@ -74,6 +93,8 @@ pub struct MaterialSet {
     pub friction: f64,
     /// Critical rolling angle `theta_crit` \[rad\] (critical rolling displacement / R).
     pub rolling_angle: f64,
+    /// Multiplier `c_R` \[-\] of the seed's rolling spring (1 for the real material).
+    pub rolling_stiffness: f64,
 }
 
 /// One parameter's change, for the record.
@@ -124,27 +145,33 @@ impl Reduction {
     ///
     /// ```
     /// use jkrdem::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
-    /// let real = MaterialSet { youngs: 7e10, wall_youngs: None, surface_energy: 0.05, friction: 0.3, rolling_angle: 0.01 };
+    /// let real = MaterialSet {
+    ///     youngs: 7e10, wall_youngs: None, surface_energy: 0.05, friction: 0.3, rolling_angle: 0.01,
+    ///     rolling_stiffness: 1.0,
+    /// };
     /// let r = Reduction::new(ReductionLaw::Fast, 1e-2).unwrap().apply(&real);
     /// assert!((r.set.youngs - 7e8).abs() < 1e-3);
     /// assert!((r.set.surface_energy - 0.05 * 1e-2f64.powf(0.4)).abs() < 1e-15);
     /// assert!((r.set.friction - 0.3 * 1e-2f64.powf(-0.4)).abs() < 1e-12);
+    /// assert!((r.set.rolling_stiffness - 1e-2f64.powf(-0.4)).abs() < 1e-12);
     /// ```
     pub fn apply(&self, real: &MaterialSet) -> Reduced {
         let l = self.lambda;
-        let (pg, pm, pt) = self.law.exponents();
+        let (pg, pm, pt, pr) = self.law.exponents();
         let set = MaterialSet {
             youngs: real.youngs * l,
             wall_youngs: real.wall_youngs.map(|e| e * l),
             surface_energy: real.surface_energy * l.powf(pg),
             friction: real.friction * l.powf(pm),
             rolling_angle: real.rolling_angle * l.powf(pt),
+            rolling_stiffness: real.rolling_stiffness * l.powf(pr),
         };
         let mut changes = vec![
             Change { name: "youngs", real: real.youngs, reduced: set.youngs },
             Change { name: "surface_energy", real: real.surface_energy, reduced: set.surface_energy },
             Change { name: "friction", real: real.friction, reduced: set.friction },
             Change { name: "rolling_angle", real: real.rolling_angle, reduced: set.rolling_angle },
+            Change { name: "rolling_stiffness_factor", real: real.rolling_stiffness, reduced: set.rolling_stiffness },
         ];
         if let (Some(a), Some(b)) = (real.wall_youngs, set.wall_youngs) {
             changes.insert(1, Change { name: "wall_youngs", real: a, reduced: b });
@@ -160,6 +187,7 @@ impl Reduction {
                 fc * l.powf(pm),
                 fc * l.powf(pt)
             ),
+            format!("rolling spring c_R 4 F_C ah^(3/2) scales by {:.6}", fc * l.powf(pr)),
             format!("twisting limit 3 pi a F_S,crit / 16 scales by {:.6}", a0 * fc * l.powf(pm)),
             format!("undamped sticking velocity scales by {:.6}", l.powf(pg * 5.0 / 6.0 - 1.0 / 3.0)),
         ];
@@ -173,6 +201,6 @@ impl std::str::FromStr for ReductionLaw {
         ReductionLaw::ALL
             .into_iter()
             .find(|l| l.name() == s)
-            .ok_or_else(|| format!("'{s}' (allowed: none, sticking, fast, linear)"))
+            .ok_or_else(|| format!("'{s}' (allowed: none, sticking, fast, fast_limits, linear)"))
     }
 }

@@ -13,9 +13,10 @@ use serde::{Deserialize, Serialize};
 /// - twisting `M_T,crit = 3 pi a F_S,crit / 16`
 /// - rolling `M_R,crit = 4 F_L ah^(3/2) theta_crit R`
 ///
-/// The "fast" law of model.md §5 evaluates the sliding and rolling limits with the
-/// unreduced pull-off force: set [`Resistance::limit_pull_off_force`] to it (or
-/// scale `mu` and `theta_crit` by `lambda^(-2/5)`, which is equivalent).
+/// The `fast_limits` law (model.md §5) evaluates the sliding and rolling limits with
+/// the unreduced pull-off force: set [`Resistance::limit_pull_off_force`] to it (or
+/// scale `mu` and `theta_crit` by `lambda^(-2/5)`, which is equivalent); the `fast`
+/// law also the rolling spring ([`Resistance::rolling_stiffness_factor`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Resistance {
@@ -49,6 +50,11 @@ pub struct Resistance {
     /// the seed limit (Eq. 3c).
     #[serde(default)]
     pub rolling_friction: Option<f64>,
+    /// Multiplier `c_R` \[-\], > 0, of the seed's rolling spring: `k_R = c_R 4 F_C ah^(3/2)`
+    /// (and the rolling dashpot by `c_R^(1/2)`). Default 1. The `similar` reduction law
+    /// sets it to `lambda^(2/5)` (docs/reduction.md).
+    #[serde(default = "one")]
+    pub rolling_stiffness_factor: f64,
     /// Whether the rolling resistance acts at all. Default true; false (a peer-mapping
     /// option, e.g. a LAMMPS `wall/gran` wall, which has none): no rolling couple.
     #[serde(default = "yes")]
@@ -60,6 +66,9 @@ pub struct Resistance {
     pub twisting: bool,
 }
 
+fn one() -> f64 {
+    1.0
+}
 fn yes() -> bool {
     true
 }
@@ -81,6 +90,7 @@ impl Default for Resistance {
             rolling_damping: None,
             rolling_stiffness: None,
             rolling_friction: None,
+            rolling_stiffness_factor: 1.0,
             rolling: true,
             twisting: true,
         }
@@ -117,6 +127,7 @@ impl Resistance {
         if let Some(k) = self.rolling_stiffness {
             check::positive("rolling_stiffness", k)?;
         }
+        check::positive("rolling_stiffness_factor", self.rolling_stiffness_factor)?;
         if let Some(m) = self.rolling_friction {
             check::non_negative("rolling_friction", m)?;
         }

@@ -56,7 +56,7 @@ pub struct ReduceStudy {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReduceSpec {
-    /// Laws to compare (default all: none, sticking, fast, linear).
+    /// Laws to compare (default all: none, sticking, fast, fast_limits, linear).
     pub laws: Option<Vec<ReductionLaw>>,
     /// Factors `lambda = E_r / E` in (0, 1]; 1 is always added as the reference.
     pub lambdas: Vec<f64>,
@@ -166,6 +166,7 @@ impl ReduceStudy {
             surface_energy: contact.surface_energy,
             friction,
             rolling_angle,
+            rolling_stiffness: 1.0,
         };
         let default_impacts = ImpactSceneSpec { from: None, to: None, count: None };
         let i = self.impacts.as_ref().unwrap_or(&default_impacts);
@@ -308,7 +309,12 @@ impl ReduceStudy {
         lambdas.sort_by(|a, b| b.total_cmp(a));
         let laws = r.laws.clone().unwrap_or_else(|| ReductionLaw::ALL.to_vec());
         if laws.is_empty() {
-            return Err(InvalidParam::new("reduce.laws", "[]", "at least one of none, sticking, fast, linear").into());
+            return Err(InvalidParam::new(
+                "reduce.laws",
+                "[]",
+                "at least one of none, sticking, fast, fast_limits, linear",
+            )
+            .into());
         }
         Ok(Common {
             laws,

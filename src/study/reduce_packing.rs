@@ -57,18 +57,36 @@ impl PackingScene {
             surface_energy: b.contact.surface_energy,
             friction: b.contact.resistance.mu,
             rolling_angle: b.contact.resistance.theta_crit,
+            rolling_stiffness: b.contact.resistance.rolling_stiffness_factor,
         }
     }
 
     /// The base spec with a (reduced) parameter set and a seed.
+    ///
+    /// The durations of the scene stay those of the real material: the rest duration
+    /// (`run.rest_time`, given in collision times of the real properties) and the time
+    /// limit are carried over in seconds, so that a reduced run simulates the same
+    /// physical time and its step count falls as `dt` grows (`lambda^(-2/5)`).
     pub fn spec(&self, set: &MaterialSet, seed: u64) -> PackingSpec {
         let mut s = self.base.clone();
+        let (tc_real, max_time) = (self.base.collision_time(), self.base.max_time());
         s.particle.youngs = set.youngs;
         s.wall.youngs = set.wall_youngs;
         s.contact.surface_energy = set.surface_energy;
         s.contact.resistance.mu = set.friction;
         s.contact.resistance.theta_crit = set.rolling_angle;
+        s.contact.resistance.rolling_stiffness_factor = set.rolling_stiffness;
+        // A separate wall resistance (peer-mapping option) is reduced alike.
+        if let Some(w) = s.wall.resistance.as_mut() {
+            let real = self.real();
+            let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
+            w.mu *= ratio(set.friction, real.friction);
+            w.theta_crit *= ratio(set.rolling_angle, real.rolling_angle);
+            w.rolling_stiffness_factor *= ratio(set.rolling_stiffness, real.rolling_stiffness);
+        }
         s.deposition.seed = seed;
+        s.run.rest_time = self.base.run.rest_time * tc_real / s.collision_time();
+        s.run.max_time = Some(max_time);
         s
     }
 }

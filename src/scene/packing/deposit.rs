@@ -15,10 +15,10 @@
 
 use super::engine::{Engine, EngineConfig};
 use super::spec::PackingSpec;
+use super::team::Team;
 use crate::error::Result;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
-use std::f64::consts::PI;
 
 /// A finished deposition.
 pub struct Deposit {
@@ -61,22 +61,32 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
 }
 
 /// Run the deposition of `spec`; `progress` shows an indicatif bar on stderr.
+///
+/// Threads: called from outside a rayon pool (one deposition owning the machine),
+/// the contact parts run on a spinning [`Team`] of `min(threads, parts)` threads
+/// (rayon's thread count, the engine's 2 parts); called from a rayon worker (runs
+/// spread over a pool, as the reduction and uncertainty studies do), they run as
+/// rayon tasks. The results are the same bits either way.
 pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
-    // Run the loop on a rayon worker: the engine's parallel loops then start cheaply.
-    rayon::scope(|_| deposit_in_pool(spec, progress))
+    let threads = rayon::current_num_threads();
+    if rayon::current_thread_index().is_none() && threads > 1 {
+        let size = threads.min(Engine::new(engine_config(spec)?)?.partitions());
+        Team::scope(size, |team| run(spec, progress, Some(team)))
+    } else {
+        // On a rayon worker the engine's rayon tasks start cheaply.
+        rayon::scope(|_| run(spec, progress, None))
+    }
 }
 
-fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
+fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposit> {
     let cfg = engine_config(spec)?;
     let mut eng = Engine::new(cfg)?;
     let d = &spec.deposition;
     let r0 = cfg.particle.radius;
     let u0 = d.velocity;
     let tc = spec.collision_time();
-    let vp = 4.0 / 3.0 * PI * r0.powi(3);
-    let period = vp / (d.stream_fraction * cfg.width * cfg.width * u0);
-    let t_inject = period * d.count as f64;
-    let max_time = spec.run.max_time.unwrap_or(10.0 * t_inject + 2e5 * tc);
+    let period = spec.injection_period();
+    let max_time = spec.max_time();
     let rest_time = spec.run.rest_time * tc;
     let e_ref = 0.5 * cfg.particle.mass() * u0 * u0;
     let mut rng = rand::rngs::StdRng::seed_from_u64(d.seed);
@@ -128,7 +138,10 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
                 b.set_position(eng.len() as u64);
             }
         }
-        eng.step()?;
+        match team {
+            Some(t) => eng.step_in(t)?,
+            None => eng.step()?,
+        }
         particle_steps += eng.len() as u64;
         if eng.steps % 20 == 0 {
             for i in 0..eng.len() {
@@ -175,7 +188,10 @@ fn deposit_in_pool(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     let wall_time = start.elapsed().as_secs_f64();
     let extra = std::time::Instant::now();
     for _ in 0..spec.run.extra_steps {
-        eng.step()?;
+        match team {
+            Some(t) => eng.step_in(t)?,
+            None => eng.step()?,
+        }
     }
     let extra_wall_time = extra.elapsed().as_secs_f64();
     if let Some(b) = &bar {

@@ -5,6 +5,7 @@
 //! not depend on the number of threads).
 
 use super::cells::{min_image, pair_candidates, wrap};
+use super::team::Team;
 use crate::contact::full::{evaluate, normal_energy};
 use crate::contact::{
     BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner, Resistance,
@@ -292,6 +293,11 @@ impl Engine {
         self.partitions = parts.max(1);
     }
 
+    /// Number of parts the contacts are cut into (see [`Engine::set_partitions`]).
+    pub fn partitions(&self) -> usize {
+        self.partitions
+    }
+
     /// Force the pair list to be rebuilt before the next step.
     pub fn request_rebuild(&mut self) {
         self.need_rebuild = true;
@@ -453,7 +459,7 @@ impl Engine {
     /// scattering its loads into a force buffer of its own as it goes (gravity in the
     /// first). The buffers are then summed in part order. The arithmetic and its order
     /// depend on the partition count only, never on the number of threads.
-    fn forces(&mut self, kick: bool) -> Result<()> {
+    fn forces(&mut self, kick: bool, team: Option<&Team>) -> Result<()> {
         let n = self.len();
         let k = self.partitions.max(1);
         if self.bufs.len() != k - 1 {
@@ -479,49 +485,18 @@ impl Engine {
             let (s_now, s_rest) = std::mem::take(&mut slots).split_at_mut(cut);
             let (h_now, h_rest) = std::mem::take(&mut hists).split_at_mut(cut);
             let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(end - wall_start);
-            parts.push((s_now, h_now, w_now, wall_start, p == 0, buf));
+            let (f, t, touched) = buf;
+            parts.push(Part { slots: s_now, hists: h_now, walls: w_now, wall_start, first: p == 0, f, t, touched });
             (slots, hists, walls) = (s_rest, h_rest, w_rest);
             wall_start = end;
         }
-        let (breaks, max_ov) = parts
-            .into_par_iter()
-            .map(|(slots, hists, walls, w0, first, (bf, bt, btouched))| {
-                if first {
-                    bf.iter_mut().zip(mass).for_each(|(f, m)| *f = Vector3::new(0.0, 0.0, -m * g));
-                } else {
-                    bf.fill(Vector3::zeros());
-                    btouched.fill(false);
-                }
-                bt.fill(Vector3::zeros());
-                let (mut breaks, mut max_ov) = (0u64, 0.0f64);
-                for (s, h) in slots.iter_mut().zip(hists.iter_mut()) {
-                    let (load, b, ov) = pair_step(laws, s, h, x, v, w, r, frozen, width, dt);
-                    breaks += b;
-                    max_ov = max_ov.max(ov);
-                    if s.active {
-                        let (i, j) = (s.i as usize, s.j as usize);
-                        btouched[i] = true;
-                        btouched[j] = true;
-                        bf[i] += load.force;
-                        bt[i] += load.torque_i;
-                        bf[j] -= load.force;
-                        bt[j] += load.torque_j;
-                    }
-                }
-                for (q, ws) in walls.iter_mut().enumerate() {
-                    let i = w0 + q;
-                    let (b, ov) = wall_step(ws, x[i], v[i], w[i], r[i], frozen[i], dt);
-                    breaks += b;
-                    max_ov = max_ov.max(ov);
-                    if ws.active {
-                        btouched[i] = true;
-                        bf[i] += ws.load.force;
-                        bt[i] += ws.load.torque_i;
-                    }
-                }
-                (breaks, max_ov)
-            })
-            .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+        let ctx = PartContext { laws, x, v, w, r, frozen, mass, g, width, dt };
+        let (breaks, max_ov) = match team {
+            Some(team) => {
+                team.map(parts, |p| ctx.run(p)).into_iter().fold((0u64, 0.0f64), |a, b| (a.0 + b.0, a.1.max(b.1)))
+            }
+            None => parts.into_par_iter().map(|p| ctx.run(p)).reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1))),
+        };
         self.breaks += breaks;
         if max_ov.is_nan() || max_ov > self.cfg.max_overlap {
             return Err(Error::Simulation(format!(
@@ -529,20 +504,47 @@ impl Engine {
                 max_ov, self.cfg.max_overlap, self.time, self.steps
             )));
         }
-        let mut bad = false;
-        for p in 0..n {
-            for b in &self.bufs {
-                self.f[p] += b.f[p];
-                self.t[p] += b.t[p];
-                self.touched[p] |= b.touched[p];
+        // Sum the part buffers (in part order) and kick, per particle.
+        let (bufs, frozen, mass, inertia) = (&self.bufs, &self.frozen, &self.mass, &self.inertia);
+        let finish = |p0: usize,
+                      f: &mut [Vector3<f64>],
+                      t: &mut [Vector3<f64>],
+                      touched: &mut [bool],
+                      v: &mut [Vector3<f64>],
+                      w: &mut [Vector3<f64>]| {
+            let mut bad = false;
+            for q in 0..f.len() {
+                let p = p0 + q;
+                for b in bufs {
+                    f[q] += b.f[p];
+                    t[q] += b.t[p];
+                    touched[q] |= b.touched[p];
+                }
+                if kick && !frozen[p] {
+                    v[q] += f[q] * (0.5 * dt / mass[p]);
+                    w[q] += t[q] * (0.5 * dt / inertia[p]);
+                }
+                bad |= !(f[q].iter().all(|c| c.is_finite()) && t[q].iter().all(|c| c.is_finite()));
             }
-            let (fp, tp) = (self.f[p], self.t[p]);
-            if kick && !self.frozen[p] {
-                self.v[p] += fp * (0.5 * dt / self.mass[p]);
-                self.w[p] += tp * (0.5 * dt / self.inertia[p]);
+            bad
+        };
+        let bad = match team {
+            Some(team) if n > 0 => {
+                let c = n.div_ceil(team.size());
+                let items: Vec<_> = self
+                    .f
+                    .chunks_mut(c)
+                    .zip(self.t.chunks_mut(c))
+                    .zip(self.touched.chunks_mut(c))
+                    .zip(self.v.chunks_mut(c))
+                    .zip(self.w.chunks_mut(c))
+                    .enumerate()
+                    .map(|(k, ((((f, t), touched), v), w))| (k * c, f, t, touched, v, w))
+                    .collect();
+                team.map(items, |(p0, f, t, touched, v, w)| finish(p0, f, t, touched, v, w)).into_iter().any(|b| b)
             }
-            bad |= !(fp.iter().all(|c| c.is_finite()) && tp.iter().all(|c| c.is_finite()));
-        }
+            _ => finish(0, &mut self.f, &mut self.t, &mut self.touched, &mut self.v, &mut self.w),
+        };
         if bad {
             return Err(Error::Simulation(format!(
                 "non-finite force or torque at t = {:.6e} s (step {})",
@@ -558,10 +560,22 @@ impl Engine {
     /// Stops with `Error::Simulation` on non-finite values, an overlap beyond
     /// `max_overlap` of the radius, or a particle moving more than half the skin in
     /// one step (contacts could be missed).
+    ///
+    /// The contact parts run as rayon tasks; see [`Engine::step_in`] for a team.
     pub fn step(&mut self) -> Result<()> {
+        self.step_with(None)
+    }
+
+    /// [`Engine::step`] with the contact parts spread over a spinning [`Team`]
+    /// (same results, bit for bit: they depend on the partition count only).
+    pub fn step_in(&mut self, team: &Team) -> Result<()> {
+        self.step_with(Some(team))
+    }
+
+    fn step_with(&mut self, team: Option<&Team>) -> Result<()> {
         if self.need_rebuild {
             self.rebuild()?;
-            self.forces(false)?;
+            self.forces(false, team)?;
         }
         let dt = self.cfg.dt;
         let width = self.cfg.width;
@@ -585,10 +599,34 @@ impl Engine {
                 }
                 disp.norm_squared()
             };
-        let mut max_disp2 = 0.0f64;
-        for i in 0..self.x.len() {
-            max_disp2 = max_disp2.max(drift(i, &mut self.x[i], &mut self.v[i], &mut self.w[i], &mut self.disp[i]));
-        }
+        let drift_range = |i0: usize,
+                           x: &mut [Vector3<f64>],
+                           v: &mut [Vector3<f64>],
+                           w: &mut [Vector3<f64>],
+                           disp: &mut [Vector3<f64>]| {
+            let mut m = 0.0f64;
+            for q in 0..x.len() {
+                m = m.max(drift(i0 + q, &mut x[q], &mut v[q], &mut w[q], &mut disp[q]));
+            }
+            m
+        };
+        let n = self.x.len();
+        let max_disp2 = match team {
+            Some(team) if n > 0 => {
+                let c = n.div_ceil(team.size());
+                let items: Vec<_> = self
+                    .x
+                    .chunks_mut(c)
+                    .zip(self.v.chunks_mut(c))
+                    .zip(self.w.chunks_mut(c))
+                    .zip(self.disp.chunks_mut(c))
+                    .enumerate()
+                    .map(|(k, (((x, v), w), disp))| (k * c, x, v, w, disp))
+                    .collect();
+                team.map(items, |(i0, x, v, w, disp)| drift_range(i0, x, v, w, disp)).into_iter().fold(0.0, f64::max)
+            }
+            _ => drift_range(0, &mut self.x, &mut self.v, &mut self.w, &mut self.disp),
+        };
         if max_disp2 == f64::INFINITY {
             let i = (0..self.len())
                 .find(|&i| {
@@ -607,7 +645,7 @@ impl Engine {
         if max_disp2 > half_skin * half_skin {
             self.rebuild()?;
         }
-        self.forces(true)?;
+        self.forces(true, team)?;
         self.time += dt;
         self.steps += 1;
         Ok(())
@@ -706,6 +744,77 @@ fn wall_step(
             s.load = ContactLoad::default();
             (1, 0.0)
         }
+    }
+}
+
+/// One part of the contact evaluation: a range of the pair list and of the wall
+/// slots, and the buffers its loads are summed into.
+struct Part<'a> {
+    slots: &'a mut [Slot],
+    hists: &'a mut [ContactHistory],
+    walls: &'a mut [WallSlot],
+    /// Particle index of `walls[0]`.
+    wall_start: usize,
+    /// Whether the buffers start with gravity (part 0) or zero.
+    first: bool,
+    f: &'a mut [Vector3<f64>],
+    t: &'a mut [Vector3<f64>],
+    touched: &'a mut [bool],
+}
+
+/// What every part reads.
+struct PartContext<'a> {
+    laws: &'a [ContactLaw],
+    x: &'a [Vector3<f64>],
+    v: &'a [Vector3<f64>],
+    w: &'a [Vector3<f64>],
+    r: &'a [f64],
+    frozen: &'a [bool],
+    mass: &'a [f64],
+    g: f64,
+    width: f64,
+    dt: f64,
+}
+
+impl PartContext<'_> {
+    /// Evaluate one part; returns (contacts broken, largest overlap ratio).
+    fn run(&self, part: Part) -> (u64, f64) {
+        let Part { slots, hists, walls, wall_start: w0, first, f: bf, t: bt, touched: btouched } = part;
+        let PartContext { laws, x, v, w, r, frozen, mass, g, width, dt } = *self;
+        if first {
+            bf.iter_mut().zip(mass).for_each(|(f, m)| *f = Vector3::new(0.0, 0.0, -m * g));
+        } else {
+            bf.fill(Vector3::zeros());
+            btouched.fill(false);
+        }
+        bt.fill(Vector3::zeros());
+        let (mut breaks, mut max_ov) = (0u64, 0.0f64);
+        for (s, h) in slots.iter_mut().zip(hists.iter_mut()) {
+            let (load, b, ov) = pair_step(laws, s, h, x, v, w, r, frozen, width, dt);
+            breaks += b;
+            max_ov = max_ov.max(ov);
+            if s.active {
+                let (i, j) = (s.i as usize, s.j as usize);
+                btouched[i] = true;
+                btouched[j] = true;
+                bf[i] += load.force;
+                bt[i] += load.torque_i;
+                bf[j] -= load.force;
+                bt[j] += load.torque_j;
+            }
+        }
+        for (q, ws) in walls.iter_mut().enumerate() {
+            let i = w0 + q;
+            let (b, ov) = wall_step(ws, x[i], v[i], w[i], r[i], frozen[i], dt);
+            breaks += b;
+            max_ov = max_ov.max(ov);
+            if ws.active {
+                btouched[i] = true;
+                bf[i] += ws.load.force;
+                bt[i] += ws.load.torque_i;
+            }
+        }
+        (breaks, max_ov)
     }
 }
 

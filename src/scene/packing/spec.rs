@@ -251,6 +251,22 @@ impl PackingSpec {
         p.radius * (p.density.powi(2) / (p.youngs.powi(2) * self.deposition.velocity)).powf(0.2)
     }
 
+    /// Injection period \[s\]: one particle every `V_p / (phi_in L^2 U0)` (stream).
+    pub fn injection_period(&self) -> f64 {
+        let r = self.particle.radius;
+        let width = self.deposition.box_width * 2.0 * r;
+        4.0 / 3.0 * std::f64::consts::PI * r.powi(3)
+            / (self.deposition.stream_fraction * width * width * self.deposition.velocity)
+    }
+
+    /// The simulated-time limit \[s\]: `run.max_time`, or by default ten times the
+    /// injection time `count * injection_period` plus `2e5 t_c`.
+    pub fn max_time(&self) -> f64 {
+        self.run
+            .max_time
+            .unwrap_or(10.0 * self.injection_period() * self.deposition.count as f64 + 2e5 * self.collision_time())
+    }
+
     /// Time step `dt = f_c t_c` \[s\].
     pub fn time_step(&self) -> f64 {
         self.run.time_step_factor * self.collision_time()

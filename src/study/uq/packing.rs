@@ -17,18 +17,19 @@ pub struct PackingScene {
 }
 
 /// Parameters a packing run accepts (and the field each sets).
-pub const PACKING_PARAMETERS: [&str; 11] = [
-    "surface_energy", // contact.surface_energy [J/m^2]
-    "damping",        // contact.damping = alpha [-]
-    "youngs",         // particle.youngs [Pa]
-    "poisson",        // particle.poisson [-]
-    "radius",         // particle.radius [m]
-    "density",        // particle.density [kg/m^3]
-    "size_spread",    // particle.size_spread [-]
-    "friction",       // contact.resistance.mu [-]
-    "rolling_angle",  // contact.resistance.theta_crit [rad]
-    "velocity",       // deposition.velocity U0 [m/s]
-    "wall_youngs",    // wall.youngs [Pa] (only with an elastic wall)
+pub const PACKING_PARAMETERS: [&str; 12] = [
+    "surface_energy",    // contact.surface_energy [J/m^2]
+    "damping",           // contact.damping = alpha [-]
+    "youngs",            // particle.youngs [Pa]
+    "poisson",           // particle.poisson [-]
+    "radius",            // particle.radius [m]
+    "density",           // particle.density [kg/m^3]
+    "size_spread",       // particle.size_spread [-]
+    "friction",          // contact.resistance.mu [-]
+    "rolling_angle",     // contact.resistance.theta_crit [rad]
+    "rolling_stiffness", // contact.resistance.rolling_stiffness_factor c_R [-]
+    "velocity",          // deposition.velocity U0 [m/s]
+    "wall_youngs",       // wall.youngs [Pa] (only with an elastic wall)
 ];
 
 /// Observables of a packing run.
@@ -68,6 +69,7 @@ impl PackingScene {
                 "size_spread" => s.particle.size_spread = v,
                 "friction" => s.contact.resistance.mu = v,
                 "rolling_angle" => s.contact.resistance.theta_crit = v,
+                "rolling_stiffness" => s.contact.resistance.rolling_stiffness_factor = v,
                 "velocity" => s.deposition.velocity = v,
                 "wall_youngs" if s.wall.youngs.is_some() => s.wall.youngs = Some(v),
                 other => {
@@ -108,6 +110,7 @@ impl Scene for PackingScene {
             ("size_spread", b.particle.size_spread),
             ("friction", b.contact.resistance.mu),
             ("rolling_angle", b.contact.resistance.theta_crit),
+            ("rolling_stiffness", b.contact.resistance.rolling_stiffness_factor),
             ("velocity", b.deposition.velocity),
         ]);
         if let Some(e) = b.wall.youngs {

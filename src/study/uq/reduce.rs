@@ -31,15 +31,16 @@ impl Reduction for Identity {
 
 /// A reduction law with its `lambda = E_r / E` ([`crate::contact::reduction::Reduction`]),
 /// acting on the scene parameters `youngs`, `surface_energy` (required) and
-/// `wall_youngs`, `friction`, `rolling_angle` (where the scene has them).
+/// `wall_youngs`, `friction`, `rolling_angle`, `rolling_stiffness` (where the scene has them).
 #[derive(Debug, Clone, Copy)]
 pub struct LawReduction(pub Law);
 
 impl LawReduction {
     /// A checked reduction from `[reduction] law = "...", lambda = ...`.
     pub fn new(law: &str, lambda: f64) -> Result<Self, InvalidParam> {
-        let law: ReductionLaw =
-            law.parse().map_err(|_| InvalidParam::new("reduction.law", law, "none, sticking, fast or linear"))?;
+        let law: ReductionLaw = law
+            .parse()
+            .map_err(|_| InvalidParam::new("reduction.law", law, "none, sticking, fast, fast_limits or linear"))?;
         Ok(Self(Law::new(law, lambda).map_err(|e| e.in_section("reduction"))?))
     }
 }
@@ -56,13 +57,17 @@ impl Reduction for LawReduction {
             surface_energy: p.require("surface_energy")?,
             friction: p.get("friction").unwrap_or(0.0),
             rolling_angle: p.get("rolling_angle").unwrap_or(0.0),
+            rolling_stiffness: p.get("rolling_stiffness").unwrap_or(1.0),
         };
         let r = self.0.apply(&real).set;
         p.set("youngs", r.youngs)?;
         p.set("surface_energy", r.surface_energy)?;
-        for (name, v) in
-            [("wall_youngs", r.wall_youngs), ("friction", Some(r.friction)), ("rolling_angle", Some(r.rolling_angle))]
-        {
+        for (name, v) in [
+            ("wall_youngs", r.wall_youngs),
+            ("friction", Some(r.friction)),
+            ("rolling_angle", Some(r.rolling_angle)),
+            ("rolling_stiffness", Some(r.rolling_stiffness)),
+        ] {
             if let (Some(v), true) = (v, p.get(name).is_some()) {
                 p.set(name, v)?;
             }
