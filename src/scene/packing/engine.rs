@@ -75,12 +75,15 @@ impl From<ContactLoad> for PairLoad {
     }
 }
 
+/// The wall contact of one particle (its activity is kept apart, in
+/// `Engine::wall_active`: the every-step check of a particle off the wall reads one byte).
 #[derive(Debug, Clone, Copy)]
 struct WallSlot {
-    law: ContactLaw,
+    /// Index into `Engine::wall_laws` (0: the monodisperse law).
+    law: u32,
     hist: ContactHistory,
-    active: bool,
-    load: ContactLoad,
+    /// Force and torque on the particle (meaningful while active).
+    load: PairLoad,
 }
 
 /// Energy budget of the system \[J\].
@@ -131,6 +134,9 @@ pub struct Engine {
     bufs: Vec<PartBuffer>,
     pair_laws: Vec<ContactLaw>,
     walls: Vec<WallSlot>,
+    wall_active: Vec<bool>,
+    /// Particle-wall laws (0: the monodisperse law; one more per other radius).
+    wall_laws: Vec<ContactLaw>,
     mono_pp: ContactLaw,
     mono_pw: ContactLaw,
     need_rebuild: bool,
@@ -169,6 +175,8 @@ impl Engine {
             bufs: Vec::new(),
             pair_laws: vec![mono_pp],
             walls: Vec::new(),
+            wall_active: Vec::new(),
+            wall_laws: vec![mono_pw],
             mono_pp,
             mono_pw,
             need_rebuild: true,
@@ -239,7 +247,12 @@ impl Engine {
     /// Add a particle at `x` \[m\] with velocity `v` \[m/s\], radius `r` \[m\]; returns its index.
     pub fn add(&mut self, x: Vector3<f64>, v: Vector3<f64>, r: f64) -> Result<usize> {
         let p = Self::particle(&self.cfg, r);
-        let law = self.wall_law(r)?;
+        let law = if r == self.cfg.particle.radius {
+            0
+        } else {
+            self.wall_laws.push(Self::law_pw(&self.cfg, r)?);
+            (self.wall_laws.len() - 1) as u32
+        };
         let mut x = x;
         x.x = wrap(x.x, self.cfg.width);
         x.y = wrap(x.y, self.cfg.width);
@@ -254,7 +267,8 @@ impl Engine {
         self.disp.push(Vector3::zeros());
         self.frozen.push(false);
         self.touched.push(false);
-        self.walls.push(WallSlot { law, hist: ContactHistory::default(), active: false, load: ContactLoad::default() });
+        self.walls.push(WallSlot { law, hist: ContactHistory::default(), load: PairLoad::default() });
+        self.wall_active.push(false);
         self.need_rebuild = true;
         Ok(self.x.len() - 1)
     }
@@ -305,7 +319,7 @@ impl Engine {
 
     /// Number of active particle-particle and particle-wall contacts.
     pub fn contact_count(&self) -> (usize, usize) {
-        (self.slots.iter().filter(|s| s.active).count(), self.walls.iter().filter(|s| s.active).count())
+        (self.slots.iter().filter(|s| s.active).count(), self.wall_active.iter().filter(|&&a| a).count())
     }
 
     /// Active particle-particle contacts as `(i, j, overlap \[m\])`.
@@ -323,7 +337,7 @@ impl Engine {
 
     /// Whether particle `i` touches the wall.
     pub fn wall_contact(&self, i: usize) -> bool {
-        self.walls[i].active
+        self.wall_active[i]
     }
 
     /// Per-particle numbers of particle-particle and of wall contacts.
@@ -333,7 +347,7 @@ impl Engine {
             pp[s.i as usize] += 1;
             pp[s.j as usize] += 1;
         }
-        let pw = self.walls.iter().map(|s| s.active as u32).collect();
+        let pw = self.wall_active.iter().map(|&a| a as u32).collect();
         (pp, pw)
     }
 
@@ -372,10 +386,11 @@ impl Engine {
             e.rotational += 0.5 * self.inertia[i] * self.w[i].norm_squared();
             e.gravity += self.mass[i] * self.cfg.gravity * self.x[i].z;
             let ws = &self.walls[i];
-            if ws.active {
+            if self.wall_active[i] {
                 let delta = self.r[i] - self.x[i].z;
-                e.normal_elastic += normal_energy(&ws.law, delta).unwrap_or(0.0);
-                e.springs += spring_energy(&ws.law, &ws.hist, delta);
+                let law = &self.wall_laws[ws.law as usize];
+                e.normal_elastic += normal_energy(law, delta).unwrap_or(0.0);
+                e.springs += spring_energy(law, &ws.hist, delta);
             }
         }
         for (s, h) in self.slots.iter().zip(&self.hists).filter(|(s, _)| s.active) {
@@ -472,6 +487,7 @@ impl Engine {
         let mut parts = Vec::with_capacity(k);
         let n_slots = self.slots.len();
         let (mut slots, mut hists, mut walls) = (&mut self.slots[..], &mut self.hists[..], &mut self.walls[..]);
+        let mut wall_active = &mut self.wall_active[..];
         let mut wall_start = 0;
         // Part 0 sums straight into `f`, `t`, `touched`; parts 1.. into their buffers.
         let mut targets = vec![(&mut self.f[..], &mut self.t[..], &mut self.touched[..])];
@@ -485,12 +501,24 @@ impl Engine {
             let (s_now, s_rest) = std::mem::take(&mut slots).split_at_mut(cut);
             let (h_now, h_rest) = std::mem::take(&mut hists).split_at_mut(cut);
             let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(end - wall_start);
+            let (a_now, a_rest) = std::mem::take(&mut wall_active).split_at_mut(end - wall_start);
+            wall_active = a_rest;
             let (f, t, touched) = buf;
-            parts.push(Part { slots: s_now, hists: h_now, walls: w_now, wall_start, first: p == 0, f, t, touched });
+            parts.push(Part {
+                slots: s_now,
+                hists: h_now,
+                walls: w_now,
+                wall_active: a_now,
+                wall_start,
+                first: p == 0,
+                f,
+                t,
+                touched,
+            });
             (slots, hists, walls) = (s_rest, h_rest, w_rest);
             wall_start = end;
         }
-        let ctx = PartContext { laws, x, v, w, r, frozen, mass, g, width, dt };
+        let ctx = PartContext { laws, wall_laws: &self.wall_laws, x, v, w, r, frozen, mass, g, width, dt };
         let (breaks, max_ov) = match team {
             Some(team) => {
                 team.map(parts, |p| ctx.run(p)).into_iter().fold((0u64, 0.0f64), |a, b| (a.0 + b.0, a.1.max(b.1)))
@@ -707,9 +735,12 @@ fn pair_step(
 
 /// Advance the wall contact of one particle (at `x`, velocity `v`, spin `w`, radius
 /// `r`) by `dt` \[s\]; its load is left in the slot. Returns (1 if it broke, overlap / radius).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn wall_step(
+    laws: &[ContactLaw],
     s: &mut WallSlot,
+    active: &mut bool,
     x: Vector3<f64>,
     v: Vector3<f64>,
     w: Vector3<f64>,
@@ -718,30 +749,29 @@ fn wall_step(
     dt: f64,
 ) -> (u64, f64) {
     if frozen {
-        s.load = ContactLoad::default();
+        s.load = PairLoad::default();
         return (0, 0.0);
     }
     let delta = r - x.z;
-    if !s.active {
+    if !*active {
         if delta >= 0.0 {
-            s.active = true;
+            *active = true;
             s.hist = ContactHistory::default();
         } else {
-            s.load = ContactLoad::default();
             return (0, 0.0);
         }
     }
     let k =
         Kinematics { n: -Vector3::z(), delta, dv: v, w_i: w, w_j: Vector3::zeros(), lever_i: r - delta, lever_j: 0.0 };
-    match evaluate(&s.law, &mut s.hist, &k, dt) {
+    match evaluate(&laws[s.law as usize], &mut s.hist, &k, dt) {
         Some(l) => {
-            s.load = l;
+            s.load = l.into();
             (0, delta / r)
         }
         None => {
-            s.active = false;
+            *active = false;
             s.hist = ContactHistory::default();
-            s.load = ContactLoad::default();
+            s.load = PairLoad::default();
             (1, 0.0)
         }
     }
@@ -753,6 +783,7 @@ struct Part<'a> {
     slots: &'a mut [Slot],
     hists: &'a mut [ContactHistory],
     walls: &'a mut [WallSlot],
+    wall_active: &'a mut [bool],
     /// Particle index of `walls[0]`.
     wall_start: usize,
     /// Whether the buffers start with gravity (part 0) or zero.
@@ -765,6 +796,7 @@ struct Part<'a> {
 /// What every part reads.
 struct PartContext<'a> {
     laws: &'a [ContactLaw],
+    wall_laws: &'a [ContactLaw],
     x: &'a [Vector3<f64>],
     v: &'a [Vector3<f64>],
     w: &'a [Vector3<f64>],
@@ -779,8 +811,8 @@ struct PartContext<'a> {
 impl PartContext<'_> {
     /// Evaluate one part; returns (contacts broken, largest overlap ratio).
     fn run(&self, part: Part) -> (u64, f64) {
-        let Part { slots, hists, walls, wall_start: w0, first, f: bf, t: bt, touched: btouched } = part;
-        let PartContext { laws, x, v, w, r, frozen, mass, g, width, dt } = *self;
+        let Part { slots, hists, walls, wall_active, wall_start: w0, first, f: bf, t: bt, touched: btouched } = part;
+        let PartContext { laws, wall_laws, x, v, w, r, frozen, mass, g, width, dt } = *self;
         if first {
             bf.iter_mut().zip(mass).for_each(|(f, m)| *f = Vector3::new(0.0, 0.0, -m * g));
         } else {
@@ -803,12 +835,15 @@ impl PartContext<'_> {
                 bt[j] += load.torque_j;
             }
         }
-        for (q, ws) in walls.iter_mut().enumerate() {
+        for (q, (ws, active)) in walls.iter_mut().zip(wall_active.iter_mut()).enumerate() {
             let i = w0 + q;
-            let (b, ov) = wall_step(ws, x[i], v[i], w[i], r[i], frozen[i], dt);
+            if !*active && x[i].z > r[i] {
+                continue; // off the wall: nothing to do (the common case)
+            }
+            let (b, ov) = wall_step(wall_laws, ws, active, x[i], v[i], w[i], r[i], frozen[i], dt);
             breaks += b;
             max_ov = max_ov.max(ov);
-            if ws.active {
+            if *active {
                 btouched[i] = true;
                 bf[i] += ws.load.force;
                 bt[i] += ws.load.torque_i;
