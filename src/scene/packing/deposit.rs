@@ -70,7 +70,7 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
 pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     let threads = rayon::current_num_threads();
     if rayon::current_thread_index().is_none() && threads > 1 {
-        let size = threads.min(Engine::new(engine_config(spec)?)?.partitions());
+        let size = threads.min(super::engine::PARTITIONS);
         Team::scope(size, |team| run(spec, progress, Some(team)))
     } else {
         // On a rayon worker the engine's rayon tasks start cheaply.

@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 
 /// Default number of parts the contacts are cut into for the parallel evaluation.
-const PARTITIONS: usize = 2;
+pub const PARTITIONS: usize = 2;
 
 /// Resolved engine settings (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -89,7 +89,7 @@ impl Team<'_> {
         std::thread::scope(|s| {
             for h in 1..size {
                 let shared = &shared;
-                s.spawn(move || helper(shared, h, size));
+                s.spawn(move || helper(shared, h));
             }
             // Stop the helpers even if `f` panics.
             struct Quit<'s>(&'s Shared);
@@ -181,7 +181,7 @@ impl Team<'_> {
 
 /// The loop of helper `h`: wait for a new epoch (spinning, then parked), run its
 /// share of the job, report.
-fn helper(shared: &Shared, h: usize, _size: usize) {
+fn helper(shared: &Shared, h: usize) {
     let (thread, sleeping) = &shared.sleepers[h];
     *thread.lock().unwrap_or_else(|e| e.into_inner()) = Some(std::thread::current());
     let mut seen = 0u64;
