@@ -1,8 +1,10 @@
 //! The particle engine of the deposition: spheres in a box periodic in x and y
 //! above a flat wall at `z = 0`, full JKR contacts ([`crate::contact::full`]),
 //! velocity-Verlet integration of translation and rotation, Verlet pair list from
-//! linked cells, rayon parallelism with a fixed accumulation order (the result does
-//! not depend on the number of threads).
+//! linked cells. The contacts are evaluated in a fixed number of parts (rayon tasks,
+//! or a spinning [`super::team::Team`]), each summing into its own force buffer; the
+//! buffers are added in part order, so the result does not depend on the number of
+//! threads.
 
 use super::cells::{min_image, pair_candidates, wrap};
 use super::team::Team;
