@@ -22,13 +22,17 @@ fn main() {
         t0.elapsed().as_secs_f64(),
         dep.particle_steps as f64 / dep.wall_time
     );
+    let (pp, pw) = dep.engine.contact_count();
+    println!("contacts: {pp} particle-particle, {pw} wall, {} pair-list entries", dep.engine.pair_list_len());
     // PACK_BENCH_THREADS="1 2" (default): the thread counts to time.
     let counts: Vec<usize> = std::env::var("PACK_BENCH_THREADS")
         .unwrap_or_else(|_| "1 2".into())
         .split_whitespace()
         .map(|t| t.parse().expect("thread count"))
         .collect();
-    for threads in counts.iter().copied() {
+    // PACK_BENCH_RAYON=0: time the team only.
+    let rayon_too = std::env::var("PACK_BENCH_RAYON").map(|v| v != "0").unwrap_or(true);
+    for threads in counts.iter().copied().filter(|_| rayon_too) {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
         let eng = &mut dep.engine;
         let t = pool.install(|| {

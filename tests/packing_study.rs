@@ -106,6 +106,34 @@ fn run_gas(threads: usize, team: bool) -> Vec<Vector3<f64>> {
     })
 }
 
+/// A sticky gas of 48 spheres with radii `r (1 + spread u)`, `u` in [-0.5, 0.5],
+/// after 3000 steps, through the batched or the scalar contact path.
+fn run_gas_path(spread: f64, batched: bool) -> (Vec<Vector3<f64>>, u64) {
+    let mut e = Engine::new(gas_config()).unwrap();
+    e.set_batched(batched);
+    let r = 5e-6;
+    for k in 0..48 {
+        let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
+        let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
+        let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
+        let u = ((k * 37) % 11) as f64 / 10.0 - 0.5;
+        e.add(x, v, r * (1.0 + spread * u)).unwrap();
+    }
+    (0..3000).for_each(|_| e.step().unwrap());
+    assert!(e.contact_count().0 > 10);
+    (e.x.iter().chain(e.v.iter()).chain(e.w.iter()).copied().collect(), e.breaks)
+}
+
+#[test]
+fn batched_and_scalar_contacts_give_the_same_bits() {
+    // Monodisperse (one law in every lane) and polydisperse (a law per lane).
+    for spread in [0.0, 0.08] {
+        let (batched, breaks) = run_gas_path(spread, true);
+        assert!(breaks > 0, "the scene should break contacts (spread {spread})");
+        assert_eq!((batched, breaks), run_gas_path(spread, false), "spread {spread}");
+    }
+}
+
 #[test]
 fn results_do_not_depend_on_the_number_of_threads() {
     let one = run_gas(1, false);

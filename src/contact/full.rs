@@ -194,7 +194,7 @@ pub struct ContactLoad {
 ///   `k_R = 4 F_C ah^(3/2)`, `eta_R = alpha_t sqrt(I* k_R / R)`; the rolling
 ///   resistance `F_R = k_R zeta + eta_R v_L` gives the couple `n x F_R` on `i` and its
 ///   opposite on `j`, `|M_R| = |F_R|`.
-#[inline]
+#[inline(always)]
 pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt: f64) -> Option<ContactLoad> {
     let x = solve_x(law, k.delta / law.normal.overlap_scale, hist.x)?;
     hist.x = x;
@@ -281,7 +281,7 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
 /// `X_END + 0.05` from the branch end (there the Newton constant `g''/(2 g')` is at
 /// most 11, so the error left after the step is below `1.1e-15 x`; tested against
 /// [`jkr::branch_x`]); otherwise the closed-form solve [`jkr::branch_x`].
-#[inline]
+#[inline(always)]
 pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
     if d < law.scaled_break {
         return None;

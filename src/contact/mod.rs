@@ -1,6 +1,7 @@
 //! The contact law: pair quantities, JKR normal force with hysteresis, damping
 //! (and, for the packing engine, the tangential, twisting and rolling resistances).
 
+pub mod batch;
 pub mod damping;
 pub mod full;
 pub mod history;

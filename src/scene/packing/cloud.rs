@@ -10,6 +10,8 @@ use std::f64::consts::PI;
 /// `n` centres of spheres of radius `r` \[m\] in a box periodic in x, y of width
 /// `width` \[m\], heights in `[1.05 r, H_c + r]` with `H_c = n V_p / (phi0 L^2)`, so that
 /// the cloud has volume fraction `phi0`; centre distances at least `1.02 (2 r)`.
+/// Returned by increasing height: particles that end up neighbours get nearby
+/// indices, which the packing engine's parts (index ranges) rely on for locality.
 pub fn rsa_cloud(n: usize, r: f64, width: f64, phi0: f64, seed: u64) -> Result<Vec<Vector3<f64>>> {
     let d = 2.0 * r;
     let vp = 4.0 / 3.0 * PI * r.powi(3);
@@ -63,5 +65,6 @@ pub fn rsa_cloud(n: usize, r: f64, width: f64, phi0: f64, seed: u64) -> Result<V
             pos.push(p);
         }
     }
+    pos.sort_by(|a, b| a.z.total_cmp(&b.z));
     Ok(pos)
 }

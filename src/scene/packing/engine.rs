@@ -8,6 +8,7 @@
 
 use super::cells::{min_image, pair_candidates, wrap};
 use super::team::Team;
+use crate::contact::batch::{evaluate_batch, LawLanes, PairBatch, Switches, LANES};
 use crate::contact::full::{evaluate, normal_energy};
 use crate::contact::{
     BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner, Resistance,
@@ -15,6 +16,7 @@ use crate::contact::{
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Default number of parts the contacts are cut into for the parallel evaluation.
 pub const PARTITIONS: usize = 2;
@@ -68,12 +70,11 @@ struct Slot {
 struct PairLoad {
     force: Vector3<f64>,
     torque_i: Vector3<f64>,
-    torque_j: Vector3<f64>,
 }
 
 impl From<ContactLoad> for PairLoad {
     fn from(l: ContactLoad) -> Self {
-        Self { force: l.force, torque_i: l.torque_i, torque_j: l.torque_j }
+        Self { force: l.force, torque_i: l.torque_i }
     }
 }
 
@@ -124,11 +125,15 @@ pub struct Engine {
     pub r: Vec<f64>,
     mass: Vec<f64>,
     inertia: Vec<f64>,
+    /// Half-kick factors `(dt/2) / m` \[s/kg\] and `(dt/2) / I` \[s/(kg m^2)\].
+    kick: Vec<(f64, f64)>,
     f: Vec<Vector3<f64>>,
     t: Vec<Vector3<f64>>,
     disp: Vec<Vector3<f64>>,
     frozen: Vec<bool>,
-    touched: Vec<bool>,
+    /// Whether a particle ever touched: set by any part (monotone, so the result does
+    /// not depend on the order of the parts).
+    touched: Vec<AtomicBool>,
     slots: Vec<Slot>,
     /// Contact history per pair-list entry (meaningful where the entry is active).
     hists: Vec<ContactHistory>,
@@ -143,6 +148,12 @@ pub struct Engine {
     mono_pw: ContactLaw,
     need_rebuild: bool,
     partitions: usize,
+    batched: bool,
+    /// Particle index ranges of the parts: part `p` owns particles `cuts[p]..cuts[p+1]`,
+    /// their wall contacts and the pair-list entries whose first particle it owns.
+    cuts: Vec<usize>,
+    /// Pair-list ranges of the parts (`slot_cuts[p]..slot_cuts[p+1]`).
+    slot_cuts: Vec<usize>,
     /// Simulated time \[s\].
     pub time: f64,
     /// Steps taken.
@@ -167,6 +178,7 @@ impl Engine {
             r: Vec::new(),
             mass: Vec::new(),
             inertia: Vec::new(),
+            kick: Vec::new(),
             f: Vec::new(),
             t: Vec::new(),
             disp: Vec::new(),
@@ -183,6 +195,9 @@ impl Engine {
             mono_pw,
             need_rebuild: true,
             partitions: PARTITIONS,
+            batched: true,
+            cuts: Vec::new(),
+            slot_cuts: Vec::new(),
             time: 0.0,
             steps: 0,
             breaks: 0,
@@ -264,11 +279,12 @@ impl Engine {
         self.r.push(r);
         self.mass.push(p.mass());
         self.inertia.push(Self::inertia_of(&p));
+        self.kick.push((0.5 * self.cfg.dt / p.mass(), 0.5 * self.cfg.dt / Self::inertia_of(&p)));
         self.f.push(Vector3::new(0.0, 0.0, -p.mass() * self.cfg.gravity));
         self.t.push(Vector3::zeros());
         self.disp.push(Vector3::zeros());
         self.frozen.push(false);
-        self.touched.push(false);
+        self.touched.push(AtomicBool::new(false));
         self.walls.push(WallSlot { law, hist: ContactHistory::default(), load: PairLoad::default() });
         self.wall_active.push(false);
         self.need_rebuild = true;
@@ -287,7 +303,7 @@ impl Engine {
 
     /// Whether particle `i` has ever touched another particle or the wall.
     pub fn touched(&self, i: usize) -> bool {
-        self.touched[i]
+        self.touched[i].load(Ordering::Relaxed)
     }
 
     /// Whether particle `i` is frozen.
@@ -307,6 +323,45 @@ impl Engine {
     /// order of the force sums), never on the number of threads.
     pub fn set_partitions(&mut self, parts: usize) {
         self.partitions = parts.max(1);
+        self.plan_parts();
+    }
+
+    /// Cut the particles into `partitions` index ranges of about equal work (a cost
+    /// per particle, per pair-list entry it owns and per active contact it owns), and
+    /// the pair list at the same particles. Called at every rebuild: the cuts depend on
+    /// the state only, never on the number of threads.
+    fn plan_parts(&mut self) {
+        const PER_PARTICLE: u64 = 3;
+        const PER_SLOT: u64 = 1;
+        const PER_CONTACT: u64 = 10;
+        let (n, k) = (self.len(), self.partitions);
+        let mut cost: Vec<u64> = self.wall_active.iter().map(|&a| PER_PARTICLE + PER_CONTACT * a as u64).collect();
+        for s in &self.slots {
+            cost[s.i as usize] += PER_SLOT + PER_CONTACT * s.active as u64;
+        }
+        let total: u64 = cost.iter().sum();
+        self.cuts.clear();
+        self.cuts.push(0);
+        let mut acc = 0u64;
+        for (i, c) in cost.iter().enumerate() {
+            // Cut before particle i once the parts so far hold their share.
+            while self.cuts.len() < k && acc * k as u64 >= total * self.cuts.len() as u64 && acc > 0 {
+                self.cuts.push(i);
+            }
+            acc += c;
+        }
+        while self.cuts.len() < k + 1 {
+            self.cuts.push(n);
+        }
+        self.cuts[k] = n;
+        self.slot_cuts = self.cuts.iter().map(|&c| self.slots.partition_point(|s| (s.i as usize) < c)).collect();
+    }
+
+    /// Evaluate the particle-particle contacts four at a time (`true`, the default) or one
+    /// at a time with the scalar [`evaluate`]: the same bits either way (the switch is
+    /// there to test and time that).
+    pub fn set_batched(&mut self, batched: bool) {
+        self.batched = batched;
     }
 
     /// Number of parts the contacts are cut into (see [`Engine::set_partitions`]).
@@ -322,6 +377,11 @@ impl Engine {
     /// Number of active particle-particle and particle-wall contacts.
     pub fn contact_count(&self) -> (usize, usize) {
         (self.slots.iter().filter(|s| s.active).count(), self.wall_active.iter().filter(|&&a| a).count())
+    }
+
+    /// Number of entries in the pair list (active contacts and candidate pairs).
+    pub fn pair_list_len(&self) -> usize {
+        self.slots.len()
     }
 
     /// Active particle-particle contacts as `(i, j, overlap \[m\])`.
@@ -459,6 +519,7 @@ impl Engine {
         }
         self.need_rebuild = false;
         self.rebuilds += 1;
+        self.plan_parts();
         Ok(())
     }
 
@@ -470,57 +531,76 @@ impl Engine {
     }
 
     /// Evaluate all contacts and sum forces and torques per particle.
-    /// With `kick`, finish the step's second half kick in the same pass.
+    /// With `init`, first set every force to gravity and every torque to zero (else the
+    /// drift did it, per part); with `kick`, finish the step's second half kick in the
+    /// same pass.
     ///
-    /// The pair list and the wall slots are each cut into `partitions` equal parts; each part is evaluated by one task (rayon),
-    /// scattering its loads into a force buffer of its own as it goes (gravity in the
-    /// first). The buffers are then summed in part order. The arithmetic and its order
-    /// depend on the partition count only, never on the number of threads.
-    fn forces(&mut self, kick: bool, team: Option<&Team>) -> Result<()> {
+    /// The particles are cut into `partitions` index ranges (see `plan_parts`); part `p`
+    /// evaluates the pair-list entries of its particles and their wall contacts. Part 0
+    /// sums into the particle forces, part `p > 0` into a buffer of its own for particles
+    /// `cuts[p]..` (the second particle of an entry has the larger index). The buffers
+    /// are then added in part order. The arithmetic and its order depend on the state
+    /// and the partition count only, never on the number of threads; with a team of as
+    /// many threads as parts, each thread works on the particles it owns in every pass.
+    fn forces(&mut self, kick: bool, init: bool, team: Option<&Team>) -> Result<()> {
         let n = self.len();
         let k = self.partitions.max(1);
+        if self.cuts.len() != k + 1 || self.cuts[k] != n {
+            self.plan_parts();
+        }
+        let (dt, width, g) = (self.cfg.dt, self.cfg.width, self.cfg.gravity);
+        if init {
+            for ((f, t), m) in self.f.iter_mut().zip(&mut self.t).zip(&self.mass) {
+                *f = Vector3::new(0.0, 0.0, -m * g);
+                *t = Vector3::zeros();
+            }
+        }
         if self.bufs.len() != k - 1 {
             self.bufs = (1..k).map(|_| PartBuffer::default()).collect();
         }
-        let (dt, width, g) = (self.cfg.dt, self.cfg.width, self.cfg.gravity);
-        let (x, v, w, r, frozen, mass) = (&self.x, &self.v, &self.w, &self.r, &self.frozen, &self.mass);
-        let laws = &self.pair_laws;
-        // Cut everything at particle indices n p / k.
+        let cuts = &self.cuts;
+        let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
         let mut parts = Vec::with_capacity(k);
-        let n_slots = self.slots.len();
-        let (mut slots, mut hists, mut walls) = (&mut self.slots[..], &mut self.hists[..], &mut self.walls[..]);
-        let mut wall_active = &mut self.wall_active[..];
-        let mut wall_start = 0;
-        // Part 0 sums straight into `f`, `t`, `touched`; parts 1.. into their buffers.
-        let mut targets = vec![(&mut self.f[..], &mut self.t[..], &mut self.touched[..])];
-        targets.extend(self.bufs.iter_mut().map(|b| {
-            b.resize(n);
-            (&mut b.f[..], &mut b.t[..], &mut b.touched[..])
+        let (mut slots, mut hists) = (&mut self.slots[..], &mut self.hists[..]);
+        let (mut walls, mut wall_active) = (&mut self.walls[..], &mut self.wall_active[..]);
+        let mut targets = vec![(&mut self.f[..], &mut self.t[..])];
+        targets.extend(self.bufs.iter_mut().enumerate().map(|(p, b)| {
+            b.resize(n - cuts[p + 1]);
+            (&mut b.f[..], &mut b.t[..])
         }));
-        for (p, buf) in targets.into_iter().enumerate() {
-            let end = if p + 1 == k { n } else { n * (p + 1) / k };
-            let cut = if p + 1 == k { slots.len() } else { n_slots * (p + 1) / k - n_slots * p / k };
+        for (p, (f, t)) in targets.into_iter().enumerate() {
+            let cut = self.slot_cuts[p + 1] - self.slot_cuts[p];
+            let owned = cuts[p + 1] - cuts[p];
             let (s_now, s_rest) = std::mem::take(&mut slots).split_at_mut(cut);
             let (h_now, h_rest) = std::mem::take(&mut hists).split_at_mut(cut);
-            let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(end - wall_start);
-            let (a_now, a_rest) = std::mem::take(&mut wall_active).split_at_mut(end - wall_start);
-            wall_active = a_rest;
-            let (f, t, touched) = buf;
+            let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(owned);
+            let (a_now, a_rest) = std::mem::take(&mut wall_active).split_at_mut(owned);
             parts.push(Part {
                 slots: s_now,
                 hists: h_now,
                 walls: w_now,
                 wall_active: a_now,
-                wall_start,
-                first: p == 0,
+                start: cuts[p],
+                offset: if p == 0 { 0 } else { cuts[p] },
                 f,
                 t,
-                touched,
             });
-            (slots, hists, walls) = (s_rest, h_rest, w_rest);
-            wall_start = end;
+            (slots, hists, walls, wall_active) = (s_rest, h_rest, w_rest, a_rest);
         }
-        let ctx = PartContext { laws, wall_laws: &self.wall_laws, x, v, w, r, frozen, mass, g, width, dt };
+        let ctx = PartContext {
+            laws: &self.pair_laws,
+            wall_laws: &self.wall_laws,
+            x,
+            v,
+            w,
+            r,
+            frozen,
+            touched: &self.touched,
+            width,
+            dt,
+            batched: self.batched,
+            mono: LawLanes::splat(&self.mono_pp),
+        };
         let (breaks, max_ov) = match team {
             Some(team) => {
                 team.map(parts, |p| ctx.run(p)).into_iter().fold((0u64, 0.0f64), |a, b| (a.0 + b.0, a.1.max(b.1)))
@@ -534,25 +614,27 @@ impl Engine {
                 max_ov, self.cfg.max_overlap, self.time, self.steps
             )));
         }
-        // Sum the part buffers (in part order) and kick, per particle.
-        let (bufs, frozen, mass, inertia) = (&self.bufs, &self.frozen, &self.mass, &self.inertia);
+        // Sum the part buffers (in part order) and kick, per particle: particle q gets
+        // the buffers of the parts p > 0 with cuts[p] <= q.
+        let (bufs, frozen, kicks) = (&self.bufs, &self.frozen, &self.kick);
         let finish = |p0: usize,
                       f: &mut [Vector3<f64>],
                       t: &mut [Vector3<f64>],
-                      touched: &mut [bool],
                       v: &mut [Vector3<f64>],
                       w: &mut [Vector3<f64>]| {
             let mut bad = false;
             for q in 0..f.len() {
                 let p = p0 + q;
-                for b in bufs {
-                    f[q] += b.f[p];
-                    t[q] += b.t[p];
-                    touched[q] |= b.touched[p];
+                for (b, &c) in bufs.iter().zip(&cuts[1..]) {
+                    if p < c {
+                        break;
+                    }
+                    f[q] += b.f[p - c];
+                    t[q] += b.t[p - c];
                 }
                 if kick && !frozen[p] {
-                    v[q] += f[q] * (0.5 * dt / mass[p]);
-                    w[q] += t[q] * (0.5 * dt / inertia[p]);
+                    v[q] += f[q] * kicks[p].0;
+                    w[q] += t[q] * kicks[p].1;
                 }
                 bad |= !(f[q].iter().all(|c| c.is_finite()) && t[q].iter().all(|c| c.is_finite()));
             }
@@ -560,20 +642,10 @@ impl Engine {
         };
         let bad = match team {
             Some(team) if n > 0 => {
-                let c = n.div_ceil(team.size());
-                let items: Vec<_> = self
-                    .f
-                    .chunks_mut(c)
-                    .zip(self.t.chunks_mut(c))
-                    .zip(self.touched.chunks_mut(c))
-                    .zip(self.v.chunks_mut(c))
-                    .zip(self.w.chunks_mut(c))
-                    .enumerate()
-                    .map(|(k, ((((f, t), touched), v), w))| (k * c, f, t, touched, v, w))
-                    .collect();
-                team.map(items, |(p0, f, t, touched, v, w)| finish(p0, f, t, touched, v, w)).into_iter().any(|b| b)
+                let items = chunks_at(cuts, (&mut self.f[..], &mut self.t[..], &mut self.v[..], &mut self.w[..]));
+                team.map(items, |(p0, (f, t, v, w))| finish(p0, f, t, v, w)).into_iter().any(|b| b)
             }
-            _ => finish(0, &mut self.f, &mut self.t, &mut self.touched, &mut self.v, &mut self.w),
+            _ => finish(0, &mut self.f, &mut self.t, &mut self.v, &mut self.w),
         };
         if bad {
             return Err(Error::Simulation(format!(
@@ -605,57 +677,57 @@ impl Engine {
     fn step_with(&mut self, team: Option<&Team>) -> Result<()> {
         if self.need_rebuild {
             self.rebuild()?;
-            self.forces(false, team)?;
+            self.forces(false, true, team)?;
         }
         let dt = self.cfg.dt;
         let width = self.cfg.width;
         let half_skin = 0.5 * self.cfg.skin;
-        let (mass, inertia, frozen, f, t) = (&self.mass, &self.inertia, &self.frozen, &self.f, &self.t);
-        let drift =
-            |i: usize, x: &mut Vector3<f64>, v: &mut Vector3<f64>, w: &mut Vector3<f64>, disp: &mut Vector3<f64>| {
-                if frozen[i] {
-                    return 0.0;
-                }
-                *v += f[i] * (0.5 * dt / mass[i]);
-                *w += t[i] * (0.5 * dt / inertia[i]);
-                let dx = *v * dt;
-                *x += dx;
-                x.x = wrap(x.x, width);
-                x.y = wrap(x.y, width);
-                *disp += dx;
-                let step2 = dx.norm_squared();
-                if step2.is_nan() || step2 > half_skin * half_skin {
-                    return f64::INFINITY;
-                }
-                disp.norm_squared()
-            };
-        let drift_range = |i0: usize,
-                           x: &mut [Vector3<f64>],
-                           v: &mut [Vector3<f64>],
-                           w: &mut [Vector3<f64>],
-                           disp: &mut [Vector3<f64>]| {
+        let g = self.cfg.gravity;
+        let (mass, kick, frozen) = (&self.mass, &self.kick, &self.frozen);
+        // Half kick with the last forces, drift; then the forces are reset to gravity
+        // for the coming evaluation (by the thread that owns the particle).
+        let drift = |i: usize,
+                     (x, v, w): (&mut Vector3<f64>, &mut Vector3<f64>, &mut Vector3<f64>),
+                     disp: &mut Vector3<f64>,
+                     f: &mut Vector3<f64>,
+                     t: &mut Vector3<f64>| {
+            let (fi, ti) = (*f, *t);
+            *f = Vector3::new(0.0, 0.0, -mass[i] * g);
+            *t = Vector3::zeros();
+            if frozen[i] {
+                return 0.0;
+            }
+            *v += fi * kick[i].0;
+            *w += ti * kick[i].1;
+            let dx = *v * dt;
+            *x += dx;
+            x.x = wrap(x.x, width);
+            x.y = wrap(x.y, width);
+            *disp += dx;
+            let step2 = dx.norm_squared();
+            if step2.is_nan() || step2 > half_skin * half_skin {
+                return f64::INFINITY;
+            }
+            disp.norm_squared()
+        };
+        let drift_range = |i0: usize, (x, v, w): Slices3, (disp, f, t): Slices3| {
             let mut m = 0.0f64;
             for q in 0..x.len() {
-                m = m.max(drift(i0 + q, &mut x[q], &mut v[q], &mut w[q], &mut disp[q]));
+                m = m.max(drift(i0 + q, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]));
             }
             m
         };
         let n = self.x.len();
         let max_disp2 = match team {
             Some(team) if n > 0 => {
-                let c = n.div_ceil(team.size());
-                let items: Vec<_> = self
-                    .x
-                    .chunks_mut(c)
-                    .zip(self.v.chunks_mut(c))
-                    .zip(self.w.chunks_mut(c))
-                    .zip(self.disp.chunks_mut(c))
-                    .enumerate()
-                    .map(|(k, (((x, v), w), disp))| (k * c, x, v, w, disp))
-                    .collect();
-                team.map(items, |(i0, x, v, w, disp)| drift_range(i0, x, v, w, disp)).into_iter().fold(0.0, f64::max)
+                let a = chunks_at(&self.cuts, (&mut self.x[..], &mut self.v[..], &mut self.w[..], &mut self.disp[..]));
+                let b = chunks_at(&self.cuts, (&mut self.f[..], &mut self.t[..], &mut [][..], &mut [][..]));
+                let items: Vec<_> = a.into_iter().zip(b).collect();
+                team.map(items, |((i0, (x, v, w, disp)), (_, (f, t, _, _)))| drift_range(i0, (x, v, w), (disp, f, t)))
+                    .into_iter()
+                    .fold(0.0, f64::max)
             }
-            _ => drift_range(0, &mut self.x, &mut self.v, &mut self.w, &mut self.disp),
+            _ => drift_range(0, (&mut self.x, &mut self.v, &mut self.w), (&mut self.disp, &mut self.f, &mut self.t)),
         };
         if max_disp2 == f64::INFINITY {
             let i = (0..self.len())
@@ -675,48 +747,30 @@ impl Engine {
         if max_disp2 > half_skin * half_skin {
             self.rebuild()?;
         }
-        self.forces(true, team)?;
+        self.forces(true, false, team)?;
         self.time += dt;
         self.steps += 1;
         Ok(())
     }
 }
 
-/// Advance one pair-list entry by `dt` \[s\]: activate it on touching, evaluate
-/// the contact, break it below the break overlap. Returns its load (zero for a pair of
-/// two frozen particles), 1 if it broke, and its overlap / smaller radius.
+/// The kinematics of the contact `i`-`j` at separation `d = x_j - x_i` (minimum
+/// image), `d2 = |d|^2`, `rs = r_i + r_j` (the arithmetic [`PairBatch`] repeats).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pair_step(
-    laws: &[ContactLaw],
-    s: &mut Slot,
-    h: &mut ContactHistory,
-    x: &[Vector3<f64>],
+fn pair_kinematics(
+    d: Vector3<f64>,
+    d2: f64,
+    rs: f64,
+    i: usize,
+    j: usize,
     v: &[Vector3<f64>],
     w: &[Vector3<f64>],
     r: &[f64],
-    frozen: &[bool],
-    width: f64,
-    dt: f64,
-) -> (PairLoad, u64, f64) {
-    let (i, j) = (s.i as usize, s.j as usize);
-    if frozen[i] && frozen[j] {
-        return (PairLoad::default(), 0, 0.0);
-    }
-    let d = min_image(x[j] - x[i], width);
-    let d2 = d.norm_squared();
-    let rs = r[i] + r[j];
-    if !s.active {
-        if d2 <= rs * rs {
-            s.active = true;
-            *h = ContactHistory::default();
-        } else {
-            return (PairLoad::default(), 0, 0.0);
-        }
-    }
+) -> Kinematics {
     let dist = d2.sqrt();
     let delta = rs - dist;
-    let k = Kinematics {
+    Kinematics {
         n: d * (1.0 / dist),
         delta,
         dv: v[i] - v[j],
@@ -724,14 +778,6 @@ fn pair_step(
         w_j: w[j],
         lever_i: r[i] - 0.5 * delta,
         lever_j: r[j] - 0.5 * delta,
-    };
-    match evaluate(&laws[s.law as usize], h, &k, dt) {
-        Some(l) => (l.into(), 0, delta / r[i].min(r[j])),
-        None => {
-            s.active = false;
-            *h = ContactHistory::default();
-            (PairLoad::default(), 1, 0.0)
-        }
     }
 }
 
@@ -779,6 +825,28 @@ fn wall_step(
     }
 }
 
+/// Four slices cut at the particle indices `cuts` (empty slices stay empty), each
+/// piece with the index of its first particle.
+type Chunk<'a> = (&'a mut [Vector3<f64>], &'a mut [Vector3<f64>], &'a mut [Vector3<f64>], &'a mut [Vector3<f64>]);
+
+/// Three per-particle slices (of one part).
+type Slices3<'a> = (&'a mut [Vector3<f64>], &'a mut [Vector3<f64>], &'a mut [Vector3<f64>]);
+
+fn chunks_at<'a>(cuts: &[usize], mut rest: Chunk<'a>) -> Vec<(usize, Chunk<'a>)> {
+    fn take<'b>(s: &mut &'b mut [Vector3<f64>], len: usize) -> &'b mut [Vector3<f64>] {
+        let len = len.min(s.len());
+        let (a, b) = std::mem::take(s).split_at_mut(len);
+        *s = b;
+        a
+    }
+    cuts.windows(2)
+        .map(|c| {
+            let len = c[1] - c[0];
+            (c[0], (take(&mut rest.0, len), take(&mut rest.1, len), take(&mut rest.2, len), take(&mut rest.3, len)))
+        })
+        .collect()
+}
+
 /// One part of the contact evaluation: a range of the pair list and of the wall
 /// slots, and the buffers its loads are summed into.
 struct Part<'a> {
@@ -787,12 +855,12 @@ struct Part<'a> {
     walls: &'a mut [WallSlot],
     wall_active: &'a mut [bool],
     /// Particle index of `walls[0]`.
-    wall_start: usize,
-    /// Whether the buffers start with gravity (part 0) or zero.
-    first: bool,
+    start: usize,
+    /// Particle index of `f[0]`, `t[0]` (0 for part 0, which sums into the particle
+    /// forces themselves; else `start`, and the buffers are zeroed first).
+    offset: usize,
     f: &'a mut [Vector3<f64>],
     t: &'a mut [Vector3<f64>],
-    touched: &'a mut [bool],
 }
 
 /// What every part reads.
@@ -804,39 +872,91 @@ struct PartContext<'a> {
     w: &'a [Vector3<f64>],
     r: &'a [f64],
     frozen: &'a [bool],
-    mass: &'a [f64],
-    g: f64,
+    touched: &'a [AtomicBool],
     width: f64,
     dt: f64,
+    /// Whether particle-particle contacts go through [`evaluate_batch`].
+    batched: bool,
+    /// The monodisperse particle-particle law in every lane.
+    mono: LawLanes,
+}
+
+/// Mark particle `i` as touched (a store only the first time).
+#[inline(always)]
+fn touch(touched: &[AtomicBool], i: usize) {
+    if !touched[i].load(Ordering::Relaxed) {
+        touched[i].store(true, Ordering::Relaxed);
+    }
 }
 
 impl PartContext<'_> {
     /// Evaluate one part; returns (contacts broken, largest overlap ratio).
+    ///
+    /// Pair-list entries are walked in order; an entry that is (or becomes) an active
+    /// contact is evaluated at once (scalar path) or queued into a batch of [`LANES`]
+    /// (batched path), whose loads are summed in entry order when it is full: the sums
+    /// and their order are the same on both paths.
     fn run(&self, part: Part) -> (u64, f64) {
-        let Part { slots, hists, walls, wall_active, wall_start: w0, first, f: bf, t: bt, touched: btouched } = part;
-        let PartContext { laws, wall_laws, x, v, w, r, frozen, mass, g, width, dt } = *self;
-        if first {
-            bf.iter_mut().zip(mass).for_each(|(f, m)| *f = Vector3::new(0.0, 0.0, -m * g));
-        } else {
+        let Part { slots, hists, walls, wall_active, start: w0, offset: o, f: bf, t: bt } = part;
+        let PartContext { wall_laws, x, v, w, r, frozen, touched, width, dt, batched, .. } = *self;
+        if o > 0 {
             bf.fill(Vector3::zeros());
-            btouched.fill(false);
+            bt.fill(Vector3::zeros());
         }
-        bt.fill(Vector3::zeros());
-        let (mut breaks, mut max_ov) = (0u64, 0.0f64);
-        for (s, h) in slots.iter_mut().zip(hists.iter_mut()) {
-            let (load, b, ov) = pair_step(laws, s, h, x, v, w, r, frozen, width, dt);
-            breaks += b;
-            max_ov = max_ov.max(ov);
-            if s.active {
-                let (i, j) = (s.i as usize, s.j as usize);
-                btouched[i] = true;
-                btouched[j] = true;
-                bf[i] += load.force;
-                bt[i] += load.torque_i;
-                bf[j] -= load.force;
-                bt[j] += load.torque_j;
+        let mut acc = Sums { bf, bt, o, breaks: 0, max_ov: 0.0 };
+        let mut batch = PairBatch::default();
+        let mut queued = [0usize; LANES];
+        let mut nq = 0;
+        for k in 0..slots.len() {
+            let s = &mut slots[k];
+            let (i, j) = (s.i as usize, s.j as usize);
+            if frozen[i] && frozen[j] {
+                if s.active {
+                    touch(touched, i);
+                    touch(touched, j);
+                }
+                continue;
+            }
+            let d = min_image(x[j] - x[i], width);
+            let d2 = d.norm_squared();
+            let rs = r[i] + r[j];
+            if !s.active {
+                if d2 <= rs * rs {
+                    s.active = true;
+                    hists[k] = ContactHistory::default();
+                } else {
+                    continue;
+                }
+            }
+            if !batched {
+                let kin = pair_kinematics(d, d2, rs, i, j, v, w, r);
+                self.scalar(s, &mut hists[k], &kin, &mut acc);
+                continue;
+            }
+            batch.d.set(nq, &d);
+            batch.d2.0[nq] = d2;
+            batch.ri.0[nq] = r[i];
+            batch.rj.0[nq] = r[j];
+            batch.vi.set(nq, &v[i]);
+            batch.vj.set(nq, &v[j]);
+            batch.wi.set(nq, &w[i]);
+            batch.wj.set(nq, &w[j]);
+            batch.set_history(nq, &hists[k]);
+            queued[nq] = k;
+            nq += 1;
+            if nq == LANES {
+                self.flush(&mut batch, &queued, slots, hists, &mut acc);
+                nq = 0;
             }
         }
+        if nq > 0 {
+            for l in nq..LANES {
+                batch.copy_lane(0, l);
+                queued[l] = queued[0];
+            }
+            self.flush(&mut batch, &queued[..nq], slots, hists, &mut acc);
+        }
+        let Sums { bf, bt, mut breaks, mut max_ov, .. } = acc;
         for (q, (ws, active)) in walls.iter_mut().zip(wall_active.iter_mut()).enumerate() {
             let i = w0 + q;
             if !*active && x[i].z > r[i] {
@@ -846,28 +966,115 @@ impl PartContext<'_> {
             breaks += b;
             max_ov = max_ov.max(ov);
             if *active {
-                btouched[i] = true;
-                bf[i] += ws.load.force;
-                bt[i] += ws.load.torque_i;
+                touch(touched, i);
+                bf[i - o] += ws.load.force;
+                bt[i - o] += ws.load.torque_i;
             }
         }
         (breaks, max_ov)
     }
+
+    /// Evaluate one active contact with the scalar [`evaluate`] and sum its loads
+    /// (or break it).
+    #[inline(always)]
+    fn scalar(&self, s: &mut Slot, h: &mut ContactHistory, kin: &Kinematics, acc: &mut Sums) {
+        let (i, j) = (s.i as usize, s.j as usize);
+        match evaluate(&self.laws[s.law as usize], h, kin, self.dt) {
+            Some(l) => {
+                acc.max_ov = acc.max_ov.max(kin.delta / self.r[i].min(self.r[j]));
+                acc.add(self.touched, i, j, &l.force, &l.torque_i, &l.torque_j);
+            }
+            None => {
+                s.active = false;
+                *h = ContactHistory::default();
+                acc.breaks += 1;
+            }
+        }
+    }
+
+    /// Evaluate a full batch (lanes past `queued.len()` are padding) and sum the loads of
+    /// its contacts in lane order; lanes the batch leaves out go through [`Self::scalar`].
+    fn flush(
+        &self,
+        b: &mut PairBatch,
+        queued: &[usize],
+        slots: &mut [Slot],
+        hists: &mut [ContactHistory],
+        acc: &mut Sums,
+    ) {
+        let law0 = slots[queued[0]].law;
+        let sw = Switches::of(&self.laws[law0 as usize]);
+        let mut same_switches = [true; LANES];
+        if queued.iter().all(|&k| slots[k].law == 0) {
+            evaluate_batch(b, &self.mono, sw, self.dt);
+        } else {
+            let mut lanes = LawLanes::default();
+            for l in 0..LANES {
+                let law = &self.laws[slots[queued[l.min(queued.len() - 1)]].law as usize];
+                lanes.set(l, law);
+                same_switches[l] = Switches::of(law) == sw;
+            }
+            evaluate_batch(b, &lanes, sw, self.dt);
+        }
+        for (l, &k) in queued.iter().enumerate() {
+            let s = &mut slots[k];
+            let (i, j) = (s.i as usize, s.j as usize);
+            if b.ok.0[l] && same_switches[l] {
+                hists[k] = b.history(l);
+                acc.max_ov = acc.max_ov.max(b.delta.0[l] / self.r[i].min(self.r[j]));
+                acc.add(self.touched, i, j, &b.force.get(l), &b.torque_i.get(l), &b.torque_j.get(l));
+            } else {
+                let kin = pair_kinematics(b.d.get(l), b.d2.0[l], b.ri.0[l] + b.rj.0[l], i, j, self.v, self.w, self.r);
+                self.scalar(s, &mut hists[k], &kin, acc);
+            }
+        }
+    }
 }
 
-/// The force, torque and touched flags one part of the evaluation sums into.
+/// The buffers one part sums into and its tallies.
+struct Sums<'a> {
+    bf: &'a mut [Vector3<f64>],
+    bt: &'a mut [Vector3<f64>],
+    /// Particle index of `bf[0]`.
+    o: usize,
+    breaks: u64,
+    max_ov: f64,
+}
+
+impl Sums<'_> {
+    /// Add the loads of the contact `i`-`j`: `force` and `torque_i` on `i`, `-force`
+    /// and `torque_j` on `j`.
+    #[inline(always)]
+    fn add(
+        &mut self,
+        touched: &[AtomicBool],
+        i: usize,
+        j: usize,
+        force: &Vector3<f64>,
+        torque_i: &Vector3<f64>,
+        torque_j: &Vector3<f64>,
+    ) {
+        touch(touched, i);
+        touch(touched, j);
+        let o = self.o;
+        self.bf[i - o] += force;
+        self.bt[i - o] += torque_i;
+        self.bf[j - o] -= force;
+        self.bt[j - o] += torque_j;
+    }
+}
+
+/// The forces and torques one part of the evaluation sums into.
 #[derive(Debug, Default)]
 struct PartBuffer {
     f: Vec<Vector3<f64>>,
     t: Vec<Vector3<f64>>,
-    touched: Vec<bool>,
 }
 
 impl PartBuffer {
     fn resize(&mut self, n: usize) {
         self.f.resize(n, Vector3::zeros());
         self.t.resize(n, Vector3::zeros());
-        self.touched.resize(n, false);
     }
 }
 
