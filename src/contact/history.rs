@@ -4,7 +4,11 @@ use nalgebra::Vector3;
 
 /// The stretched springs of one contact: created zero when the contact forms, kept
 /// while it exists (also at negative overlap) and dropped when it breaks.
+///
+/// Eight `f64`, aligned to a 64-byte cache line: the packing engine reads and writes
+/// one per active contact and step, and an unaligned one would straddle two lines.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(align(64))]
 pub struct ContactHistory {
     /// Sliding displacement `xi` \[m\]: integral of the tangential relative velocity,
     /// in the tangent plane.

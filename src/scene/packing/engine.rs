@@ -137,8 +137,8 @@ pub struct Engine {
     slots: Vec<Slot>,
     /// Contact history per pair-list entry (meaningful where the entry is active).
     hists: Vec<ContactHistory>,
-    /// One force buffer per part of the contact evaluation after the first.
-    bufs: Vec<PartBuffer>,
+    /// Per part: the loads it left for particles it does not own (see `forces`).
+    overflow: Vec<Vec<Overflow>>,
     pair_laws: Vec<ContactLaw>,
     walls: Vec<WallSlot>,
     wall_active: Vec<bool>,
@@ -186,7 +186,7 @@ impl Engine {
             touched: Vec::new(),
             slots: Vec::new(),
             hists: Vec::new(),
-            bufs: Vec::new(),
+            overflow: Vec::new(),
             pair_laws: vec![mono_pp],
             walls: Vec::new(),
             wall_active: Vec::new(),
@@ -555,36 +555,24 @@ impl Engine {
                 *t = Vector3::zeros();
             }
         }
-        if self.bufs.len() != k - 1 {
-            self.bufs = (1..k).map(|_| PartBuffer::default()).collect();
-        }
+        self.overflow.resize_with(k, Vec::new);
         let cuts = &self.cuts;
         let (x, v, w, r, frozen) = (&self.x, &self.v, &self.w, &self.r, &self.frozen);
         let mut parts = Vec::with_capacity(k);
         let (mut slots, mut hists) = (&mut self.slots[..], &mut self.hists[..]);
         let (mut walls, mut wall_active) = (&mut self.walls[..], &mut self.wall_active[..]);
-        let mut targets = vec![(&mut self.f[..], &mut self.t[..])];
-        targets.extend(self.bufs.iter_mut().enumerate().map(|(p, b)| {
-            b.resize(n - cuts[p + 1]);
-            (&mut b.f[..], &mut b.t[..])
-        }));
-        for (p, (f, t)) in targets.into_iter().enumerate() {
-            let cut = self.slot_cuts[p + 1] - self.slot_cuts[p];
+        let targets = chunks_at(cuts, (&mut self.f[..], &mut self.t[..], &mut [][..], &mut [][..]));
+        for (((p, (start, (f, t, _, _))), overflow), s_end) in
+            targets.into_iter().enumerate().zip(self.overflow.iter_mut()).zip(&self.slot_cuts[1..])
+        {
+            let cut = s_end - self.slot_cuts[p];
             let owned = cuts[p + 1] - cuts[p];
             let (s_now, s_rest) = std::mem::take(&mut slots).split_at_mut(cut);
             let (h_now, h_rest) = std::mem::take(&mut hists).split_at_mut(cut);
             let (w_now, w_rest) = std::mem::take(&mut walls).split_at_mut(owned);
             let (a_now, a_rest) = std::mem::take(&mut wall_active).split_at_mut(owned);
-            parts.push(Part {
-                slots: s_now,
-                hists: h_now,
-                walls: w_now,
-                wall_active: a_now,
-                start: cuts[p],
-                offset: if p == 0 { 0 } else { cuts[p] },
-                f,
-                t,
-            });
+            overflow.clear();
+            parts.push(Part { slots: s_now, hists: h_now, walls: w_now, wall_active: a_now, start, f, t, overflow });
             (slots, hists, walls, wall_active) = (s_rest, h_rest, w_rest, a_rest);
         }
         let ctx = PartContext {
@@ -614,24 +602,24 @@ impl Engine {
                 max_ov, self.cfg.max_overlap, self.time, self.steps
             )));
         }
-        // Sum the part buffers (in part order) and kick, per particle: particle q gets
-        // the buffers of the parts p > 0 with cuts[p] <= q.
-        let (bufs, frozen, kicks) = (&self.bufs, &self.frozen, &self.kick);
+        // Add the loads the parts left for particles beyond their own (in part order,
+        // each part's in the order of its pair list), then kick, per particle.
+        let (overflow, frozen, kicks) = (&self.overflow, &self.frozen, &self.kick);
         let finish = |p0: usize,
                       f: &mut [Vector3<f64>],
                       t: &mut [Vector3<f64>],
                       v: &mut [Vector3<f64>],
                       w: &mut [Vector3<f64>]| {
+            let end = p0 + f.len();
+            for list in overflow {
+                for e in list.iter().filter(|e| (p0..end).contains(&(e.j as usize))) {
+                    f[e.j as usize - p0] += e.force;
+                    t[e.j as usize - p0] += e.torque;
+                }
+            }
             let mut bad = false;
             for q in 0..f.len() {
                 let p = p0 + q;
-                for (b, &c) in bufs.iter().zip(&cuts[1..]) {
-                    if p < c {
-                        break;
-                    }
-                    f[q] += b.f[p - c];
-                    t[q] += b.t[p - c];
-                }
                 if kick && !frozen[p] {
                     v[q] += f[q] * kicks[p].0;
                     w[q] += t[q] * kicks[p].1;
@@ -854,13 +842,22 @@ struct Part<'a> {
     hists: &'a mut [ContactHistory],
     walls: &'a mut [WallSlot],
     wall_active: &'a mut [bool],
-    /// Particle index of `walls[0]`.
+    /// Index of the first particle the part owns (of `walls[0]`, `f[0]`, `t[0]`).
     start: usize,
-    /// Particle index of `f[0]`, `t[0]` (0 for part 0, which sums into the particle
-    /// forces themselves; else `start`, and the buffers are zeroed first).
-    offset: usize,
+    /// Forces and torques of the particles the part owns.
     f: &'a mut [Vector3<f64>],
     t: &'a mut [Vector3<f64>],
+    /// Loads for particles beyond the part's own, in pair-list order.
+    overflow: &'a mut Vec<Overflow>,
+}
+
+/// A load a part leaves for a particle it does not own (the second particle of one of
+/// its contacts), added after all parts are done.
+#[derive(Debug, Clone, Copy)]
+struct Overflow {
+    j: u32,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
 }
 
 /// What every part reads.
@@ -897,13 +894,10 @@ impl PartContext<'_> {
     /// (batched path), whose loads are summed in entry order when it is full: the sums
     /// and their order are the same on both paths.
     fn run(&self, part: Part) -> (u64, f64) {
-        let Part { slots, hists, walls, wall_active, start: w0, offset: o, f: bf, t: bt } = part;
+        let Part { slots, hists, walls, wall_active, start: w0, f: bf, t: bt, overflow } = part;
         let PartContext { wall_laws, x, v, w, r, frozen, touched, width, dt, batched, .. } = *self;
-        if o > 0 {
-            bf.fill(Vector3::zeros());
-            bt.fill(Vector3::zeros());
-        }
-        let mut acc = Sums { bf, bt, o, breaks: 0, max_ov: 0.0 };
+        let o = w0;
+        let mut acc = Sums { bf, bt, o, overflow, breaks: 0, max_ov: 0.0 };
         let mut batch = PairBatch::default();
         let mut queued = [0usize; LANES];
         let mut nq = 0;
@@ -1037,6 +1031,7 @@ struct Sums<'a> {
     bt: &'a mut [Vector3<f64>],
     /// Particle index of `bf[0]`.
     o: usize,
+    overflow: &'a mut Vec<Overflow>,
     breaks: u64,
     max_ov: f64,
 }
@@ -1059,22 +1054,12 @@ impl Sums<'_> {
         let o = self.o;
         self.bf[i - o] += force;
         self.bt[i - o] += torque_i;
-        self.bf[j - o] -= force;
-        self.bt[j - o] += torque_j;
-    }
-}
-
-/// The forces and torques one part of the evaluation sums into.
-#[derive(Debug, Default)]
-struct PartBuffer {
-    f: Vec<Vector3<f64>>,
-    t: Vec<Vector3<f64>>,
-}
-
-impl PartBuffer {
-    fn resize(&mut self, n: usize) {
-        self.f.resize(n, Vector3::zeros());
-        self.t.resize(n, Vector3::zeros());
+        if j - o < self.bf.len() {
+            self.bf[j - o] -= force;
+            self.bt[j - o] += torque_j;
+        } else {
+            self.overflow.push(Overflow { j: j as u32, force: -force, torque: *torque_j });
+        }
     }
 }
 
