@@ -48,13 +48,17 @@ fn main() {
             (n * window) as f64 / t / threads as f64
         );
     }
-    // The same window with a spinning team of each size (Engine::step_in).
+    // The same window with a spinning team of each size (Engine::advance, as `deposit`).
     for threads in counts {
         let eng = &mut dep.engine;
         let t = jkrdem::scene::packing::team::Team::scope(threads, |team| {
             let t = std::time::Instant::now();
-            for _ in 0..window {
-                eng.step_in(team).expect("step");
+            // As a deposition advances: up to 20 steps at a time (Engine::advance).
+            let mut left = window;
+            while left > 0 {
+                let k = left.min(20);
+                eng.advance(k, Some(team)).expect("step");
+                left -= k;
             }
             t.elapsed().as_secs_f64()
         });

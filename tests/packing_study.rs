@@ -135,6 +135,35 @@ fn batched_and_scalar_contacts_give_the_same_bits() {
 }
 
 #[test]
+fn advancing_many_steps_at_once_gives_the_bits_of_single_steps() {
+    let gas = || {
+        let mut e = Engine::new(gas_config()).unwrap();
+        let r = 5e-6;
+        for k in 0..48 {
+            let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
+            let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
+            let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
+            e.add(x, v, r).unwrap();
+        }
+        e
+    };
+    let state = |e: &Engine| -> Vec<Vector3<f64>> { e.x.iter().chain(&e.v).chain(&e.w).copied().collect() };
+    let mut one = gas();
+    (0..3000).for_each(|_| one.step().unwrap());
+    // Uneven batches, rayon and a team of two.
+    let mut many = gas();
+    for k in [1u64, 7, 992, 1000, 1000] {
+        many.advance(k, None).unwrap();
+    }
+    assert_eq!((many.steps, many.rebuilds, many.breaks), (one.steps, one.rebuilds, one.breaks));
+    assert_eq!(state(&many), state(&one));
+    let mut team = gas();
+    Team::scope(2, |t| (0..3).for_each(|_| team.advance(1000, Some(t)).unwrap()));
+    assert_eq!(state(&team), state(&one));
+    assert!(one.rebuilds > 1 && one.contact_count().0 > 10);
+}
+
+#[test]
 fn results_do_not_depend_on_the_number_of_threads() {
     let one = run_gas(1, false);
     assert_eq!(one, run_gas(2, false));

@@ -138,11 +138,20 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                 b.set_position(eng.len() as u64);
             }
         }
-        match team {
-            Some(t) => eng.step_in(t)?,
-            None => eng.step()?,
+        // Advance to the next event: a check (every 20 steps), the next injection, or
+        // the end time, whichever comes first (the same steps as one at a time).
+        let dt = eng.config().dt;
+        let injecting = eng.len() < d.count;
+        let (mut t, mut k) = (eng.time, 0u64);
+        while k < 20 - eng.steps % 20 {
+            t += dt;
+            k += 1;
+            if t >= max_time || (injecting && t >= t_next) {
+                break;
+            }
         }
-        particle_steps += eng.len() as u64;
+        eng.advance(k, team)?;
+        particle_steps += k * eng.len() as u64;
         if eng.steps % 20 == 0 {
             for i in 0..eng.len() {
                 if eng.touched(i) {
@@ -187,12 +196,7 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
     }
     let wall_time = start.elapsed().as_secs_f64();
     let extra = std::time::Instant::now();
-    for _ in 0..spec.run.extra_steps {
-        match team {
-            Some(t) => eng.step_in(t)?,
-            None => eng.step()?,
-        }
-    }
+    eng.advance(spec.run.extra_steps, team)?;
     let extra_wall_time = extra.elapsed().as_secs_f64();
     if let Some(b) = &bar {
         b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time));

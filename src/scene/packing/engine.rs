@@ -542,7 +542,7 @@ impl Engine {
     /// are then added in part order. The arithmetic and its order depend on the state
     /// and the partition count only, never on the number of threads; with a team of as
     /// many threads as parts, each thread works on the particles it owns in every pass.
-    fn forces(&mut self, kick: bool, init: bool, team: Option<&Team>) -> Result<()> {
+    fn forces(&mut self, kick: bool, init: bool, fuse: bool, team: Option<&Team>) -> Result<f64> {
         let n = self.len();
         let k = self.partitions.max(1);
         if self.cuts.len() != k + 1 || self.cuts[k] != n {
@@ -604,12 +604,18 @@ impl Engine {
         }
         // Add the loads the parts left for particles beyond their own (in part order,
         // each part's in the order of its pair list), then kick, per particle.
+        // With `fuse`, go on with the next step's drift of the particle.
         let (overflow, frozen, kicks) = (&self.overflow, &self.frozen, &self.kick);
-        let finish = |p0: usize,
-                      f: &mut [Vector3<f64>],
-                      t: &mut [Vector3<f64>],
-                      v: &mut [Vector3<f64>],
-                      w: &mut [Vector3<f64>]| {
+        let drift = Drift {
+            mass: &self.mass,
+            kick: &self.kick,
+            frozen: &self.frozen,
+            g,
+            dt,
+            width,
+            half_skin: 0.5 * self.cfg.skin,
+        };
+        let finish = |p0: usize, (f, t, v): Slices3, (w, x, disp): Slices3| {
             let end = p0 + f.len();
             for list in overflow {
                 for e in list.iter().filter(|e| (p0..end).contains(&(e.j as usize))) {
@@ -617,7 +623,7 @@ impl Engine {
                     t[e.j as usize - p0] += e.torque;
                 }
             }
-            let mut bad = false;
+            let (mut bad, mut max_disp2) = (false, 0.0f64);
             for q in 0..f.len() {
                 let p = p0 + q;
                 if kick && !frozen[p] {
@@ -625,15 +631,24 @@ impl Engine {
                     w[q] += t[q] * kicks[p].1;
                 }
                 bad |= !(f[q].iter().all(|c| c.is_finite()) && t[q].iter().all(|c| c.is_finite()));
+                if fuse {
+                    let d = drift.one(p, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]);
+                    max_disp2 = max_disp2.max(d);
+                }
             }
-            bad
+            (bad, max_disp2)
         };
-        let bad = match team {
+        let fold = |a: (bool, f64), b: (bool, f64)| (a.0 | b.0, a.1.max(b.1));
+        let (bad, max_disp2) = match team {
             Some(team) if n > 0 => {
-                let items = chunks_at(cuts, (&mut self.f[..], &mut self.t[..], &mut self.v[..], &mut self.w[..]));
-                team.map(items, |(p0, (f, t, v, w))| finish(p0, f, t, v, w)).into_iter().any(|b| b)
+                let a = chunks_at(cuts, (&mut self.f[..], &mut self.t[..], &mut self.v[..], &mut self.w[..]));
+                let b = chunks_at(cuts, (&mut self.x[..], &mut self.disp[..], &mut [][..], &mut [][..]));
+                let items: Vec<_> = a.into_iter().zip(b).collect();
+                team.map(items, |((p0, (f, t, v, w)), (_, (x, disp, _, _)))| finish(p0, (f, t, v), (w, x, disp)))
+                    .into_iter()
+                    .fold((false, 0.0), fold)
             }
-            _ => finish(0, &mut self.f, &mut self.t, &mut self.v, &mut self.w),
+            _ => finish(0, (&mut self.f, &mut self.t, &mut self.v), (&mut self.w, &mut self.x, &mut self.disp)),
         };
         if bad {
             return Err(Error::Simulation(format!(
@@ -641,7 +656,7 @@ impl Engine {
                 self.time, self.steps
             )));
         }
-        Ok(())
+        Ok(max_disp2)
     }
 
     /// Advance one velocity-Verlet step of `dt`: half kick, drift, forces, half kick
@@ -653,70 +668,81 @@ impl Engine {
     ///
     /// The contact parts run as rayon tasks; see [`Engine::step_in`] for a team.
     pub fn step(&mut self) -> Result<()> {
-        self.step_with(None)
+        self.step_with(1, None)
     }
 
     /// [`Engine::step`] with the contact parts spread over a spinning [`Team`]
     /// (same results, bit for bit: they depend on the partition count only).
     pub fn step_in(&mut self, team: &Team) -> Result<()> {
-        self.step_with(Some(team))
+        self.step_with(1, Some(team))
     }
 
-    fn step_with(&mut self, team: Option<&Team>) -> Result<()> {
+    /// [`Engine::step`] `count` times (rayon tasks, or the team): the same arithmetic, with
+    /// the end of each step (second half kick) and the start of the next (first half
+    /// kick, drift) done in one pass over the particles. Nothing may change the system
+    /// between these steps, so this is for callers with nothing to do in between (a
+    /// deposition advances to its next injection or check this way). On an error the
+    /// state is that of the failing step, possibly with the next drift applied.
+    pub fn advance(&mut self, count: u64, team: Option<&Team>) -> Result<()> {
+        self.step_with(count, team)
+    }
+
+    fn step_with(&mut self, count: u64, team: Option<&Team>) -> Result<()> {
+        if count == 0 {
+            return Ok(());
+        }
         if self.need_rebuild {
             self.rebuild()?;
-            self.forces(false, true, team)?;
+            self.forces(false, true, false, team)?;
         }
-        let dt = self.cfg.dt;
-        let width = self.cfg.width;
-        let half_skin = 0.5 * self.cfg.skin;
-        let g = self.cfg.gravity;
-        let (mass, kick, frozen) = (&self.mass, &self.kick, &self.frozen);
-        // Half kick with the last forces, drift; then the forces are reset to gravity
-        // for the coming evaluation (by the thread that owns the particle).
-        let drift = |i: usize,
-                     (x, v, w): (&mut Vector3<f64>, &mut Vector3<f64>, &mut Vector3<f64>),
-                     disp: &mut Vector3<f64>,
-                     f: &mut Vector3<f64>,
-                     t: &mut Vector3<f64>| {
-            let (fi, ti) = (*f, *t);
-            *f = Vector3::new(0.0, 0.0, -mass[i] * g);
-            *t = Vector3::zeros();
-            if frozen[i] {
-                return 0.0;
-            }
-            *v += fi * kick[i].0;
-            *w += ti * kick[i].1;
-            let dx = *v * dt;
-            *x += dx;
-            x.x = wrap(x.x, width);
-            x.y = wrap(x.y, width);
-            *disp += dx;
-            let step2 = dx.norm_squared();
-            if step2.is_nan() || step2 > half_skin * half_skin {
-                return f64::INFINITY;
-            }
-            disp.norm_squared()
+        let mut max_disp2 = self.drift(team);
+        for s in 0..count {
+            self.check_drift(max_disp2)?;
+            max_disp2 = self.forces(true, false, s + 1 < count, team)?;
+            self.time += self.cfg.dt;
+            self.steps += 1;
+        }
+        Ok(())
+    }
+
+    /// First half kick and drift of every particle (see [`Drift::one`]); returns the
+    /// largest squared displacement since the last rebuild (infinite: a step too long).
+    fn drift(&mut self, team: Option<&Team>) -> f64 {
+        let n = self.x.len();
+        let ctx = Drift {
+            mass: &self.mass,
+            kick: &self.kick,
+            frozen: &self.frozen,
+            g: self.cfg.gravity,
+            dt: self.cfg.dt,
+            width: self.cfg.width,
+            half_skin: 0.5 * self.cfg.skin,
         };
-        let drift_range = |i0: usize, (x, v, w): Slices3, (disp, f, t): Slices3| {
+        let range = |i0: usize, (x, v, w): Slices3, (disp, f, t): Slices3| {
             let mut m = 0.0f64;
             for q in 0..x.len() {
-                m = m.max(drift(i0 + q, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]));
+                m = m.max(ctx.one(i0 + q, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]));
             }
             m
         };
-        let n = self.x.len();
-        let max_disp2 = match team {
+        match team {
             Some(team) if n > 0 => {
                 let a = chunks_at(&self.cuts, (&mut self.x[..], &mut self.v[..], &mut self.w[..], &mut self.disp[..]));
                 let b = chunks_at(&self.cuts, (&mut self.f[..], &mut self.t[..], &mut [][..], &mut [][..]));
                 let items: Vec<_> = a.into_iter().zip(b).collect();
-                team.map(items, |((i0, (x, v, w, disp)), (_, (f, t, _, _)))| drift_range(i0, (x, v, w), (disp, f, t)))
+                team.map(items, |((i0, (x, v, w, disp)), (_, (f, t, _, _)))| range(i0, (x, v, w), (disp, f, t)))
                     .into_iter()
                     .fold(0.0, f64::max)
             }
-            _ => drift_range(0, (&mut self.x, &mut self.v, &mut self.w), (&mut self.disp, &mut self.f, &mut self.t)),
-        };
+            _ => range(0, (&mut self.x, &mut self.v, &mut self.w), (&mut self.disp, &mut self.f, &mut self.t)),
+        }
+    }
+
+    /// After a drift: stop on a step longer than half the skin, rebuild the pair list
+    /// once a particle moved half the skin since the last rebuild.
+    fn check_drift(&mut self, max_disp2: f64) -> Result<()> {
+        let dt = self.cfg.dt;
+        let half_skin = 0.5 * self.cfg.skin;
         if max_disp2 == f64::INFINITY {
             let i = (0..self.len())
                 .find(|&i| {
@@ -735,10 +761,53 @@ impl Engine {
         if max_disp2 > half_skin * half_skin {
             self.rebuild()?;
         }
-        self.forces(true, false, team)?;
-        self.time += dt;
-        self.steps += 1;
         Ok(())
+    }
+}
+
+/// What the drift of a particle needs besides its own state.
+struct Drift<'a> {
+    mass: &'a [f64],
+    kick: &'a [(f64, f64)],
+    frozen: &'a [bool],
+    g: f64,
+    dt: f64,
+    width: f64,
+    half_skin: f64,
+}
+
+impl Drift<'_> {
+    /// Particle `i`: half kick with its last force `f` and torque `t`, drift by `v dt`
+    /// (x, y wrapped), then `f` reset to gravity and `t` to zero for the coming
+    /// evaluation. Returns its squared displacement since the last rebuild, or
+    /// infinity for a step longer than half the skin (or not finite).
+    #[inline(always)]
+    fn one(
+        &self,
+        i: usize,
+        (x, v, w): (&mut Vector3<f64>, &mut Vector3<f64>, &mut Vector3<f64>),
+        disp: &mut Vector3<f64>,
+        f: &mut Vector3<f64>,
+        t: &mut Vector3<f64>,
+    ) -> f64 {
+        let (fi, ti) = (*f, *t);
+        *f = Vector3::new(0.0, 0.0, -self.mass[i] * self.g);
+        *t = Vector3::zeros();
+        if self.frozen[i] {
+            return 0.0;
+        }
+        *v += fi * self.kick[i].0;
+        *w += ti * self.kick[i].1;
+        let dx = *v * self.dt;
+        *x += dx;
+        x.x = wrap(x.x, self.width);
+        x.y = wrap(x.y, self.width);
+        *disp += dx;
+        let step2 = dx.norm_squared();
+        if step2.is_nan() || step2 > self.half_skin * self.half_skin {
+            return f64::INFINITY;
+        }
+        disp.norm_squared()
     }
 }
 
