@@ -53,10 +53,12 @@ fn main() {
         let eng = &mut dep.engine;
         let t = jkrdem::scene::packing::team::Team::scope(threads, |team| {
             let t = std::time::Instant::now();
-            // As a deposition advances: up to 20 steps at a time (Engine::advance).
+            // As a deposition advances: up to PACK_BENCH_ADVANCE (default 20) steps at a
+            // time (Engine::advance).
+            let batch: u64 = std::env::var("PACK_BENCH_ADVANCE").map(|v| v.parse().expect("steps")).unwrap_or(20);
             let mut left = window;
             while left > 0 {
-                let k = left.min(20);
+                let k = left.min(batch);
                 eng.advance(k, Some(team)).expect("step");
                 left -= k;
             }

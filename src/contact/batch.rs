@@ -32,17 +32,17 @@ impl F4 {
     #[inline(always)]
     fn map(self, f: impl Fn(f64) -> f64) -> Self {
         let a = self.0;
-        Self([f(a[0]), f(a[1]), f(a[2]), f(a[3])])
+        Self(std::array::from_fn(|l| f(a[l])))
     }
     #[inline(always)]
     fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let (a, b) = (self.0, o.0);
-        Self([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        Self(std::array::from_fn(|l| f(a[l], b[l])))
     }
     #[inline(always)]
     fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> M4 {
         let (a, b) = (self.0, o.0);
-        M4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        M4(std::array::from_fn(|l| f(a[l], b[l])))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -86,34 +86,28 @@ impl M4 {
     #[inline(always)]
     fn and(self, o: Self) -> Self {
         let (a, b) = (self.0, o.0);
-        M4([a[0] & b[0], a[1] & b[1], a[2] & b[2], a[3] & b[3]])
+        M4(std::array::from_fn(|l| a[l] & b[l]))
     }
     #[inline(always)]
     fn or(self, o: Self) -> Self {
         let (a, b) = (self.0, o.0);
-        M4([a[0] | b[0], a[1] | b[1], a[2] | b[2], a[3] | b[3]])
+        M4(std::array::from_fn(|l| a[l] | b[l]))
     }
     /// Whether any lane is set.
     #[inline(always)]
     fn any(self) -> bool {
-        let a = self.0;
-        (a[0] | a[1]) | (a[2] | a[3])
+        self.0.iter().any(|&a| a)
     }
     #[inline(always)]
     fn not(self) -> Self {
         let a = self.0;
-        M4([!a[0], !a[1], !a[2], !a[3]])
+        M4(std::array::from_fn(|l| !a[l]))
     }
     /// Per lane: `a` where set, else `b`.
     #[inline(always)]
     fn select(self, a: F4, b: F4) -> F4 {
         let (m, a, b) = (self.0, a.0, b.0);
-        F4([
-            if m[0] { a[0] } else { b[0] },
-            if m[1] { a[1] } else { b[1] },
-            if m[2] { a[2] } else { b[2] },
-            if m[3] { a[3] } else { b[3] },
-        ])
+        F4(std::array::from_fn(|l| if m[l] { a[l] } else { b[l] }))
     }
     #[inline(always)]
     fn select3(self, a: V4, b: V4) -> V4 {

@@ -1,10 +1,12 @@
 //! The particle engine of the deposition: spheres in a box periodic in x and y
 //! above a flat wall at `z = 0`, full JKR contacts ([`crate::contact::full`]),
 //! velocity-Verlet integration of translation and rotation, Verlet pair list from
-//! linked cells. The contacts are evaluated in a fixed number of parts (rayon tasks,
-//! or a spinning [`super::team::Team`]), each summing into its own force buffer; the
-//! buffers are added in part order, so the result does not depend on the number of
-//! threads.
+//! linked cells. The particles are cut into a fixed number of index ranges, the parts
+//! (rayon tasks, or the threads of a spinning [`super::team::Team`]); each part
+//! evaluates the contacts of the particles it owns, four at a time
+//! ([`crate::contact::batch`]), and sums their loads into its own particles' forces,
+//! leaving a short list for the particles of later parts, added afterwards in part
+//! order: the result does not depend on the number of threads.
 
 use super::cells::{min_image, pair_candidates, wrap};
 use super::team::Team;
@@ -65,7 +67,7 @@ struct Slot {
     active: bool,
 }
 
-/// The part of a contact's loads the particles receive.
+/// The loads of a wall contact on its particle.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairLoad {
     force: Vector3<f64>,
@@ -533,15 +535,17 @@ impl Engine {
     /// Evaluate all contacts and sum forces and torques per particle.
     /// With `init`, first set every force to gravity and every torque to zero (else the
     /// drift did it, per part); with `kick`, finish the step's second half kick in the
-    /// same pass.
+    /// same pass; with `fuse` also the next step's drift (returns its largest squared
+    /// displacement since the last rebuild, else 0).
     ///
     /// The particles are cut into `partitions` index ranges (see `plan_parts`); part `p`
-    /// evaluates the pair-list entries of its particles and their wall contacts. Part 0
-    /// sums into the particle forces, part `p > 0` into a buffer of its own for particles
-    /// `cuts[p]..` (the second particle of an entry has the larger index). The buffers
-    /// are then added in part order. The arithmetic and its order depend on the state
-    /// and the partition count only, never on the number of threads; with a team of as
-    /// many threads as parts, each thread works on the particles it owns in every pass.
+    /// evaluates the pair-list entries whose first particle it owns and its particles'
+    /// wall contacts, and sums the loads into the forces of the particles it owns. The
+    /// load on a second particle owned by a later part goes into the part's overflow
+    /// list; the lists are added, in part order and each in pair-list order, in the
+    /// final pass. The arithmetic and its order depend on the state and the partition
+    /// count only, never on the number of threads; with a team of as many threads as
+    /// parts, each thread works on the particles it owns in every pass.
     fn forces(&mut self, kick: bool, init: bool, fuse: bool, team: Option<&Team>) -> Result<f64> {
         let n = self.len();
         let k = self.partitions.max(1);
@@ -631,8 +635,11 @@ impl Engine {
                     w[q] += t[q] * kicks[p].1;
                 }
                 bad |= !(f[q].iter().all(|c| c.is_finite()) && t[q].iter().all(|c| c.is_finite()));
-                if fuse {
-                    let d = drift.one(p, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]);
+            }
+            if fuse {
+                // A loop of its own: measured faster than one loop doing both.
+                for q in 0..f.len() {
+                    let d = drift.one(p0 + q, (&mut x[q], &mut v[q], &mut w[q]), &mut disp[q], &mut f[q], &mut t[q]);
                     max_disp2 = max_disp2.max(d);
                 }
             }
@@ -905,7 +912,7 @@ fn chunks_at<'a>(cuts: &[usize], mut rest: Chunk<'a>) -> Vec<(usize, Chunk<'a>)>
 }
 
 /// One part of the contact evaluation: a range of the pair list and of the wall
-/// slots, and the buffers its loads are summed into.
+/// slots, and where its loads are summed.
 struct Part<'a> {
     slots: &'a mut [Slot],
     hists: &'a mut [ContactHistory],
@@ -1094,7 +1101,7 @@ impl PartContext<'_> {
     }
 }
 
-/// The buffers one part sums into and its tallies.
+/// Where one part sums its loads, and its tallies.
 struct Sums<'a> {
     bf: &'a mut [Vector3<f64>],
     bt: &'a mut [Vector3<f64>],
