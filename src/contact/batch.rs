@@ -267,10 +267,8 @@ pub struct PairBatch {
     pub ri: F4,
     /// See `ri`.
     pub rj: F4,
-    /// Velocities \[m/s\] of `i` and `j`.
-    pub vi: V4,
-    /// See `vi`.
-    pub vj: V4,
+    /// Relative velocity `v_i - v_j` \[m/s\].
+    pub dv: V4,
     /// Angular velocities [rad/s] of `i` and `j`.
     pub wi: V4,
     /// See `wi`.
@@ -291,6 +289,8 @@ pub struct PairBatch {
     pub torque_j: V4,
     /// Out: overlap `delta` \[m\].
     pub delta: F4,
+    /// Out: overlap over the smaller radius, `delta / min(r_i, r_j)` \[-\].
+    pub overlap_ratio: F4,
     /// Out: whether the lane was evaluated (else: use the scalar `evaluate`).
     pub ok: M4,
 }
@@ -298,8 +298,7 @@ pub struct PairBatch {
 impl PairBatch {
     /// Copy every input and history of lane `src` into lane `dst` (padding a batch).
     pub fn copy_lane(&mut self, src: usize, dst: usize) {
-        for v in [&mut self.d, &mut self.vi, &mut self.vj, &mut self.wi, &mut self.wj, &mut self.slide, &mut self.roll]
-        {
+        for v in [&mut self.d, &mut self.dv, &mut self.wi, &mut self.wj, &mut self.slide, &mut self.roll] {
             v.x.0[dst] = v.x.0[src];
             v.y.0[dst] = v.y.0[src];
             v.z.0[dst] = v.z.0[src];
@@ -354,7 +353,7 @@ fn kernel(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
     let dist = b.d2.sqrt();
     let delta = (b.ri + b.rj) - dist;
     let n = b.d.scale(F4::splat(1.0) / dist);
-    let dv = b.vi.sub(b.vj);
+    let dv = b.dv;
     let lever_i = b.ri - half * delta;
     let lever_j = b.rj - half * delta;
     // Contact radius: two warm-started Newton steps (solve_x).
@@ -456,6 +455,7 @@ fn kernel(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
     b.torque_j = tj.sub(nm).sub(mr);
     b.x = x;
     b.delta = delta;
+    b.overlap_ratio = delta / b.ri.zip(b.rj, f64::min);
     b.ok = ok;
 }
 
@@ -525,8 +525,7 @@ mod tests {
                     b.d2.0[l] = d.norm_squared();
                     b.ri.0[l] = r;
                     b.rj.0[l] = r;
-                    b.vi.set(l, &vi);
-                    b.vj.set(l, &vj);
+                    b.dv.set(l, &(vi - vj));
                     b.wi.set(l, &wi);
                     b.wj.set(l, &wj);
                     b.set_history(l, &h);
@@ -559,6 +558,7 @@ mod tests {
                     assert_eq!(b.torque_i.get(l), load.torque_i);
                     assert_eq!(b.torque_j.get(l), load.torque_j);
                     assert_eq!(b.delta.0[l], kins[l].delta);
+                    assert_eq!(b.overlap_ratio.0[l], kins[l].delta / 5e-6);
                     limited[0] += load.sliding as usize;
                     limited[1] += load.twisting as usize;
                     limited[2] += load.rolling as usize;

@@ -1007,8 +1007,7 @@ impl PartContext<'_> {
             batch.d2.0[nq] = d2;
             batch.ri.0[nq] = r[i];
             batch.rj.0[nq] = r[j];
-            batch.vi.set(nq, &v[i]);
-            batch.vj.set(nq, &v[j]);
+            batch.dv.set(nq, &(v[i] - v[j]));
             batch.wi.set(nq, &w[i]);
             batch.wj.set(nq, &w[j]);
             batch.set_history(nq, &hists[k]);
@@ -1091,7 +1090,7 @@ impl PartContext<'_> {
             let (i, j) = (s.i as usize, s.j as usize);
             if b.ok.0[l] && same_switches[l] {
                 hists[k] = b.history(l);
-                acc.max_ov = acc.max_ov.max(b.delta.0[l] / self.r[i].min(self.r[j]));
+                acc.max_ov = acc.max_ov.max(b.overlap_ratio.0[l]);
                 acc.add(self.touched, i, j, &b.force.get(l), &b.torque_i.get(l), &b.torque_j.get(l));
             } else {
                 let kin = pair_kinematics(b.d.get(l), b.d2.0[l], b.ri.0[l] + b.rj.0[l], i, j, self.v, self.w, self.r);
