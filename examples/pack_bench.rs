@@ -1,6 +1,9 @@
-//! Packed-bed throughput: `pack_bench STUDY.toml WINDOW` deposits the study once,
-//! then times WINDOW more steps of the settled bed on 1 and on 2 rayon threads and
-//! prints particle-steps per second (wall clock) for each.
+//! Packed-bed throughput: `pack_bench STUDY.toml WINDOW [PARTS]` deposits the study
+//! once, then times WINDOW more steps of the bed with rayon (`Engine::step`) and with a
+//! spinning team (`Engine::advance`, as a deposition runs) of each thread count, and
+//! prints particle-steps per second (wall clock) for each. Environment:
+//! `PACK_BENCH_THREADS` (default "1 2"), `PACK_BENCH_RAYON=0` (team only),
+//! `PACK_BENCH_ADVANCE` (steps per `advance`, default 20).
 use jkrdem::scene::packing::{deposit, PackingSpec};
 
 fn main() {
