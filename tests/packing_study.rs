@@ -84,18 +84,26 @@ fn gas_config() -> EngineConfig {
     }
 }
 
+/// A sticky gas of 48 spheres on a lattice, radii `r (1 + spread u)` with `u` in
+/// [-0.5, 0.5], moving down and sideways.
+fn gas(spread: f64) -> Engine {
+    let mut e = Engine::new(gas_config()).unwrap();
+    let r = 5e-6;
+    for k in 0..48 {
+        let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
+        let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
+        let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
+        let u = ((k * 37) % 11) as f64 / 10.0 - 0.5;
+        e.add(x, v, r * (1.0 + spread * u)).unwrap();
+    }
+    e
+}
+
 fn run_gas(threads: usize, team: bool) -> Vec<Vector3<f64>> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
-        let mut e = Engine::new(gas_config()).unwrap();
+        let mut e = gas(0.0);
         e.set_partitions(3);
-        let r = 5e-6;
-        for k in 0..48 {
-            let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
-            let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
-            let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
-            e.add(x, v, r).unwrap();
-        }
         if team {
             Team::scope(threads, |t| (0..3000).for_each(|_| e.step_in(t).unwrap()));
         } else {
@@ -106,19 +114,10 @@ fn run_gas(threads: usize, team: bool) -> Vec<Vector3<f64>> {
     })
 }
 
-/// A sticky gas of 48 spheres with radii `r (1 + spread u)`, `u` in [-0.5, 0.5],
-/// after 3000 steps, through the batched or the scalar contact path.
+/// The gas of [`gas`] after 3000 steps, through the batched or the scalar contact path.
 fn run_gas_path(spread: f64, batched: bool) -> (Vec<Vector3<f64>>, u64) {
-    let mut e = Engine::new(gas_config()).unwrap();
+    let mut e = gas(spread);
     e.set_batched(batched);
-    let r = 5e-6;
-    for k in 0..48 {
-        let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
-        let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
-        let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
-        let u = ((k * 37) % 11) as f64 / 10.0 - 0.5;
-        e.add(x, v, r * (1.0 + spread * u)).unwrap();
-    }
     (0..3000).for_each(|_| e.step().unwrap());
     assert!(e.contact_count().0 > 10);
     (e.x.iter().chain(e.v.iter()).chain(e.w.iter()).copied().collect(), e.breaks)
@@ -136,17 +135,7 @@ fn batched_and_scalar_contacts_give_the_same_bits() {
 
 #[test]
 fn advancing_many_steps_at_once_gives_the_bits_of_single_steps() {
-    let gas = || {
-        let mut e = Engine::new(gas_config()).unwrap();
-        let r = 5e-6;
-        for k in 0..48 {
-            let (i, j, l) = ((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64);
-            let x = Vector3::new((i + 0.5) * 2.0 * r, (j + 0.5) * 2.0 * r, (l + 0.6) * 2.3 * r);
-            let v = Vector3::new(((k * 7) % 5) as f64 - 2.0, ((k * 3) % 5) as f64 - 2.0, -3.0) * 0.1;
-            e.add(x, v, r).unwrap();
-        }
-        e
-    };
+    let gas = || gas(0.0);
     let state = |e: &Engine| -> Vec<Vector3<f64>> { e.x.iter().chain(&e.v).chain(&e.w).copied().collect() };
     let mut one = gas();
     (0..3000).for_each(|_| one.step().unwrap());
