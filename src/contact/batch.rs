@@ -543,7 +543,12 @@ mod tests {
                     });
                     hists.push(h);
                 }
+                // The portable build (SSE2) gives the bits of the dispatched one (AVX here).
+                let mut portable = b;
+                kernel(&mut portable, &LawLanes::splat(law), Switches::of(law), dt);
                 evaluate_batch(&mut b, &LawLanes::splat(law), Switches::of(law), dt);
+                // (compared as text: a lane the batch leaves out may hold NaN in both)
+                assert_eq!(format!("{portable:?}"), format!("{b:?}"));
                 for l in 0..LANES {
                     total += 1;
                     let mut h = hists[l];
