@@ -610,15 +610,7 @@ impl Engine {
         // each part's in the order of its pair list), then kick, per particle.
         // With `fuse`, go on with the next step's drift of the particle.
         let (overflow, frozen, kicks) = (&self.overflow, &self.frozen, &self.kick);
-        let drift = Drift {
-            mass: &self.mass,
-            kick: &self.kick,
-            frozen: &self.frozen,
-            g,
-            dt,
-            width,
-            half_skin: 0.5 * self.cfg.skin,
-        };
+        let drift = Drift::new(&self.mass, &self.kick, &self.frozen, &self.cfg);
         let finish = |p0: usize, (f, t, v): Slices3, (w, x, disp): Slices3| {
             let end = p0 + f.len();
             for list in overflow {
@@ -716,15 +708,7 @@ impl Engine {
     /// largest squared displacement since the last rebuild (infinite: a step too long).
     fn drift(&mut self, team: Option<&Team>) -> f64 {
         let n = self.x.len();
-        let ctx = Drift {
-            mass: &self.mass,
-            kick: &self.kick,
-            frozen: &self.frozen,
-            g: self.cfg.gravity,
-            dt: self.cfg.dt,
-            width: self.cfg.width,
-            half_skin: 0.5 * self.cfg.skin,
-        };
+        let ctx = Drift::new(&self.mass, &self.kick, &self.frozen, &self.cfg);
         let range = |i0: usize, (x, v, w): Slices3, (disp, f, t): Slices3| {
             let mut m = 0.0f64;
             for q in 0..x.len() {
@@ -783,7 +767,11 @@ struct Drift<'a> {
     half_skin: f64,
 }
 
-impl Drift<'_> {
+impl<'a> Drift<'a> {
+    fn new(mass: &'a [f64], kick: &'a [(f64, f64)], frozen: &'a [bool], cfg: &EngineConfig) -> Self {
+        Self { mass, kick, frozen, g: cfg.gravity, dt: cfg.dt, width: cfg.width, half_skin: 0.5 * cfg.skin }
+    }
+
     /// Particle `i`: half kick with its last force `f` and torque `t`, drift by `v dt`
     /// (x, y wrapped), then `f` reset to gravity and `t` to zero for the coming
     /// evaluation. Returns its squared displacement since the last rebuild, or
@@ -1021,7 +1009,6 @@ impl PartContext<'_> {
         if nq > 0 {
             for l in nq..LANES {
                 batch.copy_lane(0, l);
-                queued[l] = queued[0];
             }
             self.flush(&mut batch, &queued[..nq], slots, hists, &mut acc);
         }
