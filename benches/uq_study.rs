@@ -9,6 +9,7 @@
 //! Run: `cargo bench --bench uq_study`
 
 use jkrdem::io::OutputDir;
+use jkrdem::observe::Silent;
 use jkrdem::study::file::load;
 use jkrdem::study::uq::{plan_of, provenance, store, write_results, STORE};
 use std::path::Path;
@@ -25,9 +26,9 @@ fn time_study(path: &str, threads: usize) -> (f64, f64, usize) {
             let t0 = Instant::now();
             let plan = plan_of(&study).expect("plan");
             let out = OutputDir::create(&dir).expect("out");
-            let prov = provenance(&study, &plan);
+            let prov = provenance(&study, &plan).expect("provenance");
             let t1 = Instant::now();
-            pool.install(|| plan.execute(&out.file(STORE), &prov.csv_comment(), None, false)).expect("runs");
+            pool.install(|| plan.execute(&out.file(STORE), &prov.csv_comment(), None, &Silent)).expect("runs");
             let runs_s = t1.elapsed().as_secs_f64();
             let n_obs = plan.scene.observable_names().len();
             let rows =

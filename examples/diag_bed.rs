@@ -7,12 +7,12 @@
 use jkrdem::scene::packing::cloud::rsa_cloud;
 use jkrdem::scene::packing::deposit::engine_config;
 use jkrdem::scene::packing::engine::Engine;
-use jkrdem::scene::packing::PackingSpec;
+use jkrdem::study::packing::PackingStudy;
 use nalgebra::Vector3;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let spec = PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).unwrap()).unwrap();
+    let spec = PackingStudy::from_toml(&std::fs::read_to_string(&a[1]).unwrap(), &a[1]).unwrap();
     let steps: u64 = a[2].parse().unwrap();
     let every: u64 = a[3].parse().unwrap();
     let cfg = engine_config(&spec).unwrap();

@@ -4,16 +4,18 @@
 //! prints particle-steps per second (wall clock) for each. Environment:
 //! `PACK_BENCH_THREADS` (default "1 2"), `PACK_BENCH_RAYON=0` (team only),
 //! `PACK_BENCH_ADVANCE` (steps per `advance`, default 20).
-use jkrdem::scene::packing::{deposit, PackingSpec};
+use jkrdem::observe::Silent;
+use jkrdem::scene::packing::deposit;
+use jkrdem::study::packing::PackingStudy;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let spec = PackingSpec::from_toml(&std::fs::read_to_string(&a[1]).expect("study")).expect("spec");
+    let spec = PackingStudy::from_toml(&std::fs::read_to_string(&a[1]).expect("study"), &a[1]).expect("spec");
     let window: u64 = a[2].parse().expect("window");
     // Optional third argument: the engine's partition count (default 2).
     let parts: Option<usize> = a.get(3).map(|c| c.parse().expect("partitions"));
     let t0 = std::time::Instant::now();
-    let mut dep = deposit(&spec, false).expect("deposit");
+    let mut dep = deposit(&spec, &Silent).expect("deposit");
     let n = dep.engine.len() as u64;
     if let Some(c) = parts {
         dep.engine.set_partitions(c);

@@ -55,6 +55,13 @@ pub enum Error {
     /// The simulation detected a failure (a diagnosis, not numbers).
     #[error("simulation failed: {0}")]
     Simulation(String),
+    /// A result could not be serialised or charted (a bug or an unrepresentable value;
+    /// exit code 1).
+    #[error("cannot write the report: {0}")]
+    Report(String),
+    /// The observer asked to stop (Ctrl-C); finished work is kept (exit code 130).
+    #[error("interrupted; rerun the same command to resume where the study supports it")]
+    Cancelled,
     /// An I/O failure while reading or writing files.
     #[error("{context}: {source}")]
     Io {
@@ -66,10 +73,12 @@ pub enum Error {
 }
 
 impl Error {
-    /// Exit code for the command line: 2 for bad input, 1 for everything else.
+    /// Exit code for the command line: 2 for bad input, 130 when interrupted, 1 for
+    /// everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Param(_) | Error::Input(_) => 2,
+            Error::Cancelled => 130,
             _ => 1,
         }
     }

@@ -14,11 +14,11 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod cli;
 pub mod contact;
 pub mod engine;
 pub mod error;
 pub mod io;
+pub mod observe;
 pub mod report;
 pub mod scene;
 pub mod study;

@@ -1,8 +1,13 @@
 //! `jkrdem`: the command line. A thin shell over the library: parse, run, print.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
-use jkrdem::cli::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
+use cli::args::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
+use cli::progress::{install_interrupt, Bars};
 use jkrdem::engine::sticking::DEFAULT_REL_TOL;
+use jkrdem::study::uq::shard::Shard;
+use jkrdem::study::{run_study, RunOptions, StudyOutcome};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -91,7 +96,7 @@ enum Command {
     },
 }
 
-fn print_outcome(o: jkrdem::study::StudyOutcome) {
+fn print_outcome(o: StudyOutcome) {
     println!("{}", o.summary);
     println!("results written to {}/", o.output.display());
     for f in &o.files {
@@ -99,58 +104,44 @@ fn print_outcome(o: jkrdem::study::StudyOutcome) {
     }
 }
 
-/// Run a study (checking its kind if the subcommand names one) and say where the results went.
-fn run_kind(
-    study: &std::path::Path,
-    output: Option<&std::path::Path>,
-    progress: bool,
-    kind: Option<&str>,
-) -> jkrdem::Result<()> {
-    if let Some(k) = kind {
-        jkrdem::study::file::expect_kind(study, k)?;
-    }
-    jkrdem::study::run_study(study, output, progress).map(print_outcome)
+/// Run a study file with `opts`, with progress bars unless `quiet`, and say where the
+/// results went.
+fn run_file(study: &std::path::Path, opts: RunOptions, quiet: bool) -> jkrdem::Result<()> {
+    install_interrupt();
+    run_study(study, &opts, &Bars::new(quiet)).map(print_outcome)
 }
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                let _ = e.print();
-                return ExitCode::from(if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                    2
-                } else {
-                    0
-                });
-            }
-            let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("error: invalid arguments");
-            eprintln!("{first} (see jkrdem --help)");
-            return ExitCode::from(2);
+            // clap's whole message: what is missing or wrong, the allowed values, usage.
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
+    };
+    let opts = |output: Option<PathBuf>, expect_kind: Option<&'static str>| RunOptions {
+        output,
+        expect_kind,
+        ..RunOptions::default()
     };
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
-        Command::Fit { study: Some(study), output, .. } => run_kind(&study, output.as_deref(), true, Some("fit")),
-        Command::Fit { study: None, data, known, .. } => {
-            let data = data.expect("clap requires a study or --data");
+        Command::Fit { study: Some(study), output, .. } => run_file(&study, opts(output, Some("fit")), false),
+        Command::Fit { study: None, data: Some(data), known, .. } => {
             quick_fit_csv(&data, &known).map(|s| print!("{s}"))
         }
-        Command::Pack { study, output, quiet } => run_kind(&study, output.as_deref(), !quiet, Some("packing")),
-        Command::Reduce { study, output } => run_kind(&study, output.as_deref(), true, Some("reduce")),
-        Command::Run { study, output, quiet, shard: None } => run_kind(&study, output.as_deref(), !quiet, None),
-        Command::Run { study, output, quiet, shard: Some(s) } => {
-            jkrdem::study::uq::run_file(&study, output.as_deref(), !quiet, Some(&s)).map(print_outcome)
+        Command::Fit { study: None, data: None, .. } => {
+            Err(jkrdem::Error::Input("fit: give a study file or --data FILE.csv".into()))
         }
-        Command::Merge { study, output } => jkrdem::study::uq::merge_file(&study, output.as_deref()).map(print_outcome),
+        Command::Pack { study, output, quiet } => run_file(&study, opts(output, Some("packing")), quiet),
+        Command::Reduce { study, output } => run_file(&study, opts(output, Some("reduce")), false),
+        Command::Run { study, output, quiet, shard } => match shard.as_deref().map(Shard::parse).transpose() {
+            Ok(shard) => run_file(&study, RunOptions { shard, ..opts(output, None) }, quiet),
+            Err(e) => Err(e.into()),
+        },
+        Command::Merge { study, output } => run_file(&study, RunOptions { merge: true, ..opts(output, None) }, true),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

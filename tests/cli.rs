@@ -147,7 +147,7 @@ poisson = 0.17
 kind = "particle"
 [contact]
 surface_energy = 0.05
-damping = 0.3
+damping = { alpha = 0.3 }
 [sweep]
 from = 0.5
 to = 10.0
@@ -185,8 +185,12 @@ fn bad_study_files_are_refused_and_write_nothing() {
     let cases: Vec<(String, &str)> = vec![
         (STUDY.replace("radius = 5e-6", "radius = -5e-6"), "particle.radius"),
         (STUDY.replace("poisson = 0.17", "poisson = 0.6"), "particle.poisson"),
-        (STUDY.replace("damping = 0.3", "damping = 0.3\nrestitution = 0.5"), "contact.damping"),
-        (STUDY.replace("damping = 0.3", ""), "contact.damping"),
+        (STUDY.replace("damping = { alpha = 0.3 }", "damping = { alpha = 0.3, restitution = 0.5 }"), "s.toml"),
+        (STUDY.replace("damping = { alpha = 0.3 }", ""), "contact.damping"),
+        // Old spellings fail, naming the new one.
+        (STUDY.replace("damping = { alpha = 0.3 }", "restitution = 0.5"), "contact.damping = { restitution = E }"),
+        (STUDY.replace("damping = { alpha = 0.3 }", "damping = 0.3"), "contact.damping = { alpha = A }"),
+        (STUDY.replace("[partner]", "[wall]"), "[partner]"),
         (STUDY.replace("from = 0.5", "from = 0.0"), "sweep.from"),
         (STUDY.replace("count = 20", "count = 1"), "sweep.count"),
         (STUDY.replace("density = 2500.0", "density = 2500.0\ncolour = 1"), "colour"),

@@ -348,9 +348,15 @@ fn studies_parse_and_quick_fit_rows() {
             assert!((rows[2].1 - g).abs() < 3.0 * rows[2].2, "{} vs {g}", rows[2].1);
         }
     }
-    let bad = "kind = \"fit\"\nname = \"x\"\ndata = \"d.csv\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\npoisson = 0.3\nreal_youngs = 1e9\nreduction = 2.0\n[partner]\nkind = \"rigid_wall\"\n";
+    let bad = "kind = \"fit\"\nname = \"x\"\ndata = \"d.csv\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\npoisson = 0.3\nyoungs = 1e9\n[partner]\nkind = \"rigid_wall\"\n[reduction]\nlambda = 2.0\n";
     let s = FitSpec::from_toml(bad, "bad").unwrap();
-    assert_eq!(s.known().unwrap_err().exit_code(), 2);
+    let e = s.known().unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("reduction.lambda"), "{e}");
+    // The old spelling is refused, naming the new one.
+    let old = bad.replace("youngs = 1e9", "real_youngs = 1e9");
+    let e = FitSpec::from_toml(&old, "old").unwrap_err().to_string();
+    assert!(e.contains("particle.real_youngs") && e.contains("[reduction] lambda"), "{e}");
     let _ = Path::new(".");
 }
 

@@ -2,23 +2,29 @@
 //! failure checks and input validation.
 
 use jkrdem::contact::{BreakRule, Particle, Partner, Resistance};
+use jkrdem::observe::Silent;
 use jkrdem::scene::packing::engine::{Engine, EngineConfig};
-use jkrdem::scene::packing::output::summarize;
+use jkrdem::scene::packing::summarize;
 use jkrdem::scene::packing::team::Team;
-use jkrdem::scene::packing::{deposit, PackingSpec};
+use jkrdem::scene::packing::{deposit, PackingConfig};
+use jkrdem::study::packing::PackingStudy;
 use nalgebra::Vector3;
 
 /// A small, fast deposition at adhesion number `ad`: 250 spheres in a 5 d box,
 /// reduced modulus, a dense stream, and strong gravity so that the weakly adhesive
 /// particles that rebound come back (U0^2 / 2g = 10 d).
-fn small_spec(ad: f64) -> PackingSpec {
+fn small_spec(ad: f64) -> PackingConfig {
     let gamma = ad * 2500.0 * 0.25 * 5e-6;
-    PackingSpec::from_toml(&format!(
-        r#"
+    PackingStudy::from_toml(
+        &format!(
+            r#"
 kind = "packing"
 name = "test"
 [particle]
+radius = 5e-6
+density = 2500.0
 youngs = 1e7
+poisson = 0.17
 [contact]
 surface_energy = {gamma}
 damping = {{ restitution = 0.5 }}
@@ -36,7 +42,9 @@ max_time = 2e-3
 bottom_margin = 2.0
 top_margin = 2.0
 "#
-    ))
+        ),
+        "test",
+    )
     .unwrap()
 }
 
@@ -46,21 +54,35 @@ fn packing_fraction_and_coordination_fall_with_adhesion() {
     for ad in [0.01, 1.0, 10.0] {
         let spec = small_spec(ad);
         assert!((spec.adhesion_number() - ad).abs() < 1e-12 * ad);
-        let dep = deposit(&spec, false).unwrap();
+        let dep = deposit(&spec, &Silent).unwrap();
         assert!(dep.settled, "Ad = {ad} did not settle");
         let s = summarize(&spec, &dep).unwrap();
         eprintln!(
             "Ad = {ad}: phi = {:.4} (voronoi {:.4}), Z = {:.3}, slab {} particles",
-            s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.structure.slab_count
+            s.structure.packing_fraction,
+            s.structure.packing_fraction_voronoi,
+            s.structure.coordination_number,
+            s.structure.slab_count
         );
         // Published ranges (model.md §7): phi 0.135-0.639, Z 2.11-6.40.
-        assert!(s.packing_fraction > 0.135 && s.packing_fraction < 0.639, "phi {}", s.packing_fraction);
-        assert!(s.coordination_number > 2.11 && s.coordination_number < 6.40, "Z {}", s.coordination_number);
-        assert!(s.packing_fraction < last.0 && s.coordination_number < last.1, "no fall at Ad = {ad}");
-        assert!((s.packing_fraction_voronoi / s.packing_fraction - 1.0).abs() < 0.05);
+        assert!(
+            s.structure.packing_fraction > 0.135 && s.structure.packing_fraction < 0.639,
+            "phi {}",
+            s.structure.packing_fraction
+        );
+        assert!(
+            s.structure.coordination_number > 2.11 && s.structure.coordination_number < 6.40,
+            "Z {}",
+            s.structure.coordination_number
+        );
+        assert!(
+            s.structure.packing_fraction < last.0 && s.structure.coordination_number < last.1,
+            "no fall at Ad = {ad}"
+        );
+        assert!((s.structure.packing_fraction_voronoi / s.structure.packing_fraction - 1.0).abs() < 0.05);
         let total: f64 = s.structure.contact_distribution.iter().sum();
         assert!((total - 1.0).abs() < 1e-12);
-        last = (s.packing_fraction, s.coordination_number);
+        last = (s.structure.packing_fraction, s.structure.coordination_number);
     }
 }
 
@@ -192,7 +214,7 @@ fn failures_stop_the_run_with_a_named_limit() {
 #[test]
 fn bad_input_names_field_value_and_range() {
     let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml")).unwrap();
-    let spec = PackingSpec::from_toml(&base).unwrap();
+    let spec = PackingStudy::from_toml(&base, "pack_small").unwrap();
     assert_eq!(spec.deposition.count, 1000);
     assert!((spec.adhesion_number() - 1.0).abs() < 1e-12);
     let cases = [
@@ -207,10 +229,11 @@ fn bad_input_names_field_value_and_range() {
     for (from, to, field) in cases {
         assert!(base.contains(from), "{from}");
         let text = base.replacen(from, to, 1);
-        let err = PackingSpec::from_toml(&text).unwrap_err().to_string();
+        let err = PackingStudy::from_toml(&text, "pack_small").unwrap_err().to_string();
         assert!(err.contains(field) && err.contains("allowed"), "{field}: {err}");
     }
-    let err = PackingSpec::from_toml(&base.replacen("kind = \"packing\"", "kind = \"impact\"", 1)).unwrap_err();
+    let err = PackingStudy::from_toml(&base.replacen("kind = \"packing\"", "kind = \"impact\"", 1), "pack_small")
+        .unwrap_err();
     assert!(err.to_string().contains("kind"));
 }
 
@@ -218,44 +241,44 @@ fn bad_input_names_field_value_and_range() {
 fn polydisperse_stream_and_cloud_scenes_run() {
     let mut spec = small_spec(1.0);
     spec.deposition.count = 120;
-    spec.particle.size_spread = 0.2;
+    spec.size_spread = 0.2;
     spec.structure.bottom_margin = 1.0;
     spec.structure.top_margin = 1.0;
-    let dep = deposit(&spec, false).unwrap();
+    let dep = deposit(&spec, &Silent).unwrap();
     let r = &dep.engine.r;
     let (lo, hi) = r.iter().fold((f64::MAX, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
     assert!(lo >= 0.8 * 5e-6 && hi <= 1.2 * 5e-6 && hi - lo > 0.2 * 5e-6);
     let s = summarize(&spec, &dep).unwrap();
-    assert!(s.packing_fraction > 0.2 && s.packing_fraction < 0.7);
+    assert!(s.structure.packing_fraction > 0.2 && s.structure.packing_fraction < 0.7);
     assert!(s.structure.local_fraction.iter().all(|f| *f > 0.0 && *f < 1.0));
     // Cloud start (the LAMMPS peer scene): all particles in at t = 0.
     let mut spec = small_spec(1.0);
     spec.deposition.count = 120;
     spec.deposition.cloud_fraction = Some(0.25);
     spec.run.max_time = Some(1e-5);
-    let dep = deposit(&spec, false).unwrap();
+    let dep = deposit(&spec, &Silent).unwrap();
     assert_eq!(dep.engine.len(), 120);
 }
 
 #[test]
 fn wall_resistance_overrides_the_particles_at_the_wall_only() {
     let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml")).unwrap();
-    let spec = PackingSpec::from_toml(&base).unwrap();
-    assert!(spec.wall.resistance.is_none());
+    let spec = PackingStudy::from_toml(&base, "pack_small").unwrap();
+    assert!(spec.wall_resistance.is_none());
     let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
     let e = Engine::new(cfg).unwrap();
     let r = cfg.particle.radius;
     assert!(e.wall_law(r).unwrap().rolling && e.wall_law(r).unwrap().twisting);
-    let text = format!("{base}\n[wall.resistance]\nmu = 0.5\nrolling = false\ntwisting = false\n");
-    let spec = PackingSpec::from_toml(&text).unwrap();
-    let w = spec.wall.resistance.unwrap();
+    let text = format!("{base}\n[partner.resistance]\nmu = 0.5\nrolling = false\ntwisting = false\n");
+    let spec = PackingStudy::from_toml(&text, "pack_small").unwrap();
+    let w = spec.wall_resistance.unwrap();
     assert!(!w.rolling && !w.twisting && w.mu == 0.5);
     let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
     let e = Engine::new(cfg).unwrap();
     let (pw, pp) = (e.wall_law(r).unwrap(), e.pair_law(r, r).unwrap());
     assert!(!pw.rolling && !pw.twisting && pw.mu == 0.5);
-    assert!(pp.rolling && pp.twisting && pp.mu == spec.contact.resistance.mu);
-    let bad = format!("{base}\n[wall.resistance]\nrolling_stiffness = -1.0\n");
-    let err = PackingSpec::from_toml(&bad).unwrap_err().to_string();
-    assert!(err.contains("wall.resistance.rolling_stiffness"), "{err}");
+    assert!(pp.rolling && pp.twisting && pp.mu == spec.resistance.mu);
+    let bad = format!("{base}\n[partner.resistance]\nrolling_stiffness = -1.0\n");
+    let err = PackingStudy::from_toml(&bad, "pack_small").unwrap_err().to_string();
+    assert!(err.contains("partner.resistance.rolling_stiffness"), "{err}");
 }

@@ -105,7 +105,7 @@ youngs = 2e11
 poisson = 0.29
 [contact]
 surface_energy = 0.05
-damping = 0.3
+damping = {{ alpha = 0.3 }}
 [reduce]
 lambdas = [0.1, 0.01, 1e-3, 1e-4]
 tolerance = 0.01
@@ -126,7 +126,9 @@ fn reduce_study_finds_the_largest_safe_lambda() {
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("r.toml");
     std::fs::write(&f, study_text("[stability]\nsteps = [0.1, 0.2, 0.4, 0.8, 1.6, 3.2, 6.4]")).unwrap();
-    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    let out =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
+            .unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
     let json = json["impacts"].clone();
@@ -193,24 +195,24 @@ laws = ["fast", "none"]
 lambdas = [0.1]
 [packing]
 seeds = [1, 2]
-[packing.particle]
+[particle]
 radius = 2.5e-6
 density = 2500.0
 youngs = 7.0e7
 poisson = 0.17
-[packing.contact]
+[contact]
 surface_energy = 0.05
 damping = { alpha = 0.2 }
-[packing.deposition]
+[deposition]
 count = 60
 box_width = 4.0
 velocity = 1.0
 cloud_fraction = 0.25
 gravity = 9.81
-[packing.run]
+[run]
 time_step_factor = 0.1
 rest_time = 200
-[packing.structure]
+[structure]
 bottom_margin = 0.5
 top_margin = 0.5
 [stability]
@@ -224,7 +226,9 @@ fn packing_reduction_compares_laws_over_seeds() {
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("p.toml");
     std::fs::write(&f, PACKING_STUDY).unwrap();
-    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    let out =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
+            .unwrap();
     for name in ["reduce_packing.csv", "tradeoff_packing.svg", "stability_packing.svg", "reduce.json"] {
         assert!(out.output.join(name).exists(), "{name}");
     }
@@ -259,7 +263,9 @@ fn packing_reduction_compares_laws_over_seeds() {
     // Bad packing inputs are refused before anything runs.
     let bad = PACKING_STUDY.replace("seeds = [1, 2]", "seeds = [1]");
     std::fs::write(&f, bad).unwrap();
-    let e = jkrdem::study::run_study(&f, Some(&dir.join("bad")), false).unwrap_err();
+    let e =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("bad")), &jkrdem::observe::Silent)
+            .unwrap_err();
     assert!(e.to_string().contains("packing.seeds") && e.exit_code() == 2, "{e}");
     assert!(!dir.join("bad").exists());
 }
@@ -273,35 +279,38 @@ laws = ["fast", "none"]
 lambdas = [0.1, 0.01]
 [packing]
 seeds = [1, 2]
-[packing.particle]
+[particle]
 radius = 2.5e-6
 density = 2500.0
 youngs = 7.0e8
 poisson = 0.17
-[packing.contact]
+[contact]
 surface_energy = 0.01
 damping = { alpha = 0.2 }
-[packing.deposition]
+[deposition]
 count = 30
 box_width = 4.0
 velocity = 0.2
 stream_fraction = 0.3
-[packing.run]
+[run]
 time_step_factor = 0.1
 rest_time = 1000
 max_time = 1.5e-4
-[packing.structure]
+[structure]
 bottom_margin = 0.5
 top_margin = 0.5
 "#;
 
 #[test]
 fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
+    use jkrdem::study::reduce::ReduceStudy;
     use jkrdem::study::reduce_packing::PackingScene;
+    let scene_of = |text: &str| -> jkrdem::Result<PackingScene> {
+        let s: ReduceStudy = toml::from_str(text).unwrap();
+        Ok(s.packing_scene()?.expect("a packing scene"))
+    };
     // The rest duration and the time limit are carried over in seconds.
-    let table: toml::Table =
-        toml::from_str::<toml::Table>(STREAM_STUDY).unwrap()["packing"].as_table().unwrap().clone();
-    let scene = PackingScene::from_table(&table).unwrap();
+    let scene = scene_of(STREAM_STUDY).unwrap();
     let real = scene.spec(&scene.real(), 1);
     for law in [ReductionLaw::Fast, ReductionLaw::None] {
         let red = scene.spec(&Reduction::new(law, 1e-2).unwrap().apply(&scene.real()).set, 1);
@@ -313,8 +322,7 @@ fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
     // The shipped packing reduction studies describe valid scenes.
     for f in ["studies/reduce_packing.toml", "studies/reduce_packing_quick.toml"] {
         let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(f)).unwrap();
-        let t: toml::Table = toml::from_str(&text).unwrap();
-        PackingScene::from_table(t["packing"].as_table().unwrap()).unwrap();
+        scene_of(&text).unwrap();
     }
     // The runs end at the same simulated time: steps fall as lambda^(2/5).
     let dir = std::env::temp_dir().join(format!("jkrdem-reduce-stream-{}", std::process::id()));
@@ -322,7 +330,9 @@ fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("s.toml");
     std::fs::write(&f, STREAM_STUDY).unwrap();
-    let out = jkrdem::study::run_study(&f, Some(&dir.join("out")), false).unwrap();
+    let out =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
+            .unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
     for r in json["packing"]["rows"].as_array().unwrap() {
@@ -344,7 +354,12 @@ fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
 fn fast_keeps_the_packing_none_does_not() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = std::env::temp_dir().join(format!("jkrdem-reduce-paper-{}", std::process::id()));
-    let out = jkrdem::study::run_study(&root.join("studies/reduce_packing.toml"), Some(&dir), false).unwrap();
+    let out = jkrdem::study::run_study(
+        &root.join("studies/reduce_packing.toml"),
+        &jkrdem::study::RunOptions::into_dir(&dir),
+        &jkrdem::observe::Silent,
+    )
+    .unwrap();
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
     let rows = json["packing"]["rows"].as_array().unwrap();

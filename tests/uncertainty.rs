@@ -3,9 +3,11 @@
 //! merged into exactly the single-run result, and bad input.
 
 use jkrdem::io::OutputDir;
+use jkrdem::observe::Silent;
 use jkrdem::study::file::load;
 use jkrdem::study::uq::scene::Ishigami;
-use jkrdem::study::uq::{self, plan_of, provenance, run_plan, shard::Shard};
+use jkrdem::study::uq::{plan_of, provenance, run_plan, shard::Shard};
+use jkrdem::study::{run_study, RunOptions};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -23,8 +25,14 @@ fn run(dir: &Path, text: &str, shard: Option<Shard>) -> jkrdem::Result<PathBuf> 
     let study = load(&p)?;
     let plan = plan_of(&study)?;
     let out = OutputDir::create(dir.join("out"))?;
-    run_plan(&plan, &out, &provenance(&study, &plan), shard, false)?;
+    run_plan(&plan, &out, &provenance(&study, &plan)?, shard, &Silent)?;
     Ok(dir.join("out"))
+}
+
+/// `jkrdem merge` of the study in `dir` (shards in `dir/out`).
+fn merge(dir: &Path) -> jkrdem::Result<jkrdem::study::StudyOutcome> {
+    let opts = RunOptions { merge: true, ..RunOptions::into_dir(dir.join("out")) };
+    run_study(&dir.join("study.toml"), &opts, &Silent)
 }
 
 fn summary(out: &Path) -> Value {
@@ -37,16 +45,16 @@ name = "delta"
 [scene]
 kind = "impact"
 observables = ["undamped_sticking_velocity"]
-[scene.particle]
+[particle]
 radius = 2.45e-6
 density = 1350.0
 youngs = 1.2e9
 poisson = 0.3
-[scene.partner]
+[partner]
 kind = "rigid_wall"
-[scene.contact]
+[contact]
 surface_energy = 0.1
-damping = 0.3
+damping = { alpha = 0.3 }
 "#;
 
 /// Natural logs of column `col` of a finished study's store.
@@ -235,11 +243,11 @@ fn sharded_and_merged_equals_unsharded() {
         run(&b, &text, Some(Shard { k, n: 4 })).unwrap();
     }
     let study = load(&b.join("study.toml")).unwrap();
-    let e = uq::merge_file(&b.join("study.toml"), Some(&b.join("out"))).unwrap_err().to_string();
+    let e = merge(&b).unwrap_err().to_string();
     assert!(e.contains("shard(s) 1 of 4 missing"), "{e}");
     run(&b, &text, Some(Shard { k: 1, n: 4 })).unwrap();
     let _ = study;
-    uq::merge_file(&b.join("study.toml"), Some(&b.join("out"))).unwrap();
+    merge(&b).unwrap();
     let read = |p: &Path, f: &str| std::fs::read_to_string(p.join(f)).unwrap();
     assert_eq!(read(&single, "summary.json"), read(&b.join("out"), "summary.json"));
     assert_eq!(read(&single, "samples.csv"), read(&b.join("out"), "samples.csv"));
@@ -250,7 +258,7 @@ fn sharded_and_merged_equals_unsharded() {
     s1.push_str(&row);
     s1.push('\n');
     std::fs::write(b.join("out/samples.shard-1-of-4.csv"), s1).unwrap();
-    let e = uq::merge_file(&b.join("study.toml"), Some(&b.join("out"))).unwrap_err().to_string();
+    let e = merge(&b).unwrap_err().to_string();
     assert!(e.contains("does not belong to shard 1/4"), "{e}");
     std::fs::remove_dir_all(&a).unwrap();
     std::fs::remove_dir_all(&b).unwrap();
@@ -303,16 +311,16 @@ name = "corr"
 [scene]
 kind = "impact"
 observables = ["undamped_sticking_velocity"]
-[scene.particle]
+[particle]
 radius = 2.45e-6
 density = 1350.0
 youngs = 1.2e9
 poisson = 0.3
-[scene.partner]
+[partner]
 kind = "rigid_wall"
-[scene.contact]
+[contact]
 surface_energy = 0.1
-damping = 0.3
+damping = { alpha = 0.3 }
 [[parameter]]
 name = "youngs"
 dist = "normal"

@@ -45,7 +45,7 @@ for S in $SEEDS; do
   A=$($BR analyze final_s$S.dump pairs_s$S.dump 3 3)
   STEPS=$(grep -m1 "^Loop time" log.s$S | awk '{print $9}')
   PK_LMP=$(grep "^Loop time" log.s$S | sed -n 3p | awk -v n=$N -v s=$NPACKED '{ if (s>0) printf "%g", n*s/$4; else print 0 }')
-  python3 -c "import json;a=json.loads('$A');t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['packing_fraction'],a['packing_fraction_voronoi'],a['coordination_number'],a['coordination_number_no_rattlers'],$STEPS,t[0],t[1],'$PK_LMP'])))" >> results.csv
+  python3 -c "import json;a=json.loads('$A');t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['structure']['packing_fraction'],a['structure']['packing_fraction_voronoi'],a['structure']['coordination_number'],a['structure']['coordination_number_no_rattlers'],$STEPS,t[0],t[1],'$PK_LMP'])))" >> results.csv
   fi
   cat > jk_$S.toml <<EOT
 kind = "packing"
@@ -64,7 +64,8 @@ mu = 0.5
 theta_crit = 0.05
 damping = 0.0642          # eta_T = eta_N at ah = 1 (LAMMPS mindlin damping 1.0)
 $ROLL
-[wall]
+[partner]
+kind = "wall"
 youngs = $(python3 -c "print(7e10*$EFAC)")
 poisson = 0.17
 surface_energy = 1e-9
@@ -85,6 +86,6 @@ max_time = 2e-2
 extra_steps = $NPACKED
 EOT
   RAYON_NUM_THREADS=$THREADS /usr/bin/time -f "%U %e" -o time_jk_$S $PK jk_$S.toml jk_$S > /dev/null 2>&1
-  python3 -c "import json;a=json.load(open('jk_$S/summary.json'));t=open('time_jk_$S').read().split();print(','.join(map(str,['jkrdem',$S,a['packing_fraction'],a['packing_fraction_voronoi'],a['coordination_number'],a['coordination_number_no_rattlers'],a['steps'],t[0],t[1],a['packed_particle_steps_per_s']])))" >> results.csv
+  python3 -c "import json;a=json.load(open('jk_$S/summary.json'));t=open('time_jk_$S').read().split();print(','.join(map(str,['jkrdem',$S,a['structure']['packing_fraction'],a['structure']['packing_fraction_voronoi'],a['structure']['coordination_number'],a['structure']['coordination_number_no_rattlers'],a['steps'],t[0],t[1],a['packed_particle_steps_per_s']])))" >> results.csv
   tail -2 results.csv
 done

@@ -2,6 +2,7 @@
 //! the number of threads.
 
 use crate::error::Result;
+use crate::observe::Observer;
 use crate::scene::impact::{Impact, ImpactModel, Integrator};
 use rayon::prelude::*;
 
@@ -28,6 +29,24 @@ pub struct ImpactJob {
 /// ```
 pub fn run_jobs(jobs: &[ImpactJob], integ: &Integrator) -> Result<Vec<Impact>> {
     jobs.par_iter().map(|j| j.model.impact(j.v_in, integ)).collect()
+}
+
+/// [`run_jobs`] in chunks, telling `obs` of each chunk done (phase "impacts") and
+/// stopping between chunks when it asks to. Results in input order, the same as
+/// [`run_jobs`].
+pub fn run_jobs_observed(jobs: &[ImpactJob], integ: &Integrator, obs: &dyn Observer) -> Result<Vec<Impact>> {
+    const CHUNK: usize = 4096;
+    obs.begin("impacts", jobs.len() as u64);
+    let mut out = Vec::with_capacity(jobs.len());
+    for chunk in jobs.chunks(CHUNK) {
+        if obs.cancelled() {
+            return Err(crate::Error::Cancelled);
+        }
+        out.extend(run_jobs(chunk, integ)?);
+        obs.advance(chunk.len() as u64);
+    }
+    obs.finish();
+    Ok(out)
 }
 
 /// Run one model over a list of speeds \[m/s\] in parallel; results in input order.

@@ -22,6 +22,20 @@ impl OutputDir {
         Ok(Self { path })
     }
 
+    /// Create (or reuse) the folder `path` and check that a file can be written in it
+    /// (a probe file is written and removed), before any work is done.
+    pub fn prepare(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref().to_path_buf();
+        std::fs::create_dir_all(&path)
+            .map_err(|e| Error::Input(format!("cannot create output folder {}: {e}", path.display())))?;
+        let out = Self { path };
+        let probe = out.file(&format!(".jkrdem-probe{}", std::process::id()));
+        std::fs::write(&probe, b"probe")
+            .and_then(|_| std::fs::remove_file(&probe))
+            .map_err(|e| Error::Input(format!("cannot write into output folder {}: {e}", out.path.display())))?;
+        Ok(out)
+    }
+
     /// The folder.
     pub fn path(&self) -> &Path {
         &self.path
@@ -42,7 +56,7 @@ impl OutputDir {
     /// Write `value` as pretty JSON to `name`.
     pub fn write_json<T: Serialize>(&self, name: &str, value: &T) -> Result<PathBuf> {
         let text =
-            serde_json::to_string_pretty(value).map_err(|e| Error::Input(format!("cannot serialise {name}: {e}")))?;
+            serde_json::to_string_pretty(value).map_err(|e| Error::Report(format!("cannot serialise {name}: {e}")))?;
         self.write(name, text.as_bytes())
     }
 }
@@ -95,7 +109,8 @@ impl Provenance {
 
     /// One line of JSON, for a `# provenance: ...` comment.
     pub fn one_line(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+        // A `serde_json::Value` tree of strings and numbers always serialises.
+        serde_json::to_string(self).expect("provenance is plain JSON")
     }
 
     /// The CSV comment line `# provenance: {...}\n`.

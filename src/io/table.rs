@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::Provenance;
+use serde::Serialize;
 use std::path::Path;
 
 /// Render a CSV table with a provenance comment line, a header and numeric rows.
@@ -24,6 +25,26 @@ pub fn render(prov: Option<&Provenance>, header: &[&str], rows: &[Vec<f64>]) -> 
         s.push('\n');
     }
     s
+}
+
+/// Render records (structs of plain fields) as CSV through csv's serde writer: a
+/// provenance comment line, a header of the field names, one row per record.
+///
+/// ```
+/// #[derive(serde::Serialize)]
+/// struct Row { law: &'static str, lambda: f64 }
+/// let t = jkrdem::io::table::render_records(None, &[Row { law: "fast", lambda: 0.01 }]).unwrap();
+/// assert_eq!(t, "law,lambda\nfast,0.01\n");
+/// ```
+pub fn render_records<T: Serialize>(prov: Option<&Provenance>, rows: &[T]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| Error::Report(format!("cannot write a CSV row: {e}")))?;
+    }
+    let body = w.into_inner().map_err(|e| Error::Report(format!("cannot write a CSV table: {e}")))?;
+    let mut s = prov.map(Provenance::csv_comment).unwrap_or_default();
+    s.push_str(&String::from_utf8(body).map_err(|e| Error::Report(format!("CSV is not UTF-8: {e}")))?);
+    Ok(s)
 }
 
 /// A numeric table read from CSV: the header and the rows.

@@ -1,15 +1,24 @@
 //! Studies: jobs described by a TOML study file, run by `jkrdem run STUDY.toml`.
-//! Each kind reads its own sections (see docs/study-files.md) and writes its
-//! results into an output folder. [`fit`]: the inversion of measured restitution
-//! curves into DEM parameters; [`reduce`]: stiffness-reduction studies; [`sweep`]:
-//! impact sweeps.
+//!
+//! Every kind reads the same shared sections ([`sections`]: `[particle]`, `[partner]`,
+//! `[contact]`, `[reduction]`, `[integrator]`, `[deposition]`, `[run]`,
+//! `[structure]`) plus its own, is planned into a checked [`Study`] by the table
+//! [`KINDS`] ([`kind`]), and runs with an [`Observer`](crate::observe::Observer).
+//! Kinds: [`sweep`] (impact sweeps), [`fit`] (inversion of restitution data),
+//! [`packing`] (one deposition), [`reduce`] (stiffness-reduction studies, with
+//! [`reduce_packing`]), [`uq`] (uncertainty propagation). Old spellings of keys are
+//! refused by [`legacy`].
 
 pub mod file;
 pub mod fit;
+pub mod kind;
+pub mod legacy;
+pub mod packing;
 pub mod reduce;
 pub mod reduce_packing;
-pub mod spec;
+pub mod sections;
 pub mod sweep;
 pub mod uq;
 
-pub use file::{load, run_study, StudyOutcome};
+pub use file::{load, StudyFile};
+pub use kind::{plan_study, run_study, Kind, Planned, RunOptions, Study, StudyOutcome, KINDS};

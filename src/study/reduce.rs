@@ -10,16 +10,19 @@
 //! `t_c = r (rho^2 / (E^2 U))^(1/5)` (model.md §4): the speed-up is `t_c(E_r) / t_c(E)
 //! = lambda^(-2/5)`, whatever the law; the measured contact time is reported beside it.
 
-use super::file::StudyOutcome;
-use super::spec::{ContactSpec, IntegratorSpec, ParticleSpec, PartnerSpec};
+use super::file::StudyFile;
+use super::kind::{RunOptions, Study, StudyOutcome};
+use super::sections::{ContactSection, IntegratorSection, PackingSections, ParticleSection, PartnerSection};
 use crate::contact::reduction::{MaterialSet, Reduced, Reduction, ReductionLaw};
 use crate::contact::{Particle, Partner};
 use crate::engine::batch::{grid, sweep};
 use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
+use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::{Impact, ImpactModel, Integrator};
+use crate::scene::packing::{DepositionParams, RunParams, StructureParams};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
@@ -33,21 +36,30 @@ pub struct ReduceStudy {
     pub name: String,
     /// Output folder (default `out/<name>`).
     pub output: Option<String>,
-    /// The particle of the impact scene, with its real properties.
-    pub particle: Option<ParticleSpec>,
-    /// What it hits (real properties; an elastic wall's modulus is reduced with the particle's).
-    pub partner: Option<PartnerSpec>,
-    /// The real contact law of the impact scene.
-    pub contact: Option<ContactSpec>,
-    /// Integrator (optional).
-    pub integrator: Option<IntegratorSpec>,
+    /// The particle, with its real properties.
+    pub particle: Option<ParticleSection>,
+    /// What it hits (real properties; an elastic wall's modulus is reduced with the
+    /// particle's). In the packing scene, the floor (absent: a rigid wall).
+    pub partner: Option<PartnerSection>,
+    /// The real contact law; `[contact.resistance]` holds the real friction and rolling
+    /// angle the laws reduce (defaults `mu = 0.3`, `theta_crit = 0.01`).
+    pub contact: Option<ContactSection>,
+    /// The impact integrator (optional).
+    pub integrator: Option<IntegratorSection>,
     /// Laws, factors, tolerance.
     pub reduce: ReduceSpec,
     /// The impact scene (needs `[particle]`, `[partner]`, `[contact]`).
     pub impacts: Option<ImpactSceneSpec>,
-    /// The packing scene: `seeds = [...]` and the sections of a packing study, with real
-    /// properties (see [`super::reduce_packing`]).
-    pub packing: Option<toml::Table>,
+    /// The packing scene's seeds (`[packing] seeds = [...]`); the deposition is the
+    /// `[particle]`, `[partner]`, `[contact]`, `[deposition]`, `[run]`, `[structure]`
+    /// sections, with real properties (see [`super::reduce_packing`]).
+    pub packing: Option<PackingSeeds>,
+    /// The packing scene's injection (needed with `[packing]`).
+    pub deposition: Option<DepositionParams>,
+    /// The packing scene's time stepping and stopping (optional).
+    pub run: Option<RunParams>,
+    /// The packing scene's structure analysis (optional).
+    pub structure: Option<StructureParams>,
     /// Optional stability sweeps of the time step.
     pub stability: Option<StabilitySpec>,
 }
@@ -69,10 +81,14 @@ pub struct ReduceSpec {
     /// Largest acceptable overlap / radius at the highest speed (default 0.05: JKR is a
     /// small-strain theory, and deep overlaps make spurious multi-body contacts).
     pub overlap_limit: Option<f64>,
-    /// Real sliding friction coefficient, recorded and reduced (default 0.3).
-    pub friction: Option<f64>,
-    /// Real critical rolling angle \[rad\], recorded and reduced (default 0.01).
-    pub rolling_angle: Option<f64>,
+}
+
+/// `[packing]`: the seeds of the packing scene.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingSeeds {
+    /// Seeds, at least 2 (the real runs' seed-to-seed spread is the error unit).
+    pub seeds: Vec<u64>,
 }
 
 /// `[impacts]`: speeds in units of the real sticking velocity.
@@ -130,7 +146,7 @@ pub struct ReduceRow {
 struct Plan {
     particle: Particle,
     partner: Partner,
-    contact: ContactSpec,
+    contact: ContactSection,
     integ: Integrator,
     laws: Vec<ReductionLaw>,
     lambdas: Vec<f64>,
@@ -144,18 +160,18 @@ struct Plan {
 impl ReduceStudy {
     fn plan(&self) -> Result<Plan> {
         let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [impacts]");
-        let particle = self.particle.as_ref().ok_or_else(|| missing("particle"))?.build()?;
-        let partner = self.partner.as_ref().ok_or_else(|| missing("partner"))?.build()?;
+        let ps = self.particle.as_ref().ok_or_else(|| missing("particle"))?;
+        let ws = self.partner.as_ref().ok_or_else(|| missing("partner"))?;
         let contact = self.contact.ok_or_else(|| missing("contact"))?;
-        contact.damping()?.alpha().map_err(|e| e.in_section("contact"))?;
-        check::positive("surface_energy", contact.surface_energy).map_err(|e| e.in_section("contact"))?;
-        let integ = IntegratorSpec::build(self.integrator.as_ref())?;
+        let model = super::sections::impact_model(ps, ws, &contact, "reduce")?;
+        let (particle, partner) = (model.particle, model.partner);
+        let integ = IntegratorSection::build(self.integrator.as_ref())?;
         let r = &self.reduce;
         let sec = |e: InvalidParam| e.in_section("reduce");
         let Common { laws, lambdas, overlap_limit, .. } = self.common()?;
         let tolerance = check::positive("tolerance", r.tolerance.unwrap_or(0.01)).map_err(sec)?;
-        let friction = check::non_negative("friction", r.friction.unwrap_or(0.3)).map_err(sec)?;
-        let rolling_angle = check::non_negative("rolling_angle", r.rolling_angle.unwrap_or(0.01)).map_err(sec)?;
+        let res = contact.resistance()?;
+        let (friction, rolling_angle) = (res.mu, res.theta_crit);
         let wall_youngs = match partner {
             Partner::Wall { youngs, .. } => Some(youngs),
             _ => None,
@@ -163,7 +179,7 @@ impl ReduceStudy {
         let real = MaterialSet {
             youngs: particle.youngs,
             wall_youngs,
-            surface_energy: contact.surface_energy,
+            surface_energy: contact.surface_energy()?,
             friction,
             rolling_angle,
             rolling_stiffness: 1.0,
@@ -233,51 +249,67 @@ struct Part {
     text: String,
 }
 
-/// Run a reduction study from its parsed file: every scene is computed first, then the
-/// output folder is created and every file written atomically.
-pub fn run(study: &ReduceStudy, out_dir: &std::path::Path, prov_inputs: serde_json::Value) -> Result<StudyOutcome> {
+/// A checked reduction study: its scenes, settings and provenance.
+pub struct ReducePlan {
+    impacts: Option<Plan>,
+    packing: Option<super::reduce_packing::PackingScene>,
+    common: Common,
+    time_step_factors: Vec<f64>,
+    prov: Provenance,
+}
+
+/// Plan a reduction study file: every scene's inputs checked, nothing run.
+pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let study: ReduceStudy = file.parse()?;
     if study.impacts.is_none() && study.packing.is_none() {
         return Err(
             InvalidParam::new("impacts/packing", "missing", "at least one scene: [impacts] or [packing]").into()
         );
     }
-    let plan = if study.impacts.is_some() { Some(study.plan()?) } else { None };
-    let packing = match &study.packing {
-        Some(t) => Some(super::reduce_packing::PackingScene::from_table(t)?),
-        None => None,
-    };
+    let impacts = if study.impacts.is_some() { Some(study.plan()?) } else { None };
+    let packing = study.packing_scene()?;
     let common = study.common()?;
     let mut options = serde_json::Map::new();
-    if let Some(p) = &plan {
+    if let Some(p) = &impacts {
         options.insert("impacts".into(), super::sweep::contact_options(&p.model(&p.real)?, &p.integ));
     }
     if let Some(p) = &packing {
-        options.insert("packing".into(), super::file::packing_contact_options(&p.base));
+        options.insert("packing".into(), super::packing::contact_options(&p.base));
     }
     let seeds = packing.as_ref().map(|p| p.seeds.clone()).unwrap_or_default();
-    let prov = Provenance::new("reduce", prov_inputs, serde_json::Value::Object(options), seeds);
-    let mut parts = Vec::new();
-    if let Some(p) = &plan {
-        parts.push(("impacts", impact_part(p, &prov)?));
-    }
-    if let Some(p) = &packing {
-        let factors = study.stability.as_ref().and_then(|s| s.time_step_factors.clone()).unwrap_or_default();
-        parts.push(("packing", packing_part(p, &common, &factors, &prov)?));
-    }
-    let out = OutputDir::create(out_dir)?;
-    let mut files = Vec::new();
-    let mut summary = serde_json::Map::new();
-    summary.insert("provenance".into(), serde_json::to_value(&prov).unwrap_or_default());
-    let mut text = Vec::new();
-    for (name, part) in parts {
-        for (f, bytes) in &part.files {
-            files.push(out.write(f, bytes)?);
+    let prov = file.provenance(serde_json::Value::Object(options), seeds)?;
+    let time_step_factors = study.stability.as_ref().and_then(|s| s.time_step_factors.clone()).unwrap_or_default();
+    Ok(Box::new(ReducePlan { impacts, packing, common, time_step_factors, prov }))
+}
+
+impl Study for ReducePlan {
+    /// Every scene is computed first, then every file is written atomically.
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
+        let prov = &self.prov;
+        let mut parts = Vec::new();
+        if let Some(p) = &self.impacts {
+            parts.push(("impacts", impact_part(p, prov, obs)?));
         }
-        summary.insert(name.into(), part.json);
-        text.push(format!("{name}:\n{}", part.text));
+        if let Some(p) = &self.packing {
+            parts.push(("packing", packing_part(p, &self.common, &self.time_step_factors, prov, obs)?));
+        }
+        let mut files = Vec::new();
+        let mut summary = serde_json::Map::new();
+        summary.insert(
+            "provenance".into(),
+            serde_json::to_value(prov).map_err(|e| crate::Error::Report(format!("provenance: {e}")))?,
+        );
+        let mut text = Vec::new();
+        for (name, part) in parts {
+            for (f, bytes) in &part.files {
+                files.push(out.write(f, bytes)?);
+            }
+            summary.insert(name.into(), part.json);
+            text.push(format!("{name}:\n{}", part.text));
+        }
+        files.push(out.write_json("reduce.json", &serde_json::Value::Object(summary))?);
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text.join("\n") })
     }
-    files.push(out.write_json("reduce.json", &serde_json::Value::Object(summary))?);
-    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text.join("\n") })
 }
 
 /// The settings every scene shares.
@@ -293,6 +325,25 @@ pub struct Common {
 }
 
 impl ReduceStudy {
+    /// The packing scene of `[packing]` and the deposition sections, if the study has one.
+    pub fn packing_scene(&self) -> Result<Option<super::reduce_packing::PackingScene>> {
+        Ok(match &self.packing {
+            Some(seeds) => {
+                let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [packing]");
+                let sections = PackingSections {
+                    particle: self.particle.as_ref().ok_or_else(|| missing("particle"))?,
+                    partner: self.partner.as_ref(),
+                    contact: self.contact.as_ref().ok_or_else(|| missing("contact"))?,
+                    deposition: self.deposition.as_ref().ok_or_else(|| missing("deposition"))?,
+                    run: self.run.as_ref(),
+                    structure: self.structure.as_ref(),
+                };
+                Some(super::reduce_packing::PackingScene::new(sections.build()?, seeds.seeds.clone())?)
+            }
+            None => None,
+        })
+    }
+
     fn common(&self) -> Result<Common> {
         let r = &self.reduce;
         let sec = |e: InvalidParam| e.in_section("reduce");
@@ -326,7 +377,7 @@ impl ReduceStudy {
 }
 
 /// The impact scene: every law and factor against the real run.
-fn impact_part(plan: &Plan, prov: &Provenance) -> Result<Part> {
+fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) -> Result<Part> {
     let real_model = plan.model(&plan.real)?;
     let v_s_real = sticking_velocity(&real_model, &plan.integ, DEFAULT_REL_TOL)?;
     let speeds: Vec<f64> = plan.speeds_rel.iter().map(|k| k * v_s_real).collect();
@@ -335,8 +386,13 @@ fn impact_part(plan: &Plan, prov: &Provenance) -> Result<Part> {
 
     let mut rows = Vec::new();
     let mut records: Vec<Reduced> = Vec::new();
+    obs.begin("reduced impact sets", (plan.laws.len() * plan.lambdas.len()) as u64);
     for &law in &plan.laws {
         for &lambda in &plan.lambdas {
+            if obs.cancelled() {
+                return Err(crate::Error::Cancelled);
+            }
+            obs.advance(1);
             let red = Reduction::new(law, lambda)?.apply(&plan.real);
             let (imp, vs, wall) = plan.run_set(&red.set, &speeds, &plan.integ)?;
             let err_e = imp.iter().zip(&real_imp).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
@@ -364,39 +420,7 @@ fn impact_part(plan: &Plan, prov: &Provenance) -> Result<Part> {
     }
     let answer = answer(&rows, &plan.laws, plan.tolerance, plan.overlap_limit);
 
-    // Tables.
-    let header = [
-        "law",
-        "lambda",
-        "speedup",
-        "contact_time_ratio",
-        "error_restitution",
-        "error_sticking",
-        "error",
-        "max_relative_overlap",
-        "sticking_velocity",
-        "wall_time_s",
-        "steps",
-    ];
-    let mut csv = prov.csv_comment();
-    csv.push_str(&header.join(","));
-    csv.push('\n');
-    for r in &rows {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.law,
-            r.lambda,
-            r.speedup,
-            r.contact_time_ratio,
-            r.error_restitution,
-            r.error_sticking,
-            r.error,
-            r.max_relative_overlap,
-            r.sticking_velocity,
-            r.wall_time_s,
-            r.steps
-        ));
-    }
+    let csv = table::render_records(Some(prov), &rows)?;
     let mut files = vec![("reduce.csv".to_string(), csv.into_bytes())];
 
     // Stability sweep of the integrator step on the real-property impacts.
@@ -638,6 +662,7 @@ fn packing_part(
     c: &Common,
     factors: &[f64],
     prov: &Provenance,
+    obs: &dyn Observer,
 ) -> Result<Part> {
     use super::reduce_packing::{compare, run_one};
     for &f in factors {
@@ -645,32 +670,10 @@ fn packing_part(
             return Err(InvalidParam::new("stability.time_step_factors", f, "in (0, 0.5]").into());
         }
     }
-    let rows = compare(scene, &c.laws, &c.lambdas)?;
+    let compared = compare(scene, &c.laws, &c.lambdas, obs)?;
+    let rows: Vec<super::reduce_packing::PackingRow> = compared.iter().map(|r| r.row.clone()).collect();
     let answer = packing_answer(&rows, &c.laws, c.packing_tolerance, c.overlap_limit);
-    let mut csv = prov.csv_comment();
-    csv.push_str("law,lambda,packing_fraction,packing_fraction_sd,coordination_number,coordination_number_sd,error_packing_fraction,error_coordination,ks_contact_number,ks_local_fraction,ks_critical,max_relative_overlap,steps,speedup_steps,speedup_expected,wall_time_s,settled\n");
-    for r in &rows {
-        csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.law,
-            r.lambda,
-            r.packing_fraction,
-            r.packing_fraction_sd,
-            r.coordination_number,
-            r.coordination_number_sd,
-            r.error_packing_fraction,
-            r.error_coordination,
-            r.ks_contact_number,
-            r.ks_local_fraction,
-            r.ks_critical,
-            r.max_relative_overlap,
-            r.steps,
-            r.speedup_steps,
-            r.speedup_expected,
-            r.wall_time_s,
-            r.settled as u8
-        ));
-    }
+    let csv = table::render_records(Some(prov), &rows)?;
     let mut files = vec![("reduce_packing.csv".to_string(), csv.into_bytes())];
     let max_speedup = rows.iter().map(|r| r.speedup_steps).fold(1.0, f64::max);
     let series: Vec<Series> = c
@@ -705,7 +708,9 @@ fn packing_part(
     let mut fs = factors.to_vec();
     fs.sort_by(f64::total_cmp);
     let real = scene.real();
+    obs.begin("time-step factors", fs.len() as u64);
     for f in fs {
+        obs.advance(1);
         let mut sc = scene.clone();
         sc.base.run.time_step_factor = f;
         match run_one(&sc, &real, scene.seeds[0]) {
@@ -754,7 +759,7 @@ fn packing_part(
         "tolerance_sd": c.packing_tolerance,
         "overlap_limit": c.overlap_limit,
         "seeds": scene.seeds,
-        "rows": rows,
+        "rows": compared,
         "answer": answer,
         "stability": stab,
     });

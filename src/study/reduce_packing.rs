@@ -5,8 +5,10 @@
 //! distributions, and the cost (steps, wall time).
 
 use crate::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
-use crate::error::{Error, InvalidParam, Result};
-use crate::scene::packing::{deposit, output::summarize, PackingSpec};
+use crate::contact::Partner;
+use crate::error::{InvalidParam, Result};
+use crate::observe::Silent;
+use crate::scene::packing::{deposit, summarize, PackingConfig};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -14,24 +16,14 @@ use serde::Serialize;
 #[derive(Debug, Clone)]
 pub struct PackingScene {
     /// The base deposition (real properties); its seed is replaced by each of `seeds`.
-    pub base: PackingSpec,
+    pub base: PackingConfig,
     /// Seeds (at least 2: the real runs' spread is the error unit).
     pub seeds: Vec<u64>,
 }
 
 impl PackingScene {
-    /// From the `[packing]` table: `seeds = [...]` and the sections of a packing study.
-    pub fn from_table(table: &toml::Table) -> Result<Self> {
-        let mut t = table.clone();
-        let seeds = match t.remove("seeds") {
-            Some(toml::Value::Array(a)) => a
-                .iter()
-                .map(|v| v.as_integer().filter(|&i| i >= 0).map(|i| i as u64))
-                .collect::<Option<Vec<u64>>>()
-                .ok_or_else(|| InvalidParam::new("packing.seeds", "non-integer", "integers >= 0"))?,
-            Some(v) => return Err(InvalidParam::new("packing.seeds", v, "a list of at least 2 seeds").into()),
-            None => return Err(InvalidParam::new("packing.seeds", "missing", "a list of at least 2 seeds").into()),
-        };
+    /// A scene of `base` over `seeds` (at least 2).
+    pub fn new(base: PackingConfig, seeds: Vec<u64>) -> Result<Self> {
         if seeds.len() < 2 {
             return Err(InvalidParam::new(
                 "packing.seeds",
@@ -40,11 +32,6 @@ impl PackingScene {
             )
             .into());
         }
-        t.entry("name").or_insert_with(|| toml::Value::String("reduce_packing".into()));
-        let base: PackingSpec = toml::Value::Table(t)
-            .try_into()
-            .map_err(|e: toml::de::Error| Error::Input(format!("[packing]: {}", e.message().replace('\n', " "))))?;
-        base.validate().map_err(|e| e.in_section("packing"))?;
         Ok(Self { base, seeds })
     }
 
@@ -53,31 +40,36 @@ impl PackingScene {
         let b = &self.base;
         MaterialSet {
             youngs: b.particle.youngs,
-            wall_youngs: b.wall.youngs,
-            surface_energy: b.contact.surface_energy,
-            friction: b.contact.resistance.mu,
-            rolling_angle: b.contact.resistance.theta_crit,
-            rolling_stiffness: b.contact.resistance.rolling_stiffness_factor,
+            wall_youngs: match b.wall {
+                Partner::Wall { youngs, .. } => Some(youngs),
+                _ => None,
+            },
+            surface_energy: b.surface_energy,
+            friction: b.resistance.mu,
+            rolling_angle: b.resistance.theta_crit,
+            rolling_stiffness: b.resistance.rolling_stiffness_factor,
         }
     }
 
-    /// The base spec with a (reduced) parameter set and a seed.
+    /// The base scene with a (reduced) parameter set and a seed.
     ///
     /// The durations of the scene stay those of the real material: the rest duration
     /// (`run.rest_time`, given in collision times of the real properties) and the time
     /// limit are carried over in seconds, so that a reduced run simulates the same
     /// physical time and its step count falls as `dt` grows (`lambda^(-2/5)`).
-    pub fn spec(&self, set: &MaterialSet, seed: u64) -> PackingSpec {
+    pub fn spec(&self, set: &MaterialSet, seed: u64) -> PackingConfig {
         let mut s = self.base.clone();
         let (tc_real, max_time) = (self.base.collision_time(), self.base.max_time());
         s.particle.youngs = set.youngs;
-        s.wall.youngs = set.wall_youngs;
-        s.contact.surface_energy = set.surface_energy;
-        s.contact.resistance.mu = set.friction;
-        s.contact.resistance.theta_crit = set.rolling_angle;
-        s.contact.resistance.rolling_stiffness_factor = set.rolling_stiffness;
+        if let (Partner::Wall { poisson, .. }, Some(e)) = (s.wall, set.wall_youngs) {
+            s.wall = Partner::Wall { youngs: e, poisson };
+        }
+        s.surface_energy = set.surface_energy;
+        s.resistance.mu = set.friction;
+        s.resistance.theta_crit = set.rolling_angle;
+        s.resistance.rolling_stiffness_factor = set.rolling_stiffness;
         // A separate wall resistance (peer-mapping option) is reduced alike.
-        if let Some(w) = s.wall.resistance.as_mut() {
+        if let Some(w) = s.wall_resistance.as_mut() {
             let real = self.real();
             let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
             w.mu *= ratio(set.friction, real.friction);
@@ -120,7 +112,7 @@ pub struct PackingRun {
 pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<PackingRun> {
     let s = scene.spec(set, seed);
     s.validate()?;
-    let dep = deposit(&s, false)?;
+    let dep = deposit(&s, &Silent)?;
     let sum = summarize(&s, &dep)?;
     let e = &dep.engine;
     let (pp, _) = e.contact_numbers();
@@ -129,8 +121,8 @@ pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<Pac
     let max_rel = e.contacts().iter().map(|&(i, j, d)| d / e.r[i].min(e.r[j])).fold(0.0, f64::max);
     Ok(PackingRun {
         seed,
-        packing_fraction: sum.packing_fraction,
-        coordination_number: sum.coordination_number,
+        packing_fraction: st.packing_fraction,
+        coordination_number: st.coordination_number,
         max_relative_overlap: max_rel,
         steps: sum.steps,
         wall_time_s: sum.wall_time,
@@ -211,6 +203,14 @@ pub struct PackingRow {
     pub wall_time_s: f64,
     /// All seeds settled.
     pub settled: bool,
+}
+
+/// A row of the comparison with its individual runs (as `reduce.json` has it).
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingComparison {
+    /// The row.
+    #[serde(flatten)]
+    pub row: PackingRow,
     /// The individual runs.
     pub runs: Vec<PackingRun>,
 }
@@ -223,11 +223,17 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 }
 
 /// Run every law and factor (the real runs first) and compare.
-pub fn compare(scene: &PackingScene, laws: &[ReductionLaw], lambdas: &[f64]) -> Result<Vec<PackingRow>> {
+pub fn compare(
+    scene: &PackingScene,
+    laws: &[ReductionLaw],
+    lambdas: &[f64],
+    obs: &dyn crate::observe::Observer,
+) -> Result<Vec<PackingComparison>> {
     let real_set = scene.real();
     let runs_of = |set: &MaterialSet| -> Result<Vec<PackingRun>> {
         scene.seeds.par_iter().map(|&s| run_one(scene, set, s)).collect()
     };
+    obs.begin("law and factor sets (each over the seeds)", (laws.len() * lambdas.len()) as u64);
     let real = runs_of(&real_set)?;
     let pool = |rs: &[PackingRun], f: fn(&PackingRun) -> &Vec<f64>| {
         rs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>()
@@ -247,27 +253,34 @@ pub fn compare(scene: &PackingScene, laws: &[ReductionLaw], lambdas: &[f64]) -> 
             let cn = pool(&runs, |r| &r.contact_numbers);
             let lf = pool(&runs, |r| &r.local_fractions);
             let steps = runs.iter().map(|r| r.steps as f64).sum::<f64>() / runs.len() as f64;
-            rows.push(PackingRow {
-                law: law.name(),
-                lambda,
-                packing_fraction: phi,
-                packing_fraction_sd: sphi,
-                coordination_number: z,
-                coordination_number_sd: sz,
-                error_packing_fraction: (phi - phi0).abs() / sphi0,
-                error_coordination: (z - z0).abs() / sz0,
-                ks_contact_number: ks_distance(&cn, &real_cn),
-                ks_local_fraction: ks_distance(&lf, &real_lf),
-                ks_critical: ks_critical(lf.len().max(1), real_lf.len().max(1)),
-                max_relative_overlap: runs.iter().map(|r| r.max_relative_overlap).fold(0.0, f64::max),
-                steps,
-                speedup_steps: steps0 / steps,
-                speedup_expected: lambda.powf(-0.4),
-                wall_time_s: runs.iter().map(|r| r.wall_time_s).sum(),
-                settled: runs.iter().all(|r| r.settled),
+            rows.push(PackingComparison {
+                row: PackingRow {
+                    law: law.name(),
+                    lambda,
+                    packing_fraction: phi,
+                    packing_fraction_sd: sphi,
+                    coordination_number: z,
+                    coordination_number_sd: sz,
+                    error_packing_fraction: (phi - phi0).abs() / sphi0,
+                    error_coordination: (z - z0).abs() / sz0,
+                    ks_contact_number: ks_distance(&cn, &real_cn),
+                    ks_local_fraction: ks_distance(&lf, &real_lf),
+                    ks_critical: ks_critical(lf.len().max(1), real_lf.len().max(1)),
+                    max_relative_overlap: runs.iter().map(|r| r.max_relative_overlap).fold(0.0, f64::max),
+                    steps,
+                    speedup_steps: steps0 / steps,
+                    speedup_expected: lambda.powf(-0.4),
+                    wall_time_s: runs.iter().map(|r| r.wall_time_s).sum(),
+                    settled: runs.iter().all(|r| r.settled),
+                },
                 runs,
             });
+            obs.advance(1);
+            if obs.cancelled() {
+                return Err(crate::Error::Cancelled);
+            }
         }
     }
+    obs.finish();
     Ok(rows)
 }

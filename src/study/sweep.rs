@@ -1,13 +1,16 @@
 //! The impact-sweep study (`kind = "impact_sweep"`): e(v) over a list or grid of
 //! speeds, the sticking velocity, and a chart beside the analytic undamped curve.
 
-use super::file::StudyOutcome;
-use super::spec::{impact_model, ContactSpec, IntegratorSpec, ParticleSpec, PartnerSpec};
+use super::file::StudyFile;
+use super::kind::{RunOptions, Study, StudyOutcome};
+use super::sections::{impact_model, ContactSection, IntegratorSection, ParticleSection, PartnerSection};
 use crate::contact::damping::restitution_from_alpha;
-use crate::engine::batch::{grid, run_jobs, ImpactJob};
+use crate::contact::Damping;
+use crate::engine::batch::{grid, run_jobs_observed, ImpactJob};
 use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
+use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::{Impact, ImpactModel, Integrator};
 use serde::{Deserialize, Serialize};
@@ -24,13 +27,13 @@ pub struct SweepStudy {
     /// Output folder (default `out/<name>`).
     pub output: Option<String>,
     /// The particle.
-    pub particle: ParticleSpec,
+    pub particle: ParticleSection,
     /// What it hits.
-    pub partner: PartnerSpec,
+    pub partner: PartnerSection,
     /// The contact law.
-    pub contact: ContactSpec,
+    pub contact: ContactSection,
     /// The integrator (optional).
-    pub integrator: Option<IntegratorSpec>,
+    pub integrator: Option<IntegratorSection>,
     /// The speeds.
     pub sweep: SweepSpec,
     /// Optional parameter grid: every combination runs every speed.
@@ -94,6 +97,7 @@ pub struct SweepPlan {
     integ: Integrator,
     speeds: Vec<f64>,
     relative: bool,
+    prov: Provenance,
 }
 
 impl GridSpec {
@@ -114,15 +118,15 @@ impl GridSpec {
 }
 
 /// Replace one parameter of the base sections with a grid value.
-fn set_param(p: &mut ParticleSpec, c: &mut ContactSpec, name: &str, v: f64) {
+fn set_param(p: &mut ParticleSection, c: &mut ContactSection, name: &str, v: f64) {
     match name {
         "radius" => p.radius = v,
         "density" => p.density = v,
         "youngs" => p.youngs = v,
         "poisson" => p.poisson = v,
-        "surface_energy" => c.surface_energy = v,
-        "damping" => (c.damping, c.restitution) = (Some(v), None),
-        "restitution" => (c.damping, c.restitution) = (None, Some(v)),
+        "surface_energy" => c.surface_energy = Some(v),
+        "damping" => c.damping = Some(Damping::Alpha(v)),
+        "restitution" => c.damping = Some(Damping::Restitution(v)),
         _ => unreachable!("grid axes are fixed"),
     }
 }
@@ -157,26 +161,27 @@ impl SweepStudy {
                 params.push((*name, v));
             }
             params.reverse();
-            let model = impact_model(&p, &self.partner, &c).map_err(|e| match (e, axes.is_empty()) {
-                (crate::Error::Param(ip), false) => {
-                    let short = ip.field.rsplit('.').next().unwrap_or("").to_string();
-                    if params.iter().any(|(n, _)| *n == short) {
-                        crate::Error::Param(InvalidParam { field: format!("grid.{short}"), ..ip })
-                    } else {
-                        crate::Error::Param(ip)
+            let model =
+                impact_model(&p, &self.partner, &c, "impact_sweep").map_err(|e| match (e, axes.is_empty()) {
+                    (crate::Error::Param(ip), false) => {
+                        let short = ip.field.rsplit('.').next().unwrap_or("").to_string();
+                        if params.iter().any(|(n, _)| *n == short) {
+                            crate::Error::Param(InvalidParam { field: format!("grid.{short}"), ..ip })
+                        } else {
+                            crate::Error::Param(ip)
+                        }
                     }
-                }
-                (e, _) => e,
-            })?;
+                    (e, _) => e,
+                })?;
             sets.push(SweepSet { params, model });
         }
         Ok(sets)
     }
 
     /// Check everything and build the plan; nothing is written yet.
-    pub fn plan(&self) -> Result<SweepPlan> {
+    pub fn plan(&self, file: &StudyFile) -> Result<SweepPlan> {
         let sets = self.sets()?;
-        let integ = IntegratorSpec::build(self.integrator.as_ref())?;
+        let integ = IntegratorSection::build(self.integrator.as_ref())?;
         let s = &self.sweep;
         let sec = |e: InvalidParam| e.in_section("sweep");
         let speeds = match (&s.velocities, s.from, s.to) {
@@ -215,7 +220,8 @@ impl SweepStudy {
                 .into())
             }
         };
-        Ok(SweepPlan { sets, integ, speeds, relative: s.relative })
+        let prov = file.provenance(contact_options(&sets[0].model, &integ), vec![])?;
+        Ok(SweepPlan { sets, integ, speeds, relative: s.relative, prov })
     }
 }
 
@@ -240,15 +246,35 @@ impl SweepPlan {
         contact_options(&self.sets[0].model, &self.integ)
     }
 
+    /// The number of impacts the sweep runs.
+    pub fn impacts(&self) -> usize {
+        self.sets.len() * self.speeds.len()
+    }
+}
+
+/// Plan an impact-sweep study file.
+pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let spec: SweepStudy = file.parse()?;
+    Ok(Box::new(spec.plan(file)?))
+}
+
+impl Study for SweepPlan {
     /// Run the sweep and write `impacts.csv`, `summary.json`, `restitution.svg` into `out`.
-    pub fn run(&self, out: &OutputDir, prov: &Provenance) -> Result<StudyOutcome> {
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         use rayon::prelude::*;
+        let prov = &self.prov;
         let t0 = std::time::Instant::now();
+        obs.begin("sticking velocities", self.sets.len() as u64);
         let v_crit: Vec<f64> = self
             .sets
             .par_iter()
-            .map(|s| sticking_velocity(&s.model, &self.integ, DEFAULT_REL_TOL))
+            .map(|s| {
+                let v = sticking_velocity(&s.model, &self.integ, DEFAULT_REL_TOL);
+                obs.advance(1);
+                v
+            })
             .collect::<Result<_>>()?;
+        obs.finish();
         let jobs: Vec<ImpactJob> = self
             .sets
             .iter()
@@ -258,7 +284,7 @@ impl SweepPlan {
                 self.speeds.iter().map(move |v| ImpactJob { model: s.model, v_in: v * scale })
             })
             .collect();
-        let impacts = run_jobs(&jobs, &self.integ)?;
+        let impacts = run_jobs_observed(&jobs, &self.integ, obs)?;
         let wall = t0.elapsed().as_secs_f64();
         let n = self.speeds.len();
 
@@ -341,7 +367,9 @@ impl SweepPlan {
         );
         Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text })
     }
+}
 
+impl SweepPlan {
     fn chart(&self, impacts: &[Impact], sums: &[SetSummary], prov: &Provenance) -> Result<String> {
         const MAX_SETS: usize = 6;
         let n = self.speeds.len();

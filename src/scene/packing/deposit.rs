@@ -13,10 +13,11 @@
 //! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
 //! `settled = false` instead.
 
+use super::config::PackingConfig;
 use super::engine::{Engine, EngineConfig};
-use super::spec::PackingSpec;
 use super::team::Team;
 use crate::error::Result;
+use crate::observe::Observer;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 
@@ -38,19 +39,19 @@ pub struct Deposit {
     pub kinetic_energy_ratio: f64,
 }
 
-/// The engine settings of a (validated) spec.
-pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
+/// The engine settings of a scene (validated first).
+pub fn engine_config(spec: &PackingConfig) -> Result<EngineConfig> {
     spec.validate()?;
     let particle = spec.particle()?;
     Ok(EngineConfig {
         particle,
-        surface_energy: spec.contact.surface_energy,
-        wall: spec.wall_partner()?,
-        wall_surface_energy: spec.wall.surface_energy.unwrap_or(spec.contact.surface_energy),
-        alpha: spec.contact.damping.alpha()?,
-        rule: spec.contact.break_rule,
-        resistance: spec.contact.resistance,
-        wall_resistance: spec.wall.resistance,
+        surface_energy: spec.surface_energy,
+        wall: spec.wall,
+        wall_surface_energy: spec.wall_surface_energy.unwrap_or(spec.surface_energy),
+        alpha: spec.damping.alpha()?,
+        rule: spec.break_rule,
+        resistance: spec.resistance,
+        wall_resistance: spec.wall_resistance,
         width: spec.deposition.box_width * 2.0 * particle.radius,
         dt: spec.time_step(),
         gravity: spec.deposition.gravity,
@@ -60,25 +61,26 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
     })
 }
 
-/// Run the deposition of `spec`; `progress` shows an indicatif bar on stderr.
+/// Run the deposition of `spec`, telling `obs` of each particle injected (phase
+/// "particles") and of the state every 2000 steps.
 ///
 /// Threads: called from outside a rayon pool (one deposition owning the machine),
 /// the contact parts run on a spinning [`Team`] of `min(threads, parts)` threads
 /// (rayon's thread count, the engine's 2 parts); called from a rayon worker (runs
 /// spread over a pool, as the reduction and uncertainty studies do), they run as
 /// rayon tasks. The results are the same bits either way.
-pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
+pub fn deposit(spec: &PackingConfig, obs: &dyn Observer) -> Result<Deposit> {
     let threads = rayon::current_num_threads();
     if rayon::current_thread_index().is_none() && threads > 1 {
         let size = threads.min(super::engine::PARTITIONS);
-        Team::scope(size, |team| run(spec, progress, Some(team)))
+        Team::scope(size, |team| run(spec, obs, Some(team)))
     } else {
         // On a rayon worker the engine's rayon tasks start cheaply.
-        rayon::scope(|_| run(spec, progress, None))
+        rayon::scope(|_| run(spec, obs, None))
     }
 }
 
-fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposit> {
+fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<Deposit> {
     let cfg = engine_config(spec)?;
     let mut eng = Engine::new(cfg)?;
     let d = &spec.deposition;
@@ -90,23 +92,15 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
     let rest_time = spec.run.rest_time * tc;
     let e_ref = 0.5 * cfg.particle.mass() * u0 * u0;
     let mut rng = rand::rngs::StdRng::seed_from_u64(d.seed);
-    let spread = spec.particle.size_spread;
-    let bar = progress.then(|| {
-        let b = indicatif::ProgressBar::new(d.count as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:30} {pos}/{len} particles, {msg} [{elapsed_precise}, eta {eta}]",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
+    let spread = spec.size_spread;
+    obs.begin("particles", d.count as u64);
     if let Some(phi0) = d.cloud_fraction {
         let mut rng_r = rand::rngs::StdRng::seed_from_u64(d.seed ^ 0x5eed);
         for p in super::cloud::rsa_cloud(d.count, r0 * (1.0 + spread), cfg.width, phi0, d.seed)? {
             let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng_r.random::<f64>() - 1.0)) } else { r0 };
             eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;
         }
+        obs.advance(d.count as u64);
     }
     let start = std::time::Instant::now();
     let mut t_next = 0.0;
@@ -134,8 +128,8 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                 }
             }
             t_next += if placed { period } else { 0.1 * period };
-            if let Some(b) = &bar {
-                b.set_position(eng.len() as u64);
+            if placed {
+                obs.advance(1);
             }
         }
         // Advance to the next event: a check (every 20 steps), the next injection, or
@@ -184,9 +178,10 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                     rest_since = None;
                 }
             }
-            if let Some(b) = &bar {
-                if eng.steps % 2000 == 0 {
-                    b.set_message(format!("t = {:.3e} s, KE/KE0 = {:.2e}", eng.time, ke_ratio));
+            if eng.steps % 2000 == 0 {
+                obs.message(&format!("t = {:.3e} s, KE/KE0 = {:.2e}", eng.time, ke_ratio));
+                if obs.cancelled() {
+                    return Err(crate::Error::Cancelled);
                 }
             }
         }
@@ -198,9 +193,8 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
     let extra = std::time::Instant::now();
     eng.advance(spec.run.extra_steps, team)?;
     let extra_wall_time = extra.elapsed().as_secs_f64();
-    if let Some(b) = &bar {
-        b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time));
-    }
+    obs.message(&format!("t = {:.3e} s, settled: {settled}", eng.time));
+    obs.finish();
     let frozen = (0..eng.len()).filter(|&i| eng.is_frozen(i)).count();
     Ok(Deposit {
         engine: eng,

@@ -1,17 +1,18 @@
-//! Deposition of adhesive spheres onto a wall in a laterally periodic box
-//! (issue 4; model.md §7): the engine ([`engine`]), linked cells ([`cells`]), the
-//! study ([`spec`]), the deposition run ([`deposit()`]), structure analysis
-//! ([`structure`]), output files ([`output`]) and the spinning thread team ([`team`]).
+//! The deposition scene (model.md §7): adhesive spheres injected onto a wall in a
+//! laterally periodic box until the bed is at rest. Its parameters ([`config`]), the
+//! run ([`deposit()`]), the initial cloud ([`cloud`]), the structure analysis of the
+//! bed ([`structure`]) and what a run reports ([`summary`]). The particle engine it
+//! runs on is [`crate::scene::packing::engine`].
 
 pub mod cells;
 pub mod cloud;
+pub mod config;
 pub mod deposit;
 pub mod engine;
-pub mod output;
-pub mod spec;
 pub mod structure;
+pub mod summary;
 pub mod team;
 
+pub use config::{DepositionParams, PackingConfig, RunParams, StructureParams};
 pub use deposit::{deposit, Deposit};
-pub use output::{run_packing, PackingSummary};
-pub use spec::PackingSpec;
+pub use summary::{summarize, PackingSummary};

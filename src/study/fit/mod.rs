@@ -18,11 +18,12 @@
 //! profiles), [`mcmc`] (ensemble sampler), [`derive`](mod@derive) (the reduced parameter set),
 //! [`misfit`] (honest reporting), [`thornton_ning`] (the pseudo-experiment),
 //! [`synth`] (the shipped synthetic sets), [`spec`] (the study file), [`report`]
-//! (outputs).
+//! (outputs), [`kind`] (the study kind).
 
 pub mod curve;
 pub mod data;
 pub mod derive;
+pub mod kind;
 pub mod known;
 pub mod lsq;
 pub mod master;
@@ -36,6 +37,7 @@ pub mod synth;
 pub mod thornton_ning;
 
 pub use data::{FitData, Measured};
+pub use kind::plan;
 pub use known::KnownProperties;
 pub use report::{quick_fit, run_fit_study, summary_text, FitReport};
 pub use spec::FitSpec;

@@ -5,54 +5,11 @@ use super::derive::{Reduction, Resistances};
 use super::known::KnownProperties;
 use super::lsq::LsqSettings;
 use super::mcmc::McmcSettings;
-use crate::contact::{BreakRule, Particle, Partner};
-use crate::error::{check, Error, InvalidParam, Result};
+use crate::contact::Partner;
+use crate::error::{Error, InvalidParam, Result};
+use crate::study::sections::{ContactSection, ParticleSection, PartnerSection, ReductionSection};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// `[particle]`: known particle properties and the modulus choice.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParticleSpec {
-    /// Radius \[m\].
-    pub radius: f64,
-    /// Density [kg/m^3].
-    pub density: f64,
-    /// Poisson ratio \[-\].
-    pub poisson: f64,
-    /// The Young's modulus the user CHOOSES for the DEM set \[Pa\] (optional with
-    /// `real_youngs`: default the real one, or `reduction * real_youngs`).
-    pub youngs: Option<f64>,
-    /// The real Young's modulus \[Pa\], if known.
-    pub real_youngs: Option<f64>,
-    /// Reduction factor `lambda = E_r / E` in (0, 1] (needs `real_youngs`; not with `youngs`).
-    pub reduction: Option<f64>,
-}
-
-/// `[partner]`: what the particle hits.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct PartnerSpec {
-    /// `"rigid_wall"`, `"wall"` or `"particle"`.
-    pub kind: String,
-    /// Wall Young's modulus \[Pa\] (`wall` only; real value, scaled by lambda when known).
-    pub youngs: Option<f64>,
-    /// Wall Poisson ratio \[-\] (`wall` only).
-    pub poisson: Option<f64>,
-}
-
-/// `[contact]`: contact-law options.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ContactSpec {
-    /// `"marshall"` (default) or `"lammps"`.
-    #[serde(default)]
-    pub break_rule: BreakRule,
-    /// Real sliding friction coefficient \[-\] (optional; reported reduced).
-    pub friction: Option<f64>,
-    /// Real critical rolling angle \[rad\] (optional; reported reduced).
-    pub rolling: Option<f64>,
-}
 
 /// `[fit]`: what to fit and how.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -127,15 +84,22 @@ pub struct FitSpec {
     pub kind: String,
     /// Study name.
     pub name: String,
+    /// Output folder (default `out/<name>`).
+    pub output: Option<String>,
     /// Data file, relative to the study file's folder.
     pub data: String,
-    /// Known particle properties.
-    pub particle: ParticleSpec,
-    /// What it hits.
-    pub partner: PartnerSpec,
-    /// Contact options.
+    /// Known particle properties; `youngs` is the modulus of the DEM set, or the real
+    /// modulus when `[reduction]` gives the factor.
+    pub particle: ParticleSection,
+    /// What it hits (its real modulus when `[reduction]` gives the factor).
+    pub partner: PartnerSection,
+    /// Contact options: the break rule, and the real resistances to report reduced
+    /// (`[contact.resistance]` `mu`, `theta_crit`); not the fitted surface energy and damping.
     #[serde(default)]
-    pub contact: ContactSpec,
+    pub contact: ContactSection,
+    /// The factor `lambda = E_chosen / E_real` of the DEM set (absent: the DEM set is at
+    /// `particle.youngs`, whose real value is unknown).
+    pub reduction: Option<ReductionSection>,
     /// Fit options.
     #[serde(default)]
     pub fit: FitOptions,
@@ -155,6 +119,8 @@ pub struct Methods {
 impl FitSpec {
     /// Parse study-file text.
     pub fn from_toml(text: &str, source: &str) -> Result<Self> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| Error::Input(format!("{source}: {e}")))?;
+        crate::study::legacy::check(&table, source)?;
         let s: Self = toml::from_str(text).map_err(|e| Error::Input(format!("{source}: {e}")))?;
         if s.kind != "fit" {
             return Err(InvalidParam::new("kind", &s.kind, "\"fit\"").into());
@@ -185,46 +151,36 @@ impl FitSpec {
     /// modulus is known.
     pub fn known(&self) -> Result<(KnownProperties, Option<Reduction>)> {
         let p = &self.particle;
-        let sec = |e: InvalidParam, s: &str| Error::from(e.in_section(s));
-        let real_partner = match self.partner.kind.as_str() {
-            "rigid_wall" => Partner::RigidWall,
-            "particle" => Partner::Particle,
-            "wall" => Partner::wall(
-                self.partner
-                    .youngs
-                    .ok_or_else(|| Error::from(InvalidParam::new("partner.youngs", "missing", "> 0 for a wall")))?,
-                self.partner.poisson.ok_or_else(|| {
-                    Error::from(InvalidParam::new("partner.poisson", "missing", "in (-1, 0.5) for a wall"))
-                })?,
-            )
-            .map_err(|e| sec(e, "partner"))?,
-            other => return Err(InvalidParam::new("partner.kind", other, "rigid_wall, wall or particle").into()),
-        };
+        p.monodisperse("fit")?;
+        self.partner.impact_only("fit")?;
+        let real_partner = self.partner.build()?;
+        for (field, given) in
+            [("surface_energy", self.contact.surface_energy.is_some()), ("damping", self.contact.damping.is_some())]
+        {
+            if given {
+                return Err(InvalidParam::new(
+                    format!("contact.{field}"),
+                    "given",
+                    "absent in a fit study (the fit finds the damping and the surface energy)",
+                )
+                .into());
+            }
+        }
         let rule = self.contact.break_rule;
-        match p.real_youngs {
-            Some(real) => {
-                let real = check::positive("real_youngs", real).map_err(|e| sec(e, "particle"))?;
-                let lambda = match (p.youngs, p.reduction) {
-                    (Some(_), Some(_)) => {
-                        return Err(Error::Input(
-                            "particle: give youngs (the chosen modulus) or reduction, not both".into(),
-                        ))
-                    }
-                    (Some(y), None) => check::positive("youngs", y).map_err(|e| sec(e, "particle"))? / real,
-                    (None, Some(l)) => l,
-                    (None, None) => 1.0,
-                };
-                if !(lambda > 0.0 && lambda <= 1.0) {
+        let real_p = p.build()?;
+        match &self.reduction {
+            Some(r) => {
+                if let Some(law) = r.law {
                     return Err(InvalidParam::new(
-                        "particle.reduction",
-                        lambda,
-                        "in (0, 1] (chosen youngs / real_youngs)",
+                        "reduction.law",
+                        law.name(),
+                        "absent in a fit study (the DEM set is derived at lambda by the scaling of docs/fit.md)",
                     )
                     .into());
                 }
-                let real_p = Particle::new(p.radius, p.density, real, p.poisson).map_err(|e| sec(e, "particle"))?;
+                let lambda = r.lambda()?;
                 let mut chosen = real_p;
-                chosen.youngs = real * lambda;
+                chosen.youngs = real_p.youngs * lambda;
                 let chosen_partner = match real_partner {
                     Partner::Wall { youngs, poisson } => Partner::Wall { youngs: youngs * lambda, poisson },
                     x => x,
@@ -234,28 +190,19 @@ impl FitSpec {
                     Some(Reduction { real: KnownProperties::new(real_p, real_partner, rule), lambda }),
                 ))
             }
-            None => {
-                if p.reduction.is_some() {
-                    return Err(Error::Input("particle.reduction needs particle.real_youngs".into()));
-                }
-                let y = p.youngs.ok_or_else(|| {
-                    Error::Input("particle: give youngs (the modulus chosen for the DEM set) or real_youngs".into())
-                })?;
-                let chosen = Particle::new(p.radius, p.density, y, p.poisson).map_err(|e| sec(e, "particle"))?;
-                Ok((KnownProperties::new(chosen, real_partner, rule), None))
-            }
+            None => Ok((KnownProperties::new(real_p, real_partner, rule), None)),
         }
     }
 
-    /// Real friction and rolling resistance, if given.
+    /// Real friction and rolling resistance, if `[contact.resistance]` gives them.
     pub fn resistances(&self) -> Result<Resistances> {
-        if let Some(m) = self.contact.friction {
-            check::non_negative("contact.friction", m)?;
+        match self.contact.resistance {
+            None => Ok(Resistances { friction: None, rolling: None }),
+            Some(_) => {
+                let r = self.contact.resistance()?;
+                Ok(Resistances { friction: Some(r.mu), rolling: Some(r.theta_crit) })
+            }
         }
-        if let Some(t) = self.contact.rolling {
-            check::non_negative("contact.rolling", t)?;
-        }
-        Ok(Resistances { friction: self.contact.friction, rolling: self.contact.rolling })
     }
 
     /// Least-squares settings.

@@ -23,10 +23,11 @@ pub mod store;
 
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
-use crate::study::file::{load, StudyFile, StudyOutcome};
+use crate::observe::Observer;
+use crate::study::file::StudyFile;
+use crate::study::kind::{RunOptions, Study, StudyOutcome};
 use run::Plan;
 use shard::Shard;
-use std::path::Path;
 
 /// The store of a single (unsharded) run.
 pub const STORE: &str = "samples.csv";
@@ -38,13 +39,8 @@ pub fn plan_of(study: &StudyFile) -> Result<Plan> {
 }
 
 /// The provenance record of a study.
-pub fn provenance(study: &StudyFile, plan: &Plan) -> Provenance {
-    Provenance::new(
-        "uncertainty",
-        study.inputs_json(),
-        serde_json::json!({"scene_and_reduction": plan.fingerprint}),
-        vec![plan.design.seed],
-    )
+pub fn provenance(study: &StudyFile, plan: &Plan) -> Result<Provenance> {
+    study.provenance(serde_json::json!({"scene_and_reduction": plan.fingerprint}), vec![plan.design.seed])
 }
 
 /// Write the results of complete rows: `samples.csv` in `(sample, replica)` order,
@@ -81,12 +77,12 @@ pub fn run_plan(
     out: &OutputDir,
     prov: &Provenance,
     shard: Option<Shard>,
-    progress: bool,
+    obs: &dyn Observer,
 ) -> Result<StudyOutcome> {
     let t0 = std::time::Instant::now();
     let name = shard.map_or(STORE.to_string(), |s| s.file_name());
     let path = out.file(&name);
-    let ran = plan.execute(&path, &prov.csv_comment(), shard, progress)?;
+    let ran = plan.execute(&path, &prov.csv_comment(), shard, obs)?;
     let wall = t0.elapsed().as_secs_f64();
     if let Some(s) = shard {
         return Ok(StudyOutcome {
@@ -129,33 +125,29 @@ pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<Stu
     Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: format!("merged; {}", headline(plan, &rows)) })
 }
 
-/// `jkrdem run STUDY --shard K/N` (or unsharded with `shard = None`).
-pub fn run_file(path: &Path, output: Option<&Path>, progress: bool, shard: Option<&str>) -> Result<StudyOutcome> {
-    let shard = shard.map(Shard::parse).transpose()?;
-    let study = load(path)?;
-    check_kind(&study)?;
-    let plan = plan_of(&study)?;
-    let out = OutputDir::create(study.output_dir(output))?;
-    run_plan(&plan, &out, &provenance(&study, &plan), shard, progress)
+/// A checked uncertainty study, with the run options that concern it.
+pub struct UncertaintyPlan {
+    plan: Plan,
+    prov: Provenance,
+    shard: Option<Shard>,
+    merge: bool,
 }
 
-/// `jkrdem merge STUDY`: merge the shard stores of the study's output folder.
-pub fn merge_file(path: &Path, output: Option<&Path>) -> Result<StudyOutcome> {
-    let study = load(path)?;
-    check_kind(&study)?;
-    let plan = plan_of(&study)?;
-    let out = OutputDir::create(study.output_dir(output))?;
-    merge_plan(&plan, &out, &provenance(&study, &plan))
+/// Plan an uncertainty study file (reads the posterior file, if any).
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let plan = plan_of(file)?;
+    let prov = provenance(file, &plan)?;
+    Ok(Box::new(UncertaintyPlan { plan, prov, shard: opts.shard, merge: opts.merge }))
 }
 
-fn check_kind(study: &StudyFile) -> Result<()> {
-    if study.kind != "uncertainty" {
-        return Err(crate::error::InvalidParam::new(
-            "kind",
-            format!("\"{}\"", study.kind),
-            "\"uncertainty\" (shards and merge are for uncertainty studies)",
-        )
-        .into());
+impl Study for UncertaintyPlan {
+    /// Run the missing runs (of the shard, if one is given) and, unsharded, write the
+    /// results; or merge the shards in `out`.
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
+        if self.merge {
+            merge_plan(&self.plan, out, &self.prov)
+        } else {
+            run_plan(&self.plan, out, &self.prov, self.shard, obs)
+        }
     }
-    Ok(())
 }

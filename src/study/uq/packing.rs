@@ -4,16 +4,19 @@
 
 use super::scene::{ParamValues, Scene};
 use crate::contact::Damping;
+use crate::contact::Partner;
 use crate::error::{Error, Result};
-use crate::scene::packing::{deposit, output::summarize, PackingSpec};
+use crate::observe::Silent;
+use crate::scene::packing::{deposit, summarize, PackingConfig};
 
-/// `[scene] kind = "packing"`: the rest of `[scene]` is a packing study's sections
-/// (`particle`, `contact`, `wall`, `deposition`, `run`, `structure`), the base value of
-/// every parameter.
+/// `[scene] kind = "packing"`: the deposition of the study's `[particle]`, `[partner]`,
+/// `[contact]`, `[deposition]`, `[run]`, `[structure]` sections, the base value of every
+/// parameter.
 #[derive(Debug, Clone)]
 pub struct PackingScene {
     /// The base deposition (its seed is replaced by each run's).
-    pub base: PackingSpec,
+    pub base: PackingConfig,
+    fingerprint: String,
 }
 
 /// Parameters a packing run accepts (and the field each sets).
@@ -29,7 +32,7 @@ pub const PACKING_PARAMETERS: [&str; 12] = [
     "rolling_angle",     // contact.resistance.theta_crit [rad]
     "rolling_stiffness", // contact.resistance.rolling_stiffness_factor c_R [-]
     "velocity",          // deposition.velocity U0 [m/s]
-    "wall_youngs",       // wall.youngs [Pa] (only with an elastic wall)
+    "wall_youngs",       // partner.youngs [Pa] (only with an elastic wall)
 ];
 
 /// Observables of a packing run.
@@ -43,35 +46,36 @@ pub const PACKING_OBSERVABLES: [&str; 6] = [
 ];
 
 impl PackingScene {
-    /// From the `[scene]` table (without a `name`, the base is named `uq_sample`).
-    pub fn from_table(table: &toml::Table) -> Result<Self> {
-        let mut t = table.clone();
-        t.entry("name").or_insert_with(|| toml::Value::String("uq_sample".into()));
-        let base: PackingSpec = toml::Value::Table(t)
-            .try_into()
-            .map_err(|e: toml::de::Error| Error::Input(format!("[scene]: {}", e.message().replace('\n', " "))))?;
-        base.validate().map_err(|e| e.in_section("scene"))?;
-        base.contact.damping.alpha().map_err(|e| e.in_section("scene.contact"))?;
-        Ok(Self { base })
+    /// The scene of a checked deposition.
+    pub fn new(base: PackingConfig) -> Result<Self> {
+        base.damping.alpha().map_err(|e| e.in_section("contact"))?;
+        let mut b = base.clone();
+        b.deposition.seed = 0;
+        let text = serde_json::to_string(&b).map_err(|e| Error::Report(format!("packing scene fingerprint: {e}")))?;
+        Ok(Self { base, fingerprint: format!("packing;{text}") })
     }
 
     /// The base spec with `q` copied in and `seed` as the deposition seed.
-    pub fn spec(&self, q: &ParamValues, seed: u64) -> Result<PackingSpec> {
+    pub fn spec(&self, q: &ParamValues, seed: u64) -> Result<PackingConfig> {
         let mut s = self.base.clone();
         for (name, &v) in q.names.iter().zip(&q.values) {
             match name.as_str() {
-                "surface_energy" => s.contact.surface_energy = v,
-                "damping" => s.contact.damping = Damping::Alpha(v),
+                "surface_energy" => s.surface_energy = v,
+                "damping" => s.damping = Damping::Alpha(v),
                 "youngs" => s.particle.youngs = v,
                 "poisson" => s.particle.poisson = v,
                 "radius" => s.particle.radius = v,
                 "density" => s.particle.density = v,
-                "size_spread" => s.particle.size_spread = v,
-                "friction" => s.contact.resistance.mu = v,
-                "rolling_angle" => s.contact.resistance.theta_crit = v,
-                "rolling_stiffness" => s.contact.resistance.rolling_stiffness_factor = v,
+                "size_spread" => s.size_spread = v,
+                "friction" => s.resistance.mu = v,
+                "rolling_angle" => s.resistance.theta_crit = v,
+                "rolling_stiffness" => s.resistance.rolling_stiffness_factor = v,
                 "velocity" => s.deposition.velocity = v,
-                "wall_youngs" if s.wall.youngs.is_some() => s.wall.youngs = Some(v),
+                "wall_youngs" if matches!(s.wall, Partner::Wall { .. }) => {
+                    if let Partner::Wall { poisson, .. } = s.wall {
+                        s.wall = Partner::Wall { youngs: v, poisson };
+                    }
+                }
                 other => {
                     return Err(Error::Input(format!(
                         "packing scene: unknown parameter '{other}' (allowed: {})",
@@ -92,28 +96,27 @@ impl Scene for PackingScene {
     }
 
     fn fingerprint(&self) -> String {
-        let mut b = self.base.clone();
-        b.deposition.seed = 0;
-        format!("packing;{}", serde_json::to_string(&b).unwrap_or_default())
+        self.fingerprint.clone()
     }
 
     fn defaults(&self) -> ParamValues {
         let b = &self.base;
-        let alpha = b.contact.damping.alpha().unwrap_or(0.0);
+        // Checked in `new`.
+        let alpha = b.damping.alpha().unwrap_or(0.0);
         let mut v = ParamValues::from_pairs(&[
-            ("surface_energy", b.contact.surface_energy),
+            ("surface_energy", b.surface_energy),
             ("damping", alpha),
             ("youngs", b.particle.youngs),
             ("poisson", b.particle.poisson),
             ("radius", b.particle.radius),
             ("density", b.particle.density),
-            ("size_spread", b.particle.size_spread),
-            ("friction", b.contact.resistance.mu),
-            ("rolling_angle", b.contact.resistance.theta_crit),
-            ("rolling_stiffness", b.contact.resistance.rolling_stiffness_factor),
+            ("size_spread", b.size_spread),
+            ("friction", b.resistance.mu),
+            ("rolling_angle", b.resistance.theta_crit),
+            ("rolling_stiffness", b.resistance.rolling_stiffness_factor),
             ("velocity", b.deposition.velocity),
         ]);
-        if let Some(e) = b.wall.youngs {
+        if let Partner::Wall { youngs: e, .. } = b.wall {
             v.names.push("wall_youngs".into());
             v.values.push(e);
         }
@@ -130,14 +133,15 @@ impl Scene for PackingScene {
 
     fn run(&self, q: &ParamValues, seed: u64) -> Result<Vec<f64>> {
         let s = self.spec(q, seed)?;
-        let dep = deposit(&s, false)?;
+        let dep = deposit(&s, &Silent)?;
         let sum = summarize(&s, &dep)?;
+        let st = &sum.structure;
         Ok(vec![
-            sum.packing_fraction,
-            sum.coordination_number,
-            sum.packing_fraction_voronoi,
-            sum.coordination_number_no_rattlers,
-            sum.rattler_fraction,
+            st.packing_fraction,
+            st.coordination_number,
+            st.packing_fraction_voronoi,
+            st.coordination_number_no_rattlers,
+            st.rattler_fraction,
             sum.settled as u8 as f64,
         ])
     }

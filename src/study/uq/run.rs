@@ -10,6 +10,7 @@ use super::scene::{ParamValues, Scene};
 use super::shard::Shard;
 use super::store::{self, Appender, Row};
 use crate::error::{Error, Result};
+use crate::observe::Observer;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::Path;
@@ -170,7 +171,7 @@ impl Plan {
 
     /// Run every planned run (of `shard`, if given) not yet in the store at `path`,
     /// appending each as it finishes. Returns the number of runs executed.
-    pub fn execute(&self, path: &Path, preamble: &str, shard: Option<Shard>, progress: bool) -> Result<usize> {
+    pub fn execute(&self, path: &Path, preamble: &str, shard: Option<Shard>, obs: &dyn Observer) -> Result<usize> {
         let header = self.header();
         let n_obs = self.scene.observable_names().len();
         let existing = self.check_rows(store::read(path, &header, self.names.len(), n_obs)?, path)?;
@@ -183,45 +184,48 @@ impl Plan {
             .collect();
         let total = todo.len() + existing.len();
         let appender = Appender::open(path, preamble, &header)?;
-        let bar = if progress {
-            let b = indicatif::ProgressBar::new(total as u64);
-            b.set_style(
-                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs  {msg}  ETA {eta}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            b
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        bar.set_position(existing.len() as u64);
+        obs.begin("runs", total as u64);
+        obs.advance(existing.len() as u64);
         let primary = self.report.primary;
         let pname = self.scene.observable_names()[primary].clone();
-        // Welford running mean and variance of the primary observable.
-        let running = Mutex::new((0usize, 0.0f64, 0.0f64));
+        // Welford running mean and variance of the primary observable, over the runs
+        // already in the store and the new ones.
+        let welford = |w: &mut (usize, f64, f64), y: f64| {
+            w.0 += 1;
+            let d = y - w.1;
+            w.1 += d / w.0 as f64;
+            w.2 += d * (y - w.1);
+        };
+        let mut start = (0usize, 0.0f64, 0.0f64);
+        for r in &existing {
+            welford(&mut start, r.observables[primary]);
+        }
+        let running = Mutex::new(start);
         let done_now = std::sync::atomic::AtomicUsize::new(0);
         let result = todo.par_iter().try_for_each(|p| -> Result<()> {
-            let obs = self.evaluate(p)?;
-            let y = obs[primary];
+            if obs.cancelled() {
+                return Err(Error::Cancelled);
+            }
+            let out = self.evaluate(p)?;
+            let y = out[primary];
             appender.append(&Row {
                 key: p.key,
                 sample: p.sample,
                 replica: p.replica,
                 seed: p.seed,
                 params: p.params.clone(),
-                observables: obs,
+                observables: out,
             })?;
             done_now.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
             let mut w = running.lock().unwrap_or_else(|e| e.into_inner());
-            w.0 += 1;
-            let d = y - w.1;
-            w.1 += d / w.0 as f64;
-            w.2 += d * (y - w.1);
+            welford(&mut w, y);
             let sd = if w.0 > 1 { (w.2 / (w.0 - 1) as f64).sqrt() } else { 0.0 };
-            bar.set_message(format!("{pname}: mean {:.5e} sd {:.3e}", w.1, sd));
-            bar.inc(1);
+            obs.message(&format!("{pname}: mean {:.5e} sd {:.3e} over {} runs", w.1, sd, w.0));
+            drop(w);
+            obs.advance(1);
             Ok(())
         });
-        bar.finish_and_clear();
+        obs.finish();
         result?;
         Ok(done_now.into_inner())
     }

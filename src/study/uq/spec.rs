@@ -9,7 +9,10 @@ use super::run::{Plan, ReportSettings};
 use super::scene::{ImpactObservable, ImpactScene, Ishigami, Scene};
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::table;
-use crate::study::spec::{ContactSpec, IntegratorSpec, ParticleSpec, PartnerSpec};
+use crate::scene::packing::{DepositionParams, RunParams, StructureParams};
+use crate::study::sections::{
+    ContactSection, IntegratorSection, PackingSections, ParticleSection, PartnerSection, ReductionSection,
+};
 use nalgebra::DMatrix;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -26,9 +29,23 @@ pub struct UncertaintyStudy {
     /// Output folder (default `out/<name>`).
     pub output: Option<String>,
     /// `[scene]`: what each sample runs; `kind` selects it.
-    pub scene: toml::Table,
+    pub scene: SceneSection,
+    /// `[particle]` (impact and packing scenes): the base values.
+    pub particle: Option<ParticleSection>,
+    /// `[partner]` (impact: needed; packing: the floor, default a rigid wall).
+    pub partner: Option<PartnerSection>,
+    /// `[contact]` (impact and packing scenes).
+    pub contact: Option<ContactSection>,
+    /// `[integrator]` (impact scene, optional).
+    pub integrator: Option<IntegratorSection>,
+    /// `[deposition]` (packing scene).
+    pub deposition: Option<DepositionParams>,
+    /// `[run]` (packing scene, optional).
+    pub run: Option<RunParams>,
+    /// `[structure]` (packing scene, optional).
+    pub structure: Option<StructureParams>,
     /// `[reduction]`: the reduction law applied before the scene runs.
-    pub reduction: Option<ReductionSpec>,
+    pub reduction: Option<ReductionSection>,
     /// `[[parameter]]`: declared distributions.
     #[serde(default)]
     pub parameter: Vec<ParameterSpec>,
@@ -40,16 +57,6 @@ pub struct UncertaintyStudy {
     pub design: DesignSpec,
     /// `[report]`: statistics settings.
     pub report: Option<ReportSpec>,
-}
-
-/// `[reduction]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReductionSpec {
-    /// `none`, `sticking`, `fast` or `linear` (model.md §5, `contact::reduction`).
-    pub law: String,
-    /// Stiffness ratio `lambda = E_r / E`, in (0, 1].
-    pub lambda: f64,
 }
 
 /// `[[parameter]]`: one uncertain parameter.
@@ -139,70 +146,95 @@ pub struct ReportSpec {
     pub primary: Option<String>,
 }
 
-/// `[scene] kind = "impact"`.
+/// `[scene]`: which scene each sample runs, and its own settings.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ImpactSceneSpec {
-    kind: String,
-    particle: ParticleSpec,
-    partner: PartnerSpec,
-    contact: ContactSpec,
-    integrator: Option<IntegratorSpec>,
-    observables: Vec<String>,
-    rel_tol: Option<f64>,
+pub struct SceneSection {
+    /// `impact`, `packing` or `ishigami`.
+    pub kind: String,
+    /// Impact scene: the observables (`sticking_velocity`, `e_at_<v>`, ...).
+    pub observables: Option<Vec<String>>,
+    /// Impact scene: relative tolerance of the sticking-velocity search.
+    pub rel_tol: Option<f64>,
+    /// Ishigami: `a` (default 7).
+    pub a: Option<f64>,
+    /// Ishigami: `b` (default 0.1).
+    pub b: Option<f64>,
+    /// Ishigami: noise sd (default 0).
+    pub noise: Option<f64>,
 }
 
-/// `[scene] kind = "ishigami"`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct IshigamiSpec {
-    kind: String,
-    a: Option<f64>,
-    b: Option<f64>,
-    noise: Option<f64>,
-}
-
-fn scene_from(table: &toml::Table) -> Result<Box<dyn Scene>> {
-    let kind = table.get("kind").and_then(|v| v.as_str()).unwrap_or("");
-    let bad = |e: toml::de::Error| Error::Input(format!("[scene]: {}", e.message().replace('\n', " ")));
-    match kind {
-        "impact" => {
-            let s: ImpactSceneSpec = toml::Value::Table(table.clone()).try_into().map_err(bad)?;
-            let _ = &s.kind;
-            let particle = s.particle.build()?;
-            let partner = s.partner.build()?;
-            let alpha = s.contact.damping()?.alpha().map_err(|e| e.in_section("scene.contact"))?;
-            crate::error::check::positive("scene.contact.surface_energy", s.contact.surface_energy)?;
-            let integrator = IntegratorSpec::build(s.integrator.as_ref())?;
-            let rel_tol = s.rel_tol.unwrap_or(crate::engine::sticking::DEFAULT_REL_TOL);
-            if !(rel_tol > 0.0 && rel_tol < 0.1) {
-                return Err(InvalidParam::new("scene.rel_tol", rel_tol, "in (0, 0.1)").into());
+impl UncertaintyStudy {
+    fn scene(&self) -> Result<Box<dyn Scene>> {
+        let sc = &self.scene;
+        let only = |allowed: &[&str]| -> Result<()> {
+            let given = [
+                ("observables", sc.observables.is_some()),
+                ("rel_tol", sc.rel_tol.is_some()),
+                ("a", sc.a.is_some()),
+                ("b", sc.b.is_some()),
+                ("noise", sc.noise.is_some()),
+            ];
+            match given.iter().find(|(k, g)| *g && !allowed.contains(k)) {
+                Some((k, _)) => Err(InvalidParam::new(
+                    format!("scene.{k}"),
+                    "given",
+                    format!("absent for scene.kind = \"{}\"", sc.kind),
+                )
+                .into()),
+                None => Ok(()),
             }
-            if s.observables.is_empty() {
-                return Err(InvalidParam::new("scene.observables", "[]", "at least one observable").into());
+        };
+        let missing =
+            |f: &str, kind: &str| InvalidParam::new(f, "missing", format!("needed with scene.kind = \"{kind}\""));
+        match sc.kind.as_str() {
+            "impact" => {
+                only(&["observables", "rel_tol"])?;
+                let ps = self.particle.as_ref().ok_or_else(|| missing("particle", "impact"))?;
+                let ws = self.partner.as_ref().ok_or_else(|| missing("partner", "impact"))?;
+                let cs = self.contact.as_ref().ok_or_else(|| missing("contact", "impact"))?;
+                let model = crate::study::sections::impact_model(ps, ws, cs, "uncertainty")?;
+                let integrator = IntegratorSection::build(self.integrator.as_ref())?;
+                let rel_tol = sc.rel_tol.unwrap_or(crate::engine::sticking::DEFAULT_REL_TOL);
+                if !(rel_tol > 0.0 && rel_tol < 0.1) {
+                    return Err(InvalidParam::new("scene.rel_tol", rel_tol, "in (0, 0.1)").into());
+                }
+                let names = sc.observables.clone().unwrap_or_default();
+                if names.is_empty() {
+                    return Err(InvalidParam::new("scene.observables", "[]", "at least one observable").into());
+                }
+                let observables = names.iter().map(|o| ImpactObservable::parse(o)).collect::<Result<Vec<_>, _>>()?;
+                Ok(Box::new(ImpactScene {
+                    particle: model.particle,
+                    partner: model.partner,
+                    surface_energy: cs.surface_energy()?,
+                    alpha: model.alpha,
+                    rule: cs.break_rule,
+                    integrator,
+                    rel_tol,
+                    observables,
+                }))
             }
-            let observables =
-                s.observables.iter().map(|o| ImpactObservable::parse(o)).collect::<Result<Vec<_>, _>>()?;
-            Ok(Box::new(ImpactScene {
-                particle,
-                partner,
-                surface_energy: s.contact.surface_energy,
-                alpha,
-                rule: s.contact.break_rule,
-                integrator,
-                rel_tol,
-                observables,
-            }))
+            "ishigami" => {
+                only(&["a", "b", "noise"])?;
+                let noise = sc.noise.unwrap_or(0.0);
+                crate::error::check::non_negative("scene.noise", noise)?;
+                Ok(Box::new(Ishigami { a: sc.a.unwrap_or(7.0), b: sc.b.unwrap_or(0.1), noise }))
+            }
+            "packing" => {
+                only(&[])?;
+                let sections = PackingSections {
+                    particle: self.particle.as_ref().ok_or_else(|| missing("particle", "packing"))?,
+                    partner: self.partner.as_ref(),
+                    contact: self.contact.as_ref().ok_or_else(|| missing("contact", "packing"))?,
+                    deposition: self.deposition.as_ref().ok_or_else(|| missing("deposition", "packing"))?,
+                    run: self.run.as_ref(),
+                    structure: self.structure.as_ref(),
+                };
+                Ok(Box::new(super::packing::PackingScene::new(sections.build()?)?))
+            }
+            k => Err(InvalidParam::new("scene.kind", format!("\"{k}\""), "impact, ishigami or packing").into()),
         }
-        "ishigami" => {
-            let s: IshigamiSpec = toml::Value::Table(table.clone()).try_into().map_err(bad)?;
-            let _ = &s.kind;
-            let noise = s.noise.unwrap_or(0.0);
-            crate::error::check::non_negative("scene.noise", noise)?;
-            Ok(Box::new(Ishigami { a: s.a.unwrap_or(7.0), b: s.b.unwrap_or(0.1), noise }))
-        }
-        "packing" => Ok(Box::new(super::packing::PackingScene::from_table(table)?)),
-        k => Err(InvalidParam::new("scene.kind", format!("\"{k}\""), "impact, ishigami or packing").into()),
     }
 }
 
@@ -312,11 +344,26 @@ fn posterior(spec: &PosteriorSpec, base: &Path) -> Result<Posterior> {
 impl UncertaintyStudy {
     /// Check everything (reading the posterior file relative to `base`) and build the plan.
     pub fn plan(&self, base: &Path) -> Result<Plan> {
-        let scene = scene_from(&self.scene)?;
+        let scene = self.scene()?;
+        if self.scene.kind != "impact" && self.integrator.is_some() {
+            return Err(InvalidParam::new("integrator", "given", "only with scene.kind = \"impact\"").into());
+        }
+        if self.scene.kind == "ishigami" {
+            for (name, given) in [
+                ("particle", self.particle.is_some()),
+                ("partner", self.partner.is_some()),
+                ("contact", self.contact.is_some()),
+                ("deposition", self.deposition.is_some()),
+            ] {
+                if given {
+                    return Err(InvalidParam::new(name, "given", "absent with scene.kind = \"ishigami\"").into());
+                }
+            }
+        }
         let defaults = scene.defaults();
         let reduction: Box<dyn Reduction> = match &self.reduction {
             None => Box::new(Identity),
-            Some(r) => Box::new(LawReduction::new(&r.law, r.lambda)?),
+            Some(r) => Box::new(LawReduction::new(r.law()?.name(), r.lambda)?),
         };
         let mut declared = vec![];
         for p in &self.parameter {

@@ -1,109 +1,47 @@
-//! The deposition study: what a `kind = "packing"` study file holds (one TOML
-//! table per section), with units, defaults and checks.
+//! The deposition scene's parameters: what one packing run needs, in SI units, with
+//! the checks and the derived time scales (model.md §4, §7). The study files'
+//! sections (`[particle]`, `[partner]`, `[contact]`, `[deposition]`, `[run]`,
+//! `[structure]`) are read by [`crate::study`] and turned into a [`PackingConfig`].
 
 use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
 use crate::error::{check, InvalidParam};
 use serde::{Deserialize, Serialize};
 
-/// A deposition study. Deserialised from TOML (see `studies/pack_small.toml`); every
-/// section and field but `name` and `deposition.count` has a default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PackingSpec {
-    /// Study kind; must be `"packing"` when present.
-    #[serde(default)]
-    pub kind: Option<String>,
-    /// Study name (used in outputs).
-    pub name: String,
-    /// Particle material and size.
-    #[serde(default)]
-    pub particle: ParticleSpec,
-    /// Contact law.
-    #[serde(default)]
-    pub contact: ContactSpec,
-    /// The bottom wall.
-    #[serde(default)]
-    pub wall: WallSpec,
-    /// Box, injection and seed.
-    pub deposition: DepositionSpec,
-    /// Time stepping, stopping and safety limits.
-    #[serde(default)]
-    pub run: RunSpec,
-    /// Structure analysis.
-    #[serde(default)]
-    pub structure: StructureSpec,
-}
-
-/// Particle material (SI units). Defaults: a 5 um silica-like sphere.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ParticleSpec {
-    /// Radius `r` \[m\] (mean radius when polydisperse). Default 5e-6.
-    pub radius: f64,
-    /// Density `rho` [kg/m^3]. Default 2500.
-    pub density: f64,
-    /// Young's modulus `E` \[Pa\]. Default 7e10.
-    pub youngs: f64,
-    /// Poisson ratio \[-\]. Default 0.17.
-    pub poisson: f64,
-    /// Polydispersity: radii uniform in `r (1 -+ size_spread)`, in [0, 0.5). Default 0
-    /// (monodisperse).
+/// One deposition: particles, contact law, wall, injection, time stepping and the
+/// structure analysis. Built by the studies from their sections; [`validate`](Self::validate)
+/// checks every field.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PackingConfig {
+    /// Particle material; its radius is the mean radius `r` \[m\].
+    pub particle: Particle,
+    /// Polydispersity: radii uniform in `r (1 -+ size_spread)`, in [0, 0.5) (0: monodisperse).
     pub size_spread: f64,
-}
-
-impl Default for ParticleSpec {
-    fn default() -> Self {
-        Self { radius: 5e-6, density: 2500.0, youngs: 7e10, poisson: 0.17, size_spread: 0.0 }
-    }
-}
-
-/// Contact law parameters (model.md §2-3).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ContactSpec {
-    /// Surface energy `gamma` [J/m^2] (work of adhesion `2 gamma`). Default 0.05.
+    /// Particle-particle surface energy `gamma` [J/m^2] (work of adhesion `2 gamma`).
     pub surface_energy: f64,
-    /// Normal damping, `{ restitution = e }` or `{ alpha = a }`. Default `restitution = 0.9`.
+    /// Normal damping, `alpha` or a Hertzian restitution.
     pub damping: Damping,
-    /// Break rule, `"marshall"` (default) or `"lammps"`.
+    /// Break rule.
     pub break_rule: BreakRule,
-    /// Sliding, twisting and rolling resistances (`mu`, `theta_crit`,
-    /// `limit_pull_off_force`, `damping`; see [`Resistance`]).
+    /// Sliding, twisting and rolling resistances of the particle-particle contacts.
     pub resistance: Resistance,
-}
-
-impl Default for ContactSpec {
-    fn default() -> Self {
-        Self {
-            surface_energy: 0.05,
-            damping: Damping::Restitution(0.9),
-            break_rule: BreakRule::Marshall,
-            resistance: Resistance::default(),
-        }
-    }
-}
-
-/// The bottom wall at `z = 0`.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct WallSpec {
-    /// Young's modulus of the wall \[Pa\]; absent (default): a rigid wall.
-    pub youngs: Option<f64>,
-    /// Poisson ratio of the wall \[-\]; default 0.17 when `youngs` is given.
-    pub poisson: Option<f64>,
-    /// Particle-wall surface energy [J/m^2]; absent (default): the particles'.
-    pub surface_energy: Option<f64>,
-    /// Sliding, twisting and rolling resistances of the particle-wall contacts (a
-    /// table like `[contact.resistance]`); absent (default): the particles'. A
-    /// peer-mapping option: e.g. `rolling = false, twisting = false` for a LAMMPS
-    /// `wall/gran` wall with `tangential mindlin` only.
-    pub resistance: Option<Resistance>,
+    /// The bottom wall at `z = 0`: [`Partner::RigidWall`] or [`Partner::Wall`].
+    pub wall: Partner,
+    /// Particle-wall surface energy [J/m^2]; `None`: the particles'.
+    pub wall_surface_energy: Option<f64>,
+    /// Resistances of the particle-wall contacts; `None`: the particles'.
+    pub wall_resistance: Option<Resistance>,
+    /// Box, injection and seed.
+    pub deposition: DepositionParams,
+    /// Time stepping, stopping and safety limits.
+    pub run: RunParams,
+    /// Structure analysis.
+    pub structure: StructureParams,
 }
 
 /// The deposition: box, injection stream, seed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct DepositionSpec {
+pub struct DepositionParams {
     /// Number of particles to inject, >= 1 (required).
     pub count: usize,
     /// Box width in x and y, in particle diameters `2 r` (periodic). Default 10.
@@ -153,7 +91,7 @@ fn d_seed() -> u64 {
 /// Time stepping, stopping criterion and failure limits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct RunSpec {
+pub struct RunParams {
     /// `f_c` of `dt = f_c t_c`, `t_c = r (rho^2 / (E^2 U0))^(1/5)` (model.md §4), in
     /// (0, 0.5]. Default 0.05 (about 100 steps per Hertz contact).
     pub time_step_factor: f64,
@@ -183,7 +121,7 @@ pub struct RunSpec {
     pub freeze_depth: Option<f64>,
 }
 
-impl Default for RunSpec {
+impl Default for RunParams {
     fn default() -> Self {
         Self {
             time_step_factor: 0.05,
@@ -202,7 +140,7 @@ impl Default for RunSpec {
 /// Structure analysis of the final packing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct StructureSpec {
+pub struct StructureParams {
     /// Bulk slab starts this many mean diameters above the wall. Default 3.
     pub bottom_margin: f64,
     /// Bulk slab ends this many mean diameters below the highest particle centre. Default 3.
@@ -211,38 +149,23 @@ pub struct StructureSpec {
     pub bins: usize,
 }
 
-impl Default for StructureSpec {
+impl Default for StructureParams {
     fn default() -> Self {
         Self { bottom_margin: 3.0, top_margin: 3.0, bins: 20 }
     }
 }
 
-impl PackingSpec {
-    /// Parse a study from TOML text (errors are `Error::Input`).
-    pub fn from_toml(text: &str) -> crate::Result<Self> {
-        let s: Self = toml::from_str(text).map_err(|e| crate::Error::Input(format!("packing study: {e}")))?;
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// The particle of mean radius.
+impl PackingConfig {
+    /// The particle of mean radius, checked.
     pub fn particle(&self) -> Result<Particle, InvalidParam> {
         let p = &self.particle;
         Particle::new(p.radius, p.density, p.youngs, p.poisson).map_err(|e| e.in_section("particle"))
     }
 
-    /// The wall partner.
-    pub fn wall_partner(&self) -> Result<Partner, InvalidParam> {
-        match self.wall.youngs {
-            None => Ok(Partner::RigidWall),
-            Some(e) => Partner::wall(e, self.wall.poisson.unwrap_or(0.17)).map_err(|e| e.in_section("wall")),
-        }
-    }
-
     /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7: `w / (2 rho U0^2 R)`
     /// with `w = 2 gamma` and `R` the particle radius).
     pub fn adhesion_number(&self) -> f64 {
-        self.contact.surface_energy / (self.particle.density * self.deposition.velocity.powi(2) * self.particle.radius)
+        self.surface_energy / (self.particle.density * self.deposition.velocity.powi(2) * self.particle.radius)
     }
 
     /// Collision time `t_c = r (rho^2 / (E^2 U0))^(1/5)` \[s\] (model.md §4, seed Sec. 2.2).
@@ -272,27 +195,36 @@ impl PackingSpec {
         self.run.time_step_factor * self.collision_time()
     }
 
-    /// Check every field; the error names `section.field`, the value and the range.
+    /// Check every field; the error names the parameter as the study files spell it
+    /// (`section.field`), the value and the range.
     pub fn validate(&self) -> Result<(), InvalidParam> {
-        if let Some(k) = &self.kind {
-            if k != "packing" {
-                return Err(InvalidParam::new("kind", k, "\"packing\""));
+        self.particle()?;
+        check::open_range("size_spread", self.size_spread, -1e-300, 0.5).map_err(|e| e.in_section("particle"))?;
+        let sec = |e: InvalidParam| e.in_section("contact");
+        check::positive("surface_energy", self.surface_energy).map_err(sec)?;
+        self.damping.alpha().map_err(sec)?;
+        self.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
+        match self.wall {
+            Partner::RigidWall => {}
+            Partner::Wall { youngs, poisson } => {
+                Partner::wall(youngs, poisson).map_err(|e| {
+                    let f = e.field.trim_start_matches("wall_").to_string();
+                    InvalidParam { field: f, ..e }.in_section("partner")
+                })?;
+            }
+            Partner::Particle => {
+                return Err(InvalidParam::new(
+                    "partner.kind",
+                    "\"particle\"",
+                    "\"wall\" or \"rigid_wall\" (the bed's floor)",
+                ))
             }
         }
-        self.particle()?;
-        check::open_range("size_spread", self.particle.size_spread, -1e-300, 0.5)
-            .map_err(|e| e.in_section("particle"))?;
-        let c = &self.contact;
-        let sec = |e: InvalidParam| e.in_section("contact");
-        check::positive("surface_energy", c.surface_energy).map_err(sec)?;
-        c.damping.alpha().map_err(sec)?;
-        c.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
-        self.wall_partner()?;
-        if let Some(r) = &self.wall.resistance {
-            r.validate().map_err(|e| e.in_section("wall.resistance"))?;
+        if let Some(r) = &self.wall_resistance {
+            r.validate().map_err(|e| e.in_section("partner.resistance"))?;
         }
-        if let Some(g) = self.wall.surface_energy {
-            check::positive("surface_energy", g).map_err(|e| e.in_section("wall"))?;
+        if let Some(g) = self.wall_surface_energy {
+            check::positive("surface_energy", g).map_err(|e| e.in_section("partner"))?;
         }
         let d = &self.deposition;
         let sec = |e: InvalidParam| e.in_section("deposition");
@@ -335,7 +267,7 @@ impl PackingSpec {
             return Err(sec(InvalidParam::new("bins", s.bins, "in [1, 10000]")));
         }
         // Box wide enough for three linked cells (unique minimum image).
-        let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
+        let rmax = self.particle.radius * (1.0 + self.size_spread);
         let cell = 2.0 * rmax + self.run.skin * self.particle.radius + self.contact_range_bound();
         let width = d.box_width * 2.0 * self.particle.radius;
         if !(d.box_width.is_finite() && width >= 3.0 * cell) {
@@ -349,17 +281,15 @@ impl PackingSpec {
     }
 
     /// An upper bound of the contact range `|delta_break|` \[m\] over all pairs.
-    pub(crate) fn contact_range_bound(&self) -> f64 {
-        let rmax = self.particle.radius * (1.0 + self.particle.size_spread);
-        let p = Particle {
-            radius: rmax,
-            ..self.particle().unwrap_or(Particle { radius: rmax, density: 1.0, youngs: 1.0, poisson: 0.0 })
-        };
-        let gw = self.wall.surface_energy.unwrap_or(self.contact.surface_energy).max(self.contact.surface_energy);
+    pub fn contact_range_bound(&self) -> f64 {
+        let rmax = self.particle.radius * (1.0 + self.size_spread);
+        let p = Particle { radius: rmax, ..self.particle };
+        let gw = self.wall_surface_energy.unwrap_or(self.surface_energy).max(self.surface_energy);
         let mut range: f64 = 0.0;
-        for partner in [Partner::Particle, self.wall_partner().unwrap_or(Partner::RigidWall), Partner::RigidWall] {
+        let wall = if matches!(self.wall, Partner::Wall { .. }) { self.wall } else { Partner::RigidWall };
+        for partner in [Partner::Particle, wall, Partner::RigidWall] {
             if let Ok(pair) = crate::contact::Pair::new(&p, &partner, gw) {
-                let law = crate::contact::NormalLaw::new(&pair, 0.0, self.contact.break_rule);
+                let law = crate::contact::NormalLaw::new(&pair, 0.0, self.break_rule);
                 range = range.max(law.break_overlap().abs());
             }
         }

@@ -1,13 +1,14 @@
-//! The command line: argument types and the subcommands that are not studies.
+//! Argument types of the subcommands that are not studies (`impact`, `sticking`,
+//! `fit --data`), and those subcommands: flags in, CSV text out.
 
-use crate::contact::{BreakRule, Damping, Particle, Partner};
-use crate::engine::batch::sweep;
-use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
-use crate::error::{InvalidParam, Result};
-use crate::io::table;
-use crate::scene::impact::{ImpactModel, Integrator};
-use crate::study::sweep::{impact_row, IMPACT_HEADER};
 use clap::{Args, ValueEnum};
+use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
+use jkrdem::engine::batch::sweep;
+use jkrdem::engine::sticking::sticking_velocity;
+use jkrdem::error::{InvalidParam, Result};
+use jkrdem::io::table;
+use jkrdem::scene::impact::{ImpactModel, Integrator};
+use jkrdem::study::sweep::{impact_row, IMPACT_HEADER};
 
 /// Which partner `--partner` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -151,7 +152,7 @@ pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
     for &v in velocities {
-        crate::error::check::positive("--velocity", v)?;
+        jkrdem::error::check::positive("--velocity", v)?;
     }
     let impacts = sweep(&model, velocities, &integ)?;
     let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
@@ -162,8 +163,7 @@ pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
 pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
-    let rel_tol = crate::error::check::open_range("--rel-tol", rel_tol, 0.0, 0.1)?;
-    let _ = DEFAULT_REL_TOL;
+    let rel_tol = jkrdem::error::check::open_range("--rel-tol", rel_tol, 0.0, 0.1)?;
     let v = sticking_velocity(&model, &integ, rel_tol)?;
     Ok(format!("v_crit\n{v}\n"))
 }
@@ -192,7 +192,7 @@ pub struct KnownArgs {
 
 /// `jkrdem fit --data FILE`: CSV rows `name,value,sd`.
 pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
-    use crate::study::fit::{quick_fit, FitData, KnownProperties};
+    use jkrdem::study::fit::{quick_fit, FitData, KnownProperties};
     let need = |v: Option<f64>, flag: &str| v.ok_or_else(|| InvalidParam::new(flag, "missing", "required with --data"));
     let particle = Particle::new(
         need(k.radius, "--radius")?,

@@ -1,0 +1,6 @@
+//! The command line's own parts (the binary only; the library knows no clap or
+//! indicatif): argument types and the flag-driven subcommands ([`args`]), and the
+//! terminal observer ([`progress`]).
+
+pub mod args;
+pub mod progress;

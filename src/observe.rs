@@ -1,0 +1,35 @@
+//! Observers of long work: progress and cancellation, at the seam between the
+//! library (which does the work) and whoever shows it (the command line's progress
+//! bars live in the binary, not here).
+//!
+//! ```
+//! use jkrdem::observe::{Observer, Silent};
+//! let obs: &dyn Observer = &Silent;
+//! obs.begin("runs", 10);
+//! obs.advance(1);
+//! assert!(!obs.cancelled());
+//! ```
+
+/// Told what a long job is doing. Every method has a default that does nothing, so an
+/// observer implements only what it shows. Implementations must be cheap: `advance`
+/// may be called from several threads, thousands of times a second.
+pub trait Observer: Sync {
+    /// A phase of `total` units of work (particles, runs, impacts) starts.
+    fn begin(&self, _label: &str, _total: u64) {}
+    /// `n` more units of the current phase are done.
+    fn advance(&self, _n: u64) {}
+    /// A short status line for the current phase (e.g. the running mean).
+    fn message(&self, _text: &str) {}
+    /// The current phase ended.
+    fn finish(&self) {}
+    /// Whether the user asked to stop (checked between units of work).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// An observer that shows nothing and never cancels.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Observer for Silent {}

@@ -1,0 +1,83 @@
+//! What one deposition reports: the structure of its bulk slab, whether it settled,
+//! and its cost in steps and particle-steps.
+
+use super::config::PackingConfig;
+use super::deposit::Deposit;
+use super::structure::{analyze, Structure};
+use crate::error::Result;
+use serde::Serialize;
+
+/// What a packing run reports (also written as `summary.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingSummary {
+    /// Particles injected.
+    pub count: usize,
+    /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7).
+    pub adhesion_number: f64,
+    /// The structure of the bulk slab: packing fraction, coordination number, rattlers,
+    /// wall contacts, distributions.
+    pub structure: Structure,
+    /// Whether the rest criterion was met.
+    pub settled: bool,
+    /// Kinetic energy / (N 0.5 m U0^2) at the end \[-\].
+    pub kinetic_energy_ratio: f64,
+    /// Time steps.
+    pub steps: u64,
+    /// Particle-steps of the deposition: the sum over steps of the particles present
+    /// (the work; `extra_steps` not included).
+    pub particle_steps: u64,
+    /// Time step \[s\].
+    pub dt: f64,
+    /// Collision time `t_c` \[s\].
+    pub collision_time: f64,
+    /// Simulated time \[s\].
+    pub simulated_time: f64,
+    /// Wall-clock time of the integration \[s\].
+    pub wall_time: f64,
+    /// Particle-steps per second of wall time.
+    pub particle_steps_per_s: f64,
+    /// Particle-steps per second of the `extra_steps` packed-bed window (0 without one).
+    pub packed_particle_steps_per_s: f64,
+    /// Steps of the packed-bed window.
+    pub extra_steps: u64,
+    /// Rayon threads used.
+    pub threads: usize,
+    /// Pair-list rebuilds.
+    pub rebuilds: u64,
+    /// Contacts broken during the run.
+    pub breaks: u64,
+    /// Particles frozen at the end.
+    pub frozen: usize,
+}
+
+/// Summarise a finished deposition.
+pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> {
+    let e = &dep.engine;
+    let (pp, pw) = e.contact_numbers();
+    let s = &spec.structure;
+    let st = analyze(&e.x, &e.r, &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
+    Ok(PackingSummary {
+        count: e.len(),
+        adhesion_number: spec.adhesion_number(),
+        structure: st,
+        settled: dep.settled,
+        kinetic_energy_ratio: dep.kinetic_energy_ratio,
+        steps: e.steps - spec.run.extra_steps,
+        particle_steps: dep.particle_steps,
+        dt: e.config().dt,
+        collision_time: spec.collision_time(),
+        simulated_time: e.time,
+        wall_time: dep.wall_time,
+        particle_steps_per_s: dep.particle_steps as f64 / dep.wall_time.max(1e-9),
+        packed_particle_steps_per_s: if spec.run.extra_steps > 0 {
+            (spec.run.extra_steps * e.len() as u64) as f64 / dep.extra_wall_time.max(1e-9)
+        } else {
+            0.0
+        },
+        extra_steps: spec.run.extra_steps,
+        threads: rayon::current_num_threads(),
+        rebuilds: e.rebuilds,
+        breaks: e.breaks,
+        frozen: dep.frozen,
+    })
+}

@@ -1,0 +1,122 @@
+//! Studies as a small trait, in argmin's shape: a kind *plans* a study file (every
+//! input checked, data files read, nothing run), the planned [`Study`] *runs* with an
+//! [`Observer`] (progress, cancellation) and *writes* its results into an output
+//! folder that was checked writable before any work. One table, [`KINDS`], maps the
+//! `kind` key to its planner.
+//!
+//! ```no_run
+//! use jkrdem::observe::Silent;
+//! use jkrdem::study::{run_study, RunOptions};
+//! let outcome = run_study("studies/quickstart.toml".as_ref(), &RunOptions::default(), &Silent).unwrap();
+//! println!("{}", outcome.summary);
+//! ```
+
+use super::file::{load, StudyFile};
+use super::uq::shard::Shard;
+use crate::error::{Error, InvalidParam, Result};
+use crate::io::OutputDir;
+use crate::observe::Observer;
+use std::path::{Path, PathBuf};
+
+/// What a finished study reports back.
+#[derive(Debug, Clone)]
+pub struct StudyOutcome {
+    /// The output folder.
+    pub output: PathBuf,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// A short human summary.
+    pub summary: String,
+}
+
+/// How to run a study file: options of the run, not of the study.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// The output folder (default: the file's `output`, else `out/<name>`).
+    pub output: Option<PathBuf>,
+    /// Run only one share of the samples (uncertainty studies).
+    pub shard: Option<Shard>,
+    /// Merge the shards in the output folder instead of running (uncertainty studies).
+    pub merge: bool,
+    /// Refuse a file of any other kind (for `jkrdem fit`, `pack`, `reduce`).
+    pub expect_kind: Option<&'static str>,
+}
+
+impl RunOptions {
+    /// Options that write into the folder `dir`.
+    pub fn into_dir(dir: impl Into<PathBuf>) -> Self {
+        Self { output: Some(dir.into()), ..Self::default() }
+    }
+}
+
+/// A checked study, ready to run.
+pub trait Study {
+    /// Run it, telling `obs` of the progress, and write the results into `out`.
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome>;
+}
+
+/// One kind of study: its `kind` key, a line of help, and its planner.
+pub struct Kind {
+    /// The `kind` key.
+    pub name: &'static str,
+    /// What it does, in a line.
+    pub about: &'static str,
+    /// Check a study file of this kind (nothing is run or written).
+    pub plan: fn(&StudyFile, &RunOptions) -> Result<Box<dyn Study>>,
+}
+
+/// Every study kind `jkrdem run` knows.
+pub const KINDS: &[Kind] = &[
+    Kind { name: "impact_sweep", about: "e(v) over a grid of speeds and parameters", plan: super::sweep::plan },
+    Kind { name: "fit", about: "damping and adhesion fitted to restitution data", plan: super::fit::plan },
+    Kind { name: "packing", about: "one deposition packing and its structure", plan: super::packing::plan },
+    Kind { name: "reduce", about: "how far the stiffness can be reduced", plan: super::reduce::plan },
+    Kind { name: "uncertainty", about: "parameter uncertainty propagated to observables", plan: super::uq::plan },
+];
+
+/// A planned study and its output folder (created and checked writable).
+pub struct Planned {
+    /// The study file.
+    pub file: StudyFile,
+    /// The checked study.
+    pub study: Box<dyn Study>,
+    /// Where its results go.
+    pub out: OutputDir,
+}
+
+/// Read and check the study file at `path`, then prepare its output folder: every
+/// input error is found here, before any computation.
+pub fn plan_study(path: &Path, opts: &RunOptions) -> Result<Planned> {
+    let file = load(path)?;
+    if let Some(k) = opts.expect_kind {
+        if file.kind != k {
+            return Err(Error::Input(format!(
+                "{}: invalid kind = \"{}\": allowed \"{k}\" for this command (use jkrdem run for any kind)",
+                path.display(),
+                file.kind
+            )));
+        }
+    }
+    let kind = KINDS.iter().find(|k| k.name == file.kind).ok_or_else(|| {
+        let names: Vec<&str> = KINDS.iter().map(|k| k.name).collect();
+        InvalidParam::new("kind", format!("\"{}\"", file.kind), names.join(", "))
+    })?;
+    if (opts.shard.is_some() || opts.merge) && kind.name != "uncertainty" {
+        return Err(InvalidParam::new(
+            "kind",
+            format!("\"{}\"", file.kind),
+            "\"uncertainty\" (shards and merge are for uncertainty studies)",
+        )
+        .into());
+    }
+    let study = (kind.plan)(&file, opts)?;
+    let out = OutputDir::prepare(file.output_dir(opts.output.as_deref()))?;
+    Ok(Planned { file, study, out })
+}
+
+/// Plan and run the study file at `path`. All inputs and the output folder are checked
+/// before the work starts, and every file is written atomically.
+pub fn run_study(path: &Path, opts: &RunOptions, obs: &dyn Observer) -> Result<StudyOutcome> {
+    let p = plan_study(path, opts)?;
+    p.study.run(&p.out, obs)
+}

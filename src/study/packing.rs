@@ -1,0 +1,223 @@
+//! The packing study kind (`kind = "packing"`): one deposition of the `[particle]`,
+//! `[partner]`, `[contact]`, `[deposition]`, `[run]`, `[structure]` sections, its
+//! structure, and the files: `particles.csv`, `summary.json`,
+//! `contact_number_distribution.csv`, `local_packing_fraction_distribution.csv`,
+//! their SVG histograms, and `packing.xyz` (extended XYZ) of the final packing.
+
+use super::file::StudyFile;
+use super::kind::{RunOptions, Study, StudyOutcome};
+use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerSection};
+use crate::error::Result;
+use crate::io::{table, OutputDir, Provenance};
+use crate::observe::Observer;
+use crate::report::chart::histogram_svg;
+use crate::scene::packing::{
+    deposit, summarize, Deposit, DepositionParams, PackingConfig, PackingSummary, RunParams, StructureParams,
+};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// A packing study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingStudy {
+    /// Always `packing`.
+    pub kind: String,
+    /// Names the output folder.
+    pub name: String,
+    /// Output folder (default `out/<name>`).
+    pub output: Option<String>,
+    /// The particles (`size_spread` for a polydisperse bed).
+    pub particle: ParticleSection,
+    /// The floor: `rigid_wall` (default) or `wall`, with its own surface energy and
+    /// resistances if they differ from the particles'.
+    pub partner: Option<PartnerSection>,
+    /// The contact law.
+    pub contact: ContactSection,
+    /// Box, injection, seed.
+    pub deposition: DepositionParams,
+    /// Time stepping, stopping, limits.
+    pub run: Option<RunParams>,
+    /// Structure analysis.
+    pub structure: Option<StructureParams>,
+}
+
+impl PackingStudy {
+    /// The checked deposition scene.
+    pub fn config(&self) -> Result<PackingConfig> {
+        PackingSections {
+            particle: &self.particle,
+            partner: self.partner.as_ref(),
+            contact: &self.contact,
+            deposition: &self.deposition,
+            run: self.run.as_ref(),
+            structure: self.structure.as_ref(),
+        }
+        .build()
+    }
+
+    /// Parse and check a packing study from TOML text (`source` names it in errors).
+    ///
+    /// ```
+    /// let text = std::fs::read_to_string("studies/pack_small.toml").unwrap();
+    /// let cfg = jkrdem::study::packing::PackingStudy::from_toml(&text, "pack_small").unwrap();
+    /// assert_eq!(cfg.deposition.count, 1000);
+    /// ```
+    pub fn from_toml(text: &str, source: &str) -> Result<PackingConfig> {
+        let file = super::file::parse(std::path::Path::new(source), text.to_string())?;
+        if file.kind != "packing" {
+            return Err(crate::error::InvalidParam::new("kind", format!("\"{}\"", file.kind), "\"packing\"").into());
+        }
+        let s: Self = file.parse()?;
+        s.config()
+    }
+}
+
+/// The contact-law options of a deposition, for provenance records.
+pub fn contact_options(cfg: &PackingConfig) -> serde_json::Value {
+    serde_json::json!({
+        "normal": "JKR (Marshall 2009 form), model.md §2",
+        "break_rule": cfg.break_rule.name(),
+        "damping": cfg.damping,
+        "normal_damping": "eta_N = alpha sqrt(m* (4/3) E a)",
+        "resistance": cfg.resistance,
+        "conventions": "docs/contact.md",
+        "time_step_factor": cfg.run.time_step_factor,
+        "time_step": cfg.time_step(),
+    })
+}
+
+/// A checked packing study.
+pub struct PackingPlan {
+    name: String,
+    cfg: PackingConfig,
+    prov: Provenance,
+}
+
+/// Plan a packing study file.
+pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let s: PackingStudy = file.parse()?;
+    let cfg = s.config()?;
+    let prov = file.provenance(contact_options(&cfg), vec![cfg.deposition.seed])?;
+    Ok(Box::new(PackingPlan { name: s.name, cfg, prov }))
+}
+
+impl Study for PackingPlan {
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
+        let dep = deposit(&self.cfg, obs)?;
+        let sum = summarize(&self.cfg, &dep)?;
+        write_outputs(&self.name, &dep, &sum, out, &self.prov)?;
+        let mut files: Vec<PathBuf> = std::fs::read_dir(out.path())
+            .map_err(|e| crate::Error::io(format!("cannot list {}", out.path().display()), e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .collect();
+        files.sort();
+        let st = &sum.structure;
+        let summary = format!(
+            "{} particles, Ad = {:.4}: packing fraction {:.4}, coordination number {:.3} ({:.3} without rattlers), {} steps ({:.3e} particle-steps) in {:.1} s ({:.3e} particle-steps/s){}",
+            sum.count,
+            sum.adhesion_number,
+            st.packing_fraction,
+            st.coordination_number,
+            st.coordination_number_no_rattlers,
+            sum.steps,
+            sum.particle_steps as f64,
+            sum.wall_time,
+            sum.particle_steps_per_s,
+            if sum.settled { "" } else { "; NOT settled by max_time" }
+        );
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary })
+    }
+}
+
+/// Write the files of a finished run.
+pub fn write_outputs(
+    name: &str,
+    dep: &Deposit,
+    sum: &PackingSummary,
+    out: &OutputDir,
+    prov: &Provenance,
+) -> Result<()> {
+    let e = &dep.engine;
+    let st = &sum.structure;
+    let (pp, pw) = e.contact_numbers();
+    let rows: Vec<Vec<f64>> = (0..e.len())
+        .map(|i| {
+            vec![
+                i as f64,
+                e.x[i].x,
+                e.x[i].y,
+                e.x[i].z,
+                e.r[i],
+                pp[i] as f64,
+                pw[i] as f64,
+                st.local_fraction[i],
+                st.in_slab[i] as u8 as f64,
+            ]
+        })
+        .collect();
+    out.write(
+        "particles.csv",
+        table::render(
+            Some(prov),
+            &["id", "x", "y", "z", "radius", "contacts", "wall_contacts", "local_packing_fraction", "in_slab"],
+            &rows,
+        )
+        .as_bytes(),
+    )?;
+    #[derive(Serialize)]
+    struct Json<'a> {
+        provenance: &'a Provenance,
+        name: &'a str,
+        #[serde(flatten)]
+        summary: &'a PackingSummary,
+    }
+    out.write_json("summary.json", &Json { provenance: prov, name, summary: sum })?;
+    let cn: Vec<Vec<f64>> = st.contact_distribution.iter().enumerate().map(|(k, f)| vec![k as f64, *f]).collect();
+    out.write("contact_number_distribution.csv", table::render(Some(prov), &["contacts", "fraction"], &cn).as_bytes())?;
+    let lf: Vec<Vec<f64>> = st
+        .local_fraction_hist
+        .iter()
+        .enumerate()
+        .map(|(k, f)| vec![st.local_fraction_edges[k], st.local_fraction_edges[k + 1], *f])
+        .collect();
+    out.write(
+        "local_packing_fraction_distribution.csv",
+        table::render(Some(prov), &["bin_lo", "bin_hi", "fraction"], &lf).as_bytes(),
+    )?;
+    let edges: Vec<f64> = (0..=st.contact_distribution.len()).map(|k| k as f64 - 0.5).collect();
+    out.write(
+        "contact_number_distribution.svg",
+        histogram_svg(
+            "Contact number (bulk slab)",
+            "contacts per particle",
+            &edges,
+            &st.contact_distribution,
+            Some(prov),
+        )?
+        .as_bytes(),
+    )?;
+    out.write(
+        "local_packing_fraction_distribution.svg",
+        histogram_svg(
+            "Local packing fraction (Voronoi, bulk slab)",
+            "V_p / V_cell",
+            &st.local_fraction_edges,
+            &st.local_fraction_hist,
+            Some(prov),
+        )?
+        .as_bytes(),
+    )?;
+    let w = e.config().width;
+    let mut xyz = format!(
+        "{}\nLattice=\"{w} 0 0 0 {w} 0 0 0 {}\" Properties=species:S:1:pos:R:3:radius:R:1:contacts:I:1:local_packing_fraction:R:1 pbc=\"T T F\"\n",
+        e.len(),
+        st.top + 2.0 * e.config().particle.radius
+    );
+    for (i, x) in e.x.iter().enumerate() {
+        xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.r[i], pp[i], st.local_fraction[i]));
+    }
+    out.write("packing.xyz", xyz.as_bytes())?;
+    Ok(())
+}

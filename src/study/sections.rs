@@ -1,0 +1,288 @@
+//! The study-file sections every kind of study shares, one spelling of each physical
+//! input: `[particle]`, `[partner]`, `[contact]` (with `[contact.resistance]`),
+//! `[reduction]`, `[integrator]`, and the deposition's `[deposition]`, `[run]`,
+//! `[structure]`. Each kind says which it needs; the conversions into model
+//! parameters live here, once. Field errors name the section: `particle.radius`.
+//! The table of spellings is in docs/study-files.md.
+
+use crate::contact::reduction::ReductionLaw;
+use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
+use crate::error::{check, InvalidParam, Result};
+use crate::scene::impact::{ImpactModel, Integrator};
+use crate::scene::packing::{DepositionParams, PackingConfig, RunParams, StructureParams};
+use serde::{Deserialize, Serialize};
+
+/// `[particle]`: the particle's size and material (SI units). With a `[reduction]`
+/// section, `youngs` is the real modulus and the law reduces it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSection {
+    /// Radius \[m\] (the mean radius of a polydisperse packing).
+    pub radius: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+    /// Young's modulus \[Pa\].
+    pub youngs: f64,
+    /// Poisson ratio \[-\], in (-1, 0.5).
+    pub poisson: f64,
+    /// Packings only: radii uniform in `radius (1 -+ size_spread)`, in [0, 0.5).
+    /// Default 0 (monodisperse).
+    pub size_spread: Option<f64>,
+}
+
+impl ParticleSection {
+    /// The checked particle.
+    ///
+    /// ```
+    /// let s: jkrdem::study::sections::ParticleSection =
+    ///     toml::from_str("radius = 5e-6\ndensity = 2500.0\nyoungs = 7e10\npoisson = 0.17").unwrap();
+    /// assert_eq!(s.build().unwrap().radius, 5e-6);
+    /// ```
+    pub fn build(&self) -> Result<Particle, InvalidParam> {
+        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(|e| e.in_section("particle"))
+    }
+
+    /// Refuse `size_spread` where only one particle size makes sense (impacts).
+    pub fn monodisperse(&self, kind: &str) -> Result<(), InvalidParam> {
+        match self.size_spread {
+            Some(s) if s != 0.0 => Err(InvalidParam::new(
+                "particle.size_spread",
+                s,
+                format!("0 or absent in a {kind} study (one particle size)"),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The kinds of partner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PartnerKind {
+    /// A flat wall that does not deform.
+    RigidWall,
+    /// An elastic flat wall (needs `youngs`, `poisson`).
+    Wall,
+    /// An identical particle, head-on (impacts only).
+    Particle,
+}
+
+/// `[partner]`: what the particle hits. In a packing, the bed's floor (a wall), which
+/// may have its own surface energy and resistances.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartnerSection {
+    /// `rigid_wall`, `wall` or `particle`.
+    pub kind: PartnerKind,
+    /// Wall Young's modulus \[Pa\] (kind `wall`; the real one when a `[reduction]` acts).
+    pub youngs: Option<f64>,
+    /// Wall Poisson ratio \[-\] (kind `wall`).
+    pub poisson: Option<f64>,
+    /// Packings only: particle-wall surface energy [J/m^2]; default the particles'.
+    pub surface_energy: Option<f64>,
+    /// Packings only: the resistances of the particle-wall contacts (a table like
+    /// `[contact.resistance]`); default the particles'.
+    pub resistance: Option<Resistance>,
+}
+
+impl PartnerSection {
+    /// The checked partner.
+    pub fn build(&self) -> Result<Partner, InvalidParam> {
+        match self.kind {
+            PartnerKind::RigidWall | PartnerKind::Particle => {
+                if let Some(v) = self.youngs.or(self.poisson) {
+                    return Err(InvalidParam::new("partner.youngs/poisson", v, "only with kind = \"wall\""));
+                }
+                Ok(if self.kind == PartnerKind::Particle { Partner::Particle } else { Partner::RigidWall })
+            }
+            PartnerKind::Wall => {
+                let e = self.youngs.ok_or_else(|| {
+                    InvalidParam::new("partner.youngs", "missing", "finite and > 0 (needed with kind = \"wall\")")
+                })?;
+                let nu = self.poisson.ok_or_else(|| {
+                    InvalidParam::new("partner.poisson", "missing", "in (-1, 0.5) (needed with kind = \"wall\")")
+                })?;
+                Partner::wall(e, nu).map_err(|e| {
+                    let f = e.field.trim_start_matches("wall_").to_string();
+                    InvalidParam { field: f, ..e }.in_section("partner")
+                })
+            }
+        }
+    }
+
+    /// Refuse the packing-only fields in an impact study (an impact's surface energy is
+    /// the pair's, `contact.surface_energy`).
+    pub fn impact_only(&self, kind: &str) -> Result<(), InvalidParam> {
+        if let Some(g) = self.surface_energy {
+            return Err(InvalidParam::new(
+                "partner.surface_energy",
+                g,
+                format!("absent in a {kind} study (the pair's surface energy is contact.surface_energy)"),
+            ));
+        }
+        if self.resistance.is_some() {
+            return Err(InvalidParam::new(
+                "partner.resistance",
+                "given",
+                format!("absent in a {kind} study (head-on impacts have no tangential contact)"),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// `[contact]`: the contact law.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSection {
+    /// Surface energy `gamma` of the pair [J/m^2] (work of adhesion `2 gamma`), > 0
+    /// (absent in a fit, which finds it).
+    pub surface_energy: Option<f64>,
+    /// Normal damping, `{ alpha = a }` or `{ restitution = e }` (absent in a fit).
+    pub damping: Option<Damping>,
+    /// `marshall` (default) or `lammps`.
+    #[serde(default)]
+    pub break_rule: BreakRule,
+    /// `[contact.resistance]`: sliding friction `mu`, critical rolling angle
+    /// `theta_crit` and the other resistances ([`Resistance`]); default `mu = 0.3`,
+    /// `theta_crit = 0.01`.
+    pub resistance: Option<Resistance>,
+}
+
+impl ContactSection {
+    /// The surface energy, required and > 0.
+    pub fn surface_energy(&self) -> Result<f64, InvalidParam> {
+        let g =
+            self.surface_energy.ok_or_else(|| InvalidParam::new("contact.surface_energy", "missing", "> 0 [J/m^2]"))?;
+        check::positive("contact.surface_energy", g)
+    }
+
+    /// The damping, required and checked.
+    pub fn damping(&self) -> Result<Damping, InvalidParam> {
+        let d = self.damping.ok_or_else(|| {
+            InvalidParam::new(
+                "contact.damping",
+                "missing",
+                "{ alpha = A } (A >= 0) or { restitution = E } (E in (0, 1])",
+            )
+        })?;
+        d.alpha().map_err(|e| e.in_section("contact"))?;
+        Ok(d)
+    }
+
+    /// The resistances: the section's, or the defaults.
+    pub fn resistance(&self) -> Result<Resistance, InvalidParam> {
+        let r = self.resistance.unwrap_or_default();
+        r.validate().map_err(|e| e.in_section("contact.resistance"))?;
+        Ok(r)
+    }
+}
+
+/// `[reduction]`: the reduced-stiffness set the study runs (model.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReductionSection {
+    /// `none`, `sticking`, `fast`, `fast_limits` or `linear`.
+    pub law: Option<ReductionLaw>,
+    /// Stiffness ratio `lambda = E_r / E`, in (0, 1].
+    pub lambda: f64,
+}
+
+impl ReductionSection {
+    /// The factor, checked to lie in (0, 1].
+    pub fn lambda(&self) -> Result<f64, InvalidParam> {
+        if self.lambda.is_finite() && self.lambda > 0.0 && self.lambda <= 1.0 {
+            Ok(self.lambda)
+        } else {
+            Err(InvalidParam::new("reduction.lambda", self.lambda, "in (0, 1]"))
+        }
+    }
+
+    /// The law, required.
+    pub fn law(&self) -> Result<ReductionLaw, InvalidParam> {
+        self.law
+            .ok_or_else(|| InvalidParam::new("reduction.law", "missing", "none, sticking, fast, fast_limits or linear"))
+    }
+}
+
+/// `[integrator]`: the impact integrator (optional section).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorSection {
+    /// Step parameter `h` in (0, 1] (default 0.2, see [`Integrator`]).
+    pub step: f64,
+}
+
+impl IntegratorSection {
+    /// The checked integrator (the default without a section).
+    pub fn build(spec: Option<&Self>) -> Result<Integrator, InvalidParam> {
+        match spec {
+            None => Ok(Integrator::default()),
+            Some(s) => Integrator::with_step(s.step).map_err(|e| e.in_section("integrator")),
+        }
+    }
+}
+
+/// The impact model of `[particle]`, `[partner]`, `[contact]` (a study of `kind`).
+pub fn impact_model(p: &ParticleSection, w: &PartnerSection, c: &ContactSection, kind: &str) -> Result<ImpactModel> {
+    let particle = p.build()?;
+    p.monodisperse(kind)?;
+    let partner = w.build()?;
+    w.impact_only(kind)?;
+    let gamma = c.surface_energy()?;
+    let damping = c.damping()?;
+    Ok(ImpactModel::new(particle, partner, gamma, damping, c.break_rule).map_err(|e| e.in_section("contact"))?)
+}
+
+/// The sections of a deposition, as a study file has them.
+#[derive(Debug, Clone, Copy)]
+pub struct PackingSections<'a> {
+    /// `[particle]`.
+    pub particle: &'a ParticleSection,
+    /// `[partner]` (absent: a rigid wall).
+    pub partner: Option<&'a PartnerSection>,
+    /// `[contact]`.
+    pub contact: &'a ContactSection,
+    /// `[deposition]`.
+    pub deposition: &'a DepositionParams,
+    /// `[run]` (absent: the defaults).
+    pub run: Option<&'a RunParams>,
+    /// `[structure]` (absent: the defaults).
+    pub structure: Option<&'a StructureParams>,
+}
+
+impl PackingSections<'_> {
+    /// The checked deposition scene.
+    pub fn build(&self) -> Result<PackingConfig> {
+        let wall = match self.partner {
+            None => Partner::RigidWall,
+            Some(w) => {
+                if w.kind == PartnerKind::Particle {
+                    return Err(InvalidParam::new(
+                        "partner.kind",
+                        "\"particle\"",
+                        "\"wall\" or \"rigid_wall\" (the floor the bed grows on)",
+                    )
+                    .into());
+                }
+                w.build()?
+            }
+        };
+        let cfg = PackingConfig {
+            particle: self.particle.build()?,
+            size_spread: self.particle.size_spread.unwrap_or(0.0),
+            surface_energy: self.contact.surface_energy()?,
+            damping: self.contact.damping()?,
+            break_rule: self.contact.break_rule,
+            resistance: self.contact.resistance()?,
+            wall,
+            wall_surface_energy: self.partner.and_then(|w| w.surface_energy),
+            wall_resistance: self.partner.and_then(|w| w.resistance),
+            deposition: *self.deposition,
+            run: self.run.copied().unwrap_or_default(),
+            structure: self.structure.copied().unwrap_or_default(),
+        };
+        cfg.validate()?;
+        Ok(cfg)
+    }
+}
