@@ -13,8 +13,8 @@
 //! Run: `cargo bench --bench impact_sweep`
 
 use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
-use jkrdem::engine::batch::{grid, sweep};
-use jkrdem::engine::sticking::sticking_velocity;
+use jkrdem::scene::impact::batch::{grid, sweep};
+use jkrdem::scene::impact::sticking::sticking_velocity;
 use jkrdem::scene::impact::{Impact, ImpactModel, Integrator};
 use std::time::Instant;
 

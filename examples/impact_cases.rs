@@ -10,7 +10,7 @@
 //! `impact_cases R RHO E NU GAMMA --vc0` prints only the undamped sticking velocity.
 
 use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
-use jkrdem::engine::batch::sweep;
+use jkrdem::scene::impact::batch::sweep;
 use jkrdem::scene::impact::{ImpactModel, Integrator};
 use std::io::BufRead;
 use std::time::Instant;

@@ -2,8 +2,9 @@
 //!
 //! A fast adhesive (JKR) discrete element method for fine, sticky powders, after
 //! Chen, Liu & Li, Chem. Eng. Sci. 193 (2019) 336. Data flows one way:
-//! study file -> parameters ([`contact`]) -> scenes ([`scene`]) run by the
-//! [`engine`] -> observables -> reports .
+//! study file -> plan ([`study`]) -> scene ([`scene`]) -> engine -> law
+//! ([`contact`]) -> observables -> writers ([`io`], [`report`]); progress flows back
+//! through an [`observe::Observer`]. The map: docs/architecture.md.
 //!
 //! ```
 //! use jkrdem::prelude::*;
@@ -15,7 +16,6 @@
 #![warn(missing_docs)]
 
 pub mod contact;
-pub mod engine;
 pub mod error;
 pub mod io;
 pub mod observe;
@@ -28,9 +28,9 @@ pub use error::{Error, Result};
 /// The common types in one import.
 pub mod prelude {
     pub use crate::contact::{BreakRule, Damping, NormalLaw, Pair, Particle, Partner};
-    pub use crate::engine::batch::{grid, run_jobs, sweep, ImpactJob};
-    pub use crate::engine::sticking::{sticking_velocity, DEFAULT_REL_TOL};
     pub use crate::error::{Error, Result};
+    pub use crate::scene::impact::batch::{grid, run_jobs, sweep, ImpactJob};
+    pub use crate::scene::impact::sticking::{sticking_velocity, DEFAULT_REL_TOL};
     pub use crate::scene::impact::{Impact, ImpactModel, Integrator};
 }
 

@@ -5,7 +5,7 @@ mod cli;
 use clap::{Parser, Subcommand};
 use cli::args::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
 use cli::progress::{install_interrupt, Bars};
-use jkrdem::engine::sticking::DEFAULT_REL_TOL;
+use jkrdem::scene::impact::sticking::DEFAULT_REL_TOL;
 use jkrdem::study::uq::shard::Shard;
 use jkrdem::study::{run_study, RunOptions, StudyOutcome};
 use std::path::PathBuf;

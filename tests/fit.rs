@@ -1,9 +1,9 @@
 //! Issue 3: the inversion of restitution curves. Each test states what it shows.
 
 use jkrdem::contact::{BreakRule, Particle, Partner};
-use jkrdem::engine::batch::sweep;
 use jkrdem::error::Error;
 use jkrdem::io::{OutputDir, Provenance};
+use jkrdem::scene::impact::batch::sweep;
 use jkrdem::scene::impact::{scaled_impact, Integrator};
 use jkrdem::study::fit::curve::Evaluator;
 use jkrdem::study::fit::lsq::{self, LsqSettings};

@@ -168,7 +168,7 @@ fn damping_raises_the_sticking_velocity_monotonically() {
     let integ = Integrator::default();
     let mut prev = 1.0;
     for alpha in [0.05, 0.1, 0.3, 0.6, 1.0] {
-        let f = jkrdem::engine::sticking::damping_factor(alpha, BreakRule::Marshall, &integ, 1e-7).unwrap();
+        let f = jkrdem::scene::impact::sticking::damping_factor(alpha, BreakRule::Marshall, &integ, 1e-7).unwrap();
         assert!(f > prev, "alpha {alpha}: factor {f}");
         prev = f;
     }
@@ -180,7 +180,7 @@ fn time_step_convergence_is_fourth_order() {
     let mut orders = vec![];
     for &(alpha, k) in &[(0.3, 1.5), (0.3, 5.0), (1.0, 3.0), (0.1, 30.0)] {
         for rule in [BreakRule::Marshall, BreakRule::Lammps] {
-            let v = k * jkrdem::engine::sticking::scaled_sticking_velocity(alpha, rule, &fine, 1e-9).unwrap();
+            let v = k * jkrdem::scene::impact::sticking::scaled_sticking_velocity(alpha, rule, &fine, 1e-9).unwrap();
             let refe = scaled_impact(alpha, rule, v, &fine).unwrap().e;
             let err =
                 |h: f64| (scaled_impact(alpha, rule, v, &Integrator::with_step(h).unwrap()).unwrap().e - refe).abs();
@@ -200,7 +200,7 @@ fn undamped_sticking_velocity_converges_for_both_rules() {
         let vc0 = (2.0 * rule.scaled_pull_off_work()).sqrt();
         let dev = |h: f64| {
             let integ = Integrator::with_step(h).unwrap();
-            jkrdem::engine::sticking::scaled_sticking_velocity(0.0, rule, &integ, 1e-11).unwrap() / vc0 - 1.0
+            jkrdem::scene::impact::sticking::scaled_sticking_velocity(0.0, rule, &integ, 1e-11).unwrap() / vc0 - 1.0
         };
         let (d1, d2, d3) = (dev(0.4), dev(0.2), dev(0.1));
         assert!(d2.abs() < 2e-6, "{rule:?}: default step deviation {d2:e}");
@@ -216,7 +216,7 @@ fn stuck_is_declared_after_the_first_compression() {
     let r = scaled_impact(0.0, BreakRule::Marshall, 0.999 * vc0, &integ).unwrap();
     assert!(r.stuck && r.steps < 100 && r.x_max > jkr::X_SNAP);
     // Damped, just below the sticking velocity: declared within the first rebound.
-    let vs = jkrdem::engine::sticking::scaled_sticking_velocity(0.3, BreakRule::Marshall, &integ, 1e-8).unwrap();
+    let vs = jkrdem::scene::impact::sticking::scaled_sticking_velocity(0.3, BreakRule::Marshall, &integ, 1e-8).unwrap();
     let r = scaled_impact(0.3, BreakRule::Marshall, 0.99 * vs, &integ).unwrap();
     assert!(r.stuck && r.steps < 500);
     let r = scaled_impact(0.3, BreakRule::Marshall, 1.01 * vs, &integ).unwrap();

@@ -3,10 +3,10 @@
 
 use clap::{Args, ValueEnum};
 use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
-use jkrdem::engine::batch::sweep;
-use jkrdem::engine::sticking::sticking_velocity;
 use jkrdem::error::{InvalidParam, Result};
 use jkrdem::io::table;
+use jkrdem::scene::impact::batch::sweep;
+use jkrdem::scene::impact::sticking::sticking_velocity;
 use jkrdem::scene::impact::{ImpactModel, Integrator};
 use jkrdem::study::sweep::{impact_row, IMPACT_HEADER};
 

@@ -3,9 +3,9 @@
 
 use super::known::KnownProperties;
 use super::master::MasterTable;
-use crate::engine::batch::sweep;
-use crate::engine::sticking::damping_factor;
 use crate::error::Result;
+use crate::scene::impact::batch::sweep;
+use crate::scene::impact::sticking::damping_factor;
 use crate::scene::impact::Integrator;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;

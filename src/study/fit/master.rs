@@ -18,8 +18,8 @@
 //! interpolant, and recorded in [`TableError`].
 
 use crate::contact::BreakRule;
-use crate::engine::sticking::damping_factor;
 use crate::error::{InvalidParam, Result};
+use crate::scene::impact::sticking::damping_factor;
 use crate::scene::impact::{scaled_impact, Integrator};
 use rayon::prelude::*;
 use serde::Serialize;

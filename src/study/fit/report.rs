@@ -459,7 +459,7 @@ pub fn fitted_curve(o: &FitOutcome) -> Vec<Vec<f64>> {
     let r = &o.report;
     let vmin = r.data.v_in.iter().copied().fold(f64::INFINITY, f64::min);
     let vmax = r.data.v_in.iter().copied().fold(0.0, f64::max);
-    let v = crate::engine::batch::grid(vmin / 1.3, vmax * 1.3, 200, true);
+    let v = crate::scene::impact::batch::grid(vmin / 1.3, vmax * 1.3, 200, true);
     let (a, lv) = (r.best.alpha, r.best.v_c0.ln());
     let e = o.curve(a, lv.exp(), &v);
     let sd: Vec<f64> = match &r.lsq {

@@ -5,8 +5,8 @@
 
 use super::key::{derive, unit};
 use crate::contact::{BreakRule, Damping, Particle, Partner};
-use crate::engine::sticking::sticking_velocity;
 use crate::error::{Error, InvalidParam, Result};
+use crate::scene::impact::sticking::sticking_velocity;
 use crate::scene::impact::{ImpactModel, Integrator};
 
 /// Named parameter values (the full set a scene accepts).

@@ -195,7 +195,7 @@ impl UncertaintyStudy {
                 let cs = self.contact.as_ref().ok_or_else(|| missing("contact", "impact"))?;
                 let model = crate::study::sections::impact_model(ps, ws, cs, "uncertainty")?;
                 let integrator = IntegratorSection::build(self.integrator.as_ref())?;
-                let rel_tol = sc.rel_tol.unwrap_or(crate::engine::sticking::DEFAULT_REL_TOL);
+                let rel_tol = sc.rel_tol.unwrap_or(crate::scene::impact::sticking::DEFAULT_REL_TOL);
                 if !(rel_tol > 0.0 && rel_tol < 0.1) {
                     return Err(InvalidParam::new("scene.rel_tol", rel_tol, "in (0, 0.1)").into());
                 }

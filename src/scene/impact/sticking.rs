@@ -15,7 +15,7 @@ pub const DEFAULT_REL_TOL: f64 = 1e-6;
 ///
 /// ```
 /// use jkrdem::contact::BreakRule;
-/// use jkrdem::engine::sticking::scaled_sticking_velocity;
+/// use jkrdem::scene::impact::sticking::scaled_sticking_velocity;
 /// use jkrdem::scene::impact::Integrator;
 /// // Undamped, it is the analytic sqrt(2 W) up to the integration error (~1e-6).
 /// let v = scaled_sticking_velocity(0.0, BreakRule::Marshall, &Integrator::default(), 1e-8).unwrap();

@@ -36,6 +36,12 @@
 //! energy has no source) and any non-finite state: a too large step is diagnosed, not
 //! reported as numbers.
 
+//!
+//! Batches of impacts in parallel: [`batch`]; the sticking-velocity search: [`sticking`].
+
+pub mod batch;
+pub mod sticking;
+
 use crate::contact::jkr::{self, BreakRule};
 use crate::contact::{Damping, Pair, Particle, Partner};
 use crate::error::{check, Error, InvalidParam, Result};

@@ -19,7 +19,7 @@ pub struct ImpactJob {
 ///
 /// ```
 /// use jkrdem::contact::{BreakRule, Damping, Particle, Partner};
-/// use jkrdem::engine::batch::{run_jobs, ImpactJob};
+/// use jkrdem::scene::impact::batch::{run_jobs, ImpactJob};
 /// use jkrdem::scene::impact::{ImpactModel, Integrator};
 /// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
 /// let m = ImpactModel::new(p, Partner::Particle, 0.05, Damping::Alpha(0.3), BreakRule::Marshall).unwrap();
@@ -57,7 +57,7 @@ pub fn sweep(model: &ImpactModel, velocities: &[f64], integ: &Integrator) -> Res
 /// A grid of speeds: `count` points from `from` to `to` \[m/s\], linear or logarithmic.
 ///
 /// ```
-/// let v = jkrdem::engine::batch::grid(1.0, 100.0, 3, true);
+/// let v = jkrdem::scene::impact::batch::grid(1.0, 100.0, 3, true);
 /// assert!((v[1] - 10.0).abs() < 1e-12);
 /// ```
 pub fn grid(from: f64, to: f64, count: usize, log: bool) -> Vec<f64> {

@@ -1,0 +1,105 @@
+//! One dialect: the same `[particle]`, `[partner]` and `[contact]` text loads into every
+//! study kind, and an old spelling fails in every kind with an error naming the new one.
+
+use jkrdem::study::{plan_study, RunOptions};
+use std::path::{Path, PathBuf};
+
+/// The shared sections, as a user writes them once.
+const SHARED: &str = r#"
+[particle]
+radius = 2.5e-6
+density = 2500.0
+youngs = 7.0e8
+poisson = 0.17
+
+[partner]
+kind = "wall"
+youngs = 1.82e9
+poisson = 0.3
+
+[contact]
+surface_energy = 0.05
+damping = { alpha = 0.2 }
+break_rule = "marshall"
+
+[contact.resistance]
+mu = 0.3
+theta_crit = 0.01
+"#;
+
+const DEPOSITION: &str = "[deposition]\ncount = 20\nbox_width = 5.0\nvelocity = 1.0\ncloud_fraction = 0.2\n";
+
+/// Each kind's own sections, to go with [`SHARED`].
+fn kinds() -> Vec<(&'static str, String)> {
+    vec![
+        ("impact_sweep", "[sweep]\nvelocities = [0.5, 1.0]\n".to_string()),
+        ("packing", DEPOSITION.to_string()),
+        ("reduce", "[reduce]\nlambdas = [0.1]\n[impacts]\ncount = 4\n".to_string()),
+        ("reduce", format!("[reduce]\nlambdas = [0.1]\n[packing]\nseeds = [1, 2]\n{DEPOSITION}")),
+        (
+            "uncertainty",
+            "[scene]\nkind = \"impact\"\nobservables = [\"sticking_velocity\"]\n[design]\nkind = \"mc\"\nsamples = 4\n"
+                .to_string(),
+        ),
+        ("uncertainty", format!("[scene]\nkind = \"packing\"\n{DEPOSITION}[design]\nkind = \"mc\"\nsamples = 2\n")),
+    ]
+}
+
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("jkrdem-dialect-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn plan(d: &Path, text: &str) -> jkrdem::Result<()> {
+    let f = d.join("s.toml");
+    std::fs::write(&f, text).unwrap();
+    plan_study(&f, &RunOptions::into_dir(d.join("out"))).map(|_| ())
+}
+
+#[test]
+fn the_same_shared_sections_load_into_every_kind() {
+    let d = dir("same");
+    for (k, (kind, own)) in kinds().into_iter().enumerate() {
+        let text = format!("kind = \"{kind}\"\nname = \"t{k}\"\n{SHARED}\n{own}");
+        plan(&d, &text).unwrap_or_else(|e| panic!("{kind}: {e}"));
+    }
+    // A fit reads the same particle, partner, break rule and resistances; it refuses the
+    // two values it fits, by name.
+    std::fs::write(d.join("d.csv"), "v_in,e\n0.5,0.2\n1.0,0.5\n2.0,0.6\n").unwrap();
+    let fit = format!("kind = \"fit\"\nname = \"f\"\ndata = \"d.csv\"\n{SHARED}\n[fit]\nmethod = \"staged\"\n");
+    let e = plan(&d, &fit).unwrap_err().to_string();
+    assert!(e.contains("contact.surface_energy") && e.contains("fit"), "{e}");
+    let fit = fit.replace("surface_energy = 0.05\ndamping = { alpha = 0.2 }\n", "");
+    plan(&d, &fit).unwrap();
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn old_spellings_fail_in_every_kind_naming_the_new_one() {
+    let d = dir("old");
+    let old = [
+        ("damping = { alpha = 0.2 }", "restitution = 0.9", "contact.damping = { restitution = E }"),
+        ("damping = { alpha = 0.2 }", "damping = 0.2", "contact.damping = { alpha = A }"),
+        ("mu = 0.3", "mu = 0.3\n[contact.friction]", "contact.resistance.mu"),
+        ("[partner]", "[wall]", "[partner]"),
+    ];
+    for (kind, own) in kinds() {
+        for (from, to, new) in old {
+            let text = format!("kind = \"{kind}\"\nname = \"t\"\n{}\n{own}", SHARED.replacen(from, to, 1));
+            let e = plan(&d, &text).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{kind}");
+            assert!(e.to_string().contains(new), "{kind}: {e}");
+            assert!(!d.join("out").exists(), "{kind}: a refused file writes nothing");
+        }
+    }
+    // Sections nested the old way.
+    let e = plan(
+        &d,
+        &format!("kind = \"uncertainty\"\nname = \"t\"\n[scene]\nkind = \"impact\"\n[scene.particle]\nradius = 1e-6\n"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("[particle] at the top level"), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
