@@ -25,7 +25,7 @@ enum Command {
     Impact {
         #[command(flatten)]
         args: ImpactArgs,
-        /// Incident speeds \[m/s\], comma separated.
+        /// Incident speeds [m/s], comma separated.
         #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
         velocity: Vec<f64>,
     },
@@ -96,28 +96,61 @@ enum Command {
     },
 }
 
-fn print_outcome(o: StudyOutcome) {
-    println!("{}", o.summary);
-    println!("results written to {}/", o.output.display());
+fn print_outcome(o: StudyOutcome) -> jkrdem::Result<()> {
+    let mut text = format!("{}\nresults written to {}/\n", o.summary, o.output.display());
     for f in &o.files {
-        println!("  {}", f.display());
+        text.push_str(&format!("  {}\n", f.display()));
     }
+    emit(&text)
 }
 
 /// Run a study file with `opts`, with progress bars unless `quiet`, and say where the
 /// results went.
 fn run_file(study: &std::path::Path, opts: RunOptions, quiet: bool) -> jkrdem::Result<()> {
     install_interrupt();
-    run_study(study, &opts, &Bars::new(quiet)).map(print_outcome)
+    run_study(study, &opts, &Bars::new(quiet)).and_then(print_outcome)
+}
+
+/// clap's whole error message in one line: the error, then every item it lists (the
+/// missing arguments, the allowed values), without the usage and the help hint.
+fn one_line(text: &str) -> String {
+    let mut lines = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|l| !l.is_empty());
+    let head = lines.next().unwrap_or("error: invalid arguments").to_string();
+    let rest: Vec<&str> = lines.collect();
+    if rest.is_empty() {
+        format!("{head} (see jkrdem --help)")
+    } else {
+        format!("{head} {} (see jkrdem --help)", rest.join(", "))
+    }
+}
+
+/// Write `text` to stdout. A closed pipe (`jkrdem impact ... | head -1`) ends quietly;
+/// any other failure (a full disk) is an error.
+fn emit(text: &str) -> jkrdem::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(jkrdem::Error::io("cannot write to standard output", e)),
+    }
 }
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            // clap's whole message: what is missing or wrong, the allowed values, usage.
+        Err(e) if !e.use_stderr() => {
+            // --help, --version: clap's text on stdout.
             let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("{}", one_line(&e.render().to_string()));
+            return ExitCode::from(2);
         }
     };
     let opts = |output: Option<PathBuf>, expect_kind: Option<&'static str>| RunOptions {
@@ -126,11 +159,11 @@ fn main() -> ExitCode {
         ..RunOptions::default()
     };
     let result = match cli.command {
-        Command::Impact { args, velocity } => impact_csv(&args, &velocity).map(|s| print!("{s}")),
-        Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).map(|s| print!("{s}")),
+        Command::Impact { args, velocity } => impact_csv(&args, &velocity).and_then(|s| emit(&s)),
+        Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).and_then(|s| emit(&s)),
         Command::Fit { study: Some(study), output, .. } => run_file(&study, opts(output, Some("fit")), false),
         Command::Fit { study: None, data: Some(data), known, .. } => {
-            quick_fit_csv(&data, &known).map(|s| print!("{s}"))
+            quick_fit_csv(&data, &known).and_then(|s| emit(&s))
         }
         Command::Fit { study: None, data: None, .. } => {
             Err(jkrdem::Error::Input("fit: give a study file or --data FILE.csv".into()))

@@ -172,7 +172,7 @@ fn run_writes_csv_json_svg_with_provenance() {
         serde_json::from_str(&std::fs::read_to_string(outdir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(json["provenance"]["version"], env!("CARGO_PKG_VERSION"));
     assert_eq!(json["provenance"]["contact_options"]["break_rule"], "marshall");
-    assert_eq!(json["provenance"]["inputs"]["contact"]["damping"], 0.3);
+    assert_eq!(json["provenance"]["inputs"]["contact"]["damping"]["alpha"], 0.3);
     let vs = json["sticking_velocity"].as_f64().unwrap();
     assert!(vs > json["undamped_sticking_velocity"].as_f64().unwrap());
     let svg = std::fs::read_to_string(outdir.join("restitution.svg")).unwrap();

@@ -21,13 +21,16 @@ poisson = 0.3
 surface_energy = 0.05
 damping = { alpha = 0.2 }
 break_rule = "marshall"
-
-[contact.resistance]
-mu = 0.3
-theta_crit = 0.01
 "#;
 
+/// The resistances, for the kinds with a tangential contact (packings, the reduction
+/// study's laws, a fit's reported resistances).
+const RESISTANCE: &str = "[contact.resistance]\nmu = 0.3\ntheta_crit = 0.01\n";
+
 const DEPOSITION: &str = "[deposition]\ncount = 20\nbox_width = 5.0\nvelocity = 1.0\ncloud_fraction = 0.2\n";
+
+/// The sampling sections of an uncertainty study.
+const UQ: &str = "[[parameter]]\nname = \"surface_energy\"\ndist = \"uniform\"\nlow = 0.04\nhigh = 0.06\n[design]\nkind = \"mc\"\nsamples = 2\n";
 
 /// Each kind's own sections, to go with [`SHARED`].
 fn kinds() -> Vec<(&'static str, String)> {
@@ -36,12 +39,8 @@ fn kinds() -> Vec<(&'static str, String)> {
         ("packing", DEPOSITION.to_string()),
         ("reduce", "[reduce]\nlambdas = [0.1]\n[impacts]\ncount = 4\n".to_string()),
         ("reduce", format!("[reduce]\nlambdas = [0.1]\n[packing]\nseeds = [1, 2]\n{DEPOSITION}")),
-        (
-            "uncertainty",
-            "[scene]\nkind = \"impact\"\nobservables = [\"sticking_velocity\"]\n[design]\nkind = \"mc\"\nsamples = 4\n"
-                .to_string(),
-        ),
-        ("uncertainty", format!("[scene]\nkind = \"packing\"\n{DEPOSITION}[design]\nkind = \"mc\"\nsamples = 2\n")),
+        ("uncertainty", format!("[scene]\nkind = \"impact\"\nobservables = [\"sticking_velocity\"]\n{UQ}")),
+        ("uncertainty", format!("[scene]\nkind = \"packing\"\n{DEPOSITION}{UQ}")),
     ]
 }
 
@@ -73,6 +72,21 @@ fn the_same_shared_sections_load_into_every_kind() {
     assert!(e.contains("contact.surface_energy") && e.contains("fit"), "{e}");
     let fit = fit.replace("surface_energy = 0.05\ndamping = { alpha = 0.2 }\n", "");
     plan(&d, &fit).unwrap();
+    // The resistances load alike where a tangential contact exists, and are refused by
+    // name where none does.
+    for (k, (kind, own)) in kinds().into_iter().enumerate() {
+        let text = format!("kind = \"{kind}\"\nname = \"r{k}\"\n{SHARED}\n{RESISTANCE}\n{own}");
+        let head_on = kind == "impact_sweep" || own.contains("kind = \"impact\"");
+        match plan(&d, &text) {
+            Ok(()) => assert!(!head_on, "{kind}: [contact.resistance] accepted by a head-on impact study"),
+            Err(e) => {
+                assert!(head_on, "{kind}: {e}");
+                assert!(e.to_string().contains("contact.resistance"), "{e}");
+            }
+        }
+    }
+    let fit = fit.replace("[fit]", &format!("{RESISTANCE}\n[fit]"));
+    plan(&d, &fit).unwrap();
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -82,7 +96,7 @@ fn old_spellings_fail_in_every_kind_naming_the_new_one() {
     let old = [
         ("damping = { alpha = 0.2 }", "restitution = 0.9", "contact.damping = { restitution = E }"),
         ("damping = { alpha = 0.2 }", "damping = 0.2", "contact.damping = { alpha = A }"),
-        ("mu = 0.3", "mu = 0.3\n[contact.friction]", "contact.resistance.mu"),
+        ("break_rule = \"marshall\"", "break_rule = \"marshall\"\nfriction = 0.3", "contact.resistance.mu"),
         ("[partner]", "[wall]", "[partner]"),
     ];
     for (kind, own) in kinds() {

@@ -33,16 +33,16 @@ pub enum BreakArg {
 /// The physical parameters of an impact, as flags (SI units).
 #[derive(Debug, Clone, Args)]
 pub struct ImpactArgs {
-    /// Particle radius \[m\].
+    /// Particle radius [m].
     #[arg(long, allow_hyphen_values = true)]
     pub radius: f64,
     /// Particle density [kg/m^3].
     #[arg(long, allow_hyphen_values = true)]
     pub density: f64,
-    /// Particle Young's modulus \[Pa\].
+    /// Particle Young's modulus [Pa].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: f64,
-    /// Particle Poisson ratio \[-\], in (-1, 0.5).
+    /// Particle Poisson ratio [-], in (-1, 0.5).
     #[arg(long, allow_hyphen_values = true)]
     pub poisson: f64,
     /// Surface energy gamma of the pair [J/m^2] (work of adhesion 2 gamma).
@@ -75,10 +75,10 @@ pub struct DampingArgs {
 /// `fit --data`.
 #[derive(Debug, Clone, Args)]
 pub struct PartnerArgs {
-    /// Wall Young's modulus \[Pa\] (elastic wall).
+    /// Wall Young's modulus [Pa] (elastic wall).
     #[arg(long, allow_hyphen_values = true, requires = "wall_poisson")]
     pub wall_youngs: Option<f64>,
-    /// Wall Poisson ratio \[-\] (elastic wall).
+    /// Wall Poisson ratio [-] (elastic wall).
     #[arg(long, allow_hyphen_values = true, requires = "wall_youngs")]
     pub wall_poisson: Option<f64>,
     /// What the particle hits (default: rigid wall, or wall with --wall-youngs).
@@ -173,16 +173,16 @@ pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
 /// modulus the user chooses for the DEM set.
 #[derive(Debug, Clone, Args)]
 pub struct KnownArgs {
-    /// Particle radius \[m\].
+    /// Particle radius [m].
     #[arg(long, allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// Particle density [kg/m^3].
     #[arg(long, allow_hyphen_values = true)]
     pub density: Option<f64>,
-    /// The Young's modulus chosen for the DEM set \[Pa\].
+    /// The Young's modulus chosen for the DEM set [Pa].
     #[arg(long, allow_hyphen_values = true)]
     pub youngs: Option<f64>,
-    /// Particle Poisson ratio \[-\].
+    /// Particle Poisson ratio [-].
     #[arg(long, allow_hyphen_values = true)]
     pub poisson: Option<f64>,
     /// The partner and the break rule.

@@ -223,6 +223,21 @@ impl IntegratorSection {
     }
 }
 
+impl ContactSection {
+    /// Refuse `[contact.resistance]` where nothing uses it (head-on impacts have no
+    /// tangential contact, so no value there could change a result).
+    pub fn normal_only(&self, kind: &str) -> Result<(), InvalidParam> {
+        match self.resistance {
+            Some(_) => Err(InvalidParam::new(
+                "contact.resistance",
+                "given",
+                format!("absent in a {kind} study (head-on impacts have no tangential contact)"),
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
 /// The impact model of `[particle]`, `[partner]`, `[contact]` (a study of `kind`).
 pub fn impact_model(p: &ParticleSection, w: &PartnerSection, c: &ContactSection, kind: &str) -> Result<ImpactModel> {
     let particle = p.build()?;

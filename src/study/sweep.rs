@@ -180,6 +180,7 @@ impl SweepStudy {
 
     /// Check everything and build the plan; nothing is written yet.
     pub fn plan(&self, file: &StudyFile) -> Result<SweepPlan> {
+        self.contact.normal_only("impact_sweep")?;
         let sets = self.sets()?;
         let integ = IntegratorSection::build(self.integrator.as_ref())?;
         let s = &self.sweep;

@@ -1,5 +1,5 @@
 //! The packing scene of an uncertainty study: one deposition (`src/scene/packing/`)
-//! per run, with the sampled parameters copied into a base [`PackingSpec`] and the
+//! per run, with the sampled parameters copied into a base [`PackingConfig`] and the
 //! run's seed as the deposition seed.
 
 use super::scene::{ParamValues, Scene};

@@ -193,6 +193,7 @@ impl UncertaintyStudy {
                 let ps = self.particle.as_ref().ok_or_else(|| missing("particle", "impact"))?;
                 let ws = self.partner.as_ref().ok_or_else(|| missing("partner", "impact"))?;
                 let cs = self.contact.as_ref().ok_or_else(|| missing("contact", "impact"))?;
+                cs.normal_only("uncertainty impact")?;
                 let model = crate::study::sections::impact_model(ps, ws, cs, "uncertainty")?;
                 let integrator = IntegratorSection::build(self.integrator.as_ref())?;
                 let rel_tol = sc.rel_tol.unwrap_or(crate::scene::impact::sticking::DEFAULT_REL_TOL);
