@@ -1,0 +1,334 @@
+//! The impact scene of a reduction study: e(v) and the sticking velocity of every law
+//! and factor against the real-property run, the answer per law, and the stability of
+//! the impact integrator as its step grows.
+
+use super::{answer_line, Common, ImpactSceneSpec, Part, ReduceStudy};
+use crate::contact::reduction::{MaterialSet, Reduced, Reduction, ReductionLaw};
+use crate::contact::{Particle, Partner};
+use crate::error::{check, InvalidParam, Result};
+use crate::io::{table, Provenance};
+use crate::observe::Observer;
+use crate::report::chart::{Chart, Series, Style};
+use crate::scene::impact::batch::{grid, sweep};
+use crate::scene::impact::sticking::{sticking_velocity, DEFAULT_REL_TOL};
+use crate::scene::impact::{Impact, ImpactModel, Integrator};
+use crate::study::sections::{ContactSection, IntegratorSection};
+use serde::Serialize;
+use serde_json::json;
+
+/// One (law, lambda) row of the results.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReduceRow {
+    /// Law name.
+    pub law: &'static str,
+    /// Factor.
+    pub lambda: f64,
+    /// Speed-up of a fixed-`f_c` DEM run: `lambda^(-2/5)`.
+    pub speedup: f64,
+    /// Measured contact-time ratio at the highest speed (reduced / real).
+    pub contact_time_ratio: f64,
+    /// `max_v |e_r - e|`.
+    pub error_restitution: f64,
+    /// `|v_s,r / v_s - 1|`.
+    pub error_sticking: f64,
+    /// The larger of the two.
+    pub error: f64,
+    /// Largest overlap / radius at the highest speed.
+    pub max_relative_overlap: f64,
+    /// Sticking velocity \[m/s\].
+    pub sticking_velocity: f64,
+    /// Wall time of the run \[s\].
+    pub wall_time_s: f64,
+    /// Integration steps of the run (the impact engine works in scaled units, so this
+    /// does not change with lambda).
+    pub steps: u64,
+}
+
+pub(super) struct Plan {
+    pub(super) particle: Particle,
+    pub(super) partner: Partner,
+    pub(super) contact: ContactSection,
+    pub(super) integ: Integrator,
+    pub(super) laws: Vec<ReductionLaw>,
+    pub(super) lambdas: Vec<f64>,
+    pub(super) tolerance: f64,
+    pub(super) overlap_limit: f64,
+    pub(super) real: MaterialSet,
+    pub(super) speeds_rel: Vec<f64>,
+    pub(super) stability: Vec<f64>,
+}
+
+impl ReduceStudy {
+    pub(super) fn plan(&self) -> Result<Plan> {
+        let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [impacts]");
+        let ps = self.particle.as_ref().ok_or_else(|| missing("particle"))?;
+        let ws = self.partner.as_ref().ok_or_else(|| missing("partner"))?;
+        let contact = self.contact.ok_or_else(|| missing("contact"))?;
+        let model = crate::study::sections::impact_model(ps, ws, &contact, "reduce")?;
+        let (particle, partner) = (model.particle, model.partner);
+        let integ = IntegratorSection::build(self.integrator.as_ref())?;
+        let r = &self.reduce;
+        let sec = |e: InvalidParam| e.in_section("reduce");
+        let Common { laws, lambdas, overlap_limit, .. } = self.common()?;
+        let tolerance = check::positive("tolerance", r.tolerance.unwrap_or(0.01)).map_err(sec)?;
+        let res = contact.resistance()?;
+        let (friction, rolling_angle) = (res.mu, res.theta_crit);
+        let wall_youngs = match partner {
+            Partner::Wall { youngs, .. } => Some(youngs),
+            _ => None,
+        };
+        let real = MaterialSet {
+            youngs: particle.youngs,
+            wall_youngs,
+            surface_energy: contact.surface_energy()?,
+            friction,
+            rolling_angle,
+            rolling_stiffness: 1.0,
+        };
+        let default_impacts = ImpactSceneSpec { from: None, to: None, count: None };
+        let i = self.impacts.as_ref().unwrap_or(&default_impacts);
+        let isec = |e: InvalidParam| e.in_section("impacts");
+        let from = check::positive("from", i.from.unwrap_or(0.5)).map_err(isec)?;
+        let to = check::positive("to", i.to.unwrap_or(100.0)).map_err(isec)?;
+        if to <= from {
+            return Err(InvalidParam::new("impacts.to", to, format!("> impacts.from = {from}")).into());
+        }
+        let count = i.count.unwrap_or(60);
+        if !(2..=100_000).contains(&count) {
+            return Err(InvalidParam::new("impacts.count", count, "in [2, 100000]").into());
+        }
+        let stability = match self.stability.as_ref().and_then(|s| s.steps.as_ref()) {
+            None => vec![],
+            Some(steps) => {
+                for &h in steps {
+                    check::positive("steps", h).map_err(|e| e.in_section("stability"))?;
+                }
+                steps.clone()
+            }
+        };
+        Ok(Plan {
+            particle,
+            partner,
+            contact,
+            integ,
+            laws,
+            lambdas,
+            tolerance,
+            overlap_limit,
+            real,
+            speeds_rel: grid(from, to, count, true),
+            stability,
+        })
+    }
+}
+
+impl Plan {
+    pub(super) fn model(&self, set: &MaterialSet) -> Result<ImpactModel> {
+        let particle = Particle { youngs: set.youngs, ..self.particle };
+        let partner = match (self.partner, set.wall_youngs) {
+            (Partner::Wall { poisson, .. }, Some(e)) => Partner::Wall { youngs: e, poisson },
+            (p, _) => p,
+        };
+        let damping = self.contact.damping()?;
+        Ok(ImpactModel::new(particle, partner, set.surface_energy, damping, self.contact.break_rule)?)
+    }
+
+    /// Run one parameter set over the speeds: (impacts, sticking velocity, wall time).
+    fn run_set(&self, set: &MaterialSet, speeds: &[f64], integ: &Integrator) -> Result<(Vec<Impact>, f64, f64)> {
+        let t0 = std::time::Instant::now();
+        let m = self.model(set)?;
+        let vs = sticking_velocity(&m, integ, DEFAULT_REL_TOL)?;
+        let imp = sweep(&m, speeds, integ)?;
+        Ok((imp, vs, t0.elapsed().as_secs_f64()))
+    }
+}
+
+/// The impact scene: every law and factor against the real run.
+pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) -> Result<Part> {
+    let real_model = plan.model(&plan.real)?;
+    let v_s_real = sticking_velocity(&real_model, &plan.integ, DEFAULT_REL_TOL)?;
+    let speeds: Vec<f64> = plan.speeds_rel.iter().map(|k| k * v_s_real).collect();
+    let (real_imp, _, real_wall) = plan.run_set(&plan.real, &speeds, &plan.integ)?;
+    let radius = plan.particle.radius;
+
+    let mut rows = Vec::new();
+    let mut records: Vec<Reduced> = Vec::new();
+    obs.begin("reduced impact sets", (plan.laws.len() * plan.lambdas.len()) as u64);
+    for &law in &plan.laws {
+        for &lambda in &plan.lambdas {
+            if obs.cancelled() {
+                return Err(crate::Error::Cancelled);
+            }
+            obs.advance(1);
+            let red = Reduction::new(law, lambda)?.apply(&plan.real);
+            let (imp, vs, wall) = plan.run_set(&red.set, &speeds, &plan.integ)?;
+            let err_e = imp.iter().zip(&real_imp).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
+            let err_s = (vs / v_s_real - 1.0).abs();
+            let (top, top_real) = (imp.last().copied(), real_imp.last().copied());
+            let ct_ratio = match (top, top_real) {
+                (Some(a), Some(b)) if !a.stuck && !b.stuck => a.contact_time / b.contact_time,
+                _ => f64::NAN,
+            };
+            rows.push(ReduceRow {
+                law: law.name(),
+                lambda,
+                speedup: lambda.powf(-0.4),
+                contact_time_ratio: ct_ratio,
+                error_restitution: err_e,
+                error_sticking: err_s,
+                error: err_e.max(err_s),
+                max_relative_overlap: top.map(|t| t.max_overlap / radius).unwrap_or(f64::NAN),
+                sticking_velocity: vs,
+                wall_time_s: if lambda == 1.0 { real_wall.min(wall) } else { wall },
+                steps: imp.iter().map(|i| i.steps).sum(),
+            });
+            records.push(red);
+        }
+    }
+    let answer = answer(&rows, &plan.laws, plan.tolerance, plan.overlap_limit);
+
+    let csv = table::render_records(Some(prov), &rows)?;
+    let mut files = vec![("reduce.csv".to_string(), csv.into_bytes())];
+
+    // Stability sweep of the integrator step on the real-property impacts.
+    let stability = stability_sweep(plan, &speeds)?;
+    if !stability.is_empty() {
+        let rows_s: Vec<Vec<f64>> = stability.iter().map(|s| vec![s.step, s.error.unwrap_or(f64::NAN)]).collect();
+        files.push(("stability.csv".into(), table::render(Some(prov), &["step", "error"], &rows_s).into_bytes()));
+        let pts: Vec<(f64, f64)> = stability.iter().filter_map(|s| s.error.map(|e| (s.step, e.max(1e-16)))).collect();
+        let mut series = vec![Series::new("max |e - e_ref| (reference: step / 16)", pts, Style::Line)];
+        if let Some(f) = stability.iter().find(|s| s.failure.is_some()) {
+            series.push(Series::new(format!("failure at step {}", f.step), vec![(f.step, 1.0)], Style::Points));
+        }
+        let chart = Chart {
+            title: "Impact integrator: error against step, up to failure".into(),
+            x_label: "step parameter h".into(),
+            y_label: "max |e - e_ref|".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        files.push(("stability.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+    }
+
+    // Trade-off chart: error against speed-up, one line per law.
+    let series: Vec<Series> = plan
+        .laws
+        .iter()
+        .map(|l| {
+            let pts = rows
+                .iter()
+                .filter(|r| r.law == l.name() && r.lambda < 1.0)
+                .map(|r| (r.speedup, r.error.max(1e-12)))
+                .collect();
+            Series::new(l.name(), pts, Style::Line)
+        })
+        .chain(std::iter::once(Series::new(
+            format!("tolerance {}", plan.tolerance),
+            vec![(1.0, plan.tolerance), (plan.lambdas.last().copied().unwrap_or(1.0).powf(-0.4), plan.tolerance)],
+            Style::Dashed,
+        )))
+        .collect();
+    let chart = Chart {
+        title: "Stiffness reduction: error against speed-up (floor 1e-12)".into(),
+        x_label: "speed-up lambda^(-2/5)".into(),
+        y_label: "error: max(|de|, |dv_s|/v_s)".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    };
+    files.push(("tradeoff.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+
+    let summary = json!({
+        "real_sticking_velocity": v_s_real,
+        "speeds_over_sticking_velocity": plan.speeds_rel,
+        "tolerance": plan.tolerance,
+        "overlap_limit": plan.overlap_limit,
+        "rows": rows,
+        "answer": answer,
+        "reductions": records,
+        "stability": stability,
+    });
+    let text = answer
+        .iter()
+        .map(|a| answer_line(a.law, a.smallest_lambda, a.smallest_lambda.map(|l| l.powf(-0.4)), "", &a.first_failure))
+        .collect::<Vec<_>>()
+        .join("\n");
+    Ok(Part { files, json: summary, text })
+}
+
+/// For one law: the largest reduction meeting the tolerance.
+#[derive(Debug, Clone, Serialize)]
+pub struct Answer {
+    /// Law name.
+    pub law: &'static str,
+    /// Smallest tested lambda such that it and every larger tested lambda meet both the
+    /// error tolerance and the overlap limit; `None` if even the mildest reduction fails.
+    pub smallest_lambda: Option<f64>,
+    /// Its error.
+    pub error: Option<f64>,
+    /// The first failing lambda below it and why (the evidence of the limit).
+    pub first_failure: Option<(f64, String)>,
+}
+
+/// The largest safe reduction per law (rows sorted by decreasing lambda per law): every
+/// tested lambda down to it has `error <= tol` and `max_relative_overlap <= overlap_limit`.
+pub fn answer(rows: &[ReduceRow], laws: &[ReductionLaw], tol: f64, overlap_limit: f64) -> Vec<Answer> {
+    laws.iter()
+        .map(|l| {
+            let mut best = None;
+            let mut fail = None;
+            for r in rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0) {
+                let why = if r.error.is_nan() || r.error > tol {
+                    Some(format!("error {:.3e} > tolerance {tol}", r.error))
+                } else if r.max_relative_overlap.is_nan() || r.max_relative_overlap > overlap_limit {
+                    Some(format!("overlap/radius {:.4} > limit {overlap_limit}", r.max_relative_overlap))
+                } else {
+                    None
+                };
+                match why {
+                    None => best = Some((r.lambda, r.error)),
+                    Some(w) => {
+                        fail = Some((r.lambda, w));
+                        break;
+                    }
+                }
+            }
+            Answer { law: l.name(), smallest_lambda: best.map(|b| b.0), error: best.map(|b| b.1), first_failure: fail }
+        })
+        .collect()
+}
+
+/// One step of the stability sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct StabilityPoint {
+    /// Step parameter.
+    pub step: f64,
+    /// `max |e - e_ref|` against a 16 times smaller step, if the run succeeded.
+    pub error: Option<f64>,
+    /// The engine's diagnosis, if it failed.
+    pub failure: Option<String>,
+}
+
+fn stability_sweep(plan: &Plan, speeds: &[f64]) -> Result<Vec<StabilityPoint>> {
+    let mut steps = plan.stability.clone();
+    steps.sort_by(|a, b| a.total_cmp(b));
+    let mut out = Vec::new();
+    for h in steps {
+        let fine = Integrator { step: h / 16.0, ..plan.integ };
+        let integ = Integrator { step: h, ..plan.integ };
+        let m = plan.model(&plan.real)?;
+        let refe = sweep(&m, speeds, &fine)?;
+        match sweep(&m, speeds, &integ) {
+            Ok(r) => {
+                let err = r.iter().zip(&refe).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
+                out.push(StabilityPoint { step: h, error: Some(err), failure: None });
+            }
+            Err(e) => {
+                out.push(StabilityPoint { step: h, error: None, failure: Some(e.to_string()) });
+                break;
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,185 @@
+//! The packing scene of a reduction study: every law and factor over the seeds against
+//! the real depositions (runs in [`crate::study::reduce_packing`]), the answer per law,
+//! and the packing time-step sweep.
+
+use super::{answer_line, Common, Part};
+use crate::contact::reduction::ReductionLaw;
+use crate::error::Result;
+use crate::io::{table, Provenance};
+use crate::observe::Observer;
+use crate::report::chart::{Chart, Series, Style};
+use serde::Serialize;
+use serde_json::json;
+
+/// The answer of the packing scene for one law.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingAnswer {
+    /// Law name.
+    pub law: &'static str,
+    /// Smallest tested lambda such that it and every larger tested lambda keep the packing
+    /// fraction and coordination number within the tolerance (in real seed-to-seed sd),
+    /// the final overlaps within the limit, and every run settled.
+    pub smallest_lambda: Option<f64>,
+    /// Measured speed-up in steps there.
+    pub speedup_steps: Option<f64>,
+    /// The first failing lambda and why.
+    pub first_failure: Option<(f64, String)>,
+}
+
+/// The packing answer per law (rows per law in decreasing lambda).
+pub fn packing_answer(
+    rows: &[crate::study::reduce_packing::PackingRow],
+    laws: &[ReductionLaw],
+    tol: f64,
+    overlap_limit: f64,
+) -> Vec<PackingAnswer> {
+    laws.iter()
+        .map(|l| {
+            let (mut best, mut fail) = (None, None);
+            for r in rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0) {
+                let why = if !r.settled {
+                    Some("a run did not settle".to_string())
+                } else if r.error_packing_fraction.is_nan() || r.error_packing_fraction > tol {
+                    Some(format!("packing fraction off by {:.2} sd > {tol}", r.error_packing_fraction))
+                } else if r.error_coordination.is_nan() || r.error_coordination > tol {
+                    Some(format!("coordination number off by {:.2} sd > {tol}", r.error_coordination))
+                } else if r.max_relative_overlap > overlap_limit {
+                    Some(format!("overlap/radius {:.4} > limit {overlap_limit}", r.max_relative_overlap))
+                } else {
+                    None
+                };
+                match why {
+                    None => best = Some((r.lambda, r.speedup_steps)),
+                    Some(w) => {
+                        fail = Some((r.lambda, w));
+                        break;
+                    }
+                }
+            }
+            PackingAnswer {
+                law: l.name(),
+                smallest_lambda: best.map(|b| b.0),
+                speedup_steps: best.map(|b| b.1),
+                first_failure: fail,
+            }
+        })
+        .collect()
+}
+
+/// One point of the packing time-step sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingStability {
+    /// Time-step factor `f_c`.
+    pub time_step_factor: f64,
+    /// Packing fraction and coordination number, if the run succeeded.
+    pub result: Option<(f64, f64)>,
+    /// Steps, if it succeeded.
+    pub steps: Option<u64>,
+    /// The engine's diagnosis, if it failed.
+    pub failure: Option<String>,
+}
+
+/// The packing scene: every law and factor over the seeds, against the real runs.
+pub(super) fn packing_part(
+    scene: &crate::study::reduce_packing::PackingScene,
+    c: &Common,
+    factors: &[f64],
+    prov: &Provenance,
+    obs: &dyn Observer,
+) -> Result<Part> {
+    use crate::study::reduce_packing::{compare, run_one};
+    let compared = compare(scene, &c.laws, &c.lambdas, obs)?;
+    let rows: Vec<crate::study::reduce_packing::PackingRow> = compared.iter().map(|r| r.row.clone()).collect();
+    let answer = packing_answer(&rows, &c.laws, c.packing_tolerance, c.overlap_limit);
+    let csv = table::render_records(Some(prov), &rows)?;
+    let mut files = vec![("reduce_packing.csv".to_string(), csv.into_bytes())];
+    let max_speedup = rows.iter().map(|r| r.speedup_steps).fold(1.0, f64::max);
+    let series: Vec<Series> = c
+        .laws
+        .iter()
+        .map(|l| {
+            let pts = rows
+                .iter()
+                .filter(|r| r.law == l.name() && r.lambda < 1.0)
+                .map(|r| (r.speedup_steps, r.error_packing_fraction.max(r.error_coordination).max(1e-3)))
+                .collect();
+            Series::new(l.name(), pts, Style::Line)
+        })
+        .chain(std::iter::once(Series::new(
+            format!("tolerance {} sd", c.packing_tolerance),
+            vec![(1.0, c.packing_tolerance), (max_speedup, c.packing_tolerance)],
+            Style::Dashed,
+        )))
+        .collect();
+    let chart = Chart {
+        title: "Packings: error against measured speed-up (floor 1e-3)".into(),
+        x_label: "speed-up in steps (real / reduced)".into(),
+        y_label: "max(|d phi|, |d Z|) / real seed-to-seed sd".into(),
+        log_x: true,
+        log_y: true,
+        series,
+    };
+    files.push(("tradeoff_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+
+    // Time-step sweep on the real-property deposition (first seed), up to the failure.
+    let mut stab = Vec::new();
+    let mut fs = factors.to_vec();
+    fs.sort_by(f64::total_cmp);
+    let real = scene.real();
+    obs.begin("time-step factors", fs.len() as u64);
+    for f in fs {
+        obs.advance(1);
+        let mut sc = scene.clone();
+        sc.base.run.time_step_factor = f;
+        match run_one(&sc, &real, scene.seeds[0]) {
+            Ok(r) => stab.push(PackingStability {
+                time_step_factor: f,
+                result: Some((r.packing_fraction, r.coordination_number)),
+                steps: Some(r.steps),
+                failure: None,
+            }),
+            Err(crate::Error::Simulation(m)) => {
+                stab.push(PackingStability { time_step_factor: f, result: None, steps: None, failure: Some(m) });
+                break;
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    if let Some(first) = stab.first().and_then(|s| s.result) {
+        let pts: Vec<(f64, f64)> = stab
+            .iter()
+            .filter_map(|s| s.result.map(|(p, _)| (s.time_step_factor, (p - first.0).abs().max(1e-6))))
+            .collect();
+        let mut series = vec![Series::new("|phi - phi(smallest f_c)|", pts, Style::Line)];
+        if let Some(f) = stab.iter().find(|s| s.failure.is_some()) {
+            series.push(Series::new(
+                format!("failure at f_c = {}", f.time_step_factor),
+                vec![(f.time_step_factor, 0.1)],
+                Style::Points,
+            ));
+        }
+        let chart = Chart {
+            title: "Packing: error against time-step factor, up to failure (floor 1e-6)".into(),
+            x_label: "time-step factor f_c".into(),
+            y_label: "|d phi|".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        files.push(("stability_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
+    }
+    let text = answer
+        .iter()
+        .map(|a| answer_line(a.law, a.smallest_lambda, a.speedup_steps, " in steps", &a.first_failure))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let json = json!({
+        "tolerance_sd": c.packing_tolerance,
+        "overlap_limit": c.overlap_limit,
+        "seeds": scene.seeds,
+        "rows": compared,
+        "answer": answer,
+        "stability": stab,
+    });
+    Ok(Part { files, json, text })
+}
