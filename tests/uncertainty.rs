@@ -35,6 +35,25 @@ fn merge(dir: &Path) -> jkrdem::Result<jkrdem::study::StudyOutcome> {
     run_study(&dir.join("study.toml"), &opts, &Silent)
 }
 
+/// `text` with the values that name when and where a run happened blanked: the
+/// provenance's `created_utc` and file paths. Everything else must match to the byte.
+fn unstamped(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = ["\"created_utc\":", "\"path\":"].iter().filter_map(|k| rest.find(k).map(|i| i + k.len())).min()
+    {
+        out.push_str(&rest[..i]);
+        rest = &rest[i..];
+        let open = rest.find('"').expect("a string value");
+        let close = open + 1 + rest[open + 1..].find('"').expect("closed");
+        out.push_str(&rest[..open]);
+        out.push_str("\"\"");
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
 fn summary(out: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
@@ -222,7 +241,7 @@ fn killed_and_resumed_study_equals_a_straight_run() {
     let resumed = run(&b, NOISY, None).unwrap();
     cut_store(&resumed, 3137);
     run(&b, NOISY, None).unwrap();
-    let read = |p: &Path, f: &str| std::fs::read_to_string(p.join(f)).unwrap();
+    let read = |p: &Path, f: &str| unstamped(&std::fs::read_to_string(p.join(f)).unwrap());
     assert_eq!(read(&straight, "summary.json"), read(&resumed, "summary.json"));
     assert_eq!(read(&straight, "samples.csv"), read(&resumed, "samples.csv"));
     assert_eq!(read(&straight, "samples.csv").lines().filter(|l| !l.starts_with('#')).count(), 1 + 2000 * 4);
@@ -248,7 +267,7 @@ fn sharded_and_merged_equals_unsharded() {
     run(&b, &text, Some(Shard { k: 1, n: 4 })).unwrap();
     let _ = study;
     merge(&b).unwrap();
-    let read = |p: &Path, f: &str| std::fs::read_to_string(p.join(f)).unwrap();
+    let read = |p: &Path, f: &str| unstamped(&std::fs::read_to_string(p.join(f)).unwrap());
     assert_eq!(read(&single, "summary.json"), read(&b.join("out"), "summary.json"));
     assert_eq!(read(&single, "samples.csv"), read(&b.join("out"), "samples.csv"));
     // A row duplicated into another shard is caught.
@@ -440,7 +459,7 @@ fn binary_runs_shards_and_merges() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = bin(&["run", "s.toml", "--output", "one", "--quiet"]);
     assert!(o.status.success());
-    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    let read = |f: &str| unstamped(&std::fs::read_to_string(dir.join(f)).unwrap());
     assert_eq!(read("sh/summary.json"), read("one/summary.json"));
     // merge of a folder without shards: exit 2, one line.
     let o = bin(&["merge", "s.toml", "--output", "one"]);

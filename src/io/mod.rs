@@ -5,7 +5,10 @@ use crate::error::{Error, Result};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
+pub mod provenance;
 pub mod table;
+
+pub use provenance::{FileRecord, Provenance};
 
 /// Where a run's results go. Files appear whole or not at all.
 #[derive(Debug, Clone)]
@@ -76,45 +79,4 @@ pub fn write_atomic(target: &Path, contents: &[u8]) -> Result<()> {
         let _ = std::fs::remove_file(&tmp);
         Error::io(ctx("rename into"), e)
     })
-}
-
-/// What produced an output: recorded in every JSON report and as the first
-/// comment line of every CSV and SVG file.
-#[derive(Debug, Clone, Serialize)]
-pub struct Provenance {
-    /// Always `jkrdem`.
-    pub tool: &'static str,
-    /// Tool version.
-    pub version: &'static str,
-    /// The study kind or command that ran.
-    pub job: String,
-    /// The inputs as read (study file contents, or command-line parameters).
-    pub inputs: serde_json::Value,
-    /// Contact-law options in force (break rule, damping convention, integrator).
-    pub contact_options: serde_json::Value,
-    /// Random seeds used (empty for deterministic jobs).
-    pub seeds: Vec<u64>,
-}
-
-impl Provenance {
-    /// A record for `job` with its inputs and contact options.
-    pub fn new(
-        job: impl Into<String>,
-        inputs: serde_json::Value,
-        contact_options: serde_json::Value,
-        seeds: Vec<u64>,
-    ) -> Self {
-        Self { tool: "jkrdem", version: crate::VERSION, job: job.into(), inputs, contact_options, seeds }
-    }
-
-    /// One line of JSON, for a `# provenance: ...` comment.
-    pub fn one_line(&self) -> String {
-        // A `serde_json::Value` tree of strings and numbers always serialises.
-        serde_json::to_string(self).expect("provenance is plain JSON")
-    }
-
-    /// The CSV comment line `# provenance: {...}\n`.
-    pub fn csv_comment(&self) -> String {
-        format!("# provenance: {}\n", self.one_line())
-    }
 }

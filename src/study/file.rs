@@ -2,7 +2,7 @@
 //! spellings, and typed parsing of the whole file with one-line errors.
 
 use crate::error::{Error, Result};
-use crate::io::Provenance;
+use crate::io::{FileRecord, Provenance};
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
@@ -89,7 +89,8 @@ impl StudyFile {
 
     /// The provenance record of a study of this file.
     pub fn provenance(&self, contact_options: serde_json::Value, seeds: Vec<u64>) -> Result<Provenance> {
-        Ok(Provenance::new(self.kind.clone(), self.inputs_json()?, contact_options, seeds))
+        let record = FileRecord::of_bytes(&self.path, self.text.as_bytes());
+        Ok(Provenance::new(self.kind.clone(), self.inputs_json()?, contact_options, seeds).with_study_file(record))
     }
 
     /// The output folder: `override_dir`, else the `output` key, else `out/<name>`.

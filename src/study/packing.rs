@@ -211,9 +211,11 @@ pub fn write_outputs(
     )?;
     let w = e.config().width;
     let mut xyz = format!(
-        "{}\nLattice=\"{w} 0 0 0 {w} 0 0 0 {}\" Properties=species:S:1:pos:R:3:radius:R:1:contacts:I:1:local_packing_fraction:R:1 pbc=\"T T F\"\n",
+        "{}\nLattice=\"{w} 0 0 0 {w} 0 0 0 {}\" Properties=species:S:1:pos:R:3:radius:R:1:contacts:I:1:local_packing_fraction:R:1 pbc=\"T T F\" jkrdem_provenance=\"{}\"\n",
         e.len(),
-        st.top + 2.0 * e.config().particle.radius
+        st.top + 2.0 * e.config().particle.radius,
+        // Extended XYZ: a quoted value, inner quotes escaped.
+        prov.one_line().replace('\\', "\\\\").replace('"', "\\\"")
     );
     for (i, x) in e.x.iter().enumerate() {
         xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.r[i], pp[i], st.local_fraction[i]));

@@ -30,7 +30,8 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
         "fit": spec.fit,
         "model": "e = Phi(alpha, v / v_c0) of the impact engine (docs/fit.md)",
     });
-    let prov = file.provenance(options, vec![spec.fit.seed])?;
+    let mut prov = file.provenance(options, vec![spec.fit.seed])?;
+    prov.read_file(&file.base_dir().join(&spec.data))?;
     Ok(Box::new(FitStudy { spec, data, known, run, prov }))
 }
 

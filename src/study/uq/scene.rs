@@ -132,8 +132,12 @@ impl Scene for ImpactScene {
     fn fingerprint(&self) -> String {
         let obs: Vec<String> = self.observables.iter().map(|o| o.name()).collect();
         format!(
-            "impact;partner={:?};rule={};step={};max_steps={};rel_tol={};obs={}",
-            self.partner,
+            "impact;partner={};rule={};step={};max_steps={};rel_tol={};obs={}",
+            match self.partner {
+                Partner::RigidWall => "rigid_wall".to_string(),
+                Partner::Particle => "particle".to_string(),
+                Partner::Wall { youngs, poisson } => format!("wall(youngs={youngs},poisson={poisson})"),
+            },
             self.rule.name(),
             self.integrator.step,
             self.integrator.max_steps,
