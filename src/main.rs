@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 use cli::args::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
 use cli::progress::{install_interrupt, Bars};
 use jkrdem::scene::impact::sticking::DEFAULT_REL_TOL;
+use jkrdem::study::budget::{Budget, GIB};
 use jkrdem::study::uq::shard::Shard;
 use jkrdem::study::{run_study, RunOptions, StudyOutcome};
 use std::path::PathBuf;
@@ -49,39 +50,29 @@ enum Command {
         data: Option<PathBuf>,
         #[command(flatten)]
         known: KnownArgs,
-        /// Output folder of a study (default: the study's `output`, else out/<name>).
-        #[arg(long, conflicts_with = "data")]
-        output: Option<PathBuf>,
+        #[command(flatten)]
+        out: OutArgs,
     },
-    /// Run a deposition packing study (`kind = "packing"`), with a progress bar.
+    /// Run a deposition packing study (`kind = "packing"`).
     Pack {
         /// The study file (TOML).
         study: PathBuf,
-        /// Output folder (default: the study's `output`, else out/<name>).
-        #[arg(long)]
-        output: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        out: OutArgs,
     },
     /// Run a reduction study (`kind = "reduce"`): how far can the stiffness go?
     Reduce {
         /// The study file (TOML).
         study: PathBuf,
-        /// Output folder (default: the study's `output`, else out/<name>).
-        #[arg(long)]
-        output: Option<PathBuf>,
+        #[command(flatten)]
+        out: OutArgs,
     },
     /// Run a study file of any kind; results go into the output folder it names.
     Run {
         /// The study file (TOML).
         study: PathBuf,
-        /// Output folder (default: the study's `output`, else out/<name>).
-        #[arg(long)]
-        output: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        out: OutArgs,
         /// Run only share K of N of an uncertainty study's samples (K = 0..N-1).
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
@@ -90,13 +81,49 @@ enum Command {
     Merge {
         /// The study file (TOML).
         study: PathBuf,
-        /// Output folder holding the shards (default: as for run).
-        #[arg(long)]
-        output: Option<PathBuf>,
+        #[command(flatten)]
+        out: OutArgs,
     },
 }
 
+/// Where a study's results go, and how it reports.
+#[derive(clap::Args)]
+struct OutArgs {
+    /// Output folder (default: the study's `output`, else out/<name>).
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// No progress bars.
+    #[arg(long)]
+    quiet: bool,
+    /// Replace the results of another study in the output folder (default: refuse).
+    #[arg(long)]
+    overwrite: bool,
+    /// Memory limit [GiB] a study's estimate is checked against before it runs
+    /// (default: 3/4 of this machine's memory).
+    #[arg(long, value_name = "GIB", allow_hyphen_values = true)]
+    max_memory: Option<f64>,
+}
+
+impl OutArgs {
+    fn options(&self, expect_kind: Option<&'static str>) -> jkrdem::Result<RunOptions> {
+        let budget = match self.max_memory {
+            None => Budget::default(),
+            Some(g) => Budget { max_memory: jkrdem::error::check::positive("--max-memory", g)? * GIB },
+        };
+        Ok(RunOptions {
+            output: self.output.clone(),
+            expect_kind,
+            overwrite: self.overwrite,
+            budget,
+            ..RunOptions::default()
+        })
+    }
+}
+
 fn print_outcome(o: StudyOutcome) -> jkrdem::Result<()> {
+    for w in &o.warnings {
+        eprintln!("{w}");
+    }
     let mut text = format!("{}\nresults written to {}/\n", o.summary, o.output.display());
     for f in &o.files {
         text.push_str(&format!("  {}\n", f.display()));
@@ -153,28 +180,30 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let opts = |output: Option<PathBuf>, expect_kind: Option<&'static str>| RunOptions {
-        output,
-        expect_kind,
-        ..RunOptions::default()
-    };
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).and_then(|s| emit(&s)),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).and_then(|s| emit(&s)),
-        Command::Fit { study: Some(study), output, .. } => run_file(&study, opts(output, Some("fit")), false),
+        Command::Fit { study: Some(study), out, .. } => {
+            out.options(Some("fit")).and_then(|o| run_file(&study, o, out.quiet))
+        }
         Command::Fit { study: None, data: Some(data), known, .. } => {
             quick_fit_csv(&data, &known).and_then(|s| emit(&s))
         }
         Command::Fit { study: None, data: None, .. } => {
             Err(jkrdem::Error::Input("fit: give a study file or --data FILE.csv".into()))
         }
-        Command::Pack { study, output, quiet } => run_file(&study, opts(output, Some("packing")), quiet),
-        Command::Reduce { study, output } => run_file(&study, opts(output, Some("reduce")), false),
-        Command::Run { study, output, quiet, shard } => match shard.as_deref().map(Shard::parse).transpose() {
-            Ok(shard) => run_file(&study, RunOptions { shard, ..opts(output, None) }, quiet),
-            Err(e) => Err(e.into()),
-        },
-        Command::Merge { study, output } => run_file(&study, RunOptions { merge: true, ..opts(output, None) }, true),
+        Command::Pack { study, out } => out.options(Some("packing")).and_then(|o| run_file(&study, o, out.quiet)),
+        Command::Reduce { study, out } => out.options(Some("reduce")).and_then(|o| run_file(&study, o, out.quiet)),
+        Command::Run { study, out, shard } => shard
+            .as_deref()
+            .map(Shard::parse)
+            .transpose()
+            .map_err(jkrdem::Error::from)
+            .and_then(|shard| Ok(RunOptions { shard, ..out.options(None)? }))
+            .and_then(|o| run_file(&study, o, out.quiet)),
+        Command::Merge { study, out } => {
+            out.options(None).and_then(|o| run_file(&study, RunOptions { merge: true, ..o }, out.quiet))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -185,7 +185,7 @@ fn bad_study_files_are_refused_and_write_nothing() {
     let cases: Vec<(String, &str)> = vec![
         (STUDY.replace("radius = 5e-6", "radius = -5e-6"), "particle.radius"),
         (STUDY.replace("poisson = 0.17", "poisson = 0.6"), "particle.poisson"),
-        (STUDY.replace("damping = { alpha = 0.3 }", "damping = { alpha = 0.3, restitution = 0.5 }"), "s.toml"),
+        (STUDY.replace("damping = { alpha = 0.3 }", "damping = { alpha = 0.3, restitution = 0.5 }"), "exactly one of"),
         (STUDY.replace("damping = { alpha = 0.3 }", ""), "contact.damping"),
         // Old spellings fail, naming the new one.
         (STUDY.replace("damping = { alpha = 0.3 }", "restitution = 0.5"), "contact.damping = { restitution = E }"),

@@ -339,7 +339,7 @@ fn studies_parse_and_quick_fit_rows() {
         let d = jkrdem::study::fit::report::study_data(&s, p.parent().unwrap()).unwrap();
         let (known, _) = jkrdem::study::fit::report::study_run(&s).unwrap();
         if s.name == "synthetic_silica_on_si" {
-            let rows = quick_fit(&d, &known).unwrap();
+            let rows = quick_fit(&d, &known).unwrap().rows;
             let names: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
             assert_eq!(&names[..3], &["alpha", "v_c0", "surface_energy"]);
             assert!(rows.iter().all(|r| r.1.is_finite() && r.2.is_finite()));

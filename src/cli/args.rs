@@ -102,9 +102,11 @@ impl PartnerArgs {
                 Err(InvalidParam::new("--wall-youngs", self.wall_youngs.unwrap_or(0.0), "only with --partner wall"))
             }
             (Some(PartnerArg::Particle), None) => Ok(Partner::Particle),
-            (Some(PartnerArg::Wall), None) => {
-                Err(InvalidParam::new("--wall-youngs", "missing", "needed with --partner wall"))
-            }
+            (Some(PartnerArg::Wall), None) => Err(InvalidParam::new(
+                "--wall-youngs",
+                "missing",
+                "a modulus [Pa] > 0, with --wall-poisson, for --partner wall",
+            )),
             (_, Some(w)) => Ok(w),
             (_, None) => Ok(Partner::RigidWall),
         }
@@ -152,7 +154,7 @@ pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
     for &v in velocities {
-        jkrdem::error::check::positive("--velocity", v)?;
+        model.check_speed("--velocity", v)?;
     }
     let impacts = sweep(&model, velocities, &integ)?;
     let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
@@ -203,9 +205,12 @@ pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
     .map_err(InvalidParam::as_flag)?;
     let partner = k.contact.partner()?;
     let d = FitData::read(data)?;
-    let rows = quick_fit(&d, &KnownProperties::new(particle, partner, k.contact.rule()))?;
+    let fit = quick_fit(&d, &KnownProperties::new(particle, partner, k.contact.rule()))?;
+    for line in fit.notices() {
+        eprintln!("{line}");
+    }
     let mut s = String::from("name,value,sd\n");
-    for (n, v, sd) in rows {
+    for (n, v, sd) in fit.rows {
         s.push_str(&format!("{n},{v},{sd}\n"));
     }
     Ok(s)

@@ -39,6 +39,30 @@ impl OutputDir {
         Ok(out)
     }
 
+    /// [`prepare`](Self::prepare) the folder for the study `kind`/`name`, refusing one
+    /// that holds another study's results (named by the folder's `.jkrdem-study`
+    /// marker, or by the provenance of its JSON reports) unless `overwrite`, which
+    /// first removes that study's files (`*.csv`, `*.json`, `*.svg`, `*.xyz`). The same
+    /// study's folder is reused (a rerun, or a resumed uncertainty study).
+    pub fn prepare_for(path: impl AsRef<Path>, kind: &str, name: &str, overwrite: bool) -> Result<Self> {
+        let path = path.as_ref();
+        if let Some((k, n)) = owner_of(path) {
+            if (k.as_str(), n.as_str()) != (kind, name) {
+                if !overwrite {
+                    return Err(Error::Input(format!(
+                        "output folder {} holds the results of the {k} study '{n}': choose another --output, or pass --overwrite to replace them",
+                        path.display()
+                    )));
+                }
+                clear_results(path)?;
+            }
+        }
+        let out = Self::prepare(path)?;
+        let marker = serde_json::json!({"kind": kind, "name": name, "tool": "jkrdem", "version": crate::VERSION});
+        out.write(MARKER, format!("{marker}\n").as_bytes())?;
+        Ok(out)
+    }
+
     /// The folder.
     pub fn path(&self) -> &Path {
         &self.path
@@ -62,6 +86,42 @@ impl OutputDir {
             serde_json::to_string_pretty(value).map_err(|e| Error::Report(format!("cannot serialise {name}: {e}")))?;
         self.write(name, text.as_bytes())
     }
+}
+
+/// The marker naming the study whose results a folder holds.
+const MARKER: &str = ".jkrdem-study";
+
+/// The `(kind, name)` of the study whose results are in `dir`: from its marker, else
+/// from the provenance of a JSON report in it (folders written before the marker).
+fn owner_of(dir: &Path) -> Option<(String, String)> {
+    let read = |f: &Path| -> Option<serde_json::Value> { serde_json::from_str(&std::fs::read_to_string(f).ok()?).ok() };
+    if let Some(m) = read(&dir.join(MARKER)) {
+        return Some((m["kind"].as_str()?.to_string(), m["name"].as_str()?.to_string()));
+    }
+    for f in ["summary.json", "reduce.json", "fit.json"] {
+        if let Some(j) = read(&dir.join(f)) {
+            let p = &j["provenance"];
+            if let (Some(k), Some(n)) = (p["job"].as_str(), p["inputs"]["name"].as_str()) {
+                return Some((k.to_string(), n.to_string()));
+            }
+        }
+    }
+    None
+}
+
+/// Remove the result files of a previous study from `dir` (not its folders, nor
+/// files jkrdem does not write).
+fn clear_results(dir: &Path) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(format!("cannot list {}", dir.display()), e))?;
+    for e in entries.flatten() {
+        let p = e.path();
+        let ours = p.file_name().is_some_and(|n| n == MARKER)
+            || p.extension().and_then(|x| x.to_str()).is_some_and(|x| ["csv", "json", "svg", "xyz"].contains(&x));
+        if p.is_file() && ours {
+            std::fs::remove_file(&p).map_err(|e| Error::io(format!("cannot remove {}", p.display()), e))?;
+        }
+    }
+    Ok(())
 }
 
 /// Write a file atomically: to a temporary sibling, flushed, then renamed over `target`.

@@ -27,6 +27,8 @@ pub struct StudyOutcome {
     pub files: Vec<PathBuf>,
     /// A short human summary.
     pub summary: String,
+    /// Warnings the user must see (the command line prints them on stderr).
+    pub warnings: Vec<String>,
 }
 
 /// How to run a study file: options of the run, not of the study.
@@ -40,6 +42,10 @@ pub struct RunOptions {
     pub merge: bool,
     /// Refuse a file of any other kind (for `jkrdem fit`, `pack`, `reduce`).
     pub expect_kind: Option<&'static str>,
+    /// Replace the results of another study in the output folder (default: refuse).
+    pub overwrite: bool,
+    /// The memory limit studies are checked against at plan time.
+    pub budget: super::budget::Budget,
 }
 
 impl RunOptions {
@@ -110,7 +116,7 @@ pub fn plan_study(path: &Path, opts: &RunOptions) -> Result<Planned> {
         .into());
     }
     let study = (kind.plan)(&file, opts)?;
-    let out = OutputDir::prepare(file.output_dir(opts.output.as_deref()))?;
+    let out = OutputDir::prepare_for(file.output_dir(opts.output.as_deref()), &file.kind, &file.name, opts.overwrite)?;
     Ok(Planned { file, study, out })
 }
 

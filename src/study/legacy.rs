@@ -42,6 +42,15 @@ pub fn check(table: &toml::Table, source: &str) -> Result<()> {
             return old("contact.damping = <number>", "contact.damping = { alpha = A }");
         }
     }
+    if let Some(toml::Value::Table(t)) = lookup(table, "contact.damping") {
+        let keys: Vec<&str> = t.keys().map(String::as_str).collect();
+        if keys.len() != 1 || !matches!(keys[0], "alpha" | "restitution") {
+            return Err(Error::Input(format!(
+                "{source}: invalid contact.damping = {{ {} }}: allowed exactly one of {{ alpha = A }} (A >= 0) or {{ restitution = E }} (E in (0, 1])",
+                t.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
+            )));
+        }
+    }
     for outer in ["scene", "packing"] {
         for inner in NESTED {
             if lookup(table, &format!("{outer}.{inner}")).is_some() {

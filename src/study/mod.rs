@@ -9,6 +9,7 @@
 //! [`reduce_packing`]), [`uq`] (uncertainty propagation). Old spellings of keys are
 //! refused by [`legacy`].
 
+pub mod budget;
 pub mod file;
 pub mod fit;
 pub mod kind;

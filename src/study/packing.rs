@@ -87,6 +87,19 @@ pub fn contact_options(cfg: &PackingConfig) -> serde_json::Value {
     })
 }
 
+/// Refuse a deposition whose `copies` runs at once would not fit in memory; the error
+/// gives the estimate and the work (particle-steps up to `run.max_time`).
+pub fn check_size(cfg: &PackingConfig, copies: usize, opts: &RunOptions) -> Result<()> {
+    let n = cfg.deposition.count;
+    let steps = (cfg.max_time() / cfg.time_step()).ceil();
+    opts.budget.check(
+        "deposition.count",
+        n,
+        n as f64 * copies as f64 * super::budget::BYTES_PER_PARTICLE,
+        &format!("{copies} deposition(s) at a time of up to {:.3e} particle-steps each", n as f64 * steps),
+    )
+}
+
 /// A checked packing study.
 pub struct PackingPlan {
     name: String,
@@ -95,9 +108,10 @@ pub struct PackingPlan {
 }
 
 /// Plan a packing study file.
-pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: PackingStudy = file.parse()?;
     let cfg = s.config()?;
+    check_size(&cfg, 1, opts)?;
     let prov = file.provenance(contact_options(&cfg), vec![cfg.deposition.seed])?;
     Ok(Box::new(PackingPlan { name: s.name, cfg, prov }))
 }
@@ -105,8 +119,34 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
 impl Study for PackingPlan {
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         let dep = deposit(&self.cfg, obs)?;
-        let sum = summarize(&self.cfg, &dep)?;
+        let short = |what: &str| {
+            format!(
+                "the deposition ended early: {what}; raise run.max_time (or set run.allow_unsettled = true to accept such a bed)"
+            )
+        };
+        let sum = match summarize(&self.cfg, &dep) {
+            Ok(s) => s,
+            // A bed cut short may be too thin to analyse: say why it is thin.
+            Err(e) if dep.engine.len() < self.cfg.deposition.count => {
+                return Err(crate::Error::Simulation(short(&format!(
+                    "only {} of {} particles were injected by run.max_time = {:e} s, so no structure could be analysed ({e})",
+                    dep.engine.len(),
+                    self.cfg.deposition.count,
+                    self.cfg.max_time()
+                ))))
+            }
+            Err(e) => return Err(e),
+        };
         write_outputs(&self.name, &dep, &sum, out, &self.prov)?;
+        if let Some(what) = sum.shortfall(self.cfg.max_time()) {
+            if !self.cfg.run.allow_unsettled {
+                return Err(crate::Error::Simulation(format!(
+                    "{} (results written to {}/, summary.json: settled = false)",
+                    short(&what),
+                    out.path().display()
+                )));
+            }
+        }
         let mut files: Vec<PathBuf> = std::fs::read_dir(out.path())
             .map_err(|e| crate::Error::io(format!("cannot list {}", out.path().display()), e))?
             .filter_map(|e| e.ok().map(|e| e.path()))
@@ -125,9 +165,9 @@ impl Study for PackingPlan {
             sum.particle_steps as f64,
             sum.wall_time,
             sum.particle_steps_per_s,
-            if sum.settled { "" } else { "; NOT settled by max_time" }
+            sum.shortfall(self.cfg.max_time()).map(|w| format!("; {w}")).unwrap_or_default()
         );
-        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary })
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary, warnings: vec![] })
     }
 }
 

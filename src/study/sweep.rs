@@ -221,6 +221,12 @@ impl SweepStudy {
                 .into())
             }
         };
+        if !s.relative {
+            let top = speeds.iter().copied().fold(0.0, f64::max);
+            for set in &sets {
+                set.model.check_speed("sweep (highest speed)", top)?;
+            }
+        }
         let prov = file.provenance(contact_options(&sets[0].model, &integ), vec![])?;
         Ok(SweepPlan { sets, integ, speeds, relative: s.relative, prov })
     }
@@ -254,9 +260,17 @@ impl SweepPlan {
 }
 
 /// Plan an impact-sweep study file.
-pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let spec: SweepStudy = file.parse()?;
-    Ok(Box::new(spec.plan(file)?))
+    let plan = spec.plan(file)?;
+    let n = plan.impacts();
+    opts.budget.check(
+        "sweep (speeds x parameter sets)",
+        format!("{} x {}", plan.speeds.len(), plan.sets.len()),
+        n as f64 * super::budget::BYTES_PER_IMPACT,
+        &format!("{n} impacts"),
+    )?;
+    Ok(Box::new(plan))
 }
 
 impl Study for SweepPlan {
@@ -285,6 +299,13 @@ impl Study for SweepPlan {
                 self.speeds.iter().map(move |v| ImpactJob { model: s.model, v_in: v * scale })
             })
             .collect();
+        if self.relative {
+            // Relative speeds are known once the sticking velocities are.
+            let top = self.speeds.iter().copied().fold(0.0, f64::max);
+            for (s, &vc) in self.sets.iter().zip(&v_crit) {
+                s.model.check_speed("sweep (highest speed x sticking velocity)", top * vc)?;
+            }
+        }
         let impacts = run_jobs_observed(&jobs, &self.integ, obs)?;
         let wall = t0.elapsed().as_secs_f64();
         let n = self.speeds.len();
@@ -366,7 +387,7 @@ impl Study for SweepPlan {
             first.alpha,
             if self.sets.len() > 1 { " for set 0" } else { "" }
         );
-        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text })
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text, warnings: vec![] })
     }
 }
 

@@ -246,6 +246,11 @@ fn locate(
     best
 }
 
+/// The largest overlap / particle radius \[-\] an impact may reach and stay inside the
+/// contact model (JKR is a small-strain theory; beyond half a radius the geometry of
+/// the contact is meaningless).
+pub const MAX_OVERLAP_RATIO: f64 = 0.5;
+
 /// One dimensional impact problem: a particle and its partner with a contact law.
 /// Precomputes the scales that map the universal scaled problem to SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -310,16 +315,18 @@ impl ImpactModel {
         let alpha = damping.alpha()?;
         let overlap_scale = pair.a0().powi(2) / pair.radius;
         let velocity_scale = (pair.pull_off_force() * overlap_scale / pair.mass).sqrt();
-        Ok(Self {
-            particle,
-            partner,
-            pair,
-            alpha,
-            rule,
-            velocity_scale,
-            time_scale: overlap_scale / velocity_scale,
-            overlap_scale,
-        })
+        let time_scale = overlap_scale / velocity_scale;
+        if ![overlap_scale, velocity_scale, time_scale].iter().all(|s| s.is_finite() && *s > 0.0) {
+            return Err(InvalidParam::new(
+                "radius, density, youngs, surface_energy",
+                format!(
+                    "{:e} m, {:e} kg/m^3, {:e} Pa, {:e} J/m^2",
+                    particle.radius, particle.density, particle.youngs, surface_energy
+                ),
+                "values whose JKR scales (overlap, speed, time) are finite and > 0 in double precision",
+            ));
+        }
+        Ok(Self { particle, partner, pair, alpha, rule, velocity_scale, time_scale, overlap_scale })
     }
 
     /// The undamped sticking velocity `v_c0 = sqrt(2 W / m*)` \[m/s\] of this rule
@@ -327,6 +334,47 @@ impl ImpactModel {
     /// and a wall).
     pub fn undamped_sticking_velocity(&self) -> f64 {
         (2.0 * self.rule.scaled_pull_off_work()).sqrt() * self.velocity_scale
+    }
+
+    /// The largest overlap of an elastic, non-adhesive, undamped (Hertz) impact at `v`
+    /// \[m\]: `delta_H = (15 m* v^2 / (16 E* R^(1/2)))^(2/5)` (model.md §1 quantities). An
+    /// adhesive impact overlaps a little more; damping, a little less.
+    ///
+    /// ```
+    /// use jkrdem::prelude::*;
+    /// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+    /// let m = ImpactModel::new(p, Partner::RigidWall, 1e-9, Damping::Alpha(0.0), BreakRule::Marshall).unwrap();
+    /// let i = m.impact(10.0, &Integrator::default()).unwrap();
+    /// assert!((i.max_overlap / m.hertz_max_overlap(10.0) - 1.0).abs() < 1e-3);
+    /// ```
+    pub fn hertz_max_overlap(&self, v: f64) -> f64 {
+        let p = &self.pair;
+        (15.0 * p.mass * v * v / (16.0 * p.youngs * p.radius.sqrt())).powf(0.4)
+    }
+
+    /// Refuse speeds whose impact would overlap more than [`MAX_OVERLAP_RATIO`] of the
+    /// particle radius (by the Hertz estimate): outside the small-strain contact model.
+    pub fn check_speed(&self, field: &str, v: f64) -> Result<f64, InvalidParam> {
+        let v = check::positive(field, v)?;
+        let ratio = self.hertz_max_overlap(v) / self.particle.radius;
+        if !(ratio <= MAX_OVERLAP_RATIO) {
+            return Err(InvalidParam::new(
+                field,
+                v,
+                format!(
+                    "speeds whose overlap stays below {MAX_OVERLAP_RATIO} radii (this one: {ratio:.3} radii by the Hertz estimate; below about {:.3e} m/s)",
+                    self.max_valid_speed()
+                ),
+            ));
+        }
+        Ok(v)
+    }
+
+    /// The speed at which the Hertz overlap reaches [`MAX_OVERLAP_RATIO`] radii \[m/s\].
+    pub fn max_valid_speed(&self) -> f64 {
+        let p = &self.pair;
+        let d = MAX_OVERLAP_RATIO * self.particle.radius;
+        (d.powf(2.5) * 16.0 * p.youngs * p.radius.sqrt() / (15.0 * p.mass)).sqrt()
     }
 
     /// Solve one impact at incident speed `v_in` \[m/s\] (field `velocity`, > 0).

@@ -115,6 +115,10 @@ pub struct RunParams {
     /// Steps run after the end of the deposition with the packed bed, timed apart
     /// (throughput of a packed bed, as `npacked` of the LAMMPS peer input). Default 0.
     pub extra_steps: u64,
+    /// Whether a packing study may end without every particle injected or without
+    /// settling (by `max_time`) and still succeed. Default false: the results are
+    /// written, and the study exits with an error that says what happened.
+    pub allow_unsettled: bool,
     /// Freeze particles (no integration, still obstacles) whose centre lies more than
     /// `freeze_depth` diameters below the highest particle that touched the bed and
     /// whose speed is below 1e-3 U0. Default: absent (off).
@@ -132,6 +136,7 @@ impl Default for RunParams {
             rest_includes_rotation: true,
             max_time: None,
             extra_steps: 0,
+            allow_unsettled: false,
             freeze_depth: None,
         }
     }
@@ -199,7 +204,9 @@ impl PackingConfig {
     /// (`section.field`), the value and the range.
     pub fn validate(&self) -> Result<(), InvalidParam> {
         self.particle()?;
-        check::open_range("size_spread", self.size_spread, -1e-300, 0.5).map_err(|e| e.in_section("particle"))?;
+        if !(self.size_spread.is_finite() && self.size_spread >= 0.0 && self.size_spread < 0.5) {
+            return Err(InvalidParam::new("particle.size_spread", self.size_spread, "in [0, 0.5)"));
+        }
         let sec = |e: InvalidParam| e.in_section("contact");
         check::positive("surface_energy", self.surface_energy).map_err(sec)?;
         self.damping.alpha().map_err(sec)?;

@@ -12,6 +12,9 @@ use serde::Serialize;
 pub struct PackingSummary {
     /// Particles injected.
     pub count: usize,
+    /// Particles the deposition asked for (`deposition.count`); `count` is below it when
+    /// the run ended (`run.max_time`) before every particle was injected.
+    pub requested: usize,
     /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7).
     pub adhesion_number: f64,
     /// The structure of the bulk slab: packing fraction, coordination number, rattlers,
@@ -52,12 +55,20 @@ pub struct PackingSummary {
 
 /// Summarise a finished deposition.
 pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> {
+    if dep.engine.is_empty() {
+        return Err(crate::Error::Simulation(format!(
+            "no particle was injected by run.max_time = {:e} s (one every {:.3e} s)",
+            spec.max_time(),
+            spec.injection_period()
+        )));
+    }
     let e = &dep.engine;
     let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
     let st = analyze(&e.x, &e.r, &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
     Ok(PackingSummary {
         count: e.len(),
+        requested: spec.deposition.count,
         adhesion_number: spec.adhesion_number(),
         structure: st,
         settled: dep.settled,
@@ -80,4 +91,23 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         breaks: e.breaks,
         frozen: dep.frozen,
     })
+}
+
+impl PackingSummary {
+    /// What kept the run from a complete, settled bed, in words (`None`: nothing).
+    pub fn shortfall(&self, max_time: f64) -> Option<String> {
+        if self.count < self.requested {
+            Some(format!(
+                "only {} of {} particles were injected by run.max_time = {max_time:e} s, and the bed did not settle",
+                self.count, self.requested
+            ))
+        } else if !self.settled {
+            Some(format!(
+                "all {} particles were injected, but the bed did not settle by run.max_time = {max_time:e} s (kinetic energy ratio {:.3e})",
+                self.count, self.kinetic_energy_ratio
+            ))
+        } else {
+            None
+        }
+    }
 }

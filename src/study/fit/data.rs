@@ -137,6 +137,9 @@ impl FitData {
         let n = self.v_in.len();
         let rebounds = self.n_rebound();
         let informative = rebounds + usize::from(self.v_stick.is_some());
+        if n == 0 {
+            return Err(Error::Input(format!("{src}: no data rows (a header only): at least 2 rows of v_in,e")));
+        }
         if rebounds == 0 {
             return Err(Error::Input(format!(
                 "{src}: all {n} points are stuck (e = 0): the data carry no restitution to fit"

@@ -20,10 +20,12 @@ pub struct FitStudy {
 }
 
 /// Plan a fit study file: the data file is read and every setting checked.
-pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let spec: FitSpec = file.parse()?;
     let data = study_data(&spec, &file.base_dir())?;
     let (known, run) = study_run(&spec)?;
+    let n = spec.fit.samples;
+    opts.budget.check("fit.samples", n, n as f64 * crate::study::budget::BYTES_PER_SAMPLE, "posterior samples kept")?;
     let options = serde_json::json!({
         "break_rule": known.rule.name(),
         "damping": "eta_N = alpha sqrt(m* (4/3) E a)",
@@ -48,6 +50,11 @@ impl Study for FitStudy {
             .map(|f| out.file(f))
             .filter(|f| f.exists())
             .collect();
-        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: super::summary_text(&o.report) })
+        Ok(StudyOutcome {
+            output: out.path().to_path_buf(),
+            files,
+            summary: super::summary_text(&o.report),
+            warnings: super::report::notices(&o.report.misfit.flags, &o.report.warnings),
+        })
     }
 }

@@ -645,23 +645,49 @@ pub fn summary_text(r: &FitReport) -> String {
     s
 }
 
-/// The quick fit of `jkrdem fit --data`: staged inversion then least squares, rows
-/// `(name, value, sd)` for `alpha` \[-\], `v_c0` \[m/s\], `surface_energy` [J/m^2] at
-/// the chosen modulus, `combination` \[SI\], `sticking_velocity` \[m/s\] and
-/// `reduced_chi2` (sd 0).
-pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<Vec<(String, f64, f64)>> {
+/// What `jkrdem fit --data` reports: the rows, and the misfit flags and warnings that a
+/// study-file fit reports too.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuickFit {
+    /// `(name, value, sd)` for `alpha` \[-\], `v_c0` \[m/s\], `surface_energy`
+    /// [J/m^2] at the chosen modulus, `combination` \[SI\], `sticking_velocity` \[m/s\],
+    /// `reduced_chi2` and `misfit_flags` (their count; sd 0).
+    pub rows: Vec<(String, f64, f64)>,
+    /// Misfit flags (docs/fit.md), each a sentence.
+    pub misfit: Vec<String>,
+    /// Other warnings.
+    pub warnings: Vec<String>,
+}
+
+impl QuickFit {
+    /// The flags and warnings as the lines printed on stderr (`MISFIT: ...`, `WARNING: ...`),
+    /// the same as a study-file fit's.
+    pub fn notices(&self) -> Vec<String> {
+        notices(&self.misfit, &self.warnings)
+    }
+}
+
+/// `MISFIT: ...` and `WARNING: ...` lines of a fit.
+pub fn notices(misfit: &[String], warnings: &[String]) -> Vec<String> {
+    misfit.iter().map(|f| format!("MISFIT: {f}")).chain(warnings.iter().map(|w| format!("WARNING: {w}"))).collect()
+}
+
+/// The quick fit of `jkrdem fit --data`: staged inversion then least squares.
+pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<QuickFit> {
     let run = FitRun { lsq: LsqSettings { profiles: false, ..LsqSettings::default() }, ..FitRun::default() };
     let o = fit_data(data, known, &run)?;
     let r = &o.report;
     let b = &r.best;
     let d = &r.derived;
     let nan = f64::NAN;
-    Ok(vec![
+    let rows = vec![
         ("alpha".into(), b.alpha, b.sd_alpha.unwrap_or(nan)),
         ("v_c0".into(), b.v_c0, b.sd_v_c0.unwrap_or(nan)),
         ("surface_energy".into(), d.surface_energy, d.surface_energy_sd),
         ("combination".into(), d.combination, d.combination_sd),
         ("sticking_velocity".into(), b.sticking_velocity, b.sd_sticking_velocity.unwrap_or(nan)),
         ("reduced_chi2".into(), r.misfit.reduced_chi2, 0.0),
-    ])
+        ("misfit_flags".into(), r.misfit.flags.len() as f64, 0.0),
+    ];
+    Ok(QuickFit { rows, misfit: r.misfit.flags.clone(), warnings: r.warnings.clone() })
 }

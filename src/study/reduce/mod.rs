@@ -134,7 +134,7 @@ pub struct ReducePlan {
 }
 
 /// Plan a reduction study file: every scene's inputs checked, nothing run.
-pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let study: ReduceStudy = file.parse()?;
     if study.impacts.is_none() && study.packing.is_none() {
         return Err(
@@ -143,6 +143,9 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
     }
     let impacts = if study.impacts.is_some() { Some(study.plan()?) } else { None };
     let packing = study.packing_scene()?;
+    if let Some(p) = &packing {
+        crate::study::packing::check_size(&p.base, p.seeds.len().min(rayon::current_num_threads()), opts)?;
+    }
     let common = study.common()?;
     let mut options = serde_json::Map::new();
     if let Some(p) = &impacts {
@@ -188,7 +191,7 @@ impl Study for ReducePlan {
             text.push(format!("{name}:\n{}", part.text));
         }
         files.push(out.write_json("reduce.json", &serde_json::Value::Object(summary))?);
-        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text.join("\n") })
+        Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: text.join("\n"), warnings: vec![] })
     }
 }
 

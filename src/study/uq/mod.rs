@@ -100,6 +100,7 @@ pub fn run_plan(
             output: out.path().to_path_buf(),
             files: vec![path],
             summary: format!("shard {}/{}: {ran} runs in {wall:.2} s; merge the shards with `jkrdem merge`", s.k, s.n),
+            warnings: vec![],
         });
     }
     let n_obs = plan.scene.observable_names().len();
@@ -110,6 +111,7 @@ pub fn run_plan(
         output: out.path().to_path_buf(),
         files,
         summary: format!("{ran} runs in {wall:.2} s ({} already done); {}", rows.len() - ran, headline(plan, &rows)),
+        warnings: vec![],
     })
 }
 
@@ -133,7 +135,12 @@ pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<Stu
     }
     let rows = plan.complete_rows(all, out.path())?;
     let files = write_results(plan, &rows, out, prov)?;
-    Ok(StudyOutcome { output: out.path().to_path_buf(), files, summary: format!("merged; {}", headline(plan, &rows)) })
+    Ok(StudyOutcome {
+        output: out.path().to_path_buf(),
+        files,
+        summary: format!("merged; {}", headline(plan, &rows)),
+        warnings: vec![],
+    })
 }
 
 /// A checked uncertainty study, with the run options that concern it.
@@ -147,6 +154,13 @@ pub struct UncertaintyPlan {
 /// Plan an uncertainty study file (reads the posterior file, if any).
 pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let plan = plan_of(file)?;
+    let runs = plan.design.runs() * plan.replicas;
+    let row = (plan.parameter_names().len() + plan.scene.observable_names().len() + 4) as f64 * 8.0;
+    // The rows, their groups and the bootstrap copies: about 8 copies of the store.
+    opts.budget.check("design.samples", plan.design.samples, runs as f64 * row * 8.0, &format!("{runs} runs"))?;
+    if let Some(p) = plan.scene.packing_config() {
+        crate::study::packing::check_size(p, rayon::current_num_threads(), opts)?;
+    }
     let prov = provenance(file, &plan)?;
     Ok(Box::new(UncertaintyPlan { plan, prov, shard: opts.shard, merge: opts.merge }))
 }

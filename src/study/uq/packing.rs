@@ -131,6 +131,10 @@ impl Scene for PackingScene {
         true
     }
 
+    fn packing_config(&self) -> Option<&PackingConfig> {
+        Some(&self.base)
+    }
+
     fn run(&self, q: &ParamValues, seed: u64) -> Result<Vec<f64>> {
         let s = self.spec(q, seed)?;
         let dep = deposit(&s, &Silent)?;

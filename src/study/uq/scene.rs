@@ -59,6 +59,11 @@ pub trait Scene: Sync {
     fn observable_names(&self) -> Vec<String>;
     /// Whether the result depends on the seed (then replicas measure seed-to-seed spread).
     fn stochastic(&self) -> bool;
+    /// The deposition a run makes, for scenes that make one (its size is checked
+    /// against the memory budget at plan time).
+    fn packing_config(&self) -> Option<&crate::scene::packing::PackingConfig> {
+        None
+    }
     /// Run once with the full parameter set and a seed.
     fn run(&self, params: &ParamValues, seed: u64) -> Result<Vec<f64>>;
 }

@@ -416,6 +416,22 @@ impl UncertaintyStudy {
                     )
                     .into());
                 }
+                // Entries named by the user's rows and columns (the parameters), before
+                // the matrix is embedded in the full one over every declared parameter.
+                for (a, na) in c.parameters.iter().enumerate() {
+                    for (b, nb) in c.parameters.iter().enumerate() {
+                        let v = c.matrix[a][b];
+                        let ok = if a == b { v == 1.0 } else { v.is_finite() && v.abs() <= 1.0 && v == c.matrix[b][a] };
+                        if !ok {
+                            return Err(InvalidParam::new(
+                                format!("correlation.matrix row {} ({na}), column {} ({nb})", a + 1, b + 1),
+                                v,
+                                "a symmetric matrix with 1 on the diagonal and entries in [-1, 1]",
+                            )
+                            .into());
+                        }
+                    }
+                }
                 let mut full = DMatrix::<f64>::identity(k, k);
                 for (a, &ia) in idx.iter().enumerate() {
                     for (b, &ib) in idx.iter().enumerate() {
