@@ -168,7 +168,13 @@ fn emit(text: &str) -> jkrdem::Result<()> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    // `jkrdem help --help` (or `help impact -h`) means help: clap's help subcommand
+    // takes no flags, so drop them.
+    let mut args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if args.get(1).is_some_and(|a| a == "help") {
+        args.retain(|a| a != "--help" && a != "-h");
+    }
+    let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) if !e.use_stderr() => {
             // --help, --version: clap's text on stdout.

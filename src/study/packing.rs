@@ -127,9 +127,9 @@ impl Study for PackingPlan {
         let sum = match summarize(&self.cfg, &dep) {
             Ok(s) => s,
             // A bed cut short may be too thin to analyse: say why it is thin.
-            Err(e) if dep.engine.len() < self.cfg.deposition.count => {
+            Err(e) if dep.engine.len() < self.cfg.deposition.count || !dep.settled => {
                 return Err(crate::Error::Simulation(short(&format!(
-                    "only {} of {} particles were injected by run.max_time = {:e} s, so no structure could be analysed ({e})",
+                    "{} of {} particles injected and the bed not settled by run.max_time = {:e} s, so no structure could be analysed ({e})",
                     dep.engine.len(),
                     self.cfg.deposition.count,
                     self.cfg.max_time()

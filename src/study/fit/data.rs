@@ -43,7 +43,7 @@ impl FitData {
     /// data are `Error::Input` or `Error::Param` (exit code 2).
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::io(format!("cannot read data file {}", path.display()), e))?;
+            .map_err(|e| Error::Input(format!("cannot read data file {}: {e}", path.display())))?;
         Self::parse(&text, &path.display().to_string())
     }
 

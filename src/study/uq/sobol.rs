@@ -12,8 +12,7 @@
 //! Confidence intervals: percentile bootstrap over the rows `j` (the same resampled rows
 //! for `V` and the sums).
 
-use super::stats::quantile_sorted;
-use rand::{RngExt, SeedableRng};
+use super::stats::{bootstrap_map, quantile_sorted};
 use serde::Serialize;
 
 /// The indices of one factor.
@@ -29,37 +28,54 @@ pub struct SobolIndex {
     pub total_ci95: [f64; 2],
 }
 
-fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &[usize]) -> Vec<(f64, f64)> {
-    let d = fab.len();
-    let n = rows.len();
-    let m = rows.iter().map(|&j| fa[j] + fb[j]).sum::<f64>() / (2 * n) as f64;
-    let mut v = 0.0;
-    let mut first = vec![0.0; d];
-    let mut total = vec![0.0; d];
-    for &j in rows {
-        v += (fa[j] - m).powi(2) + (fb[j] - m).powi(2);
-        for i in 0..d {
-            let dab = fab[i][j] - fa[j];
-            first[i] += (fb[j] - m) * dab;
-            total[i] += dab * dab;
+/// The outputs row by row: `f_A(j) + f_B(j)` for the mean, and row `j` of the table
+/// `f_A(j), f_B(j), f_AB0(j), ..` (one cache line per resampled row).
+struct Table {
+    sums: Vec<f64>,
+    rows: Vec<f64>,
+    d: usize,
+}
+
+impl Table {
+    fn new(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> Self {
+        Table {
+            sums: fa.iter().zip(fb).map(|(a, b)| a + b).collect(),
+            rows: (0..fa.len()).flat_map(|j| [fa[j], fb[j]].into_iter().chain(fab.iter().map(move |f| f[j]))).collect(),
+            d: fab.len(),
         }
     }
-    let v = v / (2 * n - 1) as f64;
-    (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
+
+    /// `(S_i, ST_i)` of every factor from rows `rows`.
+    fn estimate(&self, rows: &[u32]) -> Vec<(f64, f64)> {
+        let d = self.d;
+        let n = rows.len();
+        let m = rows.iter().map(|&j| self.sums[j as usize]).sum::<f64>() / (2 * n) as f64;
+        let mut v = 0.0;
+        let mut first = vec![0.0; d];
+        let mut total = vec![0.0; d];
+        for &j in rows {
+            let r = &self.rows[j as usize * (d + 2)..(j as usize + 1) * (d + 2)];
+            let (fa, fb) = (r[0], r[1]);
+            v += (fa - m).powi(2) + (fb - m).powi(2);
+            for i in 0..d {
+                let dab = r[2 + i] - fa;
+                first[i] += (fb - m) * dab;
+                total[i] += dab * dab;
+            }
+        }
+        let v = v / (2 * n - 1) as f64;
+        (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
+    }
 }
 
 /// Sobol' indices of every factor from the outputs on `A`, `B` and `AB_i` (`fab[i]`),
-/// with `resamples` bootstrap draws seeded by `seed`.
+/// with `resamples` bootstrap draws seeded by `seed` ([`bootstrap_map`]).
 pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize, seed: u64) -> Vec<SobolIndex> {
     let n = fa.len();
-    let all: Vec<usize> = (0..n).collect();
-    let point = estimate(fa, fb, fab, &all);
-    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut boot: Vec<Vec<(f64, f64)>> = Vec::with_capacity(resamples);
-    for _ in 0..resamples {
-        let idx: Vec<usize> = (0..n).map(|_| rng.random_range(0..n)).collect();
-        boot.push(estimate(fa, fb, fab, &idx));
-    }
+    let t = Table::new(fa, fb, fab);
+    let all: Vec<u32> = (0..n as u32).collect();
+    let point = t.estimate(&all);
+    let boot = bootstrap_map(n, resamples, seed, 1, || (), |_, idx| vec![t.estimate(idx)]);
     let ci = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
         [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)]
@@ -79,6 +95,8 @@ pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize,
 /// Point estimates `(n, [(S_i, ST_i)])` from the first `n` rows, `n = 16, 32, 64, ...`
 /// and all rows: the convergence of the indices with sample count.
 pub fn convergence(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> Vec<(usize, Vec<(f64, f64)>)> {
+    let t = Table::new(fa, fb, fab);
+    let all: Vec<u32> = (0..fa.len() as u32).collect();
     let mut ns = vec![];
     let mut n = 16;
     while n < fa.len() {
@@ -86,17 +104,63 @@ pub fn convergence(fa: &[f64], fb: &[f64], fab: &[Vec<f64>]) -> Vec<(usize, Vec<
         n *= 2;
     }
     ns.push(fa.len());
-    ns.into_iter()
-        .map(|n| {
-            let rows: Vec<usize> = (0..n).collect();
-            (n, estimate(fa, fb, fab, &rows))
-        })
-        .collect()
+    ns.into_iter().map(|n| (n, t.estimate(&all[..n]))).collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parallel_bootstrap_equals_the_sequential_one_bit_for_bit() {
+        use rand::{RngExt, SeedableRng};
+        // The sequential estimator and bootstrap `sobol_indices` replaced.
+        fn estimate_ref(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], rows: &[usize]) -> Vec<(f64, f64)> {
+            let (d, n) = (fab.len(), rows.len());
+            let m = rows.iter().map(|&j| fa[j] + fb[j]).sum::<f64>() / (2 * n) as f64;
+            let (mut v, mut first, mut total) = (0.0, vec![0.0; d], vec![0.0; d]);
+            for &j in rows {
+                v += (fa[j] - m).powi(2) + (fb[j] - m).powi(2);
+                for i in 0..d {
+                    let dab = fab[i][j] - fa[j];
+                    first[i] += (fb[j] - m) * dab;
+                    total[i] += dab * dab;
+                }
+            }
+            let v = v / (2 * n - 1) as f64;
+            (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
+        }
+        let u = |j: usize, k: u64| super::super::key::unit(super::super::key::derive(6, &[j as u64, k]));
+        let n = 5000;
+        let fa: Vec<f64> = (0..n).map(|j| u(j, 0).sin() + 7.0 * u(j, 1)).collect();
+        let fb: Vec<f64> = (0..n).map(|j| u(j, 2).sin() + 7.0 * u(j, 3)).collect();
+        let fab: Vec<Vec<f64>> = (0..3).map(|i| (0..n).map(|j| fa[j] * u(j, 4 + i)).collect()).collect();
+        let (resamples, seed) = (1001, 9);
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let boot: Vec<Vec<(f64, f64)>> = (0..resamples)
+            .map(|_| estimate_ref(&fa, &fb, &fab, &(0..n).map(|_| rng.random_range(0..n)).collect::<Vec<_>>()))
+            .collect();
+        let ci = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)]
+        };
+        let all: Vec<usize> = (0..n).collect();
+        let got = sobol_indices(&fa, &fb, &fab, resamples, seed);
+        for (i, &(first, total)) in estimate_ref(&fa, &fb, &fab, &all).iter().enumerate() {
+            let want = SobolIndex {
+                first,
+                first_ci95: ci(boot.iter().map(|b| b[i].0).collect()),
+                total,
+                total_ci95: ci(boot.iter().map(|b| b[i].1).collect()),
+            };
+            assert_eq!(format!("{:?}", got[i]), format!("{want:?}"));
+        }
+        let conv = convergence(&fa, &fb, &fab);
+        assert_eq!(conv.len(), 10);
+        for (m, e) in &conv {
+            assert_eq!(format!("{e:?}"), format!("{:?}", estimate_ref(&fa, &fb, &fab, &all[..*m])));
+        }
+    }
 
     #[test]
     fn additive_model_has_exact_indices() {

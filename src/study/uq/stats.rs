@@ -5,7 +5,8 @@
 //! The data are `groups[i]`: the replicas (seeds) of sample `i`.
 
 use super::key::derive;
-use rand::{RngExt, SeedableRng};
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
 use serde::Serialize;
 use statrs::statistics::Statistics;
 
@@ -39,28 +40,150 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// Percentile bootstrap (Efron & Tibshirani 1993, §13.3): `resamples` draws of the
-/// groups with replacement (Xoshiro256++ seeded by `seed`), `stat` on each; returns the
-/// `(1 - level)/2` and `(1 + level)/2` quantiles of the bootstrap distribution.
-pub fn bootstrap_ci(
-    groups: &[Vec<f64>],
-    stat: impl Fn(&[f64]) -> f64,
+/// The resamples of a bootstrap over `n` items: `resamples` lists of `n` indices in
+/// `0..n`, drawn in order (resample 0's `n` draws first) from one Xoshiro256++ stream
+/// seeded by `seed` (`random_range(0..n)`), and `eval` on each batch of up to `lanes`
+/// consecutive resamples (their indices concatenated; one result per resample). The
+/// draws stay one sequential stream; the evaluations run in parallel (rayon, with a
+/// per-job scratch from `init`) while the next batch is drawn, so the results are those
+/// of a sequential loop whatever the thread count.
+pub fn bootstrap_map<S, T: Send>(
+    n: usize,
     resamples: usize,
-    level: f64,
     seed: u64,
-) -> [f64; 2] {
+    lanes: usize,
+    init: impl Fn() -> S + Sync + Send,
+    eval: impl Fn(&mut S, &[u32]) -> Vec<T> + Sync + Send,
+) -> Vec<T> {
+    assert!(n <= u32::MAX as usize, "bootstrap over {n} items");
+    if n == 0 {
+        // Nothing to draw: `eval` gets one empty resample per call.
+        return (0..resamples).flat_map(|_| eval(&mut init(), &[])).collect();
+    }
     let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut draw = |k: usize, buf: &mut Vec<u32>| {
+        buf.clear();
+        buf.extend((0..k * n).map(|_| below(&mut rng, n as u32)));
+    };
+    // Resamples per batch: about 2^22 indices (16 MiB), a whole number of lanes.
+    let per = ((1 << 22) / n / lanes).max(1) * lanes;
+    let (mut cur, mut next) = (Vec::new(), Vec::new());
+    draw(per.min(resamples), &mut cur);
+    let mut out = Vec::with_capacity(resamples);
+    while out.len() < resamples {
+        let left = resamples - out.len() - cur.len() / n;
+        let (_, part) = rayon::join(
+            || draw(per.min(left), &mut next),
+            || cur.par_chunks(lanes * n).map_init(&init, |s, ix| eval(s, ix)).collect::<Vec<_>>(),
+        );
+        out.extend(part.into_iter().flatten());
+        std::mem::swap(&mut cur, &mut next);
+    }
+    out
+}
+
+/// `rng.random_range(0..n)` (rand 0.10, `n` a `usize` up to `u32::MAX`) inlined, the
+/// same draws at half the cost: the high half of the widening product of a `u32` draw
+/// and `n`, plus the carry from a second draw when the low half is within `n` of
+/// wrapping (rand's `UniformInt::<u32>::sample_single_inclusive`).
+#[inline(always)]
+fn below(rng: &mut rand::rngs::Xoshiro256PlusPlus, n: u32) -> u32 {
+    let m = rng.next_u32() as u64 * n as u64;
+    let (hi, lo) = ((m >> 32) as u32, m as u32);
+    if lo > n.wrapping_neg() {
+        let carry = lo.checked_add(((rng.next_u32() as u64 * n as u64) >> 32) as u32).is_none();
+        hi + carry as u32
+    } else {
+        hi
+    }
+}
+
+/// A statistic of the runs with a bootstrap interval in [`observable_stats`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Moment {
+    /// [`mean`].
+    Mean,
+    /// [`sd`].
+    Sd,
+}
+
+/// The one-pass moments of statrs' [`mean`] and [`sd`] (`OnlineMoments<2>::push`,
+/// Welford 1962): the same operations in the same order, so the same bits.
+#[derive(Debug, Clone, Copy, Default)]
+struct Welford {
+    count: u64,
+    mean: f64,
+    m2: f64,
+}
+
+impl Welford {
+    #[inline(always)]
+    fn push(&mut self, x: f64) {
+        self.count += 1;
+        let delta = x - self.mean;
+        let new_mean = self.mean + delta / self.count as f64;
+        self.m2 += delta * (x - new_mean);
+        self.mean = new_mean;
+    }
+
+    fn get(&self, m: Moment) -> f64 {
+        match m {
+            Moment::Mean if self.count == 0 => f64::NAN,
+            Moment::Mean => self.mean,
+            Moment::Sd if self.count < 2 => 0.0,
+            Moment::Sd => (self.m2 / (self.count - 1) as f64).sqrt(),
+        }
+    }
+}
+
+/// Resamples evaluated in lockstep: their Welford updates are independent chains, so the
+/// divisions overlap (one chain alone waits on each division in turn).
+const LANES: usize = 8;
+
+/// Percentile bootstrap (Efron & Tibshirani 1993, §13.3): `resamples` draws of the
+/// groups with replacement (Xoshiro256++ seeded by `seed`, [`bootstrap_map`]), the
+/// statistic on the runs of each; returns the `(1 - level)/2` and `(1 + level)/2`
+/// quantiles of the bootstrap distribution.
+pub fn bootstrap_ci(groups: &[Vec<f64>], stat: Moment, resamples: usize, level: f64, seed: u64) -> [f64; 2] {
+    let flat: Vec<f64> = groups.iter().flatten().copied().collect();
+    let mut starts = Vec::with_capacity(groups.len() + 1);
+    starts.push(0);
+    starts.extend(groups.iter().scan(0, |s, g| {
+        *s += g.len();
+        Some(*s)
+    }));
     let n = groups.len();
-    let mut buf = Vec::new();
-    let mut stats: Vec<f64> = (0..resamples)
-        .map(|_| {
-            buf.clear();
-            for _ in 0..n {
-                buf.extend_from_slice(&groups[rng.random_range(0..n)]);
+    // Groups of one length `r` (the usual case): group `i` is `flat[i r..(i + 1) r]`.
+    let r = groups.first().map_or(0, Vec::len);
+    let even = groups.iter().all(|g| g.len() == r);
+    let mut stats = bootstrap_map(
+        n,
+        resamples,
+        seed,
+        LANES,
+        || (),
+        |_, ix| {
+            let k = if n == 0 { 1 } else { ix.len() / n };
+            let mut w = [Welford::default(); LANES];
+            if even && k == LANES {
+                for j in 0..n {
+                    let at: [usize; LANES] = std::array::from_fn(|l| ix[l * n + j] as usize * r);
+                    for q in 0..r {
+                        for l in 0..LANES {
+                            w[l].push(flat[at[l] + q]);
+                        }
+                    }
+                }
+            } else {
+                for (w, ix) in w.iter_mut().zip(ix.chunks(n.max(1))) {
+                    for &i in ix {
+                        flat[starts[i as usize]..starts[i as usize + 1]].iter().for_each(|&x| w.push(x));
+                    }
+                }
             }
-            stat(&buf)
-        })
-        .collect();
+            w[..k].iter().map(|w| w.get(stat)).collect()
+        },
+    );
     stats.sort_by(f64::total_cmp);
     [quantile_sorted(&stats, 0.5 * (1.0 - level)), quantile_sorted(&stats, 0.5 * (1.0 + level))]
 }
@@ -171,8 +294,8 @@ pub fn observable_stats(groups: &[Vec<f64>], probs: &[f64], resamples: usize, se
         sd: sd(&flat),
         se_mean: sd(&means) / (groups.len() as f64).sqrt(),
         quantiles: probs.iter().map(|&p| (p, quantile_sorted(&sorted, p))).collect(),
-        mean_ci95: bootstrap_ci(groups, mean, resamples, 0.95, derive(seed, &[1])),
-        sd_ci95: bootstrap_ci(groups, sd, resamples, 0.95, derive(seed, &[2])),
+        mean_ci95: bootstrap_ci(groups, Moment::Mean, resamples, 0.95, derive(seed, &[1])),
+        sd_ci95: bootstrap_ci(groups, Moment::Sd, resamples, 0.95, derive(seed, &[2])),
         split: variance_split(groups),
         convergence: convergence(groups),
     }
@@ -181,6 +304,7 @@ pub fn observable_stats(groups: &[Vec<f64>], probs: &[f64], resamples: usize, se
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::RngExt;
 
     #[test]
     fn quantiles_type7() {
@@ -189,6 +313,58 @@ mod tests {
         assert_eq!(quantile_sorted(&x, 0.0), 1.0);
         assert_eq!(quantile_sorted(&x, 1.0), 4.0);
         assert!((quantile_sorted(&x, 0.9) - 3.7).abs() < 1e-12);
+    }
+
+    /// The sequential bootstrap `bootstrap_ci` replaced: one buffer per resample, statrs
+    /// on it.
+    fn bootstrap_reference(
+        groups: &[Vec<f64>],
+        stat: impl Fn(&[f64]) -> f64,
+        resamples: usize,
+        level: f64,
+        seed: u64,
+    ) -> [f64; 2] {
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let n = groups.len();
+        let mut stats: Vec<f64> = (0..resamples)
+            .map(|_| {
+                let buf: Vec<f64> = (0..n).flat_map(|_| groups[rng.random_range(0..n)].clone()).collect();
+                stat(&buf)
+            })
+            .collect();
+        stats.sort_by(f64::total_cmp);
+        [quantile_sorted(&stats, 0.5 * (1.0 - level)), quantile_sorted(&stats, 0.5 * (1.0 + level))]
+    }
+
+    #[test]
+    fn inlined_draws_equal_random_range() {
+        for n in [1usize, 2, 3, 1000, 131_072, 100_000_000, (1 << 31) + 1, u32::MAX as usize] {
+            let mut a = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(n as u64);
+            let mut b = a.clone();
+            for _ in 0..100_000 {
+                assert_eq!(below(&mut a, n as u32) as usize, b.random_range(0..n), "n = {n}");
+            }
+            assert_eq!(a.next_u64(), b.next_u64());
+        }
+    }
+
+    #[test]
+    fn parallel_bootstrap_equals_the_sequential_one_bit_for_bit() {
+        let x = |i: u64, r: u64| 1e3 + super::super::dist::phi_inv(super::super::key::unit(derive(8, &[i, r])));
+        // Groups of one to three runs; several batches, the last with a partial set of lanes.
+        let groups: Vec<Vec<f64>> = (0..3000).map(|i| (0..1 + i % 3).map(|r| x(i, r)).collect()).collect();
+        let flat: Vec<f64> = groups.iter().flatten().copied().collect();
+        for (stat, f) in [(Moment::Mean, mean as fn(&[f64]) -> f64), (Moment::Sd, sd)] {
+            let mut w = Welford::default();
+            flat.iter().for_each(|&v| w.push(v));
+            assert_eq!(w.get(stat).to_bits(), f(&flat).to_bits());
+            for (b, level) in [(2003, 0.95), (37, 0.5)] {
+                let want = bootstrap_reference(&groups, f, b, level, 11);
+                assert_eq!(bootstrap_ci(&groups, stat, b, level, 11).map(f64::to_bits), want.map(f64::to_bits));
+            }
+            let one = vec![vec![2.0]];
+            assert_eq!(bootstrap_ci(&one, stat, 10, 0.9, 1), bootstrap_reference(&one, f, 10, 0.9, 1));
+        }
     }
 
     #[test]
