@@ -54,9 +54,9 @@ pub struct ImpactArgs {
     /// The partner and the break rule.
     #[command(flatten)]
     pub contact: PartnerArgs,
-    /// Integrator step parameter h in (0, 1].
-    #[arg(long, allow_hyphen_values = true)]
-    pub step: Option<f64>,
+    /// Integrator step parameter h in (0, 1] (docs/impact.md).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.2)]
+    pub step: f64,
 }
 
 /// Damping: exactly one of `--damping` and `--restitution`.
@@ -142,10 +142,7 @@ impl ImpactArgs {
 
     /// The checked integrator.
     pub fn integrator(&self) -> Result<Integrator, InvalidParam> {
-        match self.step {
-            None => Ok(Integrator::default()),
-            Some(h) => Integrator::with_step(h).map_err(InvalidParam::as_flag),
-        }
+        Integrator::with_step(self.step).map_err(InvalidParam::as_flag)
     }
 }
 

@@ -52,6 +52,11 @@ impl Observer for Bars {
             ))
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
+        // Redraw twice a second, so the elapsed time runs on while a long unit of work
+        // (one deposition of a study) is under way.
+        if !self.quiet {
+            b.enable_steady_tick(std::time::Duration::from_millis(500));
+        }
         let mut slot = self.bar.write().unwrap_or_else(|e| e.into_inner());
         slot.finish_and_clear();
         *slot = b;
