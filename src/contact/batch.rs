@@ -1,5 +1,6 @@
 //! Four particle-particle contacts at once: [`super::full::evaluate`] lane by lane,
-//! in a form the compiler turns into SIMD (four lanes with AVX, two and two with SSE2).
+//! through the same law ([`super::law`]) over the four-lane [`F4`] (four lanes with
+//! AVX, two and two with SSE2).
 //!
 //! Every lane performs exactly the floating-point operations of the scalar
 //! [`evaluate`](super::full::evaluate) in the same order (no fused multiply-add; the
@@ -11,242 +12,57 @@
 
 use super::full::ContactLaw;
 use super::history::ContactHistory;
-use super::jkr::X_END;
+pub(crate) use super::lane::LANES;
+use super::lane::{Lane, F4, M4};
+pub(crate) use super::law::Switches;
+use super::law::{self, Kin, LawNumbers, Springs};
+use super::vec3::V3;
 use nalgebra::Vector3;
-use std::f64::consts::PI;
-use std::ops::{Add, Div, Mul, Neg, Sub};
-
-/// Number of contacts per batch.
-pub const LANES: usize = 4;
-
-/// One `f64` per lane.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct F4(pub [f64; LANES]);
-
-impl F4 {
-    /// All lanes `v`.
-    #[inline(always)]
-    pub fn splat(v: f64) -> Self {
-        Self([v; LANES])
-    }
-    #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        let a = self.0;
-        Self(std::array::from_fn(|l| f(a[l])))
-    }
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        let (a, b) = (self.0, o.0);
-        Self(std::array::from_fn(|l| f(a[l], b[l])))
-    }
-    #[inline(always)]
-    fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4(std::array::from_fn(|l| f(a[l], b[l])))
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        self.map(f64::abs)
-    }
-}
-
-macro_rules! lane_op {
-    ($tr:ident, $m:ident, $op:tt) => {
-        impl $tr for F4 {
-            type Output = F4;
-            #[inline(always)]
-            fn $m(self, o: F4) -> F4 {
-                self.zip(o, |a, b| a $op b)
-            }
-        }
-    };
-}
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
-
-impl Neg for F4 {
-    type Output = F4;
-    #[inline(always)]
-    fn neg(self) -> F4 {
-        self.map(|a| -a)
-    }
-}
-
-/// One flag per lane.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct M4(pub [bool; LANES]);
-
-impl M4 {
-    #[inline(always)]
-    fn and(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        M4(std::array::from_fn(|l| a[l] & b[l]))
-    }
-    #[inline(always)]
-    fn or(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        M4(std::array::from_fn(|l| a[l] | b[l]))
-    }
-    /// Whether any lane is set.
-    #[inline(always)]
-    fn any(self) -> bool {
-        self.0.iter().any(|&a| a)
-    }
-    #[inline(always)]
-    fn not(self) -> Self {
-        let a = self.0;
-        M4(std::array::from_fn(|l| !a[l]))
-    }
-    /// Per lane: `a` where set, else `b`.
-    #[inline(always)]
-    fn select(self, a: F4, b: F4) -> F4 {
-        let (m, a, b) = (self.0, a.0, b.0);
-        F4(std::array::from_fn(|l| if m[l] { a[l] } else { b[l] }))
-    }
-    #[inline(always)]
-    fn select3(self, a: V4, b: V4) -> V4 {
-        V4 { x: self.select(a.x, b.x), y: self.select(a.y, b.y), z: self.select(a.z, b.z) }
-    }
-}
 
 /// One 3-vector per lane (structure of arrays).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct V4 {
-    /// x components.
-    pub x: F4,
-    /// y components.
-    pub y: F4,
-    /// z components.
-    pub z: F4,
-}
+pub(crate) type V4 = V3<F4>;
 
 impl V4 {
     /// Lane `l` as a vector.
     #[inline(always)]
-    pub fn get(&self, l: usize) -> Vector3<f64> {
+    pub(crate) fn get(&self, l: usize) -> Vector3<f64> {
         Vector3::new(self.x.0[l], self.y.0[l], self.z.0[l])
     }
     /// Set lane `l` to `v`.
     #[inline(always)]
-    pub fn set(&mut self, l: usize, v: &Vector3<f64>) {
+    pub(crate) fn set(&mut self, l: usize, v: &Vector3<f64>) {
         self.x.0[l] = v.x;
         self.y.0[l] = v.y;
         self.z.0[l] = v.z;
     }
-    /// nalgebra's `dot`: `(a.x b.x + a.y b.y) + a.z b.z`.
-    #[inline(always)]
-    fn dot(self, o: Self) -> F4 {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    /// nalgebra's `cross`.
-    #[inline(always)]
-    fn cross(self, o: Self) -> Self {
-        V4 { x: self.y * o.z - self.z * o.y, y: self.z * o.x - self.x * o.z, z: self.x * o.y - self.y * o.x }
-    }
-    #[inline(always)]
-    fn scale(self, s: F4) -> Self {
-        V4 { x: self.x * s, y: self.y * s, z: self.z * s }
-    }
-    #[inline(always)]
-    fn unscale(self, s: F4) -> Self {
-        V4 { x: self.x / s, y: self.y / s, z: self.z / s }
-    }
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        V4 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
-    }
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        V4 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
-    }
-    #[inline(always)]
-    fn neg(self) -> Self {
-        V4 { x: -self.x, y: -self.y, z: -self.z }
-    }
-    /// [`super::history::to_tangent_plane`], lane by lane.
-    #[inline(always)]
-    fn to_tangent_plane(self, n: V4) -> Self {
-        let len2 = self.dot(self);
-        let p = self.sub(n.scale(self.dot(n)));
-        let p2 = p.dot(p);
-        let rotated = p.scale((len2 / p2).sqrt());
-        let zero = F4::splat(0.0);
-        let kept = len2.cmp(zero, |a, b| a == b);
-        let dropped = p2.cmp(F4::splat(1e-300), |a, b| a <= b);
-        kept.select3(self, dropped.select3(V4 { x: zero, y: zero, z: zero }, rotated))
-    }
 }
 
 /// The numbers of a [`ContactLaw`] the batch needs, one per lane.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct LawLanes {
-    overlap_scale: F4,
-    scaled_break: F4,
-    a0: F4,
-    pull_off: F4,
-    eta_scale: F4,
-    shear: F4,
-    eta_t_scale: F4,
-    mu_limit: F4,
-    limit_force: F4,
-    radius: F4,
-    rolling_k: F4,
-    rolling_factor: F4,
-    eta_r_scale: F4,
-    rolling_mu: F4,
-    theta_crit: F4,
-}
-
-/// The switches of a law; a batch runs lanes with the switches of its lane 0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Switches {
-    rolling: bool,
-    twisting: bool,
-    constant_rolling_spring: bool,
-    rolling_friction: bool,
-}
-
-impl Switches {
-    /// The switches of `law`.
-    pub fn of(law: &ContactLaw) -> Self {
-        Self {
-            rolling: law.rolling,
-            twisting: law.twisting,
-            constant_rolling_spring: law.rolling_k.is_some(),
-            rolling_friction: law.rolling_mu.is_some(),
-        }
-    }
-}
+pub(crate) type LawLanes = LawNumbers<F4>;
 
 impl LawLanes {
     /// Lane `l` takes the numbers of `law`.
-    pub fn set(&mut self, l: usize, law: &ContactLaw) {
-        let n = &law.normal;
-        self.overlap_scale.0[l] = n.overlap_scale;
-        self.scaled_break.0[l] = law.scaled_break;
-        self.a0.0[l] = n.a0;
-        self.pull_off.0[l] = n.pull_off_force;
-        self.eta_scale.0[l] = n.eta_scale;
-        self.shear.0[l] = law.shear;
-        self.eta_t_scale.0[l] = law.eta_t_scale;
-        self.mu_limit.0[l] = law.mu * law.limit_force;
-        self.limit_force.0[l] = law.limit_force;
-        self.radius.0[l] = law.radius;
-        self.rolling_k.0[l] = law.rolling_k.unwrap_or(0.0);
-        self.rolling_factor.0[l] = law.rolling_factor;
-        self.eta_r_scale.0[l] = law.eta_r_scale;
-        self.rolling_mu.0[l] = law.rolling_mu.unwrap_or(0.0);
-        self.theta_crit.0[l] = law.theta_crit;
+    pub(crate) fn set(&mut self, l: usize, law: &ContactLaw) {
+        let s = LawNumbers::of(law);
+        self.overlap_scale.0[l] = s.overlap_scale;
+        self.scaled_break.0[l] = s.scaled_break;
+        self.a0.0[l] = s.a0;
+        self.pull_off.0[l] = s.pull_off;
+        self.eta_scale.0[l] = s.eta_scale;
+        self.shear.0[l] = s.shear;
+        self.eta_t_scale.0[l] = s.eta_t_scale;
+        self.mu_limit.0[l] = s.mu_limit;
+        self.limit_force.0[l] = s.limit_force;
+        self.radius.0[l] = s.radius;
+        self.rolling_k.0[l] = s.rolling_k;
+        self.rolling_factor.0[l] = s.rolling_factor;
+        self.eta_r_scale.0[l] = s.eta_r_scale;
+        self.rolling_mu.0[l] = s.rolling_mu;
+        self.theta_crit.0[l] = s.theta_crit;
     }
 
     /// Every lane takes the numbers of `law`.
-    pub fn splat(law: &ContactLaw) -> Self {
+    pub(crate) fn splat(law: &ContactLaw) -> Self {
         let mut s = Self::default();
         for l in 0..LANES {
             s.set(l, law);
@@ -258,46 +74,46 @@ impl LawLanes {
 /// Inputs, history and results of four contacts `i`-`j` (as for
 /// [`super::full::evaluate`] through the packing engine's pair step).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PairBatch {
+pub(crate) struct PairBatch {
     /// Separation `x_j - x_i` (minimum image) \[m\].
-    pub d: V4,
+    pub(crate) d: V4,
     /// `|d|^2` \[m^2\].
-    pub d2: F4,
+    pub(crate) d2: F4,
     /// Radii `r_i`, `r_j` \[m\].
-    pub ri: F4,
+    pub(crate) ri: F4,
     /// See `ri`.
-    pub rj: F4,
+    pub(crate) rj: F4,
     /// Relative velocity `v_i - v_j` \[m/s\].
-    pub dv: V4,
+    pub(crate) dv: V4,
     /// Angular velocities [rad/s] of `i` and `j`.
-    pub wi: V4,
+    pub(crate) wi: V4,
     /// See `wi`.
-    pub wj: V4,
+    pub(crate) wj: V4,
     /// Sliding spring (history in, history out) \[m\].
-    pub slide: V4,
+    pub(crate) slide: V4,
     /// Twisting angle (in, out) \[rad\].
-    pub twist: F4,
+    pub(crate) twist: F4,
     /// Rolling spring (in, out) \[m\].
-    pub roll: V4,
+    pub(crate) roll: V4,
     /// `x = ah^(1/2)` (in: the last one, out: the new one).
-    pub x: F4,
+    pub(crate) x: F4,
     /// Out: force on `i` \[N\].
-    pub force: V4,
+    pub(crate) force: V4,
     /// Out: torque on `i` \[N m\].
-    pub torque_i: V4,
+    pub(crate) torque_i: V4,
     /// Out: torque on `j` \[N m\].
-    pub torque_j: V4,
+    pub(crate) torque_j: V4,
     /// Out: overlap `delta` \[m\].
-    pub delta: F4,
+    pub(crate) delta: F4,
     /// Out: overlap over the smaller radius, `delta / min(r_i, r_j)` \[-\].
-    pub overlap_ratio: F4,
+    pub(crate) overlap_ratio: F4,
     /// Out: whether the lane was evaluated (else: use the scalar `evaluate`).
-    pub ok: M4,
+    pub(crate) ok: M4,
 }
 
 impl PairBatch {
     /// Copy every input and history of lane `src` into lane `dst` (padding a batch).
-    pub fn copy_lane(&mut self, src: usize, dst: usize) {
+    pub(crate) fn copy_lane(&mut self, src: usize, dst: usize) {
         for v in [&mut self.d, &mut self.dv, &mut self.wi, &mut self.wj, &mut self.slide, &mut self.roll] {
             v.x.0[dst] = v.x.0[src];
             v.y.0[dst] = v.y.0[src];
@@ -310,7 +126,7 @@ impl PairBatch {
 
     /// Lane `l` takes the history `h`.
     #[inline(always)]
-    pub fn set_history(&mut self, l: usize, h: &ContactHistory) {
+    pub(crate) fn set_history(&mut self, l: usize, h: &ContactHistory) {
         self.slide.set(l, &h.slide);
         self.twist.0[l] = h.twist;
         self.roll.set(l, &h.roll);
@@ -319,14 +135,14 @@ impl PairBatch {
 
     /// The history of lane `l`.
     #[inline(always)]
-    pub fn history(&self, l: usize) -> ContactHistory {
+    pub(crate) fn history(&self, l: usize) -> ContactHistory {
         ContactHistory { slide: self.slide.get(l), twist: self.twist.0[l], roll: self.roll.get(l), x: self.x.0[l] }
     }
 }
 
 /// Evaluate the four contacts of `b` with the laws `law` (switches `sw`) over `dt` \[s\]
 /// (see the module documentation for which lanes are left to the scalar path).
-pub fn evaluate_batch(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
+pub(crate) fn evaluate_batch(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx") {
@@ -344,119 +160,33 @@ fn evaluate_batch_avx(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) 
     kernel(b, law, sw, dt);
 }
 
-/// The arithmetic of `pair_step` + [`super::full::evaluate`], four lanes at once.
+/// `pair_step` + [`super::full::evaluate`], four lanes at once: the law of
+/// [`super::law`] after two warm-started Newton steps of the contact-radius solve
+/// ([`super::full::solve_x`]).
 #[inline(always)]
 fn kernel(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
-    let dt = F4::splat(dt);
-    let half = F4::splat(0.5);
-    // Kinematics.
-    let dist = b.d2.sqrt();
-    let delta = (b.ri + b.rj) - dist;
-    let n = b.d.scale(F4::splat(1.0) / dist);
-    let dv = b.dv;
-    let lever_i = b.ri - half * delta;
-    let lever_j = b.rj - half * delta;
+    let (n, delta, lever_i, lever_j) = law::pair_geometry(b.d, b.d2, b.ri, b.rj);
     // Contact radius: two warm-started Newton steps (solve_x).
     let d = delta / law.overlap_scale;
-    let third2 = F4::splat(2.0 / 3.0);
-    let newton = |x: F4| {
-        let x3 = x * x * x;
-        let step = (x * (x3 - third2) - d) / (F4::splat(4.0) * x3 - third2);
-        let x = x - step;
-        (x, step.abs().cmp(F4::splat(1e-8) * x, |a, b| a <= b))
-    };
-    let x_end_ok = |x: F4| x.cmp(F4::splat(X_END + 0.05), |a, b| a > b);
-    let warm = b.x.cmp(F4::splat(X_END + 0.1), |a, b| a > b).and(d.cmp(law.scaled_break, |a, b| a >= b));
-    let (x1, c1) = newton(b.x);
-    let (x2, c2) = newton(x1);
-    let ok1 = c1.and(x_end_ok(x1));
-    let ok2 = c1.not().and(c2).and(x_end_ok(x2));
-    let ok = warm.and(ok1.or(ok2));
-    let x = ok1.select(x1, x2);
-    // Normal force.
-    let x3 = x * x * x;
-    let ah = x * x;
-    let a = ah * law.a0;
-    let f_scaled = F4::splat(4.0) * x3 * (x3 - F4::splat(1.0));
-    let fn_elastic = law.pull_off * f_scaled;
-    let eta_n = law.eta_scale * x;
-    let vc = dv.add(b.wi.scale(lever_i).add(b.wj.scale(lever_j)).cross(n));
-    let vn = vc.dot(n);
-    let vt = vc.sub(n.scale(vn));
-    let fn_total = fn_elastic + eta_n * vn;
-    let mut force = n.neg().scale(fn_total);
-    // Sliding.
-    let kt = F4::splat(8.0) * law.shear * a;
-    let eta_t = law.eta_t_scale * x;
-    let two = F4::splat(2.0);
-    let fs_crit = law.mu_limit * (f_scaled + two).abs();
-    let s = b.slide.to_tangent_plane(n).add(vt.scale(dt));
-    let ft = s.scale(kt).add(vt.scale(eta_t)).neg();
-    let ft_len2 = ft.dot(ft);
-    let slips = ft_len2.cmp(fs_crit * fs_crit, |a, b| a > b);
-    let mut ft = ft;
-    b.slide = s;
-    if slips.any() {
-        let ft_lim = ft.scale(fs_crit / ft_len2.sqrt());
-        ft = slips.select3(ft_lim, ft);
-        b.slide = slips.select3(ft_lim.neg().unscale(kt), s);
-    }
-    force = force.add(ft);
-    let ti = n.scale(lever_i).cross(ft);
-    let tj = n.scale(lever_j).cross(ft);
-    // Twisting.
-    let mut mt = F4::splat(0.0);
-    if sw.twisting {
-        let omega_t = b.wi.sub(b.wj).dot(n);
-        let ktw = half * kt * a * a;
-        let etw = half * eta_t * a * a;
-        let mt_crit = F4::splat(3.0 * PI) * a * fs_crit / F4::splat(16.0);
-        let phi = b.twist + omega_t * dt;
-        let m = -(ktw * phi + etw * omega_t);
-        let turns = m.abs().cmp(mt_crit, |a, b| a > b);
-        mt = m;
-        b.twist = phi;
-        if turns.any() {
-            let m_lim = mt_crit.zip(m, f64::copysign);
-            mt = turns.select(m_lim, m);
-            b.twist = turns.select(-m_lim / ktw, phi);
-        }
-    }
-    // Rolling.
-    let mut mr = V4::default();
-    if sw.rolling {
-        let vl = b.wi.sub(b.wj).cross(n).neg().scale(law.radius);
-        let (kr, eta_r) = if sw.constant_rolling_spring {
-            (law.rolling_k * law.radius, law.eta_r_scale)
-        } else {
-            (F4::splat(4.0) * law.rolling_factor * law.pull_off * x3, law.eta_r_scale * x * x.sqrt())
-        };
-        let mr_crit = if sw.rolling_friction {
-            law.rolling_mu * law.limit_force * (f_scaled + two).abs() * law.radius
-        } else {
-            F4::splat(4.0) * law.limit_force * x3 * law.theta_crit * law.radius
-        };
-        let z = b.roll.to_tangent_plane(n).add(vl.scale(dt));
-        let fr = z.scale(kr).add(vl.scale(eta_r));
-        let fr_len2 = fr.dot(fr);
-        let rolls = fr_len2.cmp(mr_crit * mr_crit, |a, b| a > b);
-        let mut fr = fr;
-        b.roll = z;
-        if rolls.any() {
-            let fr_lim = fr.scale(mr_crit / fr_len2.sqrt());
-            fr = rolls.select3(fr_lim, fr);
-            b.roll = rolls.select3(fr_lim.unscale(kr), z);
-        }
-        mr = n.cross(fr);
-    }
-    let nm = n.scale(mt);
-    b.force = force;
-    b.torque_i = ti.add(nm).add(mr);
-    b.torque_j = tj.sub(nm).sub(mr);
+    let warm = law::warm_start(b.x) & d.greater_eq(law.scaled_break);
+    let (x1, c1) = law::newton_step(b.x, d);
+    let (x2, c2) = law::newton_step(x1, d);
+    let ok1 = c1 & law::accepted(x1);
+    let ok2 = !c1 & c2 & law::accepted(x2);
+    let x = F4::select(ok1, x1, x2);
+    let kin = Kin { n, dv: b.dv, w_i: b.wi, w_j: b.wj, lever_i, lever_j };
+    let mut s = Springs { slide: b.slide, twist: b.twist, roll: b.roll };
+    let loads = law::contact(law, sw, &kin, &mut s, x, F4::splat(dt));
+    b.slide = s.slide;
+    b.twist = s.twist;
+    b.roll = s.roll;
+    b.force = loads.force;
+    b.torque_i = loads.torque_i;
+    b.torque_j = loads.torque_j;
     b.x = x;
     b.delta = delta;
-    b.overlap_ratio = delta / b.ri.zip(b.rj, f64::min);
-    b.ok = ok;
+    b.overlap_ratio = delta / b.ri.min(b.rj);
+    b.ok = warm & (ok1 | ok2);
 }
 
 #[cfg(test)]

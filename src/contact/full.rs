@@ -1,15 +1,18 @@
 //! The full contact of the packing engine: JKR normal force (seed Eq. 1a) with
 //! sliding, twisting and rolling spring-dashpot-sliders (seed Eqs. 1b-1d, limits
-//! 3a-3c; model.md §3). Conventions are stated in docs/contact.md.
+//! 3a-3c; model.md §3). Conventions are stated in docs/contact.md. The arithmetic is
+//! that of the crate-internal `contact::law` (written once for one contact and for
+//! the four lanes of `contact::batch`); here it is applied to one contact in
+//! nalgebra's types.
 
-use super::history::{to_tangent_plane, ContactHistory};
-use super::jkr::{self, BreakRule, X_END};
+use super::history::ContactHistory;
+use super::jkr::{self, BreakRule};
+use super::law::{self, Kin, LawNumbers, Springs, Switches};
 use super::normal::NormalLaw;
 use super::pair::Pair;
 use super::resistance::Resistance;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 /// Everything needed to evaluate one contact of a pair type: a plain value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -85,28 +88,27 @@ impl ContactLaw {
         }
     }
 
-    /// Tangential stiffness `k_T = 8 G a` \[N/m\] (seed Eq. 1b).
+    /// Tangential stiffness `k_T = 8 G a` \[N/m\] at contact radius `a` \[m\] (seed Eq. 1b).
     #[inline]
     pub fn tangential_stiffness(&self, a: f64) -> f64 {
-        8.0 * self.shear * a
+        law::tangential_stiffness(self.shear, a)
     }
 
-    /// Sliding limit `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|` \[N\] (seed Eq. 3a),
-    /// `F_L` = [`ContactLaw::limit_force`].
+    /// Sliding limit `F_S,crit = mu F_L |4 (ah^3 - ah^(3/2)) + 2|` \[N\] (seed Eq. 3a) at
+    /// normalised contact radius `ah`, `F_L` = [`ContactLaw::limit_force`].
     #[inline]
     pub fn sliding_limit(&self, ah: f64) -> f64 {
-        let s = ah * ah.sqrt();
-        self.mu * self.limit_force * (4.0 * (s * s - s) + 2.0).abs()
+        law::sliding_limit(self.mu * self.limit_force, law::scaled_force(ah * ah.sqrt()))
     }
 
-    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` \[N m\] (seed Eq. 3b); 0 without
-    /// twisting resistance.
+    /// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` \[N m\] (seed Eq. 3b, `a = ah a0`);
+    /// 0 without twisting resistance.
     #[inline]
     pub fn twisting_limit(&self, ah: f64) -> f64 {
         if !self.twisting {
             return 0.0;
         }
-        3.0 * PI * ah * self.normal.a0 * self.sliding_limit(ah) / 16.0
+        law::twisting_limit(ah * self.normal.a0, self.sliding_limit(ah))
     }
 
     /// Rolling stiffness `k_R = c_R 4 F_C ah^(3/2)` \[N\] acting on the rolling
@@ -117,10 +119,7 @@ impl ContactLaw {
         if !self.rolling {
             return 0.0;
         }
-        match self.rolling_k {
-            Some(k) => k * self.radius,
-            None => 4.0 * self.rolling_factor * self.normal.pull_off_force * ah * ah.sqrt(),
-        }
+        law::rolling_stiffness(&LawNumbers::of(self), Switches::of(self), ah * ah.sqrt())
     }
 
     /// Rolling limit `M_R,crit = 4 F_L ah^(3/2) theta_crit R` \[N m\] (seed Eq. 3c), or
@@ -131,11 +130,8 @@ impl ContactLaw {
         if !self.rolling {
             return 0.0;
         }
-        let s = ah * ah.sqrt();
-        match self.rolling_mu {
-            Some(mu_r) => mu_r * self.limit_force * (4.0 * (s * s - s) + 2.0).abs() * self.radius,
-            None => 4.0 * self.limit_force * s * self.theta_crit * self.radius,
-        }
+        let x3 = ah * ah.sqrt();
+        law::rolling_limit(&LawNumbers::of(self), Switches::of(self), law::scaled_force(x3), x3)
     }
 }
 
@@ -198,81 +194,29 @@ pub struct ContactLoad {
 pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt: f64) -> Option<ContactLoad> {
     let x = solve_x(law, k.delta / law.normal.overlap_scale, hist.x)?;
     hist.x = x;
-    let n = k.n;
-    let x3 = x * x * x;
-    let ah = x * x;
-    let a = ah * law.normal.a0;
-    let f_scaled = 4.0 * x3 * (x3 - 1.0);
-    let nc = super::normal::NormalContact {
-        ah,
-        a,
-        force: law.normal.pull_off_force * f_scaled,
-        eta: law.normal.eta_scale * x,
+    let kin = Kin {
+        n: k.n.into(),
+        dv: k.dv.into(),
+        w_i: k.w_i.into(),
+        w_j: k.w_j.into(),
+        lever_i: k.lever_i,
+        lever_j: k.lever_j,
     };
-    // Relative velocity of the contact points, i against j.
-    let vc = k.dv + (k.w_i * k.lever_i + k.w_j * k.lever_j).cross(&n);
-    let vn = vc.dot(&n);
-    let vt = vc - n * vn;
-    let fn_total = nc.force + nc.eta * vn;
-    let mut load = ContactLoad { force: -n * fn_total, normal_force: fn_total, ah, ..ContactLoad::default() };
-    // Sliding.
-    let kt = law.tangential_stiffness(a);
-    let eta_t = law.eta_t_scale * x;
-    let fs_crit = law.mu * law.limit_force * (f_scaled + 2.0).abs();
-    let mut s = to_tangent_plane(hist.slide, &n) + vt * dt;
-    let mut ft = -(s * kt + vt * eta_t);
-    let ft_len2 = ft.norm_squared();
-    if ft_len2 > fs_crit * fs_crit {
-        ft *= fs_crit / ft_len2.sqrt();
-        s = -ft / kt;
-        load.sliding = true;
-    }
-    hist.slide = s;
-    load.force += ft;
-    let ti = (n * k.lever_i).cross(&ft);
-    let tj = (n * k.lever_j).cross(&ft);
-    // Twisting.
-    let mut mt = 0.0;
-    if law.twisting {
-        let omega_t = (k.w_i - k.w_j).dot(&n);
-        let ktw = 0.5 * kt * a * a;
-        let etw = 0.5 * eta_t * a * a;
-        let mt_crit = 3.0 * PI * a * fs_crit / 16.0;
-        let mut phi = hist.twist + omega_t * dt;
-        mt = -(ktw * phi + etw * omega_t);
-        if mt.abs() > mt_crit {
-            mt = mt_crit.copysign(mt);
-            phi = -mt / ktw;
-            load.twisting = true;
-        }
-        hist.twist = phi;
-    }
-    // Rolling.
-    let mut mr = Vector3::zeros();
-    if law.rolling {
-        let vl = -(k.w_i - k.w_j).cross(&n) * law.radius;
-        let (kr, eta_r) = match law.rolling_k {
-            Some(k_roll) => (k_roll * law.radius, law.eta_r_scale),
-            None => (4.0 * law.rolling_factor * law.normal.pull_off_force * x3, law.eta_r_scale * x * x.sqrt()),
-        };
-        let mr_crit = match law.rolling_mu {
-            Some(mu_r) => mu_r * law.limit_force * (f_scaled + 2.0).abs() * law.radius,
-            None => 4.0 * law.limit_force * x3 * law.theta_crit * law.radius,
-        };
-        let mut z = to_tangent_plane(hist.roll, &n) + vl * dt;
-        let mut fr = z * kr + vl * eta_r;
-        let fr_len2 = fr.norm_squared();
-        if fr_len2 > mr_crit * mr_crit {
-            fr *= mr_crit / fr_len2.sqrt();
-            z = fr / kr;
-            load.rolling = true;
-        }
-        hist.roll = z;
-        mr = n.cross(&fr);
-    }
-    load.torque_i = ti + n * mt + mr;
-    load.torque_j = tj - n * mt - mr;
-    Some(load)
+    let mut s = Springs { slide: hist.slide.into(), twist: hist.twist, roll: hist.roll.into() };
+    let l = law::contact(&LawNumbers::of(law), Switches::of(law), &kin, &mut s, x, dt);
+    hist.slide = s.slide.into();
+    hist.twist = s.twist;
+    hist.roll = s.roll.into();
+    Some(ContactLoad {
+        force: l.force.into(),
+        torque_i: l.torque_i.into(),
+        torque_j: l.torque_j.into(),
+        normal_force: l.normal_force,
+        ah: l.ah,
+        sliding: l.sliding,
+        twisting: l.twisting,
+        rolling: l.rolling,
+    })
 }
 
 /// `x = ah^(1/2)` on the attached branch at scaled overlap `d` (model.md §2), or `None`
@@ -286,14 +230,13 @@ pub fn solve_x(law: &ContactLaw, d: f64, x_prev: f64) -> Option<f64> {
     if d < law.scaled_break {
         return None;
     }
-    if x_prev > X_END + 0.1 {
+    if law::warm_start(x_prev) {
         let mut x = x_prev;
         for _ in 0..4 {
-            let x3 = x * x * x;
-            let step = (x * (x3 - 2.0 / 3.0) - d) / (4.0 * x3 - 2.0 / 3.0);
-            x -= step;
-            if step.abs() <= 1e-8 * x {
-                if x > X_END + 0.05 {
+            let (next, converged) = law::newton_step(x, d);
+            x = next;
+            if converged {
+                if law::accepted(x) {
                     return Some(x);
                 }
                 break;

@@ -1,5 +1,6 @@
 //! Per-contact history of the tangential springs (model.md §3).
 
+use super::vec3::V3;
 use nalgebra::Vector3;
 
 /// The stretched springs of one contact: created zero when the contact forms, kept
@@ -24,7 +25,8 @@ pub struct ContactHistory {
 }
 
 /// Project `s` onto the plane normal to the unit vector `n` and rescale it to its
-/// former length (model.md §3: springs stay in the tangent plane as `n` turns).
+/// former length (model.md §3: springs stay in the tangent plane as `n` turns); zero
+/// where the projection vanishes (`|p|^2 <= 1e-300`), `s` itself where `s` is zero.
 ///
 /// ```
 /// use nalgebra::Vector3;
@@ -34,14 +36,5 @@ pub struct ContactHistory {
 /// ```
 #[inline]
 pub fn to_tangent_plane(s: Vector3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
-    let len2 = s.norm_squared();
-    if len2 == 0.0 {
-        return s;
-    }
-    let p = s - n * s.dot(n);
-    let p2 = p.norm_squared();
-    if p2 <= 1e-300 {
-        return Vector3::zeros();
-    }
-    p * (len2 / p2).sqrt()
+    V3::from(s).to_tangent_plane(V3::from(*n)).into()
 }

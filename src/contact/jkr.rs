@@ -50,8 +50,7 @@ pub fn scaled_overlap_dx(x: f64) -> f64 {
 /// ```
 #[inline]
 pub fn scaled_force(x: f64) -> f64 {
-    let x3 = x * x * x;
-    4.0 * x3 * (x3 - 1.0)
+    super::law::scaled_force(x * x * x)
 }
 
 /// Antiderivative `P(x)` with `dP/dx = f(x) g'(x) / 4`.

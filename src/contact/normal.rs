@@ -1,6 +1,7 @@
 //! The dimensional JKR normal law of one pair (model.md §2), for the 3D engines.
 
 use super::jkr::{self, BreakRule};
+use super::law;
 use super::pair::Pair;
 use serde::{Deserialize, Serialize};
 
@@ -78,12 +79,7 @@ impl NormalLaw {
         if x < self.rule.x_break() {
             return None;
         }
-        let ah = x * x;
-        Some(NormalContact {
-            ah,
-            a: ah * self.a0,
-            force: self.pull_off_force * jkr::scaled_force(x),
-            eta: self.eta_scale * x,
-        })
+        let c = law::normal(self.pull_off_force, self.a0, self.eta_scale, x);
+        Some(NormalContact { ah: c.ah, a: c.a, force: c.force, eta: c.eta })
     }
 }

@@ -1,0 +1,358 @@
+//! The contact law written once, over a [`Lane`] (`f64`: one contact,
+//! [`F4`](super::lane::F4): four): the scalar [`evaluate`](super::full::evaluate) and
+//! the batch kernel ([`super::batch`]) both call these functions, so every lane
+//! performs exactly the floating-point operations of the scalar path, in the same order.
+//!
+//! Formulas: seed Eqs. 1a-1d and limits 3a-3c (model.md §2-3, docs/contact.md), in
+//! `x = ah^(1/2)` (so `ah^(3/2) = x^3`). Units SI.
+
+use super::full::ContactLaw;
+use super::jkr::X_END;
+use super::lane::{Lane, Mask};
+use super::vec3::V3;
+use std::f64::consts::PI;
+
+/// The numbers of a [`ContactLaw`] the law needs, one per lane.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct LawNumbers<L> {
+    /// `a0^2 / R` \[m\].
+    pub(crate) overlap_scale: L,
+    /// Scaled break overlap \[-\].
+    pub(crate) scaled_break: L,
+    /// `a0` \[m\].
+    pub(crate) a0: L,
+    /// `F_C` \[N\].
+    pub(crate) pull_off: L,
+    /// `eta_N / x` [kg/s].
+    pub(crate) eta_scale: L,
+    /// `G` \[Pa\].
+    pub(crate) shear: L,
+    /// `eta_T / x` [kg/s].
+    pub(crate) eta_t_scale: L,
+    /// `mu F_L` \[N\].
+    pub(crate) mu_limit: L,
+    /// `F_L` \[N\].
+    pub(crate) limit_force: L,
+    /// `R` \[m\].
+    pub(crate) radius: L,
+    /// `k_roll` \[N/m\] (0 without a constant rolling spring).
+    pub(crate) rolling_k: L,
+    /// `c_R` \[-\].
+    pub(crate) rolling_factor: L,
+    /// See [`ContactLaw::eta_r_scale`].
+    pub(crate) eta_r_scale: L,
+    /// `mu_r` \[-\] (0 without rolling friction).
+    pub(crate) rolling_mu: L,
+    /// `theta_crit` \[rad\].
+    pub(crate) theta_crit: L,
+}
+
+impl LawNumbers<f64> {
+    /// The numbers of `law`.
+    #[inline(always)]
+    pub(crate) fn of(law: &ContactLaw) -> Self {
+        let n = &law.normal;
+        Self {
+            overlap_scale: n.overlap_scale,
+            scaled_break: law.scaled_break,
+            a0: n.a0,
+            pull_off: n.pull_off_force,
+            eta_scale: n.eta_scale,
+            shear: law.shear,
+            eta_t_scale: law.eta_t_scale,
+            mu_limit: law.mu * law.limit_force,
+            limit_force: law.limit_force,
+            radius: law.radius,
+            rolling_k: law.rolling_k.unwrap_or(0.0),
+            rolling_factor: law.rolling_factor,
+            eta_r_scale: law.eta_r_scale,
+            rolling_mu: law.rolling_mu.unwrap_or(0.0),
+            theta_crit: law.theta_crit,
+        }
+    }
+}
+
+/// The switches of a law; a batch runs lanes with the switches of its lane 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Switches {
+    rolling: bool,
+    twisting: bool,
+    constant_rolling_spring: bool,
+    rolling_friction: bool,
+}
+
+impl Switches {
+    /// The switches of `law`.
+    #[inline(always)]
+    pub(crate) fn of(law: &ContactLaw) -> Self {
+        Self {
+            rolling: law.rolling,
+            twisting: law.twisting,
+            constant_rolling_spring: law.rolling_k.is_some(),
+            rolling_friction: law.rolling_mu.is_some(),
+        }
+    }
+}
+
+/// One Newton step on `g(x) = x^4 - (2/3) x = d` from `x` (model.md §2): the new `x`,
+/// and whether the step was at most `1e-8` of it.
+#[inline(always)]
+pub(crate) fn newton_step<L: Lane>(x: L, d: L) -> (L, L::Mask) {
+    let third2 = L::splat(2.0 / 3.0);
+    let x3 = x * x * x;
+    let step = (x * (x3 - third2) - d) / (L::splat(4.0) * x3 - third2);
+    let x = x - step;
+    (x, step.abs().less_eq(L::splat(1e-8) * x))
+}
+
+/// Whether `x_prev` is far enough from the branch end (`X_END + 0.1`) to warm-start
+/// Newton steps from it.
+#[inline(always)]
+pub(crate) fn warm_start<L: Lane>(x_prev: L) -> L::Mask {
+    x_prev.greater(L::splat(X_END + 0.1))
+}
+
+/// Whether a converged Newton iterate `x` is accepted: at least `X_END + 0.05` from
+/// the branch end (see [`super::full::solve_x`]).
+#[inline(always)]
+pub(crate) fn accepted<L: Lane>(x: L) -> L::Mask {
+    x.greater(L::splat(X_END + 0.05))
+}
+
+/// Scaled elastic force `F_ne / F_C = 4 x^3 (x^3 - 1) = 4 (ah^3 - ah^(3/2))` from
+/// `x3 = ah^(3/2)` (seed Eq. 1a).
+#[inline(always)]
+pub(crate) fn scaled_force<L: Lane>(x3: L) -> L {
+    L::splat(4.0) * x3 * (x3 - L::splat(1.0))
+}
+
+/// The normal state of an attached contact at `x = ah^(1/2)` (model.md §2).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Normal<L> {
+    /// `x^3 = ah^(3/2)`.
+    pub(crate) x3: L,
+    /// `ah = x^2` \[-\].
+    pub(crate) ah: L,
+    /// Contact radius `a = ah a0` \[m\].
+    pub(crate) a: L,
+    /// `F_ne / F_C` \[-\].
+    pub(crate) f_scaled: L,
+    /// Elastic normal force `F_ne = F_C f(x)`, repulsive positive \[N\].
+    pub(crate) force: L,
+    /// Normal damping `eta_N = (alpha sqrt(m* (4/3) E a0)) x` [kg/s].
+    pub(crate) eta: L,
+}
+
+/// [`Normal`] at `x` for pull-off force `F_C` \[N\], `a0` \[m\] and `eta_N / x` [kg/s].
+#[inline(always)]
+pub(crate) fn normal<L: Lane>(pull_off: L, a0: L, eta_scale: L, x: L) -> Normal<L> {
+    let x3 = x * x * x;
+    let ah = x * x;
+    let f_scaled = scaled_force(x3);
+    Normal { x3, ah, a: ah * a0, f_scaled, force: pull_off * f_scaled, eta: eta_scale * x }
+}
+
+/// Tangential stiffness `k_T = 8 G a` \[N/m\] (seed Eq. 1b).
+#[inline(always)]
+pub(crate) fn tangential_stiffness<L: Lane>(shear: L, a: L) -> L {
+    L::splat(8.0) * shear * a
+}
+
+/// Sliding limit `F_S,crit = mu F_L |F_ne/F_C + 2|` \[N\] (seed Eq. 3a) from
+/// `mu_limit = mu F_L` and `f_scaled = F_ne / F_C`.
+#[inline(always)]
+pub(crate) fn sliding_limit<L: Lane>(mu_limit: L, f_scaled: L) -> L {
+    mu_limit * (f_scaled + L::splat(2.0)).abs()
+}
+
+/// Twisting limit `M_T,crit = 3 pi a F_S,crit / 16` \[N m\] (seed Eq. 3b).
+#[inline(always)]
+pub(crate) fn twisting_limit<L: Lane>(a: L, fs_crit: L) -> L {
+    L::splat(3.0 * PI) * a * fs_crit / L::splat(16.0)
+}
+
+/// Rolling stiffness \[N\]: `k_roll R` with a constant rolling spring, else
+/// `c_R 4 F_C ah^(3/2)` (seed Eq. 1d), from `x3 = ah^(3/2)`.
+#[inline(always)]
+pub(crate) fn rolling_stiffness<L: Lane>(p: &LawNumbers<L>, sw: Switches, x3: L) -> L {
+    if sw.constant_rolling_spring {
+        p.rolling_k * p.radius
+    } else {
+        L::splat(4.0) * p.rolling_factor * p.pull_off * x3
+    }
+}
+
+/// Rolling damping `eta_R` [kg/s]: [`ContactLaw::eta_r_scale`] with a constant
+/// rolling spring, else `eta_r_scale ah^(3/4)` (`ah^(3/4) = x x^(1/2)`).
+#[inline(always)]
+pub(crate) fn rolling_damping<L: Lane>(p: &LawNumbers<L>, sw: Switches, x: L) -> L {
+    if sw.constant_rolling_spring {
+        p.eta_r_scale
+    } else {
+        p.eta_r_scale * x * x.sqrt()
+    }
+}
+
+/// Rolling limit \[N m\]: `mu_r F_L |F_ne/F_C + 2| R` with rolling friction, else
+/// `4 F_L ah^(3/2) theta_crit R` (seed Eq. 3c).
+#[inline(always)]
+pub(crate) fn rolling_limit<L: Lane>(p: &LawNumbers<L>, sw: Switches, f_scaled: L, x3: L) -> L {
+    if sw.rolling_friction {
+        sliding_limit(p.rolling_mu * p.limit_force, f_scaled) * p.radius
+    } else {
+        L::splat(4.0) * p.limit_force * x3 * p.theta_crit * p.radius
+    }
+}
+
+/// The spring-dashpot-slider rule on a vector spring (docs/contact.md): `s` is the
+/// spring already in the tangent plane and advanced by `v dt`; the resistance is
+/// `k s + eta v`; where its magnitude exceeds `limit` it is scaled down to the limit
+/// and the spring reset to the critical stretch `resistance / k`. Returns the
+/// resistance, the spring and where the limit was reached.
+#[inline(always)]
+fn slider<L: Lane>(s: V3<L>, v: V3<L>, k: L, eta: L, limit: L) -> (V3<L>, V3<L>, L::Mask) {
+    let r = s.scale(k).add(v.scale(eta));
+    let len2 = r.dot(r);
+    let over = len2.greater(limit * limit);
+    if !over.any() {
+        return (r, s, over);
+    }
+    let r_lim = r.scale(limit / len2.sqrt());
+    (V3::select(over, r_lim, r), V3::select(over, r_lim.unscale(k), s), over)
+}
+
+/// Relative kinematics of a contact (see [`super::full::Kinematics`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kin<L> {
+    /// Unit normal from `i` towards `j`.
+    pub(crate) n: V3<L>,
+    /// `v_i - v_j` \[m/s\].
+    pub(crate) dv: V3<L>,
+    /// Angular velocity of `i` [rad/s].
+    pub(crate) w_i: V3<L>,
+    /// Angular velocity of `j` [rad/s].
+    pub(crate) w_j: V3<L>,
+    /// Lever arm of `i` \[m\].
+    pub(crate) lever_i: L,
+    /// Lever arm of `j` \[m\].
+    pub(crate) lever_j: L,
+}
+
+/// The kinematics of a particle-particle contact at separation `d = x_j - x_i` with
+/// `d2 = |d|^2`, radii `ri`, `rj`: normal `d / |d|`, overlap `r_i + r_j - |d|`, lever
+/// arms `r - delta/2` (docs/contact.md). Returns the normal, the overlap and the levers.
+#[inline(always)]
+pub(crate) fn pair_geometry<L: Lane>(d: V3<L>, d2: L, ri: L, rj: L) -> (V3<L>, L, L, L) {
+    let dist = d2.sqrt();
+    let delta = (ri + rj) - dist;
+    let half = L::splat(0.5);
+    (d.scale(L::splat(1.0) / dist), delta, ri - half * delta, rj - half * delta)
+}
+
+/// The springs of a contact (see [`super::history::ContactHistory`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Springs<L> {
+    /// Sliding spring \[m\].
+    pub(crate) slide: V3<L>,
+    /// Twisting angle \[rad\].
+    pub(crate) twist: L,
+    /// Rolling spring \[m\].
+    pub(crate) roll: V3<L>,
+}
+
+/// The loads of a contact (see [`super::full::ContactLoad`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Loads<L: Lane> {
+    /// Force on `i` \[N\].
+    pub(crate) force: V3<L>,
+    /// Torque on `i` \[N m\].
+    pub(crate) torque_i: V3<L>,
+    /// Torque on `j` \[N m\].
+    pub(crate) torque_j: V3<L>,
+    /// Normal force, repulsive positive \[N\].
+    pub(crate) normal_force: L,
+    /// `ah` \[-\].
+    pub(crate) ah: L,
+    /// Sliding at its limit.
+    pub(crate) sliding: L::Mask,
+    /// Twisting at its limit.
+    pub(crate) twisting: L::Mask,
+    /// Rolling at its limit.
+    pub(crate) rolling: L::Mask,
+}
+
+/// Advance the springs `s` of an attached contact at `x = ah^(1/2)` by `dt` \[s\] and
+/// return its loads: the body of [`super::full::evaluate`] (whose documentation
+/// states the law), lane by lane.
+#[inline(always)]
+pub(crate) fn contact<L: Lane>(
+    p: &LawNumbers<L>,
+    sw: Switches,
+    k: &Kin<L>,
+    s: &mut Springs<L>,
+    x: L,
+    dt: L,
+) -> Loads<L> {
+    let n = k.n;
+    let c = normal(p.pull_off, p.a0, p.eta_scale, x);
+    let a = c.a;
+    // Relative velocity of the contact points, i against j.
+    let vc = k.dv.add(k.w_i.scale(k.lever_i).add(k.w_j.scale(k.lever_j)).cross(n));
+    let vn = vc.dot(n);
+    let vt = vc.sub(n.scale(vn));
+    let fn_total = c.force + c.eta * vn;
+    // Sliding: F_t = -(k_T xi + eta_T v_t).
+    let kt = tangential_stiffness(p.shear, a);
+    let eta_t = p.eta_t_scale * x;
+    let fs_crit = sliding_limit(p.mu_limit, c.f_scaled);
+    let (r, slide, sliding) = slider(s.slide.to_tangent_plane(n).add(vt.scale(dt)), vt, kt, eta_t, fs_crit);
+    let ft = r.neg();
+    s.slide = slide;
+    let force = n.neg().scale(fn_total).add(ft);
+    let ti = n.scale(k.lever_i).cross(ft);
+    let tj = n.scale(k.lever_j).cross(ft);
+    // Twisting: M = -(k_T a^2/2 phi + eta_T a^2/2 Omega).
+    let mut mt = L::splat(0.0);
+    let mut twisting = L::Mask::splat(false);
+    if sw.twisting {
+        let omega_t = k.w_i.sub(k.w_j).dot(n);
+        let half = L::splat(0.5);
+        let ktw = half * kt * a * a;
+        let etw = half * eta_t * a * a;
+        let mt_crit = twisting_limit(a, fs_crit);
+        let phi = s.twist + omega_t * dt;
+        let m = -(ktw * phi + etw * omega_t);
+        twisting = m.abs().greater(mt_crit);
+        mt = m;
+        s.twist = phi;
+        if twisting.any() {
+            let m_lim = mt_crit.copysign(m);
+            mt = L::select(twisting, m_lim, m);
+            s.twist = L::select(twisting, -m_lim / ktw, phi);
+        }
+    }
+    // Rolling: F_R = k_R zeta + eta_R v_L, couple n x F_R.
+    let mut mr = V3::zero();
+    let mut rolling = L::Mask::splat(false);
+    if sw.rolling {
+        let vl = k.w_i.sub(k.w_j).cross(n).neg().scale(p.radius);
+        let kr = rolling_stiffness(p, sw, c.x3);
+        let eta_r = rolling_damping(p, sw, x);
+        let mr_crit = rolling_limit(p, sw, c.f_scaled, c.x3);
+        let (fr, roll, limited) = slider(s.roll.to_tangent_plane(n).add(vl.scale(dt)), vl, kr, eta_r, mr_crit);
+        s.roll = roll;
+        rolling = limited;
+        mr = n.cross(fr);
+    }
+    let nm = n.scale(mt);
+    Loads {
+        force,
+        torque_i: ti.add(nm).add(mr),
+        torque_j: tj.sub(nm).sub(mr),
+        normal_force: fn_total,
+        ah: c.ah,
+        sliding,
+        twisting,
+        rolling,
+    }
+}
