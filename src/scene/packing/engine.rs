@@ -4,7 +4,7 @@
 //! linked cells. The particles are cut into a fixed number of index ranges, the parts
 //! (rayon tasks, or the threads of a spinning [`super::team::Team`]); each part
 //! evaluates the contacts of the particles it owns, four at a time
-//! ([`crate::contact::batch`]), and sums their loads into its own particles' forces,
+//! (`crate::contact::batch`), and sums their loads into its own particles' forces,
 //! leaving a short list for the particles of later parts, added afterwards in part
 //! order: the result does not depend on the number of threads.
 
