@@ -4,9 +4,9 @@
 //! number of wall contacts and the kinetic energies (translation, translation minus
 //! the centre-of-mass part, rotation) per `N 0.5 m U0^2`:
 //! `diag_bed STUDY.toml STEPS EVERY`.
+use jkrdem::dem::Engine;
 use jkrdem::scene::packing::cloud::rsa_cloud;
 use jkrdem::scene::packing::deposit::engine_config;
-use jkrdem::scene::packing::engine::Engine;
 use jkrdem::scene::packing::PackingSpec;
 use nalgebra::Vector3;
 

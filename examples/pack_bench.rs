@@ -54,7 +54,7 @@ fn main() {
     // The same window with a spinning team of each size (Engine::advance, as `deposit`).
     for threads in counts {
         let eng = &mut dep.engine;
-        let t = jkrdem::scene::packing::team::Team::scope(threads, |team| {
+        let t = jkrdem::dem::team::Team::scope(threads, |team| {
             let t = std::time::Instant::now();
             // As a deposition advances: up to PACK_BENCH_ADVANCE (default 20) steps at a
             // time (Engine::advance).

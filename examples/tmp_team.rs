@@ -1,4 +1,4 @@
-use jkrdem::scene::packing::team::Team;
+use jkrdem::dem::team::Team;
 fn main() {
     Team::scope(2, |team| {
         for _ in 0..3 {

@@ -16,6 +16,7 @@
 
 pub mod cli;
 pub mod contact;
+pub mod dem;
 pub mod engine;
 pub mod error;
 pub mod io;

@@ -1,8 +1,8 @@
 //! The packing engine against closed forms and the 1D impact solver.
 
 use jkrdem::contact::{BreakRule, Damping, Particle, Partner, Resistance};
+use jkrdem::dem::{Engine, EngineConfig};
 use jkrdem::scene::impact::{ImpactModel, Integrator};
-use jkrdem::scene::packing::engine::{Engine, EngineConfig};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 
@@ -35,7 +35,7 @@ fn gas(eng: &mut Engine, n: usize, u: f64, seed: u64) {
     let w = eng.config().width;
     while eng.len() < n {
         let p = Vector3::new(rng.random::<f64>() * w, rng.random::<f64>() * w, R * (1.5 + 8.0 * rng.random::<f64>()));
-        if (0..eng.len()).all(|j| jkrdem::scene::packing::cells::min_image(eng.x[j] - p, w).norm() > 2.2 * R) {
+        if (0..eng.len()).all(|j| jkrdem::dem::cells::min_image(eng.x[j] - p, w).norm() > 2.2 * R) {
             let v = Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5)
                 * (2.0 * u);
             eng.add(p, v, R).unwrap();
@@ -94,7 +94,7 @@ fn engine_restitution(cfg: EngineConfig, u: f64, offset: f64, wall: bool) -> f64
         if wall {
             (e.v[0].dot(&-Vector3::z()), -Vector3::z())
         } else {
-            let d = jkrdem::scene::packing::cells::min_image(e.x[1] - e.x[0], w);
+            let d = jkrdem::dem::cells::min_image(e.x[1] - e.x[0], w);
             let n = d / d.norm();
             ((e.v[0] - e.v[1]).dot(&n), n)
         }

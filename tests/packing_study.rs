@@ -2,9 +2,9 @@
 //! failure checks and input validation.
 
 use jkrdem::contact::{BreakRule, Particle, Partner, Resistance};
-use jkrdem::scene::packing::engine::{Engine, EngineConfig};
+use jkrdem::dem::team::Team;
+use jkrdem::dem::{Engine, EngineConfig};
 use jkrdem::scene::packing::output::summarize;
-use jkrdem::scene::packing::team::Team;
 use jkrdem::scene::packing::{deposit, PackingSpec};
 use nalgebra::Vector3;
 

@@ -13,9 +13,9 @@
 //! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
 //! `settled = false` instead.
 
-use super::engine::{Engine, EngineConfig};
 use super::spec::PackingSpec;
-use super::team::Team;
+use crate::dem::team::Team;
+use crate::dem::{Engine, EngineConfig};
 use crate::error::Result;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -70,7 +70,7 @@ pub fn engine_config(spec: &PackingSpec) -> Result<EngineConfig> {
 pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     let threads = rayon::current_num_threads();
     if rayon::current_thread_index().is_none() && threads > 1 {
-        let size = threads.min(super::engine::PARTITIONS);
+        let size = threads.min(crate::dem::PARTITIONS);
         Team::scope(size, |team| run(spec, progress, Some(team)))
     } else {
         // On a rayon worker the engine's rayon tasks start cheaply.
@@ -125,7 +125,7 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                 let clear = (0..eng.len()).all(|j| {
                     let c = r + eng.r[j] + cfg.range + cfg.skin;
                     (eng.x[j].z - z).abs() >= c
-                        || super::cells::min_image(eng.x[j] - p, cfg.width).norm_squared() >= c * c
+                        || crate::dem::cells::min_image(eng.x[j] - p, cfg.width).norm_squared() >= c * c
                 });
                 if clear {
                     eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;

@@ -2,23 +2,26 @@
 //! above a flat wall at `z = 0`, full JKR contacts ([`crate::contact::full`]),
 //! velocity-Verlet integration of translation and rotation, Verlet pair list from
 //! linked cells. The particles are cut into a fixed number of index ranges, the parts
-//! (rayon tasks, or the threads of a spinning [`super::team::Team`]); each part
+//! (rayon tasks, or the threads of a spinning [`team::Team`]); each part
 //! evaluates the contacts of the particles it owns, four at a time
 //! ([`crate::contact::batch`]), and sums their loads into its own particles' forces,
 //! leaving a short list for the particles of later parts, added afterwards in part
 //! order: the result does not depend on the number of threads.
 
-use super::cells::{min_image, pair_candidates, wrap};
-use super::team::Team;
+pub mod cells;
+pub mod team;
+
 use crate::contact::batch::{evaluate_batch, LawLanes, PairBatch, Switches, LANES};
 use crate::contact::full::{evaluate, normal_energy};
 use crate::contact::{
     BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner, Resistance,
 };
 use crate::error::{Error, Result};
+use cells::{min_image, pair_candidates, wrap};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
+use team::Team;
 
 /// Default number of parts the contacts are cut into for the parallel evaluation.
 pub const PARTITIONS: usize = 2;

@@ -64,7 +64,7 @@ impl Team<'_> {
     /// `size` at least 1), then stop and join the helpers.
     ///
     /// ```
-    /// use jkrdem::scene::packing::team::Team;
+    /// use jkrdem::dem::team::Team;
     /// use std::sync::atomic::{AtomicUsize, Ordering};
     /// let sum = AtomicUsize::new(0);
     /// Team::scope(2, |team| {
@@ -156,7 +156,7 @@ impl Team<'_> {
     /// results in item order.
     ///
     /// ```
-    /// use jkrdem::scene::packing::team::Team;
+    /// use jkrdem::dem::team::Team;
     /// let mut v = vec![1.0, 2.0, 3.0, 4.0];
     /// let sums = Team::scope(2, |team| team.map(v.chunks_mut(2).collect(), |c| {
     ///     c.iter_mut().for_each(|x| *x *= 2.0);
