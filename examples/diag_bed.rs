@@ -28,17 +28,17 @@ fn main() {
     println!("t step zcom/d vzcom/U0 zmin/d nwall ke_trans ke_internal ke_rot");
     for s in 0..=steps {
         if s % every == 0 {
-            let zc = e.x.iter().map(|x| x.z).sum::<f64>() / n;
-            let vz = e.v.iter().map(|v| v.z).sum::<f64>() / n;
-            let zmin = e.x.iter().map(|x| x.z).fold(f64::INFINITY, f64::min);
+            let zc = e.positions().iter().map(|x| x.z).sum::<f64>() / n;
+            let vz = e.velocities().iter().map(|v| v.z).sum::<f64>() / n;
+            let zmin = e.positions().iter().map(|x| x.z).fold(f64::INFINITY, f64::min);
             let (_, nw) = e.contact_count();
             let ket = e.translational_energy();
             let ker = e.kinetic_energy() - ket;
             let kecom = 0.5 * n * m * vz * vz;
             println!(
                 "{:.4e} {} {:.4} {:.4e} {:.4} {} {:.3e} {:.3e} {:.3e}",
-                e.time,
-                e.steps,
+                e.time(),
+                e.steps(),
                 zc / (2.0 * r),
                 vz / d.velocity,
                 zmin / (2.0 * r),

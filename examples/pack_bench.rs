@@ -20,7 +20,7 @@ fn main() {
     }
     println!(
         "deposition: N {n}, steps {}, settled {}, wall {:.1} s, {:.3e} particle-steps/s",
-        dep.engine.steps,
+        dep.engine.steps(),
         dep.settled,
         t0.elapsed().as_secs_f64(),
         dep.particle_steps as f64 / dep.wall_time
@@ -54,7 +54,7 @@ fn main() {
     // The same window with a spinning team of each size (Engine::advance, as `deposit`).
     for threads in counts {
         let eng = &mut dep.engine;
-        let t = jkrdem::dem::team::Team::scope(threads, |team| {
+        let t = jkrdem::dem::Team::scope(threads, |team| {
             let t = std::time::Instant::now();
             // As a deposition advances: up to PACK_BENCH_ADVANCE (default 20) steps at a
             // time (Engine::advance).

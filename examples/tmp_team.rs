@@ -1,4 +1,4 @@
-use jkrdem::dem::team::Team;
+use jkrdem::dem::Team;
 fn main() {
     Team::scope(2, |team| {
         for _ in 0..3 {

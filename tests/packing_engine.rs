@@ -35,7 +35,7 @@ fn gas(eng: &mut Engine, n: usize, u: f64, seed: u64) {
     let w = eng.config().width;
     while eng.len() < n {
         let p = Vector3::new(rng.random::<f64>() * w, rng.random::<f64>() * w, R * (1.5 + 8.0 * rng.random::<f64>()));
-        if (0..eng.len()).all(|j| jkrdem::dem::cells::min_image(eng.x[j] - p, w).norm() > 2.2 * R) {
+        if (0..eng.len()).all(|j| jkrdem::dem::min_image(eng.position(j) - p, w).norm() > 2.2 * R) {
             let v = Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5)
                 * (2.0 * u);
             eng.add(p, v, R).unwrap();
@@ -62,8 +62,8 @@ fn energy_scene() {
         }
         worst = worst.max((eng.energy().total() - e0).abs() / e0);
     }
-    assert!(eng.breaks > 50, "only {} collisions", eng.breaks);
-    eprintln!("elastic: {} collisions, worst relative energy error {worst:.2e}", eng.breaks);
+    assert!(eng.breaks() > 50, "only {} collisions", eng.breaks());
+    eprintln!("elastic: {} collisions, worst relative energy error {worst:.2e}", eng.breaks());
     assert!(worst < 1e-5, "relative energy error {worst:.2e}");
 
     // Dissipative: damping (e = 0.7), friction, rolling resistance, adhesion.
@@ -92,11 +92,11 @@ fn engine_restitution(cfg: EngineConfig, u: f64, offset: f64, wall: bool) -> f64
     let w = cfg.width;
     let rel = |e: &Engine| -> (f64, Vector3<f64>) {
         if wall {
-            (e.v[0].dot(&-Vector3::z()), -Vector3::z())
+            (e.velocity(0).dot(&-Vector3::z()), -Vector3::z())
         } else {
-            let d = jkrdem::dem::cells::min_image(e.x[1] - e.x[0], w);
+            let d = jkrdem::dem::min_image(e.position(1) - e.position(0), w);
             let n = d / d.norm();
-            ((e.v[0] - e.v[1]).dot(&n), n)
+            ((e.velocity(0) - e.velocity(1)).dot(&n), n)
         }
     };
     if wall {
@@ -184,10 +184,10 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     let law = eng.pair_law(R, R).unwrap();
     let neck = 0.5 * law.normal.break_overlap();
     for i in 0..2 {
-        eng.v[i] = Vector3::zeros();
-        eng.w[i] = Vector3::zeros();
+        eng.set_velocity(i, Vector3::zeros());
+        eng.set_spin(i, Vector3::zeros());
     }
-    eng.x[1] = eng.x[0] + Vector3::x() * (2.0 * R - neck);
+    eng.set_position(1, eng.position(0) + Vector3::x() * (2.0 * R - neck));
     let h = eng.history(0, 1).unwrap();
     for _ in 0..3 {
         eng.rebuild_neighbours().unwrap();
@@ -205,7 +205,7 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     assert!(fresh.history(0, 1).is_none());
     assert_eq!(fresh.load(0).0.norm(), 0.0);
     // Beyond the break overlap the neck is lost.
-    eng.x[1] = eng.x[0] + Vector3::x() * (2.0 * R - 1.01 * law.normal.break_overlap());
+    eng.set_position(1, eng.position(0) + Vector3::x() * (2.0 * R - 1.01 * law.normal.break_overlap()));
     eng.step().unwrap();
     assert!(eng.history(0, 1).is_none());
 }
@@ -230,11 +230,11 @@ fn sliding_sphere_on_the_wall_ends_rolling_at_five_sevenths() {
     e.add(Vector3::new(6.0 * R, 6.0 * R, R - delta), Vector3::new(v0, 0.0, 0.0), R).unwrap();
     let lever = R - delta;
     let l0 = p.mass() * v0 * lever;
-    while e.time < 2e-4 {
+    while e.time() < 2e-4 {
         e.step().unwrap();
     }
     assert!(e.wall_contact(0), "the sphere left the wall");
-    let (v, w) = (e.v[0], e.w[0]);
+    let (v, w) = (e.velocity(0), e.spin(0));
     // Angular momentum about the contact point, m v l + I w.
     let i = 0.4 * p.mass() * R * R;
     let l = p.mass() * v.x * lever + i * w.y;

@@ -2,7 +2,7 @@
 //! failure checks and input validation.
 
 use jkrdem::contact::{BreakRule, Particle, Partner, Resistance};
-use jkrdem::dem::team::Team;
+use jkrdem::dem::Team;
 use jkrdem::dem::{Engine, EngineConfig};
 use jkrdem::scene::packing::output::summarize;
 use jkrdem::scene::packing::{deposit, PackingSpec};
@@ -110,7 +110,7 @@ fn run_gas(threads: usize, team: bool) -> Vec<Vector3<f64>> {
             (0..3000).for_each(|_| e.step().unwrap());
         }
         assert!(e.contact_count().0 > 10);
-        e.x.iter().chain(e.v.iter()).chain(e.w.iter()).copied().collect()
+        e.positions().iter().chain(e.velocities()).chain(e.spins()).copied().collect()
     })
 }
 
@@ -120,7 +120,7 @@ fn run_gas_path(spread: f64, batched: bool) -> (Vec<Vector3<f64>>, u64) {
     e.set_batched(batched);
     (0..3000).for_each(|_| e.step().unwrap());
     assert!(e.contact_count().0 > 10);
-    (e.x.iter().chain(e.v.iter()).chain(e.w.iter()).copied().collect(), e.breaks)
+    (e.positions().iter().chain(e.velocities()).chain(e.spins()).copied().collect(), e.breaks())
 }
 
 #[test]
@@ -136,7 +136,9 @@ fn batched_and_scalar_contacts_give_the_same_bits() {
 #[test]
 fn advancing_many_steps_at_once_gives_the_bits_of_single_steps() {
     let gas = || gas(0.0);
-    let state = |e: &Engine| -> Vec<Vector3<f64>> { e.x.iter().chain(&e.v).chain(&e.w).copied().collect() };
+    let state = |e: &Engine| -> Vec<Vector3<f64>> {
+        e.positions().iter().chain(e.velocities()).chain(e.spins()).copied().collect()
+    };
     let mut one = gas();
     (0..3000).for_each(|_| one.step().unwrap());
     // Uneven batches, rayon and a team of two.
@@ -144,12 +146,12 @@ fn advancing_many_steps_at_once_gives_the_bits_of_single_steps() {
     for k in [1u64, 7, 992, 1000, 1000] {
         many.advance(k, None).unwrap();
     }
-    assert_eq!((many.steps, many.rebuilds, many.breaks), (one.steps, one.rebuilds, one.breaks));
+    assert_eq!((many.steps(), many.rebuilds(), many.breaks()), (one.steps(), one.rebuilds(), one.breaks()));
     assert_eq!(state(&many), state(&one));
     let mut team = gas();
     Team::scope(2, |t| (0..3).for_each(|_| team.advance(1000, Some(t)).unwrap()));
     assert_eq!(state(&team), state(&one));
-    assert!(one.rebuilds > 1 && one.contact_count().0 > 10);
+    assert!(one.rebuilds() > 1 && one.contact_count().0 > 10);
 }
 
 #[test]
@@ -171,7 +173,7 @@ fn failures_stop_the_run_with_a_named_limit() {
         e.add(c + Vector3::z() * 2.2 * r, Vector3::new(0.0, 0.0, -u), r).unwrap();
         let mut out = Ok(());
         for _ in 0..20_000 {
-            out = e.step();
+            out = e.step().map_err(jkrdem::Error::from);
             if out.is_err() {
                 break;
             }
@@ -185,7 +187,7 @@ fn failures_stop_the_run_with_a_named_limit() {
     assert!(msg.contains("half the skin"), "{msg}");
     let mut e = Engine::new(cfg).unwrap();
     e.add(Vector3::new(4.0 * r, 4.0 * r, 6.0 * r), Vector3::new(f64::NAN, 0.0, 0.0), r).unwrap();
-    let msg = e.step().unwrap_err().to_string();
+    let msg = jkrdem::Error::from(e.step().unwrap_err()).to_string();
     assert!(msg.starts_with("simulation failed"), "{msg}");
 }
 
@@ -222,7 +224,7 @@ fn polydisperse_stream_and_cloud_scenes_run() {
     spec.structure.bottom_margin = 1.0;
     spec.structure.top_margin = 1.0;
     let dep = deposit(&spec, false).unwrap();
-    let r = &dep.engine.r;
+    let r = dep.engine.radii();
     let (lo, hi) = r.iter().fold((f64::MAX, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
     assert!(lo >= 0.8 * 5e-6 && hi <= 1.2 * 5e-6 && hi - lo > 0.2 * 5e-6);
     let s = summarize(&spec, &dep).unwrap();

@@ -17,7 +17,7 @@ use std::thread::Thread;
 use std::time::{Duration, Instant};
 
 /// How long a helper spins without work before it parks.
-pub const PARK_AFTER: Duration = Duration::from_micros(200);
+const PARK_AFTER: Duration = Duration::from_micros(200);
 /// Spins between two looks at the clock.
 const SPINS_PER_CHECK: u32 = 256;
 
@@ -64,7 +64,7 @@ impl Team<'_> {
     /// `size` at least 1), then stop and join the helpers.
     ///
     /// ```
-    /// use jkrdem::dem::team::Team;
+    /// use jkrdem::dem::Team;
     /// use std::sync::atomic::{AtomicUsize, Ordering};
     /// let sum = AtomicUsize::new(0);
     /// Team::scope(2, |team| {
@@ -156,7 +156,7 @@ impl Team<'_> {
     /// results in item order.
     ///
     /// ```
-    /// use jkrdem::dem::team::Team;
+    /// use jkrdem::dem::Team;
     /// let mut v = vec![1.0, 2.0, 3.0, 4.0];
     /// let sums = Team::scope(2, |team| team.map(v.chunks_mut(2).collect(), |c| {
     ///     c.iter_mut().for_each(|x| *x *= 2.0);

@@ -126,7 +126,7 @@ pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<Pac
     let (pp, _) = e.contact_numbers();
     let st = &sum.structure;
     let slab: Vec<usize> = (0..e.len()).filter(|&i| st.in_slab.get(i).copied().unwrap_or(false)).collect();
-    let max_rel = e.contacts().iter().map(|&(i, j, d)| d / e.r[i].min(e.r[j])).fold(0.0, f64::max);
+    let max_rel = e.contacts().iter().map(|&(i, j, d)| d / e.radius(i).min(e.radius(j))).fold(0.0, f64::max);
     Ok(PackingRun {
         seed,
         packing_fraction: sum.packing_fraction,

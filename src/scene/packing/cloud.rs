@@ -1,7 +1,7 @@
 //! A random, non-overlapping initial cloud (random sequential addition), the start of
 //! the LAMMPS peer benchmark (`benches/pack/in.pack`, after `gen_cloud.py`).
 
-use crate::dem::cells::min_image;
+use crate::dem::min_image;
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};

@@ -14,9 +14,8 @@
 //! `settled = false` instead.
 
 use super::spec::PackingSpec;
-use crate::dem::team::Team;
-use crate::dem::{Engine, EngineConfig};
-use crate::error::Result;
+use crate::dem::{DemError, Engine, EngineConfig, Team};
+use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 
@@ -78,9 +77,20 @@ pub fn deposit(spec: &PackingSpec, progress: bool) -> Result<Deposit> {
     }
 }
 
+/// An engine failure as the crate's error, with what to change in the study file
+/// (the engine states the facts in its own terms; the keys are the study's).
+fn with_advice(e: DemError) -> Error {
+    let advice = match e {
+        DemError::Overlap { .. } => ": reduce run.time_step_factor or check the material",
+        DemError::StepTooLong { .. } => "; reduce run.time_step_factor or raise run.skin",
+        DemError::Param(_) | DemError::NonFinite { .. } | DemError::LostContact { .. } => return e.into(),
+    };
+    Error::Simulation(format!("{e}{advice}"))
+}
+
 fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposit> {
     let cfg = engine_config(spec)?;
-    let mut eng = Engine::new(cfg)?;
+    let mut eng = Engine::new(cfg).map_err(with_advice)?;
     let d = &spec.deposition;
     let r0 = cfg.particle.radius;
     let u0 = d.velocity;
@@ -105,7 +115,7 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
         let mut rng_r = rand::rngs::StdRng::seed_from_u64(d.seed ^ 0x5eed);
         for p in super::cloud::rsa_cloud(d.count, r0 * (1.0 + spread), cfg.width, phi0, d.seed)? {
             let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng_r.random::<f64>() - 1.0)) } else { r0 };
-            eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;
+            eng.add(p, Vector3::new(0.0, 0.0, -u0), r).map_err(with_advice)?;
         }
     }
     let start = std::time::Instant::now();
@@ -116,19 +126,19 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
     let mut ke_ratio = f64::INFINITY;
     let mut z_top_touched: f64 = 0.0;
     loop {
-        if eng.len() < d.count && eng.time >= t_next {
+        if eng.len() < d.count && eng.time() >= t_next {
             let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0)) } else { r0 };
             let z = z_top_touched + r0 + (2.0 * d.insert_gap * r0) + r;
             let mut placed = false;
             for _ in 0..100 {
                 let p = Vector3::new(rng.random::<f64>() * cfg.width, rng.random::<f64>() * cfg.width, z);
                 let clear = (0..eng.len()).all(|j| {
-                    let c = r + eng.r[j] + cfg.range + cfg.skin;
-                    (eng.x[j].z - z).abs() >= c
-                        || crate::dem::cells::min_image(eng.x[j] - p, cfg.width).norm_squared() >= c * c
+                    let c = r + eng.radius(j) + cfg.range + cfg.skin;
+                    (eng.position(j).z - z).abs() >= c
+                        || crate::dem::min_image(eng.position(j) - p, cfg.width).norm_squared() >= c * c
                 });
                 if clear {
-                    eng.add(p, Vector3::new(0.0, 0.0, -u0), r)?;
+                    eng.add(p, Vector3::new(0.0, 0.0, -u0), r).map_err(with_advice)?;
                     placed = true;
                     break;
                 }
@@ -142,20 +152,20 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
         // the end time, whichever comes first (the same steps as one at a time).
         let dt = eng.config().dt;
         let injecting = eng.len() < d.count;
-        let (mut t, mut k) = (eng.time, 0u64);
-        while k < 20 - eng.steps % 20 {
+        let (mut t, mut k) = (eng.time(), 0u64);
+        while k < 20 - eng.steps() % 20 {
             t += dt;
             k += 1;
             if t >= max_time || (injecting && t >= t_next) {
                 break;
             }
         }
-        eng.advance(k, team)?;
+        eng.advance(k, team).map_err(with_advice)?;
         particle_steps += k * eng.len() as u64;
-        if eng.steps % 20 == 0 {
+        if eng.steps() % 20 == 0 {
             for i in 0..eng.len() {
                 if eng.touched(i) {
-                    z_top_touched = z_top_touched.max(eng.x[i].z);
+                    z_top_touched = z_top_touched.max(eng.position(i).z);
                 }
             }
             if let Some(depth) = spec.run.freeze_depth {
@@ -163,9 +173,9 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                 for i in 0..eng.len() {
                     if !eng.is_frozen(i)
                         && eng.touched(i)
-                        && eng.x[i].z < zf
-                        && eng.v[i].norm() < 1e-3 * u0
-                        && eng.w[i].norm() * eng.r[i] < 1e-3 * u0
+                        && eng.position(i).z < zf
+                        && eng.velocity(i).norm() < 1e-3 * u0
+                        && eng.spin(i).norm() * eng.radius(i) < 1e-3 * u0
                     {
                         eng.freeze(i);
                     }
@@ -175,8 +185,8 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
             ke_ratio = ke / (eng.len() as f64 * e_ref);
             if eng.len() == d.count {
                 if ke_ratio < spec.run.rest_energy {
-                    let since = *rest_since.get_or_insert(eng.time);
-                    if eng.time - since >= rest_time {
+                    let since = *rest_since.get_or_insert(eng.time());
+                    if eng.time() - since >= rest_time {
                         settled = true;
                         break;
                     }
@@ -185,21 +195,21 @@ fn run(spec: &PackingSpec, progress: bool, team: Option<&Team>) -> Result<Deposi
                 }
             }
             if let Some(b) = &bar {
-                if eng.steps % 2000 == 0 {
-                    b.set_message(format!("t = {:.3e} s, KE/KE0 = {:.2e}", eng.time, ke_ratio));
+                if eng.steps() % 2000 == 0 {
+                    b.set_message(format!("t = {:.3e} s, KE/KE0 = {:.2e}", eng.time(), ke_ratio));
                 }
             }
         }
-        if eng.time >= max_time {
+        if eng.time() >= max_time {
             break;
         }
     }
     let wall_time = start.elapsed().as_secs_f64();
     let extra = std::time::Instant::now();
-    eng.advance(spec.run.extra_steps, team)?;
+    eng.advance(spec.run.extra_steps, team).map_err(with_advice)?;
     let extra_wall_time = extra.elapsed().as_secs_f64();
     if let Some(b) = &bar {
-        b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time));
+        b.finish_with_message(format!("t = {:.3e} s, settled: {settled}", eng.time()));
     }
     let frozen = (0..eng.len()).filter(|&i| eng.is_frozen(i)).count();
     Ok(Deposit {

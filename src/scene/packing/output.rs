@@ -68,7 +68,7 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
     let e = &dep.engine;
     let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
-    let st = analyze(&e.x, &e.r, &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
+    let st = analyze(e.positions(), e.radii(), &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
     Ok(PackingSummary {
         name: spec.name.clone(),
         count: e.len(),
@@ -82,10 +82,10 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
         structure: st,
         settled: dep.settled,
         kinetic_energy_ratio: dep.kinetic_energy_ratio,
-        steps: e.steps - spec.run.extra_steps,
+        steps: e.steps() - spec.run.extra_steps,
         dt: e.config().dt,
         collision_time: spec.collision_time(),
-        simulated_time: e.time,
+        simulated_time: e.time(),
         wall_time: dep.wall_time,
         particle_steps_per_s: dep.particle_steps as f64 / dep.wall_time.max(1e-9),
         packed_particle_steps_per_s: if spec.run.extra_steps > 0 {
@@ -95,8 +95,8 @@ pub fn summarize(spec: &PackingSpec, dep: &Deposit) -> Result<PackingSummary> {
         },
         extra_steps: spec.run.extra_steps,
         threads: rayon::current_num_threads(),
-        rebuilds: e.rebuilds,
-        breaks: e.breaks,
+        rebuilds: e.rebuilds(),
+        breaks: e.breaks(),
         frozen: dep.frozen,
     })
 }
@@ -119,10 +119,10 @@ pub fn write_outputs(dep: &Deposit, sum: &PackingSummary, out: &OutputDir, prov:
         .map(|i| {
             vec![
                 i as f64,
-                e.x[i].x,
-                e.x[i].y,
-                e.x[i].z,
-                e.r[i],
+                e.position(i).x,
+                e.position(i).y,
+                e.position(i).z,
+                e.radius(i),
                 pp[i] as f64,
                 pw[i] as f64,
                 st.local_fraction[i],
@@ -187,8 +187,8 @@ pub fn write_outputs(dep: &Deposit, sum: &PackingSummary, out: &OutputDir, prov:
         e.len(),
         st.top + 2.0 * e.config().particle.radius
     );
-    for (i, x) in e.x.iter().enumerate() {
-        xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.r[i], pp[i], st.local_fraction[i]));
+    for (i, x) in e.positions().iter().enumerate() {
+        xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.radius(i), pp[i], st.local_fraction[i]));
     }
     out.write("packing.xyz", xyz.as_bytes())?;
     Ok(())

@@ -65,7 +65,7 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
     let mut con = ContainerRad::new([0.0, 0.0, 0.0], [w, w, zm], [nxy, nxy, nz], [true, true, false]);
     for (i, (p, &ri)) in x.iter().zip(r).enumerate() {
         let z = (p.z / unit).clamp(1e-9 * zm, zm * (1.0 - 1e-9));
-        let (px, py) = (crate::dem::cells::wrap(p.x / unit, w), crate::dem::cells::wrap(p.y / unit, w));
+        let (px, py) = (crate::dem::wrap(p.x / unit, w), crate::dem::wrap(p.y / unit, w));
         con.put(i as i32, [px, py, z], ri / unit);
     }
     let mut vol = vec![f64::NAN; n];
