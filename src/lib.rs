@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod contact;
+pub mod dem;
 pub mod error;
 pub mod io;
 pub mod observe;

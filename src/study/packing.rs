@@ -186,10 +186,10 @@ pub fn write_outputs(
         .map(|i| {
             vec![
                 i as f64,
-                e.x[i].x,
-                e.x[i].y,
-                e.x[i].z,
-                e.r[i],
+                e.position(i).x,
+                e.position(i).y,
+                e.position(i).z,
+                e.radius(i),
                 pp[i] as f64,
                 pw[i] as f64,
                 st.local_fraction[i],
@@ -257,8 +257,8 @@ pub fn write_outputs(
         // Extended XYZ: a quoted value, inner quotes escaped.
         prov.one_line().replace('\\', "\\\\").replace('"', "\\\"")
     );
-    for (i, x) in e.x.iter().enumerate() {
-        xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.r[i], pp[i], st.local_fraction[i]));
+    for (i, x) in e.positions().iter().enumerate() {
+        xyz.push_str(&format!("P {} {} {} {} {} {}\n", x.x, x.y, x.z, e.radius(i), pp[i], st.local_fraction[i]));
     }
     out.write("packing.xyz", xyz.as_bytes())?;
     Ok(())

@@ -357,7 +357,7 @@ impl ImpactModel {
     pub fn check_speed(&self, field: &str, v: f64) -> Result<f64, InvalidParam> {
         let v = check::positive(field, v)?;
         let ratio = self.hertz_max_overlap(v) / self.particle.radius;
-        if !(ratio <= MAX_OVERLAP_RATIO) {
+        if ratio.is_nan() || ratio > MAX_OVERLAP_RATIO {
             return Err(InvalidParam::new(
                 field,
                 v,

@@ -65,7 +65,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
     let e = &dep.engine;
     let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
-    let st = analyze(&e.x, &e.r, &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
+    let st = analyze(e.positions(), e.radii(), &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
     Ok(PackingSummary {
         count: e.len(),
         requested: spec.deposition.count,
@@ -73,11 +73,11 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         structure: st,
         settled: dep.settled,
         kinetic_energy_ratio: dep.kinetic_energy_ratio,
-        steps: e.steps - spec.run.extra_steps,
+        steps: e.steps() - spec.run.extra_steps,
         particle_steps: dep.particle_steps,
         dt: e.config().dt,
         collision_time: spec.collision_time(),
-        simulated_time: e.time,
+        simulated_time: e.time(),
         wall_time: dep.wall_time,
         particle_steps_per_s: dep.particle_steps as f64 / dep.wall_time.max(1e-9),
         packed_particle_steps_per_s: if spec.run.extra_steps > 0 {
@@ -87,8 +87,8 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         },
         extra_steps: spec.run.extra_steps,
         threads: rayon::current_num_threads(),
-        rebuilds: e.rebuilds,
-        breaks: e.breaks,
+        rebuilds: e.rebuilds(),
+        breaks: e.breaks(),
         frozen: dep.frozen,
     })
 }

@@ -47,14 +47,33 @@ impl Table {
 
     /// `(S_i, ST_i)` of every factor from rows `rows`.
     fn estimate(&self, rows: &[u32]) -> Vec<(f64, f64)> {
-        let d = self.d;
-        let n = rows.len();
+        // Up to 8 factors the sums are arrays of a known length (kept in registers).
+        match self.d {
+            1 => self.estimate_in(rows, [0.0; 1], [0.0; 1]),
+            2 => self.estimate_in(rows, [0.0; 2], [0.0; 2]),
+            3 => self.estimate_in(rows, [0.0; 3], [0.0; 3]),
+            4 => self.estimate_in(rows, [0.0; 4], [0.0; 4]),
+            5 => self.estimate_in(rows, [0.0; 5], [0.0; 5]),
+            6 => self.estimate_in(rows, [0.0; 6], [0.0; 6]),
+            7 => self.estimate_in(rows, [0.0; 7], [0.0; 7]),
+            8 => self.estimate_in(rows, [0.0; 8], [0.0; 8]),
+            d => self.estimate_in(rows, vec![0.0; d], vec![0.0; d]),
+        }
+    }
+
+    /// [`estimate`](Self::estimate) summing into `first` and `total` (`d` zeros each).
+    #[inline(always)]
+    fn estimate_in(&self, rows: &[u32], mut first: impl AsMut<[f64]>, mut total: impl AsMut<[f64]>) -> Vec<(f64, f64)> {
+        let (first, total) = (first.as_mut(), total.as_mut());
+        let (d, n) = (first.len(), rows.len());
         let m = rows.iter().map(|&j| self.sums[j as usize]).sum::<f64>() / (2 * n) as f64;
         let mut v = 0.0;
-        let mut first = vec![0.0; d];
-        let mut total = vec![0.0; d];
-        for &j in rows {
-            let r = &self.rows[j as usize * (d + 2)..(j as usize + 1) * (d + 2)];
+        for (k, &j) in rows.iter().enumerate() {
+            // The rows come in random order: ask for the one `PREFETCH` ahead now.
+            if let Some(&a) = rows.get(k + PREFETCH) {
+                prefetch(&self.rows[a as usize * (d + 2)]);
+            }
+            let r = &self.rows[j as usize * (d + 2)..][..d + 2];
             let (fa, fb) = (r[0], r[1]);
             v += (fa - m).powi(2) + (fb - m).powi(2);
             for i in 0..d {
@@ -66,6 +85,21 @@ impl Table {
         let v = v / (2 * n - 1) as f64;
         (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
     }
+}
+
+/// Rows ahead of the one being summed that [`Table::estimate_in`] prefetches.
+const PREFETCH: usize = 16;
+
+/// A hint that `x` is read soon (a prefetch on x86-64; nothing elsewhere).
+#[inline(always)]
+fn prefetch(x: &f64) {
+    // SAFETY: a prefetch loads nothing into registers and never faults; `x` is valid anyway.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((x as *const f64).cast())
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 /// Sobol' indices of every factor from the outputs on `A`, `B` and `AB_i` (`fab[i]`),
@@ -132,33 +166,37 @@ mod tests {
         }
         let u = |j: usize, k: u64| super::super::key::unit(super::super::key::derive(6, &[j as u64, k]));
         let n = 5000;
-        let fa: Vec<f64> = (0..n).map(|j| u(j, 0).sin() + 7.0 * u(j, 1)).collect();
-        let fb: Vec<f64> = (0..n).map(|j| u(j, 2).sin() + 7.0 * u(j, 3)).collect();
-        let fab: Vec<Vec<f64>> = (0..3).map(|i| (0..n).map(|j| fa[j] * u(j, 4 + i)).collect()).collect();
-        let (resamples, seed) = (1001, 9);
-        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
-        let boot: Vec<Vec<(f64, f64)>> = (0..resamples)
-            .map(|_| estimate_ref(&fa, &fb, &fab, &(0..n).map(|_| rng.random_range(0..n)).collect::<Vec<_>>()))
-            .collect();
-        let ci = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)]
-        };
-        let all: Vec<usize> = (0..n).collect();
-        let got = sobol_indices(&fa, &fb, &fab, resamples, seed);
-        for (i, &(first, total)) in estimate_ref(&fa, &fb, &fab, &all).iter().enumerate() {
-            let want = SobolIndex {
-                first,
-                first_ci95: ci(boot.iter().map(|b| b[i].0).collect()),
-                total,
-                total_ci95: ci(boot.iter().map(|b| b[i].1).collect()),
+        // 3 factors (sums in arrays) and 9 (in vectors).
+        for d in [3, 9] {
+            let fa: Vec<f64> = (0..n).map(|j| u(j, 0).sin() + 7.0 * u(j, 1)).collect();
+            let fb: Vec<f64> = (0..n).map(|j| u(j, 2).sin() + 7.0 * u(j, 3)).collect();
+            let fab: Vec<Vec<f64>> = (0..d).map(|i| (0..n).map(|j| fa[j] * u(j, 4 + i as u64)).collect()).collect();
+            let (resamples, seed) = (1001, 9);
+            let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+            let boot: Vec<Vec<(f64, f64)>> = (0..resamples)
+                .map(|_| estimate_ref(&fa, &fb, &fab, &(0..n).map(|_| rng.random_range(0..n)).collect::<Vec<_>>()))
+                .collect();
+            let ci = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                [quantile_sorted(&v, 0.025), quantile_sorted(&v, 0.975)]
             };
-            assert_eq!(format!("{:?}", got[i]), format!("{want:?}"));
-        }
-        let conv = convergence(&fa, &fb, &fab);
-        assert_eq!(conv.len(), 10);
-        for (m, e) in &conv {
-            assert_eq!(format!("{e:?}"), format!("{:?}", estimate_ref(&fa, &fb, &fab, &all[..*m])));
+            let all: Vec<usize> = (0..n).collect();
+            let got = sobol_indices(&fa, &fb, &fab, resamples, seed);
+            assert_eq!(got.len(), d);
+            for (i, &(first, total)) in estimate_ref(&fa, &fb, &fab, &all).iter().enumerate() {
+                let want = SobolIndex {
+                    first,
+                    first_ci95: ci(boot.iter().map(|b| b[i].0).collect()),
+                    total,
+                    total_ci95: ci(boot.iter().map(|b| b[i].1).collect()),
+                };
+                assert_eq!(format!("{:?}", got[i]), format!("{want:?}"));
+            }
+            let conv = convergence(&fa, &fb, &fab);
+            assert_eq!(conv.len(), 10);
+            for (m, e) in &conv {
+                assert_eq!(format!("{e:?}"), format!("{:?}", estimate_ref(&fa, &fb, &fab, &all[..*m])));
+            }
         }
     }
 

@@ -1,0 +1,377 @@
+//! The DEM engine: spheres in a box periodic in x and y above a flat wall at `z = 0`,
+//! full JKR contacts ([`crate::contact::full`]), velocity-Verlet integration of
+//! translation and rotation, a Verlet pair list from linked cells.
+//!
+//! The particles are cut into a fixed number of index ranges, the parts (rayon tasks,
+//! or the threads of a spinning [`Team`]); each part evaluates the contacts of the
+//! particles it owns, four at a time (`crate::contact::batch`), and sums their loads
+//! into its own particles' forces, leaving a short list for the particles of later
+//! parts, added afterwards in part order: the result does not depend on the number of
+//! threads.
+//!
+//! One concept per file: the particles (`state.rs`), the box (`periodic.rs`), the
+//! contact laws (`laws.rs`), the neighbours (`neighbours.rs`: linked cells, the pair
+//! list, the rebuild criterion), the parts (`parts.rs`) and the thread team
+//! (`team.rs`), the contacts of a part (`forces.rs`), the wall (`wall.rs`), the
+//! integrator (`integrate.rs`), the energy budget (`energy.rs`) and the failures
+//! (`error.rs`); this file holds the [`Engine`] facade and its [`EngineConfig`].
+
+mod energy;
+mod error;
+mod forces;
+mod integrate;
+mod laws;
+mod neighbours;
+mod parts;
+mod periodic;
+mod state;
+mod team;
+mod wall;
+
+pub use energy::Energy;
+pub use error::{Counterpart, DemError};
+pub use parts::PARTITIONS;
+pub use periodic::{min_image, wrap};
+pub use team::Team;
+
+use crate::contact::{BreakRule, ContactHistory, ContactLaw, Particle, Partner, Resistance};
+use nalgebra::Vector3;
+use neighbours::PairList;
+use parts::Parts;
+use state::State;
+use wall::Walls;
+
+/// Resolved engine settings (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineConfig {
+    /// Material of the particles (its radius is the reference radius `r`).
+    pub particle: Particle,
+    /// Particle-particle surface energy [J/m^2].
+    pub surface_energy: f64,
+    /// The bottom wall.
+    pub wall: Partner,
+    /// Particle-wall surface energy [J/m^2].
+    pub wall_surface_energy: f64,
+    /// Normal damping coefficient `alpha` \[-\].
+    pub alpha: f64,
+    /// Break rule.
+    pub rule: BreakRule,
+    /// Sliding, twisting, rolling resistances.
+    pub resistance: Resistance,
+    /// Resistances of the particle-wall contacts; `None`: `resistance`.
+    pub wall_resistance: Option<Resistance>,
+    /// Box width in x and y \[m\].
+    pub width: f64,
+    /// Time step \[s\].
+    pub dt: f64,
+    /// Gravity [m/s^2] along -z.
+    pub gravity: f64,
+    /// Verlet skin \[m\].
+    pub skin: f64,
+    /// Largest allowed overlap / smaller radius \[-\].
+    pub max_overlap: f64,
+    /// Upper bound of the contact range `|delta_break|` \[m\].
+    pub range: f64,
+}
+
+/// The particle system and its contacts.
+///
+/// Particles are added with [`Engine::add`] and advanced with [`Engine::step`] /
+/// [`Engine::advance`]; their state is read with the accessors ([`Engine::position`],
+/// [`Engine::positions`], ...). Indices are those of insertion.
+pub struct Engine {
+    cfg: EngineConfig,
+    /// The particle-particle law of two particles of the reference radius.
+    mono_pp: ContactLaw,
+    /// The particle-wall law of the reference radius.
+    mono_pw: ContactLaw,
+    state: State,
+    list: PairList,
+    walls: Walls,
+    parts: Parts,
+    /// Whether particle-particle contacts are evaluated four at a time.
+    batched: bool,
+    /// Simulated time \[s\].
+    time: f64,
+    /// Steps taken.
+    steps: u64,
+    /// Contacts broken so far (particle-particle and wall).
+    breaks: u64,
+    /// Pair-list rebuilds so far.
+    rebuilds: u64,
+}
+
+impl Engine {
+    /// An empty system; fails where the settings give no valid contact law.
+    pub fn new(cfg: EngineConfig) -> Result<Self, DemError> {
+        let r = cfg.particle.radius;
+        let mono_pp = laws::law_pp(&cfg, r, r)?;
+        let mono_pw = laws::law_pw(&cfg, r)?;
+        Ok(Self {
+            cfg,
+            mono_pp,
+            mono_pw,
+            state: State::default(),
+            list: PairList::new(mono_pp),
+            walls: Walls::new(mono_pw),
+            parts: Parts::new(PARTITIONS),
+            batched: true,
+            time: 0.0,
+            steps: 0,
+            breaks: 0,
+            rebuilds: 0,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &EngineConfig {
+        &self.cfg
+    }
+
+    /// The particle-particle law of radii `ri`, `rj` \[m\].
+    pub fn pair_law(&self, ri: f64, rj: f64) -> Result<ContactLaw, DemError> {
+        let r0 = self.cfg.particle.radius;
+        if ri == r0 && rj == r0 {
+            Ok(self.mono_pp)
+        } else {
+            Ok(laws::law_pp(&self.cfg, ri, rj)?)
+        }
+    }
+
+    /// The particle-wall law of radius `ri` \[m\].
+    pub fn wall_law(&self, ri: f64) -> Result<ContactLaw, DemError> {
+        if ri == self.cfg.particle.radius {
+            Ok(self.mono_pw)
+        } else {
+            Ok(laws::law_pw(&self.cfg, ri)?)
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.state.len()
+    }
+
+    /// Whether there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.state.len() == 0
+    }
+
+    /// Add a particle at `x` \[m\] (x, y wrapped into the box) with velocity `v` \[m/s\],
+    /// radius `r` \[m\], no spin; returns its index. The pair list is rebuilt before
+    /// the next step.
+    pub fn add(&mut self, x: Vector3<f64>, v: Vector3<f64>, r: f64) -> Result<usize, DemError> {
+        let p = laws::particle(&self.cfg, r);
+        let law = if r == self.cfg.particle.radius { None } else { Some(laws::law_pw(&self.cfg, r)?) };
+        self.state.push(x, v, &p, &self.cfg);
+        self.walls.push(law);
+        self.list.need_rebuild = true;
+        Ok(self.state.len() - 1)
+    }
+
+    /// Move particle `i` to `x` \[m\] (x, y wrapped into the box). The move counts
+    /// towards the rebuild criterion of the pair list as a drift does (its minimum
+    /// image is added to the displacement since the last rebuild); contacts and their
+    /// histories are kept.
+    pub fn set_position(&mut self, i: usize, x: Vector3<f64>) {
+        let w = self.cfg.width;
+        let x = Vector3::new(wrap(x.x, w), wrap(x.y, w), x.z);
+        let st = &mut self.state;
+        st.disp[i] += min_image(x - st.x[i], w);
+        st.x[i] = x;
+    }
+
+    /// Set the velocity of particle `i` \[m/s\].
+    pub fn set_velocity(&mut self, i: usize, v: Vector3<f64>) {
+        self.state.v[i] = v;
+    }
+
+    /// Set the angular velocity of particle `i` \[rad/s\].
+    pub fn set_spin(&mut self, i: usize, w: Vector3<f64>) {
+        self.state.w[i] = w;
+    }
+
+    /// Position of particle `i` \[m\] (x, y in `[0, width)`).
+    pub fn position(&self, i: usize) -> Vector3<f64> {
+        self.state.x[i]
+    }
+
+    /// Velocity of particle `i` \[m/s\].
+    pub fn velocity(&self, i: usize) -> Vector3<f64> {
+        self.state.v[i]
+    }
+
+    /// Angular velocity of particle `i` \[rad/s\].
+    pub fn spin(&self, i: usize) -> Vector3<f64> {
+        self.state.w[i]
+    }
+
+    /// Radius of particle `i` \[m\].
+    pub fn radius(&self, i: usize) -> f64 {
+        self.state.r[i]
+    }
+
+    /// Mass of particle `i` \[kg\].
+    pub fn mass(&self, i: usize) -> f64 {
+        self.state.mass[i]
+    }
+
+    /// All positions \[m\], by index.
+    pub fn positions(&self) -> &[Vector3<f64>] {
+        &self.state.x
+    }
+
+    /// All velocities \[m/s\], by index.
+    pub fn velocities(&self) -> &[Vector3<f64>] {
+        &self.state.v
+    }
+
+    /// All angular velocities \[rad/s\], by index.
+    pub fn spins(&self) -> &[Vector3<f64>] {
+        &self.state.w
+    }
+
+    /// All radii \[m\], by index.
+    pub fn radii(&self) -> &[f64] {
+        &self.state.r
+    }
+
+    /// Whether particle `i` has ever touched another particle or the wall.
+    pub fn touched(&self, i: usize) -> bool {
+        self.state.touched(i)
+    }
+
+    /// Whether particle `i` is frozen.
+    pub fn is_frozen(&self, i: usize) -> bool {
+        self.state.frozen[i]
+    }
+
+    /// Freeze particle `i`: zero velocities, no further integration (still an obstacle).
+    pub fn freeze(&mut self, i: usize) {
+        let st = &mut self.state;
+        st.frozen[i] = true;
+        st.v[i] = Vector3::zeros();
+        st.w[i] = Vector3::zeros();
+    }
+
+    /// Number of parts (at least 1, default [`PARTITIONS`]) the contacts are cut into,
+    /// one rayon task or team thread each: at most this many threads work on the
+    /// forces. Results depend on it (the order of the force sums), never on the number
+    /// of threads.
+    pub fn set_partitions(&mut self, parts: usize) {
+        self.parts.count = parts.max(1);
+        self.plan_parts();
+    }
+
+    /// Evaluate the particle-particle contacts four at a time (`true`, the default) or
+    /// one at a time with the scalar [`crate::contact::full::evaluate`]: the same bits
+    /// either way (the switch is there to test and time that).
+    pub fn set_batched(&mut self, batched: bool) {
+        self.batched = batched;
+    }
+
+    /// Simulated time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Contacts broken so far (particle-particle and wall).
+    pub fn breaks(&self) -> u64 {
+        self.breaks
+    }
+
+    /// Pair-list rebuilds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Number of active particle-particle and particle-wall contacts.
+    pub fn contact_count(&self) -> (usize, usize) {
+        (self.list.slots.iter().filter(|s| s.active).count(), self.walls.active.iter().filter(|&&a| a).count())
+    }
+
+    /// Number of entries in the pair list (active contacts and candidate pairs).
+    pub fn pair_list_len(&self) -> usize {
+        self.list.slots.len()
+    }
+
+    /// Active particle-particle contacts as `(i, j, overlap [m])`, `i < j`.
+    pub fn contacts(&self) -> Vec<(usize, usize, f64)> {
+        let st = &self.state;
+        self.list
+            .slots
+            .iter()
+            .filter(|s| s.active)
+            .map(|s| {
+                let (i, j) = (s.i as usize, s.j as usize);
+                let d = min_image(st.x[j] - st.x[i], self.cfg.width).norm();
+                (i, j, st.r[i] + st.r[j] - d)
+            })
+            .collect()
+    }
+
+    /// Whether particle `i` touches the wall.
+    pub fn wall_contact(&self, i: usize) -> bool {
+        self.walls.active[i]
+    }
+
+    /// Per-particle numbers of particle-particle and of wall contacts.
+    pub fn contact_numbers(&self) -> (Vec<u32>, Vec<u32>) {
+        let mut pp = vec![0u32; self.len()];
+        for s in self.list.slots.iter().filter(|s| s.active) {
+            pp[s.i as usize] += 1;
+            pp[s.j as usize] += 1;
+        }
+        let pw = self.walls.active.iter().map(|&a| a as u32).collect();
+        (pp, pw)
+    }
+
+    /// The history of the contact `i`-`j` if it is active.
+    pub fn history(&self, i: usize, j: usize) -> Option<ContactHistory> {
+        self.list.active(i, j).map(|k| self.list.hists[k])
+    }
+
+    /// Total force \[N\] and torque \[N m\] on particle `i` from the last evaluation.
+    pub fn load(&self, i: usize) -> (Vector3<f64>, Vector3<f64>) {
+        (self.state.f[i], self.state.t[i])
+    }
+
+    /// Rebuild the pair list now (it is otherwise rebuilt when a particle moved half the
+    /// skin, or after insertions), carrying every contact history over.
+    pub fn rebuild_neighbours(&mut self) -> Result<(), DemError> {
+        self.rebuild()
+    }
+
+    /// Advance one velocity-Verlet step of `dt`: half kick, drift, forces, half kick
+    /// (translation and rotation alike; the forces see the half-step velocities).
+    ///
+    /// Stops with a [`DemError`] on non-finite loads, an overlap beyond `max_overlap`
+    /// of the radius, a particle moving more than half the skin in one step (contacts
+    /// could be missed) or an active contact lost from the pair list.
+    ///
+    /// The contact parts run as rayon tasks; see [`Engine::step_in`] for a team.
+    pub fn step(&mut self) -> Result<(), DemError> {
+        self.step_with(1, None)
+    }
+
+    /// [`Engine::step`] with the contact parts spread over a spinning [`Team`]
+    /// (same results, bit for bit: they depend on the partition count only).
+    pub fn step_in(&mut self, team: &Team) -> Result<(), DemError> {
+        self.step_with(1, Some(team))
+    }
+
+    /// [`Engine::step`] `count` times (rayon tasks, or the team): the same arithmetic, with
+    /// the end of each step (second half kick) and the start of the next (first half
+    /// kick, drift) done in one pass over the particles. Nothing may change the system
+    /// between these steps, so this is for callers with nothing to do in between (a
+    /// deposition advances to its next injection or check this way). On an error the
+    /// state is that of the failing step, possibly with the next drift applied.
+    pub fn advance(&mut self, count: u64, team: Option<&Team>) -> Result<(), DemError> {
+        self.step_with(count, team)
+    }
+}
