@@ -117,3 +117,35 @@ impl From<DemError> for Error {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failures_state_facts_and_name_no_study_keys() {
+        let (time, step) = (1.5e-6, 42);
+        let cases = [
+            (
+                DemError::Overlap { i: 3, other: Some(7).into(), ratio: 0.25, limit: 0.2, time, step },
+                "overlap 0.2500 of the radius between particle 3 and particle 7 exceeds the limit max_overlap = 0.2",
+            ),
+            (
+                DemError::Overlap { i: 3, other: None.into(), ratio: f64::NAN, limit: 0.2, time, step },
+                "between particle 3 and the wall",
+            ),
+            (
+                DemError::StepTooLong { i: 5, distance: 1e-6, half_skin: 7.5e-7, time, step },
+                "particle 5 moved 1.000e-6 m in one step, more than half the skin (7.500e-7 m)",
+            ),
+            (DemError::NonFinite { i: 9, time, step }, "non-finite force or torque on particle 9"),
+            (DemError::LostContact { i: 1, j: 2, skin: 1.5e-6, time, step }, "the active contact 1-2 fell out"),
+        ];
+        for (e, want) in cases {
+            let msg = e.to_string();
+            assert!(msg.contains(want) && msg.contains("step 42)"), "{msg}");
+            assert!(!msg.contains("run.") && !msg.contains("time_step_factor"), "advice in {msg}");
+            assert!(Error::from(e).to_string().starts_with("simulation failed: "));
+        }
+    }
+}
