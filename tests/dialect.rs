@@ -51,10 +51,19 @@ fn dir(tag: &str) -> PathBuf {
     d
 }
 
+/// Plan `text` into a fresh output folder `d/out-N` (each study its own folder: a
+/// folder holding another study's results is refused).
 fn plan(d: &Path, text: &str) -> jkrdem::Result<()> {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let f = d.join("s.toml");
     std::fs::write(&f, text).unwrap();
-    plan_study(&f, &RunOptions::into_dir(d.join("out"))).map(|_| ())
+    plan_study(&f, &RunOptions::into_dir(d.join(format!("out-{n}")))).map(|_| ())
+}
+
+/// Whether any output folder was created in `d`.
+fn any_output(d: &Path) -> bool {
+    std::fs::read_dir(d).unwrap().flatten().any(|e| e.file_name().to_string_lossy().starts_with("out-"))
 }
 
 #[test]
@@ -105,7 +114,7 @@ fn old_spellings_fail_in_every_kind_naming_the_new_one() {
             let e = plan(&d, &text).unwrap_err();
             assert_eq!(e.exit_code(), 2, "{kind}");
             assert!(e.to_string().contains(new), "{kind}: {e}");
-            assert!(!d.join("out").exists(), "{kind}: a refused file writes nothing");
+            assert!(!any_output(&d), "{kind}: a refused file writes nothing");
         }
     }
     // Sections nested the old way.
