@@ -261,11 +261,9 @@ fn sharded_and_merged_equals_unsharded() {
     for k in [2, 0, 3] {
         run(&b, &text, Some(Shard { k, n: 4 })).unwrap();
     }
-    let study = load(&b.join("study.toml")).unwrap();
     let e = merge(&b).unwrap_err().to_string();
     assert!(e.contains("shard(s) 1 of 4 missing"), "{e}");
     run(&b, &text, Some(Shard { k: 1, n: 4 })).unwrap();
-    let _ = study;
     merge(&b).unwrap();
     let read = |p: &Path, f: &str| unstamped(&std::fs::read_to_string(p.join(f)).unwrap());
     assert_eq!(read(&single, "summary.json"), read(&b.join("out"), "summary.json"));

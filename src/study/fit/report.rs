@@ -1,5 +1,8 @@
 //! Running a fit and reporting it: `fit.json`, `fit_curve.csv`, `fit.svg`,
 //! `posterior.csv`, and a short summary for stdout.
+//!
+//! (Longer than 500 lines on purpose: the report's struct tree, its assembly from the
+//! three methods and its writers change together; docs/architecture.md.)
 
 use super::curve::Evaluator;
 use super::data::{FitData, Measured};
