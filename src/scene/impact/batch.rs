@@ -28,7 +28,14 @@ pub struct ImpactJob {
 /// assert_eq!(out[2].v_in, 10.0);
 /// ```
 pub fn run_jobs(jobs: &[ImpactJob], integ: &Integrator) -> Result<Vec<Impact>> {
-    jobs.par_iter().map(|j| j.model.impact(j.v_in, integ)).collect()
+    first_error(jobs.par_iter().map(|j| j.model.impact(j.v_in, integ)).collect())
+}
+
+/// The results, or the failure of the first impact (in input order) that failed: the
+/// same error whatever the number of threads. (Collecting a parallel iterator of
+/// `Result`s directly returns whichever failure a thread met first.)
+fn first_error(results: Vec<Result<Impact>>) -> Result<Vec<Impact>> {
+    results.into_iter().collect()
 }
 
 /// [`run_jobs`] in chunks, telling `obs` of each chunk done (phase "impacts") and
@@ -51,7 +58,7 @@ pub fn run_jobs_observed(jobs: &[ImpactJob], integ: &Integrator, obs: &dyn Obser
 
 /// Run one model over a list of speeds \[m/s\] in parallel; results in input order.
 pub fn sweep(model: &ImpactModel, velocities: &[f64], integ: &Integrator) -> Result<Vec<Impact>> {
-    velocities.par_iter().map(|&v| model.impact(v, integ)).collect()
+    first_error(velocities.par_iter().map(|&v| model.impact(v, integ)).collect())
 }
 
 /// A grid of speeds: `count` points from `from` to `to` \[m/s\], linear or logarithmic.
