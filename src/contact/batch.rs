@@ -174,7 +174,7 @@ fn kernel(b: &mut PairBatch, law: &LawLanes, sw: Switches, dt: f64) {
     let ok1 = c1 & law::accepted(x1);
     let ok2 = !c1 & c2 & law::accepted(x2);
     let x = F4::select(ok1, x1, x2);
-    let kin = Kin { n, dv: b.dv, w_i: b.wi, w_j: b.wj, lever_i, lever_j };
+    let kin = Kin { n, dv: &b.dv, w_i: &b.wi, w_j: &b.wj, lever_i, lever_j };
     let mut s = Springs { slide: b.slide, twist: b.twist, roll: b.roll };
     let loads = law::contact(law, sw, &kin, &mut s, x, F4::splat(dt));
     b.slide = s.slide;

@@ -194,14 +194,8 @@ pub struct ContactLoad {
 pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt: f64) -> Option<ContactLoad> {
     let x = solve_x(law, k.delta / law.normal.overlap_scale, hist.x)?;
     hist.x = x;
-    let kin = Kin {
-        n: k.n.into(),
-        dv: k.dv.into(),
-        w_i: k.w_i.into(),
-        w_j: k.w_j.into(),
-        lever_i: k.lever_i,
-        lever_j: k.lever_j,
-    };
+    let (dv, w_i, w_j) = (k.dv.into(), k.w_i.into(), k.w_j.into());
+    let kin = Kin { n: k.n.into(), dv: &dv, w_i: &w_i, w_j: &w_j, lever_i: k.lever_i, lever_j: k.lever_j };
     let mut s = Springs { slide: hist.slide.into(), twist: hist.twist, roll: hist.roll.into() };
     let l = law::contact(&LawNumbers::of(law), Switches::of(law), &kin, &mut s, x, dt);
     hist.slide = s.slide.into();

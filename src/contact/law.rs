@@ -207,31 +207,34 @@ pub(crate) fn rolling_limit<L: Lane>(p: &LawNumbers<L>, sw: Switches, f_scaled: 
 /// The spring-dashpot-slider rule on a vector spring (docs/contact.md): `s` is the
 /// spring already in the tangent plane and advanced by `v dt`; the resistance is
 /// `k s + eta v`; where its magnitude exceeds `limit` it is scaled down to the limit
-/// and the spring reset to the critical stretch `resistance / k`. Returns the
-/// resistance, the spring and where the limit was reached.
+/// and the spring reset to the critical stretch `resistance / k`. Stores the spring
+/// in `spring`; returns the resistance and where the limit was reached.
 #[inline(always)]
-fn slider<L: Lane>(s: V3<L>, v: V3<L>, k: L, eta: L, limit: L) -> (V3<L>, V3<L>, L::Mask) {
-    let r = s.scale(k).add(v.scale(eta));
+fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: L) -> (V3<L>, L::Mask) {
+    let mut r = s.scale(k).add(v.scale(eta));
     let len2 = r.dot(r);
     let over = len2.greater(limit * limit);
-    if !over.any() {
-        return (r, s, over);
+    *spring = s;
+    if over.any() {
+        let r_lim = r.scale(limit / len2.sqrt());
+        r = V3::select(over, r_lim, r);
+        *spring = V3::select(over, r_lim.unscale(k), s);
     }
-    let r_lim = r.scale(limit / len2.sqrt());
-    (V3::select(over, r_lim, r), V3::select(over, r_lim.unscale(k), s), over)
+    (r, over)
 }
 
-/// Relative kinematics of a contact (see [`super::full::Kinematics`]).
+/// Relative kinematics of a contact (see [`super::full::Kinematics`]); the vectors
+/// by reference, so that a batch reads them where they are used.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Kin<L> {
+pub(crate) struct Kin<'a, L> {
     /// Unit normal from `i` towards `j`.
     pub(crate) n: V3<L>,
     /// `v_i - v_j` \[m/s\].
-    pub(crate) dv: V3<L>,
+    pub(crate) dv: &'a V3<L>,
     /// Angular velocity of `i` [rad/s].
-    pub(crate) w_i: V3<L>,
+    pub(crate) w_i: &'a V3<L>,
     /// Angular velocity of `j` [rad/s].
-    pub(crate) w_j: V3<L>,
+    pub(crate) w_j: &'a V3<L>,
     /// Lever arm of `i` \[m\].
     pub(crate) lever_i: L,
     /// Lever arm of `j` \[m\].
@@ -288,7 +291,7 @@ pub(crate) struct Loads<L: Lane> {
 pub(crate) fn contact<L: Lane>(
     p: &LawNumbers<L>,
     sw: Switches,
-    k: &Kin<L>,
+    k: &Kin<'_, L>,
     s: &mut Springs<L>,
     x: L,
     dt: L,
@@ -305,9 +308,9 @@ pub(crate) fn contact<L: Lane>(
     let kt = tangential_stiffness(p.shear, a);
     let eta_t = p.eta_t_scale * x;
     let fs_crit = sliding_limit(p.mu_limit, c.f_scaled);
-    let (r, slide, sliding) = slider(s.slide.to_tangent_plane(n).add(vt.scale(dt)), vt, kt, eta_t, fs_crit);
+    let slide = s.slide.to_tangent_plane(n).add(vt.scale(dt));
+    let (r, sliding) = slider(&mut s.slide, slide, vt, kt, eta_t, fs_crit);
     let ft = r.neg();
-    s.slide = slide;
     let force = n.neg().scale(fn_total).add(ft);
     let ti = n.scale(k.lever_i).cross(ft);
     let tj = n.scale(k.lever_j).cross(ft);
@@ -315,7 +318,7 @@ pub(crate) fn contact<L: Lane>(
     let mut mt = L::splat(0.0);
     let mut twisting = L::Mask::splat(false);
     if sw.twisting {
-        let omega_t = k.w_i.sub(k.w_j).dot(n);
+        let omega_t = k.w_i.sub(*k.w_j).dot(n);
         let half = L::splat(0.5);
         let ktw = half * kt * a * a;
         let etw = half * eta_t * a * a;
@@ -335,12 +338,12 @@ pub(crate) fn contact<L: Lane>(
     let mut mr = V3::zero();
     let mut rolling = L::Mask::splat(false);
     if sw.rolling {
-        let vl = k.w_i.sub(k.w_j).cross(n).neg().scale(p.radius);
+        let vl = k.w_i.sub(*k.w_j).cross(n).neg().scale(p.radius);
         let kr = rolling_stiffness(p, sw, c.x3);
         let eta_r = rolling_damping(p, sw, x);
         let mr_crit = rolling_limit(p, sw, c.f_scaled, c.x3);
-        let (fr, roll, limited) = slider(s.roll.to_tangent_plane(n).add(vl.scale(dt)), vl, kr, eta_r, mr_crit);
-        s.roll = roll;
+        let roll = s.roll.to_tangent_plane(n).add(vl.scale(dt));
+        let (fr, limited) = slider(&mut s.roll, roll, vl, kr, eta_r, mr_crit);
         rolling = limited;
         mr = n.cross(fr);
     }
