@@ -81,28 +81,16 @@ pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
     Sensitivity::RankCorrelation(rc)
 }
 
-fn cpu() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/stat").unwrap();
-    let f: Vec<&str> = s.rsplit(')').next().unwrap().split_whitespace().collect();
-    (f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap()) / 100.0
-}
-
 /// The summary JSON of a complete, ordered set of rows (a pure function of them).
 pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
-    eprintln!("TIMING summary start cpu {:.2}", cpu());
     let obs_names = plan.scene.observable_names();
     let mut obs = serde_json::Map::new();
     for (o, name) in obs_names.iter().enumerate() {
         let groups = plan.groups(rows, o);
         let seed = super::key::derive(plan.design.seed, &[0xb0, o as u64]);
-        let t0 = std::time::Instant::now();
         let st = observable_stats(&groups, &plan.report.quantiles, plan.report.bootstrap, seed);
-        eprintln!("TIMING observable_stats {:.3} s cpu {:.2}", t0.elapsed().as_secs_f64(), cpu());
         let mut v = serde_json::to_value(&st).unwrap_or(Value::Null);
-        let t0 = std::time::Instant::now();
-        let sens = sensitivity(plan, rows, o);
-        eprintln!("TIMING sensitivity {:.3} s cpu {:.2}", t0.elapsed().as_secs_f64(), cpu());
-        v["sensitivity"] = match sens {
+        v["sensitivity"] = match sensitivity(plan, rows, o) {
             Sensitivity::Sobol(s, conv) => {
                 let indices: serde_json::Map<_, _> =
                     s.iter().map(|(n, i)| (n.clone(), serde_json::to_value(i).unwrap_or(Value::Null))).collect();
@@ -191,8 +179,6 @@ fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, p
 
 /// Write `histogram_<observable>.svg`, `convergence.svg` and `tornado.svg` (primary observable).
 pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> Result<Vec<PathBuf>> {
-    let t0 = std::time::Instant::now();
-    eprintln!("TIMING charts start cpu {:.2}", cpu());
     let names = plan.scene.observable_names();
     let mut files = vec![];
     for (o, name) in names.iter().enumerate() {
@@ -225,7 +211,6 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
         ],
     };
     files.push(out.write("convergence.svg", chart.to_svg(Some(prov))?.as_bytes())?);
-    eprintln!("TIMING charts hist+conv {:.3} s cpu {:.2}", t0.elapsed().as_secs_f64(), cpu());
     let (title, xlab, mut bars) = match sensitivity(plan, rows, p) {
         Sensitivity::Sobol(s, _) => (
             format!("Sobol' indices of {}: (first order: dark, total: light; line: 95% CI of total)", names[p]),
@@ -240,6 +225,5 @@ pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> 
     };
     bars.sort_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
     files.push(out.write("tornado.svg", tornado_svg(&title, &bars, xlab, prov)?.as_bytes())?);
-    eprintln!("TIMING charts all {:.3} s cpu {:.2}", t0.elapsed().as_secs_f64(), cpu());
     Ok(files)
 }

@@ -12,7 +12,6 @@ use super::store::{self, Appender, Row};
 use crate::error::{Error, Result};
 use crate::observe::Observer;
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
@@ -133,40 +132,54 @@ impl Plan {
     }
 
     /// Check the rows of a store against the plan: every key must be a planned run at its
-    /// `(sample, replica)`, and appear once. Returns them by `(sample, replica)`.
-    pub fn check_rows(&self, rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {
-        let mut by: HashMap<(usize, usize), Row> = HashMap::with_capacity(rows.len());
-        for r in rows {
-            if r.sample >= self.design.runs() || r.replica >= self.replicas {
-                return Err(Error::Input(format!(
-                    "{}: row for sample {} replica {} is outside this study's design ({} runs x {} replicas)",
-                    source.display(),
-                    r.sample,
-                    r.replica,
-                    self.design.runs(),
-                    self.replicas
-                )));
-            }
-            let want = self.planned(r.sample, r.replica);
-            if want.key != r.key || want.seed != r.seed || want.params != r.params {
-                return Err(Error::Input(format!(
-                    "{}: row for sample {} replica {} has key {:016x}, this study expects {:016x} (inputs changed; use another output folder)",
-                    source.display(), r.sample, r.replica, r.key, want.key
-                )));
-            }
-            let k = (r.sample, r.replica);
-            if by.insert(k, r).is_some() {
+    /// `(sample, replica)`, and appear once. Returns them by `(sample, replica)`. The
+    /// error is that of the first bad row in store order.
+    pub fn check_rows(&self, mut rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {
+        // Each row against its planned run (in parallel: each plans its run again).
+        let bad = rows.par_iter().position_first(|r| self.check_row(r, source).is_err());
+        // A repeat: a row whose `(sample, replica)` came earlier (before the first bad row,
+        // every row is in the design). Sorted with the store position, a repeat follows
+        // its first.
+        let mut at: Vec<(usize, usize, usize)> =
+            rows.iter().enumerate().map(|(i, r)| (r.sample, r.replica, i)).collect();
+        at.sort_unstable();
+        let repeat = at.windows(2).filter(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1)).map(|w| w[1].2).min();
+        match (bad, repeat) {
+            (Some(b), _) if repeat.is_none_or(|p| b <= p) => self.check_row(&rows[b], source)?,
+            (_, Some(p)) => {
                 return Err(Error::Input(format!(
                     "{}: sample {} replica {} appears twice",
                     source.display(),
-                    k.0,
-                    k.1
-                )));
+                    rows[p].sample,
+                    rows[p].replica
+                )))
             }
+            _ => {}
         }
-        let mut v: Vec<Row> = by.into_values().collect();
-        v.sort_by_key(|r| (r.sample, r.replica));
-        Ok(v)
+        rows.sort_unstable_by_key(|r| (r.sample, r.replica));
+        Ok(rows)
+    }
+
+    /// One row of a store against the plan: in the design, with its planned key.
+    fn check_row(&self, r: &Row, source: &Path) -> Result<()> {
+        if r.sample >= self.design.runs() || r.replica >= self.replicas {
+            return Err(Error::Input(format!(
+                "{}: row for sample {} replica {} is outside this study's design ({} runs x {} replicas)",
+                source.display(),
+                r.sample,
+                r.replica,
+                self.design.runs(),
+                self.replicas
+            )));
+        }
+        let want = self.planned(r.sample, r.replica);
+        if want.key != r.key || want.seed != r.seed || want.params != r.params {
+            return Err(Error::Input(format!(
+                "{}: row for sample {} replica {} has key {:016x}, this study expects {:016x} (inputs changed; use another output folder)",
+                source.display(), r.sample, r.replica, r.key, want.key
+            )));
+        }
+        Ok(())
     }
 
     /// Run every planned run (of `shard`, if given) not yet in the store at `path`,
@@ -267,5 +280,69 @@ impl Plan {
         let fb = (0..n).map(|j| m(j * (d + 2) + 1)).collect();
         let fab = (0..d).map(|i| (0..n).map(|j| m(j * (d + 2) + 2 + i)).collect()).collect();
         Some((fa, fb, fab))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::dist::Marginal;
+    use super::super::reduce::Identity;
+    use super::super::scene::Ishigami;
+    use super::*;
+
+    /// The check `check_rows` replaced: row by row in store order, into a map.
+    fn check_rows_reference(plan: &Plan, rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {
+        let mut by = std::collections::HashMap::new();
+        for r in rows {
+            plan.check_row(&r, source)?;
+            let k = (r.sample, r.replica);
+            if by.insert(k, r).is_some() {
+                return Err(Error::Input(format!(
+                    "{}: sample {} replica {} appears twice",
+                    source.display(),
+                    k.0,
+                    k.1
+                )));
+            }
+        }
+        let mut v: Vec<Row> = by.into_values().collect();
+        v.sort_by_key(|r| (r.sample, r.replica));
+        Ok(v)
+    }
+
+    #[test]
+    fn check_rows_reports_the_first_bad_row_in_store_order() {
+        let u = Marginal::Uniform { low: -1.0, high: 1.0 };
+        let dist = JointDist::new(vec![("x1".into(), u), ("x2".into(), u)], None, None).unwrap();
+        let report = ReportSettings { quantiles: vec![0.5], bootstrap: 10, bins: 10, primary: 0 };
+        let design = Design::new(DesignKind::Mc, 50, 3, 2).unwrap();
+        let plan = Plan::new(Box::new(Ishigami::default()), Box::new(Identity), dist, design, 2, report).unwrap();
+        let row = |s: usize, r: usize| {
+            let p = plan.planned(s, r);
+            Row { key: p.key, sample: s, replica: r, seed: p.seed, params: p.params, observables: vec![s as f64] }
+        };
+        // A complete store, written in reverse order.
+        let good: Vec<Row> = (0..100).rev().map(|k| row(k / 2, k % 2)).collect();
+        let src = Path::new("s.csv");
+        let ok = plan.check_rows(good.clone(), src).unwrap();
+        assert_eq!(ok, check_rows_reference(&plan, good.clone(), src).unwrap());
+        assert_eq!(ok[3], row(1, 1));
+        // Every pair of faults at every pair of places: the same error as row by row.
+        let mut faults = vec![row(7, 1), row(0, 0), row(0, 0), row(3, 0)];
+        faults[1].sample = 50;
+        faults[2].replica = 2;
+        faults[3].key ^= 1;
+        faults.push(faults[3].clone());
+        for (a, fa) in faults.iter().enumerate() {
+            for fb in &faults[a..] {
+                for (i, j) in [(0, 0), (0, 40), (20, 60), (99, 100), (100, 100)] {
+                    let mut rows = good.clone();
+                    rows.insert(j, fb.clone());
+                    rows.insert(i, fa.clone());
+                    let got = plan.check_rows(rows.clone(), src).unwrap_err().to_string();
+                    assert_eq!(got, check_rows_reference(&plan, rows, src).unwrap_err().to_string());
+                }
+            }
+        }
     }
 }

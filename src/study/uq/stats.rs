@@ -65,8 +65,12 @@ pub fn bootstrap_map<S, T: Send>(
         buf.clear();
         buf.extend((0..k * n).map(|_| below(&mut rng, n as u32)));
     };
-    // Resamples per batch: about 2^22 indices (16 MiB), a whole number of lanes.
-    let per = ((1 << 22) / n / lanes).max(1) * lanes;
+    // Resamples per batch: about 2^22 indices (16 MiB), a whole number of lanes if that
+    // fits, else fewer (at least one).
+    let per = match (1 << 22) / n {
+        k if k >= lanes => k / lanes * lanes,
+        k => k.max(1),
+    };
     let (mut cur, mut next) = (Vec::new(), Vec::new());
     draw(per.min(resamples), &mut cur);
     let mut out = Vec::with_capacity(resamples);
@@ -83,7 +87,7 @@ pub fn bootstrap_map<S, T: Send>(
 }
 
 /// `rng.random_range(0..n)` (rand 0.10, `n` a `usize` up to `u32::MAX`) inlined, the
-/// same draws at half the cost: the high half of the widening product of a `u32` draw
+/// same draws at 60% of the cost: the high half of the widening product of a `u32` draw
 /// and `n`, plus the carry from a second draw when the low half is within `n` of
 /// wrapping (rand's `UniformInt::<u32>::sample_single_inclusive`).
 #[inline(always)]
@@ -136,9 +140,31 @@ impl Welford {
     }
 }
 
-/// Resamples evaluated in lockstep: their Welford updates are independent chains, so the
-/// divisions overlap (one chain alone waits on each division in turn).
+/// Resamples evaluated in lockstep by [`lockstep`].
 const LANES: usize = 8;
+
+/// [`Welford`] on `LANES` resamples at once (`ix`: their indices, one after the other),
+/// of groups `flat[i r..(i + 1) r]`: independent chains, so the divisions overlap (one
+/// chain alone waits on each division in turn), and one count for all.
+fn lockstep(flat: &[f64], r: usize, ix: &[u32]) -> [Welford; LANES] {
+    let n = ix.len() / LANES;
+    let (mut mean, mut m2, mut count) = ([0.0; LANES], [0.0; LANES], 0u64);
+    for j in 0..n {
+        let at: [usize; LANES] = std::array::from_fn(|l| ix[l * n + j] as usize * r);
+        for q in 0..r {
+            count += 1;
+            let c = count as f64;
+            for l in 0..LANES {
+                let x = flat[at[l] + q];
+                let delta = x - mean[l];
+                let new_mean = mean[l] + delta / c;
+                m2[l] += delta * (x - new_mean);
+                mean[l] = new_mean;
+            }
+        }
+    }
+    std::array::from_fn(|l| Welford { count, mean: mean[l], m2: m2[l] })
+}
 
 /// Percentile bootstrap (Efron & Tibshirani 1993, §13.3): `resamples` draws of the
 /// groups with replacement (Xoshiro256++ seeded by `seed`, [`bootstrap_map`]), the
@@ -163,25 +189,16 @@ pub fn bootstrap_ci(groups: &[Vec<f64>], stat: Moment, resamples: usize, level: 
         LANES,
         || (),
         |_, ix| {
-            let k = if n == 0 { 1 } else { ix.len() / n };
-            let mut w = [Welford::default(); LANES];
-            if even && k == LANES {
-                for j in 0..n {
-                    let at: [usize; LANES] = std::array::from_fn(|l| ix[l * n + j] as usize * r);
-                    for q in 0..r {
-                        for l in 0..LANES {
-                            w[l].push(flat[at[l] + q]);
-                        }
-                    }
-                }
-            } else {
-                for (w, ix) in w.iter_mut().zip(ix.chunks(n.max(1))) {
-                    for &i in ix {
-                        flat[starts[i as usize]..starts[i as usize + 1]].iter().for_each(|&x| w.push(x));
-                    }
+            if even && ix.len() == LANES * n {
+                return lockstep(&flat, r, ix).iter().map(|w| w.get(stat)).collect();
+            }
+            let mut w = vec![Welford::default(); if n == 0 { 1 } else { ix.len() / n }];
+            for (w, ix) in w.iter_mut().zip(ix.chunks(n.max(1))) {
+                for &i in ix {
+                    flat[starts[i as usize]..starts[i as usize + 1]].iter().for_each(|&x| w.push(x));
                 }
             }
-            w[..k].iter().map(|w| w.get(stat)).collect()
+            w.iter().map(|w| w.get(stat)).collect()
         },
     );
     stats.sort_by(f64::total_cmp);
@@ -287,6 +304,11 @@ pub fn observable_stats(groups: &[Vec<f64>], probs: &[f64], resamples: usize, se
     let mut sorted = flat.clone();
     sorted.sort_by(f64::total_cmp);
     let means: Vec<f64> = groups.iter().map(|g| mean(g)).collect();
+    // Two independent streams: drawn side by side.
+    let (mean_ci95, sd_ci95) = rayon::join(
+        || bootstrap_ci(groups, Moment::Mean, resamples, 0.95, derive(seed, &[1])),
+        || bootstrap_ci(groups, Moment::Sd, resamples, 0.95, derive(seed, &[2])),
+    );
     ObservableStats {
         samples: groups.len(),
         runs: flat.len(),
@@ -294,8 +316,8 @@ pub fn observable_stats(groups: &[Vec<f64>], probs: &[f64], resamples: usize, se
         sd: sd(&flat),
         se_mean: sd(&means) / (groups.len() as f64).sqrt(),
         quantiles: probs.iter().map(|&p| (p, quantile_sorted(&sorted, p))).collect(),
-        mean_ci95: bootstrap_ci(groups, Moment::Mean, resamples, 0.95, derive(seed, &[1])),
-        sd_ci95: bootstrap_ci(groups, Moment::Sd, resamples, 0.95, derive(seed, &[2])),
+        mean_ci95,
+        sd_ci95,
         split: variance_split(groups),
         convergence: convergence(groups),
     }
@@ -351,20 +373,26 @@ mod tests {
     #[test]
     fn parallel_bootstrap_equals_the_sequential_one_bit_for_bit() {
         let x = |i: u64, r: u64| 1e3 + super::super::dist::phi_inv(super::super::key::unit(derive(8, &[i, r])));
-        // Groups of one to three runs; several batches, the last with a partial set of lanes.
-        let groups: Vec<Vec<f64>> = (0..3000).map(|i| (0..1 + i % 3).map(|r| x(i, r)).collect()).collect();
-        let flat: Vec<f64> = groups.iter().flatten().copied().collect();
-        for (stat, f) in [(Moment::Mean, mean as fn(&[f64]) -> f64), (Moment::Sd, sd)] {
-            let mut w = Welford::default();
-            flat.iter().for_each(|&v| w.push(v));
-            assert_eq!(w.get(stat).to_bits(), f(&flat).to_bits());
-            for (b, level) in [(2003, 0.95), (37, 0.5)] {
-                let want = bootstrap_reference(&groups, f, b, level, 11);
-                assert_eq!(bootstrap_ci(&groups, stat, b, level, 11).map(f64::to_bits), want.map(f64::to_bits));
+        // Groups of one run, of two (in lockstep) and of one to three (one by one); several
+        // batches, the last with a partial set of lanes.
+        for len in [(|_| 1) as fn(u64) -> u64, |_| 2, |i| 1 + i % 3] {
+            let groups: Vec<Vec<f64>> = (0..3000).map(|i| (0..len(i)).map(|r| x(i, r)).collect()).collect();
+            let flat: Vec<f64> = groups.iter().flatten().copied().collect();
+            for (stat, f) in [(Moment::Mean, mean as fn(&[f64]) -> f64), (Moment::Sd, sd)] {
+                let mut w = Welford::default();
+                flat.iter().for_each(|&v| w.push(v));
+                assert_eq!(w.get(stat).to_bits(), f(&flat).to_bits());
+                for (b, level) in [(2003, 0.95), (37, 0.5)] {
+                    let want = bootstrap_reference(&groups, f, b, level, 11);
+                    assert_eq!(bootstrap_ci(&groups, stat, b, level, 11).map(f64::to_bits), want.map(f64::to_bits));
+                }
+                let one = vec![vec![2.0]];
+                assert_eq!(bootstrap_ci(&one, stat, 10, 0.9, 1), bootstrap_reference(&one, f, 10, 0.9, 1));
             }
-            let one = vec![vec![2.0]];
-            assert_eq!(bootstrap_ci(&one, stat, 10, 0.9, 1), bootstrap_reference(&one, f, 10, 0.9, 1));
         }
+        // More groups than a batch of `LANES` resamples holds: fewer per batch, one by one.
+        let big: Vec<Vec<f64>> = (0..600_000).map(|i| vec![x(i, 0)]).collect();
+        assert_eq!(bootstrap_ci(&big, Moment::Sd, 11, 0.9, 5), bootstrap_reference(&big, sd, 11, 0.9, 5));
     }
 
     #[test]

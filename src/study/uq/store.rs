@@ -8,6 +8,7 @@
 //! by a kill is ignored on reading and cut off before the next append.
 
 use crate::error::{Error, Result};
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -39,29 +40,37 @@ pub fn header(params: &[String], observables: &[String]) -> String {
 
 /// One row as a CSV line, with its newline.
 pub fn format_row(r: &Row) -> String {
-    let mut s = format!("{:016x},{},{},{}", r.key, r.sample, r.replica, r.seed);
-    for v in r.params.iter().chain(&r.observables) {
-        s.push(',');
-        s.push_str(&format!("{v}"));
-    }
-    s.push('\n');
+    let mut s = String::new();
+    push_row(&mut s, r);
     s
 }
 
+/// Append one row as a CSV line, with its newline, to `s`.
+fn push_row(s: &mut String, r: &Row) {
+    use std::fmt::Write as _;
+    // Writing to a String cannot fail.
+    let _ = write!(s, "{:016x},{},{},{}", r.key, r.sample, r.replica, r.seed);
+    for v in r.params.iter().chain(&r.observables) {
+        let _ = write!(s, ",{v}");
+    }
+    s.push('\n');
+}
+
 fn parse_row(line: &str, n_params: usize, n_obs: usize) -> Option<Row> {
-    let f: Vec<&str> = line.split(',').collect();
-    if f.len() != 4 + n_params + n_obs {
+    let mut f = line.split(',');
+    let (key, sample, replica, seed) = (f.next()?, f.next()?, f.next()?, f.next()?);
+    let mut nums = |k: usize| (0..k).map(|_| f.next()?.parse::<f64>().ok()).collect::<Option<Vec<f64>>>();
+    let (params, observables) = (nums(n_params)?, nums(n_obs)?);
+    if f.next().is_some() {
         return None;
     }
-    let nums: Option<Vec<f64>> = f[4..].iter().map(|x| x.parse::<f64>().ok()).collect();
-    let nums = nums?;
     Some(Row {
-        key: u64::from_str_radix(f[0], 16).ok()?,
-        sample: f[1].parse().ok()?,
-        replica: f[2].parse().ok()?,
-        seed: f[3].parse().ok()?,
-        params: nums[..n_params].to_vec(),
-        observables: nums[n_params..].to_vec(),
+        key: u64::from_str_radix(key, 16).ok()?,
+        sample: sample.parse().ok()?,
+        replica: replica.parse().ok()?,
+        seed: seed.parse().ok()?,
+        params,
+        observables,
     })
 }
 
@@ -75,28 +84,25 @@ pub fn read(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<
     };
     let end = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let text = String::from_utf8_lossy(&text[..end]);
-    let mut rows = vec![];
-    let mut seen_header = false;
-    for (i, line) in text.lines().enumerate() {
-        if line.starts_with('#') || line.is_empty() {
-            continue;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.starts_with('#') && !l.is_empty());
+    match lines.next() {
+        None => return Ok(vec![]),
+        Some((_, line)) if line != header => {
+            return Err(Error::Input(format!(
+                "{}: holds results of another study (header '{line}', expected '{header}'); use another output folder",
+                path.display()
+            )))
         }
-        if !seen_header {
-            if line != header {
-                return Err(Error::Input(format!(
-                    "{}: holds results of another study (header '{line}', expected '{header}'); use another output folder",
-                    path.display()
-                )));
-            }
-            seen_header = true;
-            continue;
-        }
-        rows.push(
-            parse_row(line, n_params, n_obs)
-                .ok_or_else(|| Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1)))?,
-        );
+        Some(_) => {}
     }
-    Ok(rows)
+    // Parsed in parallel; the first malformed line (in file order) is the error.
+    let lines: Vec<(usize, &str)> = lines.collect();
+    let rows: Vec<Option<Row>> = lines.par_iter().map(|(_, l)| parse_row(l, n_params, n_obs)).collect();
+    if let Some(k) = rows.iter().position(Option::is_none) {
+        let (i, line) = lines[k];
+        return Err(Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1)));
+    }
+    Ok(rows.into_iter().flatten().collect())
 }
 
 /// An open store that appends rows, one complete line per write, from any thread.
@@ -148,10 +154,18 @@ impl Appender {
 
 /// The whole store text: `preamble`, `header`, then `rows` in the given order.
 pub fn render(preamble: &str, header: &str, rows: &[Row]) -> String {
+    // Rendered in parallel, in blocks of rows joined in order.
+    let blocks: Vec<String> = rows
+        .par_chunks(4096)
+        .map(|b| {
+            let mut s = String::new();
+            b.iter().for_each(|r| push_row(&mut s, r));
+            s
+        })
+        .collect();
     let mut s = format!("{preamble}{header}\n");
-    for r in rows {
-        s.push_str(&format_row(r));
-    }
+    s.reserve(blocks.iter().map(String::len).sum());
+    blocks.iter().for_each(|b| s.push_str(b));
     s
 }
 
@@ -187,6 +201,18 @@ mod tests {
         a.append(&row(2)).unwrap();
         assert_eq!(read(&p, &h, 1, 1).unwrap(), vec![row(0), row(1), row(2)]);
         assert!(read(&p, "key,sample,replica,seed,b,f", 1, 1).is_err());
+        // The first malformed line is named (the rows are parsed in parallel).
+        let rows: Vec<Row> = (0..5000).map(row).collect();
+        let text = render("# c\n", &h, &rows);
+        assert_eq!(text, format!("# c\n{h}\n") + &rows.iter().map(format_row).collect::<String>());
+        std::fs::write(&p, &text).unwrap();
+        assert_eq!(read(&p, &h, 1, 1).unwrap(), rows);
+        let mut lines: Vec<&str> = text.lines().collect();
+        lines.insert(3000, "00000000000000ff,2,0,3,0.5,x");
+        lines.insert(4000, "00000000000000ff,2,0,3,0.5");
+        std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+        let e = read(&p, &h, 1, 1).unwrap_err().to_string();
+        assert!(e.ends_with("s.csv:3001: malformed result row '00000000000000ff,2,0,3,0.5,x'"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
