@@ -118,11 +118,9 @@ fn old_spellings_fail_in_every_kind_naming_the_new_one() {
         }
     }
     // Sections nested the old way.
-    let e = plan(
-        &d,
-        &format!("kind = \"uncertainty\"\nname = \"t\"\n[scene]\nkind = \"impact\"\n[scene.particle]\nradius = 1e-6\n"),
-    )
-    .unwrap_err();
+    let e =
+        plan(&d, "kind = \"uncertainty\"\nname = \"t\"\n[scene]\nkind = \"impact\"\n[scene.particle]\nradius = 1e-6\n")
+            .unwrap_err();
     assert!(e.to_string().contains("[particle] at the top level"), "{e}");
     std::fs::remove_dir_all(&d).unwrap();
 }

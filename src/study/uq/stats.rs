@@ -192,7 +192,7 @@ pub fn bootstrap_ci(groups: &[Vec<f64>], stat: Moment, resamples: usize, level: 
             if even && ix.len() == LANES * n {
                 return lockstep(&flat, r, ix).iter().map(|w| w.get(stat)).collect();
             }
-            let mut w = vec![Welford::default(); if n == 0 { 1 } else { ix.len() / n }];
+            let mut w = vec![Welford::default(); ix.len().checked_div(n).unwrap_or(1)];
             for (w, ix) in w.iter_mut().zip(ix.chunks(n.max(1))) {
                 for &i in ix {
                     flat[starts[i as usize]..starts[i as usize + 1]].iter().for_each(|&x| w.push(x));
