@@ -8,20 +8,8 @@ fn jkrdem(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_jkrdem")).args(args).output().expect("binary runs")
 }
 
-const BASE: [&str; 12] = [
-    "--radius",
-    "5e-6",
-    "--density",
-    "2500",
-    "--youngs",
-    "7e10",
-    "--poisson",
-    "0.17",
-    "--surface-energy",
-    "0.05",
-    "--restitution",
-    "0.9",
-];
+mod common;
+use common::IMPACT_FLAGS as BASE;
 
 fn with(over: &[(&str, &str)], extra: &[&str]) -> Vec<String> {
     let mut v: Vec<String> = BASE.iter().map(|s| s.to_string()).collect();

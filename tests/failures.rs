@@ -24,21 +24,19 @@ fn tmp(tag: &str) -> PathBuf {
     d
 }
 
-const IMPACT: [&str; 13] = [
-    "impact",
-    "--radius",
-    "5e-6",
-    "--density",
-    "2500",
-    "--youngs",
-    "7e10",
-    "--poisson",
-    "0.17",
-    "--surface-energy",
-    "0.05",
-    "--restitution",
-    "0.9",
-];
+mod common;
+
+/// `jkrdem impact` with [`common::IMPACT_FLAGS`] (speeds to add).
+fn impact_args() -> Vec<&'static str> {
+    let mut a = vec!["impact"];
+    a.extend(common::IMPACT_FLAGS);
+    a
+}
+
+/// `jkrdem fit --data DATA` with the known properties of a 1 um particle.
+fn quick_fit(data: &str) -> Output {
+    jkrdem(&["fit", "--data", data, "--radius", "1e-6", "--density", "1000", "--youngs", "1e9", "--poisson", "0.3"])
+}
 
 /// Exit `code`, one line on stderr naming every `needle`, nothing on stdout, no panic.
 fn assert_fails(out: &Output, code: i32, needles: &[&str]) -> String {
@@ -76,7 +74,7 @@ fn an_unwritable_output_folder_is_refused_before_any_work() {
 fn a_closed_pipe_ends_quietly_and_a_full_disk_is_an_error() {
     let speeds: Vec<String> = (1..=3000).map(|i| format!("{}", 0.001 * i as f64)).collect();
     let speeds = speeds.join(",");
-    let mut args: Vec<&str> = IMPACT.to_vec();
+    let mut args: Vec<&str> = impact_args();
     args.extend(["--velocity", &speeds]);
     let mut child = bin().args(&args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     let mut first = [0u8; 16];
@@ -97,7 +95,7 @@ fn a_closed_pipe_ends_quietly_and_a_full_disk_is_an_error() {
 #[test]
 fn argument_errors_show_the_whole_message_in_one_line() {
     assert_fails(&jkrdem(&["impact", "--velocity", "1"]), 2, &["--radius", "--density", "--youngs", "--poisson"]);
-    let mut args = IMPACT.to_vec();
+    let mut args = impact_args();
     args.extend(["--velocity", "1", "--break", "foo"]);
     assert_fails(&jkrdem(&args), 2, &["foo", "marshall", "lammps"]);
     let out = jkrdem(&["help", "--help"]);
@@ -131,26 +129,14 @@ fn sizes_past_the_machine_are_refused_with_the_estimate() {
 
 #[test]
 fn absurd_physics_is_bad_input() {
-    let mut args = IMPACT.to_vec();
+    let mut args = impact_args();
     args.extend(["--velocity", "1e8"]);
     assert_fails(&jkrdem(&args), 2, &["--velocity", "radii"]);
-    let mut args: Vec<&str> = IMPACT.to_vec();
+    let mut args: Vec<&str> = impact_args();
     args[2] = "1e300";
     args.extend(["--velocity", "1"]);
     assert_fails(&jkrdem(&args), 2, &["radius"]);
-    let out = jkrdem(&[
-        "fit",
-        "--data",
-        "/nonexistent.csv",
-        "--radius",
-        "1e-6",
-        "--density",
-        "1000",
-        "--youngs",
-        "1e9",
-        "--poisson",
-        "0.3",
-    ]);
+    let out = quick_fit("/nonexistent.csv");
     assert_fails(&out, 2, &["/nonexistent.csv"]);
 }
 
@@ -221,19 +207,7 @@ fn messages_name_the_field_the_value_and_the_range() {
         &["correlation.matrix", "surface_energy", "youngs", "symmetric"],
     );
     std::fs::write(d.join("empty.csv"), "v_in,e\n").unwrap();
-    let out = jkrdem(&[
-        "fit",
-        "--data",
-        d.join("empty.csv").to_str().unwrap(),
-        "--radius",
-        "1e-6",
-        "--density",
-        "1000",
-        "--youngs",
-        "1e9",
-        "--poisson",
-        "0.3",
-    ]);
+    let out = quick_fit(d.join("empty.csv").to_str().unwrap());
     assert_fails(&out, 2, &["no data rows"]);
     std::fs::remove_dir_all(&d).unwrap();
 }

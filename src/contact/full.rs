@@ -154,6 +154,32 @@ pub struct Kinematics {
     pub lever_j: f64,
 }
 
+impl Kinematics {
+    /// The kinematics of particles `i` and `j` (radii \[m\], velocities \[m/s\], spins
+    /// [rad/s]) at centre separation `d = x_j - x_i` \[m\], `d2 = |d|^2`: `n = d / |d|`,
+    /// `delta = r_i + r_j - |d|`, levers `r - delta/2`. The same arithmetic as the
+    /// four-lane kernel's (`law::pair_geometry`), so both paths give the same bits.
+    ///
+    /// ```
+    /// use jkrdem::contact::Kinematics;
+    /// use nalgebra::Vector3;
+    /// let z = Vector3::zeros();
+    /// let k = Kinematics::of_pair(Vector3::new(0.0, 0.0, 1.5), 2.25, (1.0, 1.0), (z, z), (z, z));
+    /// assert_eq!((k.delta, k.lever_i, k.n.z), (0.5, 0.75, 1.0));
+    /// ```
+    #[inline(always)]
+    pub fn of_pair(
+        d: Vector3<f64>,
+        d2: f64,
+        (r_i, r_j): (f64, f64),
+        (v_i, v_j): (Vector3<f64>, Vector3<f64>),
+        (w_i, w_j): (Vector3<f64>, Vector3<f64>),
+    ) -> Self {
+        let (n, delta, lever_i, lever_j) = super::law::pair_geometry(d.into(), d2, r_i, r_j);
+        Self { n: n.into(), delta, dv: v_i - v_j, w_i, w_j, lever_i, lever_j }
+    }
+}
+
 /// Loads of one contact: on `i`; `j` gets `-force` and `torque_j`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactLoad {

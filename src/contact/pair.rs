@@ -71,6 +71,20 @@ impl Partner {
             poisson: check::poisson("wall_poisson", poisson)?,
         })
     }
+
+    /// [`Partner::wall`], its errors naming the fields of a study-file section:
+    /// `partner.youngs`, `partner.poisson`.
+    ///
+    /// ```
+    /// let e = jkrdem::contact::Partner::wall_in("partner", -1.0, 0.3).unwrap_err();
+    /// assert_eq!(e.field, "partner.youngs");
+    /// ```
+    pub fn wall_in(section: &str, youngs: f64, poisson: f64) -> Result<Self, InvalidParam> {
+        Self::wall(youngs, poisson).map_err(|e| {
+            let field = e.field.trim_start_matches("wall_").to_string();
+            InvalidParam { field, ..e }.in_section(section)
+        })
+    }
 }
 
 /// Effective quantities of a contact pair, model.md §1 (SI units).

@@ -16,33 +16,6 @@ use crate::contact::{ContactHistory, ContactLaw, Kinematics};
 use nalgebra::Vector3;
 use std::sync::atomic::AtomicBool;
 
-/// The kinematics of the contact `i`-`j` at separation `d = x_j - x_i` (minimum
-/// image), `d2 = |d|^2`, `rs = r_i + r_j` (the arithmetic [`PairBatch`] repeats).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn pair_kinematics(
-    d: Vector3<f64>,
-    d2: f64,
-    rs: f64,
-    i: usize,
-    j: usize,
-    v: &[Vector3<f64>],
-    w: &[Vector3<f64>],
-    r: &[f64],
-) -> Kinematics {
-    let dist = d2.sqrt();
-    let delta = rs - dist;
-    Kinematics {
-        n: d * (1.0 / dist),
-        delta,
-        dv: v[i] - v[j],
-        w_i: w[i],
-        w_j: w[j],
-        lever_i: r[i] - 0.5 * delta,
-        lever_j: r[j] - 0.5 * delta,
-    }
-}
-
 /// What every part reads.
 pub(super) struct PartContext<'a> {
     pub(super) laws: &'a [ContactLaw],
@@ -98,7 +71,7 @@ impl PartContext<'_> {
                 }
             }
             if !batched {
-                let kin = pair_kinematics(d, d2, rs, i, j, v, w, r);
+                let kin = Kinematics::of_pair(d, d2, (r[i], r[j]), (v[i], v[j]), (w[i], w[j]));
                 self.scalar(s, &mut hists[k], &kin, &mut acc);
                 continue;
             }
@@ -191,7 +164,8 @@ impl PartContext<'_> {
                 acc.max_ov = acc.max_ov.max(b.overlap_ratio.0[l]);
                 acc.add(self.touched, i, j, &b.force.get(l), &b.torque_i.get(l), &b.torque_j.get(l));
             } else {
-                let kin = pair_kinematics(b.d.get(l), b.d2.0[l], b.ri.0[l] + b.rj.0[l], i, j, self.v, self.w, self.r);
+                let (v, w, r) = (self.v, self.w, self.r);
+                let kin = Kinematics::of_pair(b.d.get(l), b.d2.0[l], (r[i], r[j]), (v[i], v[j]), (w[i], w[j]));
                 self.scalar(s, &mut hists[k], &kin, acc);
             }
         }

@@ -102,10 +102,7 @@ impl PartnerSection {
                 let nu = self.poisson.ok_or_else(|| {
                     InvalidParam::new("partner.poisson", "missing", "in (-1, 0.5) (needed with kind = \"wall\")")
                 })?;
-                Partner::wall(e, nu).map_err(|e| {
-                    let f = e.field.trim_start_matches("wall_").to_string();
-                    InvalidParam { field: f, ..e }.in_section("partner")
-                })
+                Partner::wall_in("partner", e, nu)
             }
         }
     }

@@ -214,10 +214,7 @@ impl PackingConfig {
         match self.wall {
             Partner::RigidWall => {}
             Partner::Wall { youngs, poisson } => {
-                Partner::wall(youngs, poisson).map_err(|e| {
-                    let f = e.field.trim_start_matches("wall_").to_string();
-                    InvalidParam { field: f, ..e }.in_section("partner")
-                })?;
+                Partner::wall_in("partner", youngs, poisson)?;
             }
             Partner::Particle => {
                 return Err(InvalidParam::new(

@@ -38,17 +38,11 @@ pub fn plan_of(study: &StudyFile) -> Result<Plan> {
     spec.plan(&study.base_dir())
 }
 
-/// The files a study reads besides itself (its posterior file), for the provenance.
-fn files_read(study: &StudyFile) -> Result<Vec<std::path::PathBuf>> {
-    let spec: spec::UncertaintyStudy = study.parse()?;
-    Ok(spec.posterior.iter().map(|p| study.base_dir().join(&p.file)).collect())
-}
-
 /// The provenance record of a study.
 pub fn provenance(study: &StudyFile, plan: &Plan) -> Result<Provenance> {
     let mut p =
         study.provenance(serde_json::json!({"scene_and_reduction": plan.fingerprint}), vec![plan.design.seed])?;
-    for f in files_read(study)? {
+    for f in &plan.files_read {
         p.read_file(&f)?;
     }
     Ok(p)

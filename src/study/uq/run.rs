@@ -47,6 +47,8 @@ pub struct Plan {
     pub report: ReportSettings,
     /// Scene + reduction fingerprint (enters every key).
     pub fingerprint: String,
+    /// The data files the plan was made from (the posterior file), for the provenance.
+    pub files_read: Vec<std::path::PathBuf>,
     names: Vec<String>,
 }
 
@@ -81,7 +83,7 @@ impl Plan {
             return Err(crate::error::InvalidParam::new("parameter.name", n, defaults.names.join(", ")).into());
         }
         let fingerprint = format!("{};reduction={}", scene.fingerprint(), reduction.fingerprint());
-        Ok(Self { scene, reduction, dist, design, replicas, report, fingerprint, names })
+        Ok(Self { scene, reduction, dist, design, replicas, report, fingerprint, files_read: vec![], names })
     }
 
     /// Names of the sampled parameters (store columns).

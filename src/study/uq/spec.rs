@@ -477,13 +477,15 @@ impl UncertaintyStudy {
                 .position(|o| *o == p)
                 .ok_or_else(|| InvalidParam::new("report.primary", &p, format!("one of {}", obs.join(", "))))?,
         };
-        Plan::new(
+        let mut plan = Plan::new(
             scene,
             reduction,
             dist,
             design,
             self.design.replicas,
             ReportSettings { quantiles, bootstrap, bins, primary },
-        )
+        )?;
+        plan.files_read = self.posterior.iter().map(|p| base.join(&p.file)).collect();
+        Ok(plan)
     }
 }
