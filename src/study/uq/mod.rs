@@ -43,7 +43,7 @@ pub fn provenance(study: &StudyFile, plan: &Plan) -> Result<Provenance> {
     let mut p =
         study.provenance(serde_json::json!({"scene_and_reduction": plan.fingerprint}), vec![plan.design.seed])?;
     for f in &plan.files_read {
-        p.read_file(&f)?;
+        p.read_file(f)?;
     }
     Ok(p)
 }
