@@ -303,8 +303,8 @@ top_margin = 0.5
 
 #[test]
 fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
+    use jkrdem::study::reduce::depositions::PackingScene;
     use jkrdem::study::reduce::ReduceStudy;
-    use jkrdem::study::reduce_packing::PackingScene;
     let scene_of = |text: &str| -> jkrdem::Result<PackingScene> {
         let s: ReduceStudy = toml::from_str(text).unwrap();
         Ok(s.packing_scene()?.expect("a packing scene"))

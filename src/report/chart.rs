@@ -1,35 +1,160 @@
-//! SVG charts drawn with plotters into a string, with a provenance comment.
+//! Line and point charts drawn with plotters into an SVG string, with a provenance
+//! comment.
+//!
+//! A [`Chart`] is a title, two axis labels (each with its unit, `name [unit]`),
+//! optional log axes and a list of [`Series`]. The legend has its own panel right of
+//! the plot, one entry per series drawn in that series' style, so it hides no data.
+//! Tick labels carry the decimals their spacing needs ([`super::ticks`]), the grid
+//! has major lines only, in light grey.
+//!
+//! ```
+//! use jkrdem::report::chart::{Chart, Series, Style};
+//! let chart = Chart {
+//!     title: "Restitution".into(),
+//!     x_label: "impact speed v [m/s]".into(),
+//!     y_label: "restitution e [-]".into(),
+//!     log_x: true,
+//!     log_y: false,
+//!     series: vec![
+//!         Series::new("data", vec![(0.1, 0.5), (1.0, 0.8)], Style::ErrorBars).with_errors(vec![0.05, 0.02]),
+//!         Series::band("68% band", vec![(0.1, 0.45, 0.55), (1.0, 0.78, 0.82)]),
+//!         Series::hline("Hertz limit", 0.9),
+//!     ],
+//! };
+//! let svg = chart.to_svg(None).unwrap();
+//! assert!(svg.contains("68% band") && !svg.contains("(upper)"));
+//! ```
 
+use super::ticks::{self, TICKS};
 use crate::error::{Error, Result};
 use crate::io::Provenance;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
-    /// A line through the points.
+    /// A solid line through the points.
     Line,
-    /// A dashed line.
+    /// A dashed line through the points.
     Dashed,
     /// Unconnected markers.
     Points,
+    /// A solid line with a marker at every point (trade-off curves; with
+    /// [`Series::with_point_labels`], each point labelled).
+    LinePoints,
+    /// Markers with vertical error bars of half-width [`Series::y_err`] (measured data).
+    ErrorBars,
+    /// A filled band from each point's `y` (lower) to [`Series::upper`]: one legend entry.
+    Band,
+    /// A dashed horizontal line across the plot at the first point's `y`.
+    HLine,
+    /// A dashed vertical line across the plot at the first point's `x`.
+    VLine,
+    /// A text along the top of the plot at each point's `x` (from
+    /// [`Series::point_labels`]; `y` unused), for a second scale such as the lambda
+    /// of each speed-up.
+    XMarks,
 }
+
+/// A marker shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// Filled circle.
+    Circle,
+    /// Filled triangle.
+    Triangle,
+    /// Filled square.
+    Square,
+    /// Cross.
+    Cross,
+    /// Large hollow circle, to flag points (failures).
+    Ring,
+}
+
+/// Marker shapes given in turn to the series that have markers.
+const MARKERS: [Marker; 4] = [Marker::Circle, Marker::Triangle, Marker::Square, Marker::Cross];
 
 /// One series of a chart.
 #[derive(Debug, Clone)]
 pub struct Series {
     /// Legend label.
     pub label: String,
-    /// Points `(x, y)`.
+    /// Points `(x, y)`; for a [`Style::Band`], `y` is the lower edge.
     pub points: Vec<(f64, f64)>,
     /// How it is drawn.
     pub style: Style,
+    /// Upper edge of a [`Style::Band`], one per point.
+    pub upper: Vec<f64>,
+    /// Half-widths of the error bars of a [`Style::ErrorBars`] series, one per point
+    /// (none: markers only).
+    pub y_err: Vec<f64>,
+    /// A text beside each point (empty: none).
+    pub point_labels: Vec<String>,
+    /// The marker; `None`: the next of the chart's shapes.
+    pub marker: Option<Marker>,
 }
 
 impl Series {
     /// A series.
     pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
-        Self { label: label.into(), points, style }
+        Self { label: label.into(), points, style, upper: vec![], y_err: vec![], point_labels: vec![], marker: None }
+    }
+
+    /// A filled band from `(x, lower, upper)` triples.
+    pub fn band(label: impl Into<String>, xlu: Vec<(f64, f64, f64)>) -> Self {
+        let mut s = Self::new(label, xlu.iter().map(|p| (p.0, p.1)).collect(), Style::Band);
+        s.upper = xlu.iter().map(|p| p.2).collect();
+        s
+    }
+
+    /// A horizontal reference line at `y`.
+    pub fn hline(label: impl Into<String>, y: f64) -> Self {
+        Self::new(label, vec![(f64::NAN, y)], Style::HLine)
+    }
+
+    /// Texts along the top of the plot at the given `x` values.
+    pub fn x_marks(label: impl Into<String>, marks: Vec<(f64, String)>) -> Self {
+        let pts = marks.iter().map(|m| (m.0, f64::NAN)).collect();
+        Self::new(label, pts, Style::XMarks).with_point_labels(marks.into_iter().map(|m| m.1).collect())
+    }
+
+    /// A vertical reference line at `x`.
+    pub fn vline(label: impl Into<String>, x: f64) -> Self {
+        Self::new(label, vec![(x, f64::NAN)], Style::VLine)
+    }
+
+    /// With error bars of half-width `err` (one per point).
+    pub fn with_errors(mut self, err: Vec<f64>) -> Self {
+        self.y_err = err;
+        self
+    }
+
+    /// With a text beside each point.
+    pub fn with_point_labels(mut self, labels: Vec<String>) -> Self {
+        self.point_labels = labels;
+        self
+    }
+
+    /// With the given marker.
+    pub fn with_marker(mut self, m: Marker) -> Self {
+        self.marker = Some(m);
+        self
+    }
+
+    fn has_marker(&self) -> bool {
+        matches!(self.style, Style::Points | Style::LinePoints | Style::ErrorBars)
+    }
+
+    /// The `(x, y)` values this series needs inside the axes.
+    fn extent(&self) -> Vec<(f64, f64)> {
+        let mut v = self.points.clone();
+        v.extend(self.points.iter().zip(&self.upper).map(|(p, u)| (p.0, *u)));
+        for (p, e) in self.points.iter().zip(&self.y_err) {
+            v.push((p.0, p.1 - e));
+            v.push((p.0, p.1 + e));
+        }
+        v
     }
 }
 
@@ -38,9 +163,9 @@ impl Series {
 pub struct Chart {
     /// Title.
     pub title: String,
-    /// x-axis label.
+    /// x-axis label, with its unit: `name [unit]`.
     pub x_label: String,
-    /// y-axis label.
+    /// y-axis label, with its unit.
     pub y_label: String,
     /// Logarithmic x axis.
     pub log_x: bool,
@@ -50,7 +175,8 @@ pub struct Chart {
     pub series: Vec<Series>,
 }
 
-const PALETTE: [RGBColor; 6] = [
+/// Series colours, in turn.
+pub const PALETTE: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -59,6 +185,15 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(90, 90, 90),
 ];
 
+/// Canvas size in pixels and the width of the legend panel.
+const SIZE: (u32, u32) = (960, 560);
+const LEGEND_W: u32 = 250;
+/// Colour of flag rings (failures).
+const FLAG: RGBColor = RGBColor(30, 30, 30);
+/// Grid colour (major lines only).
+const GRID: RGBColor = RGBColor(225, 225, 225);
+
+/// The axis range over `vals` with a margin; positive values only on a log axis.
 fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
@@ -69,161 +204,306 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         return if log { (0.1, 10.0) } else { (0.0, 1.0) };
     }
     if log {
-        (lo / 1.2, hi * 1.2)
+        if hi > lo {
+            (lo / 1.2, hi * 1.2)
+        } else {
+            (lo / 2.0, hi * 2.0)
+        }
     } else if hi > lo {
         let pad = 0.05 * (hi - lo);
         (lo - pad, hi + pad)
     } else {
-        (lo - 0.5, hi + 0.5)
+        let w = 0.1 * lo.abs().max(1e-300);
+        (lo - w, hi + w)
     }
 }
 
-/// A short tick label: plain for moderate magnitudes, `1e-6` style otherwise.
-fn tick(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 {
-        "0".into()
-    } else if (1e-3..1e4).contains(&a) {
-        let s = format!("{v:.4}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        let s = format!("{v:.2e}");
-        // 1.00e-6 -> 1e-6, 2.50e3 -> 2.5e3
-        match s.split_once('e') {
-            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
-            None => s,
+/// An error of the drawing backend, as a simulation error (exit 1).
+pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> Error {
+    Error::Simulation(format!("chart drawing failed: {e:?}"))
+}
+
+/// Runs `$body` with `$mk` bound to a closure that makes the marker `$m` of radius
+/// `$r` pixels in colour `$c` at a point (data or pixel coordinates).
+macro_rules! with_marker {
+    ($m:expr, $c:expr, $r:expr, |$mk:ident| $body:expr) => {{
+        let r: i32 = $r;
+        match $m {
+            Marker::Circle => {
+                let $mk = |at| Circle::new(at, r, $c.filled());
+                $body
+            }
+            Marker::Triangle => {
+                let $mk = |at| TriangleMarker::new(at, r + 1, $c.filled());
+                $body
+            }
+            Marker::Square => {
+                let $mk = |at| EmptyElement::at(at) + Rectangle::new([(-r, -r), (r, r)], $c.filled());
+                $body
+            }
+            Marker::Cross => {
+                let $mk = |at| Cross::new(at, r, $c.stroke_width(2));
+                $body
+            }
+            Marker::Ring => {
+                let $mk = |at| Circle::new(at, r + 5, $c.stroke_width(2));
+                $body
+            }
+        }
+    }};
+}
+
+/// How one series looks: its colour, marker, marker radius and line width. Series
+/// drawn earlier get wider lines and larger markers, so that a later series lying
+/// exactly on an earlier one leaves it visible around its edges.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Look {
+    color: RGBColor,
+    marker: Option<Marker>,
+    radius: i32,
+    width: u32,
+}
+
+/// Split `s` into lines of at most about `width` characters at spaces.
+fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for w in s.split(' ') {
+        let last = lines.last_mut().expect("one line");
+        if !last.is_empty() && last.len() + 1 + w.len() > width {
+            lines.push(w.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(w);
         }
     }
-}
-
-fn draw_err<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Input(format!("chart drawing failed: {e:?}"))
+    lines
 }
 
 impl Chart {
+    /// The look of each series.
+    fn looks(&self) -> Vec<Look> {
+        let is_line = |s: &Series| matches!(s.style, Style::Line | Style::Dashed | Style::LinePoints);
+        let (mut k, n) = (0, self.series.len());
+        (0..n)
+            .map(|i| {
+                let s = &self.series[i];
+                let marker = s.has_marker().then(|| {
+                    s.marker.unwrap_or_else(|| {
+                        k += 1;
+                        MARKERS[(k - 1) % MARKERS.len()]
+                    })
+                });
+                let later_lines = self.series[i + 1..].iter().filter(|t| is_line(t)).count().min(3);
+                let later_marks = self.series[i + 1..].iter().filter(|t| t.has_marker() && t.marker.is_none()).count();
+                Look {
+                    // Flags are dark whatever their place.
+                    color: if marker == Some(Marker::Ring) { FLAG } else { PALETTE[i % PALETTE.len()] },
+                    marker,
+                    radius: 3 + later_marks.min(3) as i32,
+                    width: 2 + later_lines as u32,
+                }
+            })
+            .collect()
+    }
+
     /// Render the chart as SVG text, with `prov` as a leading XML comment.
     pub fn to_svg(&self, prov: Option<&Provenance>) -> Result<String> {
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
+            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
             root.fill(&WHITE).map_err(draw_err)?;
-            let xr = range(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), self.log_x);
-            let yr = range(self.series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), self.log_y);
-            macro_rules! body {
-                ($chart:expr) => {{
-                    let mut chart = $chart;
-                    chart
-                        .configure_mesh()
-                        .x_desc(self.x_label.as_str())
-                        .y_desc(self.y_label.as_str())
-                        .x_label_formatter(&|v| tick(*v))
-                        .y_label_formatter(&|v| tick(*v))
-                        .draw()
-                        .map_err(draw_err)?;
-                    for (i, s) in self.series.iter().enumerate() {
-                        let c = PALETTE[i % PALETTE.len()];
-                        let pts: Vec<(f64, f64)> = s
-                            .points
-                            .iter()
-                            .copied()
-                            .filter(|p| {
-                                p.0.is_finite()
-                                    && p.1.is_finite()
-                                    && (!self.log_x || p.0 > 0.0)
-                                    && (!self.log_y || p.1 > 0.0)
-                            })
-                            .collect();
-                        match s.style {
-                            Style::Line => {
-                                chart
-                                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                                    .map_err(draw_err)?
-                                    .label(s.label.as_str())
-                                    .legend(move |(x, y)| {
-                                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                                    });
-                            }
-                            Style::Dashed => {
-                                chart
-                                    .draw_series(DashedLineSeries::new(pts, 6, 4, c.stroke_width(2)))
-                                    .map_err(draw_err)?
-                                    .label(s.label.as_str())
-                                    .legend(move |(x, y)| {
-                                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
-                                    });
-                            }
-                            Style::Points => {
-                                chart
-                                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled())))
-                                    .map_err(draw_err)?
-                                    .label(s.label.as_str())
-                                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
-                            }
-                        }
-                    }
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.8))
-                        .border_style(BLACK)
-                        .position(SeriesLabelPosition::LowerRight)
-                        .draw()
-                        .map_err(draw_err)?;
-                }};
-            }
-            let mut b = ChartBuilder::on(&root);
-            b.caption(self.title.as_str(), ("sans-serif", 22)).margin(15).x_label_area_size(45).y_label_area_size(60);
-            match (self.log_x, self.log_y) {
-                (false, false) => body!(b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(draw_err)?),
-                (true, false) => body!(b.build_cartesian_2d((xr.0..xr.1).log_scale(), yr.0..yr.1).map_err(draw_err)?),
-                (false, true) => body!(b.build_cartesian_2d(xr.0..xr.1, (yr.0..yr.1).log_scale()).map_err(draw_err)?),
-                (true, true) => {
-                    body!(b.build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale()).map_err(draw_err)?)
-                }
-            }
+            let root = root.titled(&self.title, ("sans-serif", 20)).map_err(draw_err)?;
+            let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_W);
+            let looks = self.looks();
+            self.draw_plot(&plot, &looks)?;
+            self.draw_legend(&legend, &looks)?;
             root.present().map_err(draw_err)?;
         }
         Ok(with_comment(svg, prov))
     }
-}
 
-/// A histogram drawn as bars: bin edges `edges` (n+1) and `counts` (n).
-pub fn histogram_svg(
-    title: &str,
-    x_label: &str,
-    edges: &[f64],
-    counts: &[f64],
-    prov: Option<&Provenance>,
-) -> Result<String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err)?;
-        let x0 = edges.first().copied().unwrap_or(0.0);
-        let x1 = edges.last().copied().unwrap_or(1.0).max(x0 + 1e-12);
-        let ymax = counts.iter().copied().fold(0.0, f64::max).max(1e-12) * 1.1;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, 0.0..ymax)
-            .map_err(draw_err)?;
-        chart.configure_mesh().x_desc(x_label).y_desc("fraction").draw().map_err(draw_err)?;
-        chart
-            .draw_series(
-                counts
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &c)| Rectangle::new([(edges[i], 0.0), (edges[i + 1], c)], PALETTE[0].mix(0.7).filled())),
-            )
-            .map_err(draw_err)?;
-        root.present().map_err(draw_err)?;
+    fn draw_plot(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look]) -> Result<()> {
+        let all: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.extent()).collect();
+        let xr = range(all.iter().map(|p| p.0), self.log_x);
+        let mut yr = range(all.iter().map(|p| p.1), self.log_y);
+        if self.series.iter().any(|s| s.style == Style::XMarks) {
+            // Headroom for the marks along the top.
+            yr.1 = if self.log_y { yr.1 * (yr.1 / yr.0).powf(0.08) } else { yr.1 + 0.08 * (yr.1 - yr.0) };
+        }
+        let (log_x, log_y) = (self.log_x, self.log_y);
+        let xf = move |v: &f64| if log_x { ticks::log(*v) } else { ticks::linear(*v, xr.1 - xr.0) };
+        let yf = move |v: &f64| if log_y { ticks::log(*v) } else { ticks::linear(*v, yr.1 - yr.0) };
+        let ok = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0) && (!log_y || p.1 > 0.0);
+        let clamp_y = |y: f64| if log_y { y.max(yr.0) } else { y };
+        macro_rules! body {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc(self.x_label.as_str())
+                    .y_desc(self.y_label.as_str())
+                    .x_labels(TICKS)
+                    .y_labels(TICKS)
+                    .x_label_formatter(&xf)
+                    .y_label_formatter(&yf)
+                    .max_light_lines(0)
+                    .bold_line_style(GRID)
+                    .axis_desc_style(("sans-serif", 15))
+                    .draw()
+                    .map_err(draw_err)?;
+                // Bands and reference lines first, lines next, markers on top.
+                for pass in 0..3 {
+                    for (s, look) in self.series.iter().zip(looks) {
+                        let layer = match s.style {
+                            Style::Band | Style::HLine | Style::VLine | Style::XMarks => 0,
+                            Style::Line | Style::Dashed | Style::LinePoints => 1,
+                            Style::Points | Style::ErrorBars => 2,
+                        };
+                        if layer != pass {
+                            continue;
+                        }
+                        let (c, w) = (look.color, look.width);
+                        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(ok).collect();
+                        match s.style {
+                            Style::Band => {
+                                let kept: Vec<(f64, f64, f64)> = s
+                                    .points
+                                    .iter()
+                                    .zip(&s.upper)
+                                    .filter(|(p, u)| ok(p) && ok(&(p.0, **u)))
+                                    .map(|(p, u)| (p.0, p.1, *u))
+                                    .collect();
+                                let mut poly: Vec<(f64, f64)> = kept.iter().map(|p| (p.0, p.1)).collect();
+                                poly.extend(kept.iter().rev().map(|p| (p.0, p.2)));
+                                chart
+                                    .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.22).filled())))
+                                    .map_err(draw_err)?;
+                            }
+                            Style::HLine | Style::VLine => {
+                                let line = match (s.style, s.points.first()) {
+                                    (Style::HLine, Some(p)) if p.1.is_finite() => vec![(xr.0, p.1), (xr.1, p.1)],
+                                    (Style::VLine, Some(p)) if p.0.is_finite() => vec![(p.0, yr.0), (p.0, yr.1)],
+                                    _ => vec![],
+                                };
+                                chart
+                                    .draw_series(DashedLineSeries::new(line, 8, 5, c.stroke_width(1)))
+                                    .map_err(draw_err)?;
+                            }
+                            Style::XMarks => {
+                                let marks = s.points.iter().zip(&s.point_labels).filter(|(p, _)| {
+                                    p.0.is_finite() && (!log_x || p.0 > 0.0) && p.0 >= xr.0 && p.0 <= xr.1
+                                });
+                                chart
+                                    .draw_series(marks.map(|(p, l)| {
+                                        EmptyElement::at((p.0, yr.1))
+                                            + PathElement::new(vec![(0, 0), (0, 6)], c.stroke_width(1))
+                                            + Text::new(l.clone(), (3, 6), ("sans-serif", 12).into_font().color(&c))
+                                    }))
+                                    .map_err(draw_err)?;
+                            }
+                            Style::Line | Style::LinePoints => {
+                                chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(w))).map_err(draw_err)?;
+                            }
+                            Style::Dashed => {
+                                chart
+                                    .draw_series(DashedLineSeries::new(pts.clone(), 6, 4, c.stroke_width(w)))
+                                    .map_err(draw_err)?;
+                            }
+                            Style::Points => {}
+                            Style::ErrorBars => {
+                                let bars = s.points.iter().zip(&s.y_err).filter(|(p, _)| ok(p)).map(|(p, e)| {
+                                    ErrorBar::new_vertical(
+                                        p.0,
+                                        clamp_y(p.1 - e),
+                                        p.1,
+                                        clamp_y(p.1 + e),
+                                        c.stroke_width(1),
+                                        8,
+                                    )
+                                });
+                                chart.draw_series(bars).map_err(draw_err)?;
+                            }
+                        }
+                        if let Some(m) = look.marker {
+                            with_marker!(m, c, look.radius, |mk| {
+                                chart.draw_series(pts.iter().map(|p| mk(*p))).map_err(draw_err)?;
+                            });
+                        }
+                        if s.style != Style::XMarks {
+                            let labelled = s.points.iter().zip(&s.point_labels).filter(|(p, _)| ok(p));
+                            chart
+                                .draw_series(labelled.map(|(p, l)| {
+                                    EmptyElement::at(*p)
+                                        + Text::new(l.clone(), (7, -16), ("sans-serif", 12).into_font().color(&c))
+                                }))
+                                .map_err(draw_err)?;
+                        }
+                    }
+                }
+            }};
+        }
+        let mut b = ChartBuilder::on(area);
+        b.margin(15).margin_top(25).x_label_area_size(50).y_label_area_size(75);
+        let lx = || (xr.0..xr.1).log_scale().with_key_points(ticks::log_points(xr.0, xr.1));
+        let ly = || (yr.0..yr.1).log_scale().with_key_points(ticks::log_points(yr.0, yr.1));
+        match (self.log_x, self.log_y) {
+            (false, false) => body!(b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(draw_err)?),
+            (true, false) => body!(b.build_cartesian_2d(lx(), yr.0..yr.1).map_err(draw_err)?),
+            (false, true) => body!(b.build_cartesian_2d(xr.0..xr.1, ly()).map_err(draw_err)?),
+            (true, true) => body!(b.build_cartesian_2d(lx(), ly()).map_err(draw_err)?),
+        }
+        Ok(())
     }
-    Ok(with_comment(svg, prov))
+
+    /// One entry per series, each sample drawn in the series' own style.
+    fn draw_legend(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look]) -> Result<()> {
+        let mut y = 40i32;
+        for (s, look) in self.series.iter().zip(looks) {
+            let c = look.color;
+            let (x0, x1, xm) = (8i32, 40i32, 24i32);
+            match s.style {
+                Style::Line | Style::LinePoints => {
+                    area.draw(&PathElement::new(vec![(x0, y), (x1, y)], c.stroke_width(look.width)))
+                        .map_err(draw_err)?;
+                }
+                Style::Dashed | Style::HLine | Style::VLine => {
+                    let w = if s.style == Style::Dashed { look.width } else { 1 };
+                    for k in 0..3 {
+                        let a = x0 + 12 * k;
+                        area.draw(&PathElement::new(vec![(a, y), (a + 7, y)], c.stroke_width(w))).map_err(draw_err)?;
+                    }
+                }
+                Style::Band => {
+                    area.draw(&Rectangle::new([(x0, y - 7), (x1, y + 7)], c.mix(0.22).filled())).map_err(draw_err)?;
+                }
+                Style::ErrorBars => {
+                    area.draw(&PathElement::new(vec![(xm, y - 8), (xm, y + 8)], c.stroke_width(1)))
+                        .map_err(draw_err)?;
+                }
+                Style::XMarks => {
+                    area.draw(&PathElement::new(vec![(x0, y - 6), (x0, y)], c.stroke_width(1))).map_err(draw_err)?;
+                    area.draw(&Text::new("abc", (x0 + 3, y - 2), ("sans-serif", 12).into_font().color(&c)))
+                        .map_err(draw_err)?;
+                }
+                Style::Points => {}
+            }
+            if let Some(m) = look.marker {
+                with_marker!(m, c, look.radius, |mk| area.draw(&mk((xm, y))).map_err(draw_err)?);
+            }
+            let lines = wrap(&s.label, 30);
+            for (k, l) in lines.iter().enumerate() {
+                area.draw(&Text::new(l.clone(), (48, y - 7 + 16 * k as i32), ("sans-serif", 13))).map_err(draw_err)?;
+            }
+            y += 16 * lines.len() as i32 + 10;
+        }
+        Ok(())
+    }
 }
 
-fn with_comment(svg: String, prov: Option<&Provenance>) -> String {
+/// `svg` with `prov` as an XML comment after the declaration.
+pub(crate) fn with_comment(svg: String, prov: Option<&Provenance>) -> String {
     match prov {
         None => svg,
         Some(p) => {
@@ -235,5 +515,83 @@ fn with_comment(svg: String, prov: Option<&Provenance>) -> String {
                 _ => format!("{c}{svg}"),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+            .map(|(t, _)| t.trim().to_string())
+            .collect()
+    }
+
+    #[test]
+    fn one_legend_entry_per_series_and_no_data_hidden_behind_it() {
+        let c = Chart {
+            title: "t".into(),
+            x_label: "x [m]".into(),
+            y_label: "y [-]".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series::new("alpha line", vec![(0.0, 0.0), (1.0, 1.0)], Style::Line),
+                Series::band("the band", vec![(0.0, -0.1, 0.1), (1.0, 0.9, 1.1)]),
+                Series::new("points", vec![(0.5, 0.5)], Style::Points),
+            ],
+        };
+        let svg = c.to_svg(None).unwrap();
+        let t = texts(&svg);
+        for l in ["alpha line", "the band", "points", "x [m]", "y [-]"] {
+            assert_eq!(t.iter().filter(|s| s.as_str() == l).count(), 1, "{l}: {t:?}");
+        }
+    }
+
+    #[test]
+    fn error_bars_are_drawn_and_widen_the_axis() {
+        let s = Series::new("data", vec![(1.0, 1.0), (2.0, 2.0)], Style::ErrorBars).with_errors(vec![5.0, 0.1]);
+        let ext = s.extent();
+        assert!(ext.iter().any(|p| p.1 == -4.0) && ext.iter().any(|p| p.1 == 6.0));
+        let c = Chart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![s],
+        };
+        let bare =
+            Chart { series: vec![Series::new("data", vec![(1.0, 1.0), (2.0, 2.0)], Style::Points)], ..c.clone() };
+        // Each bar is three strokes more than the bare markers.
+        let lines = |svg: &str| svg.matches("<polyline").count() + svg.matches("<line").count();
+        assert!(lines(&c.to_svg(None).unwrap()) >= lines(&bare.to_svg(None).unwrap()) + 2);
+    }
+
+    #[test]
+    fn markers_cycle_and_labels_wrap() {
+        let c = Chart {
+            title: "t".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            log_x: true,
+            log_y: true,
+            series: vec![
+                Series::new("a", vec![(1.0, 1.0)], Style::LinePoints),
+                Series::new("b", vec![(2.0, 2.0)], Style::LinePoints),
+                Series::new("ref", vec![(2.0, 2.0)], Style::Line),
+                Series::new("flag", vec![(2.0, 2.0)], Style::Points).with_marker(Marker::Ring),
+            ],
+        };
+        let looks = c.looks();
+        let m: Vec<_> = looks.iter().map(|l| l.marker).collect();
+        assert_eq!(m, vec![Some(Marker::Circle), Some(Marker::Triangle), None, Some(Marker::Ring)]);
+        // Earlier lines are wider and earlier markers larger, so coinciding series all show.
+        assert!(looks[0].width > looks[1].width && looks[0].radius > looks[1].radius);
+        assert_eq!(wrap("a b c", 3), vec!["a b", "c"]);
+        assert_eq!(wrap("averyverylongword", 3), vec!["averyverylongword"]);
     }
 }

@@ -1,3 +1,7 @@
-//! Reports: SVG charts (plotters).
+//! Reports: SVG charts drawn with plotters. [`chart`] draws lines, points, bands and
+//! error bars with a legend panel; [`bars`] draws histograms and tornado charts;
+//! [`ticks`] makes tick labels that differ from their neighbours.
 
+pub mod bars;
 pub mod chart;
+pub mod ticks;

@@ -6,7 +6,7 @@
 //! [`KINDS`] ([`kind`]), and runs with an [`Observer`](crate::observe::Observer).
 //! Kinds: [`sweep`] (impact sweeps), [`fit`] (inversion of restitution data),
 //! [`packing`] (one deposition), [`reduce`] (stiffness-reduction studies, with
-//! [`reduce_packing`]), [`uq`] (uncertainty propagation). Old spellings of keys are
+//! [`reduce::depositions`]), [`uq`] (uncertainty propagation). Old spellings of keys are
 //! refused by [`legacy`].
 
 pub mod budget;
@@ -16,7 +16,6 @@ pub mod kind;
 pub mod legacy;
 pub mod packing;
 pub mod reduce;
-pub mod reduce_packing;
 pub mod sections;
 pub mod sweep;
 pub mod uq;

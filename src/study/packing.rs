@@ -10,7 +10,7 @@ use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerS
 use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
-use crate::report::chart::histogram_svg;
+use crate::report::bars::histogram_svg;
 use crate::scene::packing::{
     deposit, summarize, Deposit, DepositionParams, PackingConfig, PackingSummary, RunParams, StructureParams,
 };
@@ -231,7 +231,8 @@ pub fn write_outputs(
         "contact_number_distribution.svg",
         histogram_svg(
             "Contact number (bulk slab)",
-            "contacts per particle",
+            "contacts per particle [-]",
+            "fraction of particles [-]",
             &edges,
             &st.contact_distribution,
             Some(prov),
@@ -242,7 +243,8 @@ pub fn write_outputs(
         "local_packing_fraction_distribution.svg",
         histogram_svg(
             "Local packing fraction (Voronoi, bulk slab)",
-            "V_p / V_cell",
+            "local packing fraction V_p / V_cell [-]",
+            "fraction of particles [-]",
             &st.local_fraction_edges,
             &st.local_fraction_hist,
             Some(prov),

@@ -417,13 +417,9 @@ impl SweepPlan {
                 .collect();
             series.push(Series::new("undamped analytic sqrt(1 - (v_c0/v)^2)", analytic, Style::Dashed));
             if sums[0].alpha > 0.0 {
-                series.push(Series::new(
-                    format!("Hertz limit e = {e_h:.4}"),
-                    vec![(lo, e_h), (hi, e_h)],
-                    Style::Dashed,
-                ));
+                series.push(Series::hline(format!("Hertz limit e = {e_h:.4}"), e_h));
             }
-            series.push(Series::new(format!("sticking velocity {vs:.4e} m/s"), vec![(vs, 0.0)], Style::Points));
+            series.push(Series::vline(format!("sticking velocity {vs:.4e} m/s"), vs));
         }
         let title = if self.sets.len() > MAX_SETS {
             format!("Normal restitution against impact speed (first {MAX_SETS} of {} sets)", self.sets.len())
@@ -433,7 +429,7 @@ impl SweepPlan {
         Chart {
             title,
             x_label: "impact speed v [m/s]".into(),
-            y_label: "restitution e".into(),
+            y_label: "restitution e [-]".into(),
             log_x: true,
             log_y: false,
             series,

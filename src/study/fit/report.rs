@@ -103,6 +103,9 @@ pub struct DataSummary {
     pub v_in: Vec<f64>,
     /// Restitution \[-\].
     pub e: Vec<f64>,
+    /// Standard deviations of `e` \[-\], where the data gave them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub e_sd: Option<Vec<f64>>,
 }
 
 /// Posterior summary.
@@ -397,6 +400,7 @@ pub fn fit_data(data: &FitData, known: &KnownProperties, run: &FitRun) -> Result
             n_stuck: data.v_in.len() - data.n_rebound(),
             v_stick: data.v_stick,
             has_e_sd: data.e_sd.is_some(),
+            e_sd: data.e_sd.clone(),
             v_in: data.v_in.clone(),
             e: data.e.clone(),
         },
@@ -502,6 +506,15 @@ pub fn fitted_curve(o: &FitOutcome) -> Vec<Vec<f64>> {
     (0..v.len()).map(|i| vec![v[i], e[i], sd[i], lo[i], hi[i]]).collect()
 }
 
+/// The measured restitution, with its error bars where the data give them.
+fn data_series(d: &DataSummary) -> Series {
+    let pts: Vec<(f64, f64)> = d.v_in.iter().copied().zip(d.e.iter().copied()).collect();
+    match &d.e_sd {
+        Some(sd) => Series::new("data (bars: 1 sd)", pts, Style::ErrorBars).with_errors(sd.clone()),
+        None => Series::new("data", pts, Style::Points),
+    }
+}
+
 /// Write `fit.json`, `fit_curve.csv`, `fit.svg` and (when sampled) `posterior.csv`.
 pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Result<()> {
     out.write_json("fit.json", &o.report)?;
@@ -512,19 +525,24 @@ pub fn write_outputs(o: &FitOutcome, out: &OutputDir, prov: &Provenance) -> Resu
     csv.push_str(&table::render(None, &["v_in", "e_fit", "e_sd", "e_lo", "e_hi"], &rows));
     out.write("fit_curve.csv", csv.as_bytes())?;
     let d = &o.report.data;
-    let chart = Chart {
-        title: format!("{}: restitution fit", o.report.name),
-        x_label: "impact speed v_in [m/s]".into(),
-        y_label: "restitution e".into(),
-        log_x: true,
-        log_y: false,
-        series: vec![
-            Series::new("data", d.v_in.iter().copied().zip(d.e.iter().copied()).collect(), Style::Points),
-            Series::new("fit", rows.iter().map(|r| (r[0], r[1])).collect(), Style::Line),
-            Series::new("68% band", rows.iter().map(|r| (r[0], r[3])).collect(), Style::Dashed),
-            Series::new("68% band (upper)", rows.iter().map(|r| (r[0], r[4])).collect(), Style::Dashed),
-        ],
-    };
+    let chart =
+        Chart {
+            title: format!("{}: restitution fit", o.report.name),
+            x_label: "impact speed v_in [m/s]".into(),
+            y_label: "restitution e [-]".into(),
+            log_x: true,
+            log_y: false,
+            series: vec![
+                data_series(d),
+                Series::new("fit", rows.iter().map(|r| (r[0], r[1])).collect(), Style::Line),
+                Series::band("68% band of the fit", rows.iter().map(|r| (r[0], r[3], r[4])).collect()),
+            ]
+            .into_iter()
+            .chain(d.v_stick.as_ref().map(|m| {
+                Series::vline(format!("measured sticking velocity {:.3e} +- {:.1e} m/s", m.value, m.sd), m.value)
+            }))
+            .collect(),
+        };
     out.write("fit.svg", chart.to_svg(Some(prov))?.as_bytes())?;
     if let Some(c) = &o.chain {
         let unit = o.report.known.unit_v_c0()?;

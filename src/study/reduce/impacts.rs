@@ -8,7 +8,8 @@ use crate::contact::{Particle, Partner};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, Provenance};
 use crate::observe::Observer;
-use crate::report::chart::{Chart, Series, Style};
+use crate::report::chart::{Chart, Marker, Series, Style};
+use crate::report::ticks;
 use crate::scene::impact::batch::{grid, sweep};
 use crate::scene::impact::sticking::{sticking_velocity, DEFAULT_REL_TOL};
 use crate::scene::impact::{Impact, ImpactModel, Integrator};
@@ -196,14 +197,19 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         let rows_s: Vec<Vec<f64>> = stability.iter().map(|s| vec![s.step, s.error.unwrap_or(f64::NAN)]).collect();
         files.push(("stability.csv".into(), table::render(Some(prov), &["step", "error"], &rows_s).into_bytes()));
         let pts: Vec<(f64, f64)> = stability.iter().filter_map(|s| s.error.map(|e| (s.step, e.max(1e-16)))).collect();
-        let mut series = vec![Series::new("max |e - e_ref| (reference: step / 16)", pts, Style::Line)];
-        if let Some(f) = stability.iter().find(|s| s.failure.is_some()) {
-            series.push(Series::new(format!("failure at step {}", f.step), vec![(f.step, 1.0)], Style::Points));
+        let mut series = vec![Series::new("max |e - e_ref| (reference: step / 16)", pts, Style::LinePoints)];
+        let failed = stability.iter().find(|s| s.failure.is_some());
+        if let Some(f) = failed {
+            series.push(Series::vline(format!("engine failure at h = {}", f.step), f.step));
         }
         let chart = Chart {
-            title: "Impact integrator: error against step, up to failure".into(),
-            x_label: "step parameter h".into(),
-            y_label: "max |e - e_ref|".into(),
+            title: if failed.is_some() {
+                "Impact integrator: error against step, up to failure".into()
+            } else {
+                "Impact integrator: error against step (no failure in the swept range)".into()
+            },
+            x_label: "step parameter h [-]".into(),
+            y_label: "max |e - e_ref| [-]".into(),
             log_x: true,
             log_y: true,
             series,
@@ -211,28 +217,36 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         files.push(("stability.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
     }
 
-    // Trade-off chart: error against speed-up, one line per law.
-    let series: Vec<Series> = plan
+    // Trade-off chart: error against speed-up, one line per law, each point labelled
+    // with its lambda; points past the overlap limit ringed.
+    const FLOOR: f64 = 1e-12;
+    let mut series: Vec<Series> = plan
         .laws
         .iter()
         .map(|l| {
-            let pts = rows
-                .iter()
-                .filter(|r| r.law == l.name() && r.lambda < 1.0)
-                .map(|r| (r.speedup, r.error.max(1e-12)))
-                .collect();
-            Series::new(l.name(), pts, Style::Line)
+            let mine: Vec<&ReduceRow> = rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0).collect();
+            Series::new(l.name(), mine.iter().map(|r| (r.speedup, r.error.max(FLOOR))).collect(), Style::LinePoints)
         })
-        .chain(std::iter::once(Series::new(
-            format!("tolerance {}", plan.tolerance),
-            vec![(1.0, plan.tolerance), (plan.lambdas.last().copied().unwrap_or(1.0).powf(-0.4), plan.tolerance)],
-            Style::Dashed,
-        )))
         .collect();
+    // The speed-up lambda^(-2/5) is the same for every law: one lambda scale on top.
+    let marks = plan.lambdas.iter().filter(|l| **l < 1.0).map(|l| (l.powf(-0.4), format!("lambda {}", ticks::log(*l))));
+    series.push(Series::x_marks("lambda of each speed-up", marks.collect()));
+    series.push(Series::hline(format!("tolerance {}", plan.tolerance), plan.tolerance));
+    let over: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.lambda < 1.0 && r.max_relative_overlap > plan.overlap_limit)
+        .map(|r| (r.speedup, r.error.max(FLOOR)))
+        .collect();
+    if !over.is_empty() {
+        series.push(
+            Series::new(format!("fails: overlap > {} radius", plan.overlap_limit), over, Style::Points)
+                .with_marker(Marker::Ring),
+        );
+    }
     let chart = Chart {
-        title: "Stiffness reduction: error against speed-up (floor 1e-12)".into(),
-        x_label: "speed-up lambda^(-2/5)".into(),
-        y_label: "error: max(|de|, |dv_s|/v_s)".into(),
+        title: format!("Stiffness reduction: error against speed-up (errors below {FLOOR:e} drawn at {FLOOR:e})"),
+        x_label: "speed-up lambda^(-2/5) [-]".into(),
+        y_label: "error max(|de|, |dv_s|/v_s) [-]".into(),
         log_x: true,
         log_y: true,
         series,

@@ -22,6 +22,7 @@ use impacts::{impact_part, Plan};
 use packing::packing_part;
 use serde::{Deserialize, Serialize};
 
+pub mod depositions;
 mod impacts;
 mod packing;
 
@@ -54,7 +55,7 @@ pub struct ReduceStudy {
     pub impacts: Option<ImpactSceneSpec>,
     /// The packing scene's seeds (`[packing] seeds = [...]`); the deposition is the
     /// `[particle]`, `[partner]`, `[contact]`, `[deposition]`, `[run]`, `[structure]`
-    /// sections, with real properties (see [`super::reduce_packing`]).
+    /// sections, with real properties (see [`depositions`]).
     pub packing: Option<PackingSeeds>,
     /// The packing scene's injection (needed with `[packing]`).
     pub deposition: Option<DepositionParams>,
@@ -127,7 +128,7 @@ struct Part {
 /// A checked reduction study: its scenes, settings and provenance.
 pub struct ReducePlan {
     impacts: Option<Plan>,
-    packing: Option<crate::study::reduce_packing::PackingScene>,
+    packing: Option<depositions::PackingScene>,
     common: Common,
     time_step_factors: Vec<f64>,
     prov: Provenance,
@@ -209,7 +210,7 @@ pub struct Common {
 
 impl ReduceStudy {
     /// The packing scene of `[packing]` and the deposition sections, if the study has one.
-    pub fn packing_scene(&self) -> Result<Option<crate::study::reduce_packing::PackingScene>> {
+    pub fn packing_scene(&self) -> Result<Option<depositions::PackingScene>> {
         Ok(match &self.packing {
             Some(seeds) => {
                 let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [packing]");
@@ -221,7 +222,7 @@ impl ReduceStudy {
                     run: self.run.as_ref(),
                     structure: self.structure.as_ref(),
                 };
-                Some(crate::study::reduce_packing::PackingScene::new(sections.build()?, seeds.seeds.clone())?)
+                Some(depositions::PackingScene::new(sections.build()?, seeds.seeds.clone())?)
             }
             None => None,
         })

@@ -1,13 +1,15 @@
 //! The packing scene of a reduction study: every law and factor over the seeds against
-//! the real depositions (runs in [`crate::study::reduce_packing`]), the answer per law,
+//! the real depositions (runs in [`super::depositions`]), the answer per law,
 //! and the packing time-step sweep.
 
+use super::depositions::PackingRow;
 use super::{answer_line, Common, Part};
 use crate::contact::reduction::ReductionLaw;
 use crate::error::Result;
 use crate::io::{table, Provenance};
 use crate::observe::Observer;
-use crate::report::chart::{Chart, Series, Style};
+use crate::report::chart::{Chart, Marker, Series, Style};
+use crate::report::ticks;
 use serde::Serialize;
 use serde_json::json;
 
@@ -28,7 +30,7 @@ pub struct PackingAnswer {
 
 /// The packing answer per law (rows per law in decreasing lambda).
 pub fn packing_answer(
-    rows: &[crate::study::reduce_packing::PackingRow],
+    rows: &[super::depositions::PackingRow],
     laws: &[ReductionLaw],
     tol: f64,
     overlap_limit: f64,
@@ -81,40 +83,45 @@ pub struct PackingStability {
 
 /// The packing scene: every law and factor over the seeds, against the real runs.
 pub(super) fn packing_part(
-    scene: &crate::study::reduce_packing::PackingScene,
+    scene: &super::depositions::PackingScene,
     c: &Common,
     factors: &[f64],
     prov: &Provenance,
     obs: &dyn Observer,
 ) -> Result<Part> {
-    use crate::study::reduce_packing::{compare, run_one};
+    use super::depositions::{compare, run_one};
     let compared = compare(scene, &c.laws, &c.lambdas, obs)?;
-    let rows: Vec<crate::study::reduce_packing::PackingRow> = compared.iter().map(|r| r.row.clone()).collect();
+    let rows: Vec<super::depositions::PackingRow> = compared.iter().map(|r| r.row.clone()).collect();
     let answer = packing_answer(&rows, &c.laws, c.packing_tolerance, c.overlap_limit);
     let csv = table::render_records(Some(prov), &rows)?;
     let mut files = vec![("reduce_packing.csv".to_string(), csv.into_bytes())];
-    let max_speedup = rows.iter().map(|r| r.speedup_steps).fold(1.0, f64::max);
-    let series: Vec<Series> = c
+    const FLOOR: f64 = 1e-3;
+    let err = |r: &PackingRow| r.error_packing_fraction.max(r.error_coordination).max(FLOOR);
+    let mut series: Vec<Series> = c
         .laws
         .iter()
         .map(|l| {
-            let pts = rows
-                .iter()
-                .filter(|r| r.law == l.name() && r.lambda < 1.0)
-                .map(|r| (r.speedup_steps, r.error_packing_fraction.max(r.error_coordination).max(1e-3)))
-                .collect();
-            Series::new(l.name(), pts, Style::Line)
+            let mine: Vec<&PackingRow> = rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0).collect();
+            Series::new(l.name(), mine.iter().map(|r| (r.speedup_steps, err(r))).collect(), Style::LinePoints)
+                .with_point_labels(mine.iter().map(|r| format!("lambda {}", ticks::log(r.lambda))).collect())
         })
-        .chain(std::iter::once(Series::new(
-            format!("tolerance {} sd", c.packing_tolerance),
-            vec![(1.0, c.packing_tolerance), (max_speedup, c.packing_tolerance)],
-            Style::Dashed,
-        )))
         .collect();
+    series.push(Series::hline(format!("tolerance {} sd", c.packing_tolerance), c.packing_tolerance));
+    let flagged: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.lambda < 1.0 && (r.max_relative_overlap > c.overlap_limit || !r.settled))
+        .map(|r| (r.speedup_steps, err(r)))
+        .collect();
+    if !flagged.is_empty() {
+        series.push(
+            Series::new(format!("fails: overlap > {} radius or not settled", c.overlap_limit), flagged, Style::Points)
+                .with_marker(Marker::Ring),
+        );
+    }
     let chart = Chart {
-        title: "Packings: error against measured speed-up (floor 1e-3)".into(),
-        x_label: "speed-up in steps (real / reduced)".into(),
-        y_label: "max(|d phi|, |d Z|) / real seed-to-seed sd".into(),
+        title: format!("Packings: error against measured speed-up (errors below {FLOOR} drawn at {FLOOR})"),
+        x_label: "speed-up in steps, real / reduced [-]".into(),
+        y_label: "max(|d phi|, |d Z|) / real seed-to-seed sd [-]".into(),
         log_x: true,
         log_y: true,
         series,
@@ -146,22 +153,24 @@ pub(super) fn packing_part(
         }
     }
     if let Some(first) = stab.first().and_then(|s| s.result) {
+        // The reference run (smallest f_c) is not a point of its own error curve.
         let pts: Vec<(f64, f64)> = stab
             .iter()
+            .skip(1)
             .filter_map(|s| s.result.map(|(p, _)| (s.time_step_factor, (p - first.0).abs().max(1e-6))))
             .collect();
-        let mut series = vec![Series::new("|phi - phi(smallest f_c)|", pts, Style::Line)];
-        if let Some(f) = stab.iter().find(|s| s.failure.is_some()) {
-            series.push(Series::new(
-                format!("failure at f_c = {}", f.time_step_factor),
-                vec![(f.time_step_factor, 0.1)],
-                Style::Points,
-            ));
+        let mut series = vec![Series::new("|phi - phi(smallest f_c)|", pts, Style::LinePoints)];
+        let failed = stab.iter().find(|s| s.failure.is_some());
+        if let Some(f) = failed {
+            series.push(Series::vline(format!("engine failure at f_c = {}", f.time_step_factor), f.time_step_factor));
         }
         let chart = Chart {
-            title: "Packing: error against time-step factor, up to failure (floor 1e-6)".into(),
-            x_label: "time-step factor f_c".into(),
-            y_label: "|d phi|".into(),
+            title: format!(
+                "Packing: error against time-step factor{}",
+                if failed.is_some() { ", up to failure" } else { " (no failure in the swept range)" }
+            ),
+            x_label: "time-step factor f_c = dt / t_c [-]".into(),
+            y_label: "|d phi| (below 1e-6 drawn at 1e-6) [-]".into(),
             log_x: true,
             log_y: true,
             series,

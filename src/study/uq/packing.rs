@@ -127,6 +127,11 @@ impl Scene for PackingScene {
         PACKING_OBSERVABLES.iter().map(|s| s.to_string()).collect()
     }
 
+    fn observable_units(&self) -> Vec<&'static str> {
+        // Fractions and contact numbers are plain numbers; `settled` is 1 or 0.
+        PACKING_OBSERVABLES.iter().map(|s| if *s == "settled" { "1 = yes" } else { "-" }).collect()
+    }
+
     fn stochastic(&self) -> bool {
         true
     }

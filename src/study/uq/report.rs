@@ -5,10 +5,10 @@ use super::run::Plan;
 use super::sobol::{sobol_indices, SobolIndex};
 use super::stats::{self, observable_stats};
 use super::store::Row;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
-use crate::report::chart::{histogram_svg, Chart, Series, Style};
-use plotters::prelude::*;
+use crate::report::bars::{histogram_svg, tornado_svg, Bar};
+use crate::report::chart::{Chart, Series, Style};
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -124,10 +124,13 @@ pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
 
 /// Histogram bin edges and fractions of `x` over `bins` equal bins.
 pub fn histogram(x: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
-    let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut lo = x.iter().copied().fold(f64::INFINITY, f64::min);
     let mut hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if hi <= lo {
-        hi = lo + lo.abs().max(1e-300) * 1e-6;
+        // One value: a window of +-10% around it (the value in the middle bin).
+        let w = 0.1 * lo.abs().max(1e-300);
+        lo -= w;
+        hi += w;
     }
     let w = (hi - lo) / bins as f64;
     let edges: Vec<f64> = (0..=bins).map(|i| lo + w * i as f64).collect();
@@ -138,92 +141,53 @@ pub fn histogram(x: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
     (edges, c)
 }
 
-fn tornado_svg(title: &str, bars: &[(String, f64, f64, [f64; 2])], xlab: &str, prov: &Provenance) -> Result<String> {
-    let draw = |e: DrawingAreaErrorKind<std::io::Error>| Error::Simulation(format!("chart: {e}"));
-    let mut svg = String::new();
-    {
-        let h = 140 + 50 * bars.len() as u32;
-        let root = SVGBackend::with_string(&mut svg, (800, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(draw)?;
-        let lo = bars.iter().map(|b| b.1.min(b.3[0])).fold(0.0f64, f64::min).min(0.0);
-        let hi = bars.iter().map(|b| b.2.max(b.3[1])).fold(0.0f64, f64::max).max(lo + 1e-9);
-        let n = bars.len();
-        let mut ch = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20))
-            .margin(15)
-            .x_label_area_size(40)
-            .y_label_area_size(20)
-            .build_cartesian_2d(lo..hi * 1.05, 0.0..n as f64)
-            .map_err(draw)?;
-        ch.configure_mesh().disable_y_mesh().x_desc(xlab).y_labels(0).draw().map_err(draw)?;
-        for (i, b) in bars.iter().enumerate() {
-            // Slot [i, i + 1]: label on top, total (light) and first-order (dark) bars below.
-            let y = i as f64;
-            let light = RGBColor(31, 119, 180).mix(0.35).filled();
-            ch.draw_series([Rectangle::new([(0.0, y + 0.08), (b.2, y + 0.62)], light)]).map_err(draw)?;
-            ch.draw_series([Rectangle::new([(0.0, y + 0.2), (b.1, y + 0.5)], RGBColor(31, 119, 180).filled())])
-                .map_err(draw)?;
-            ch.draw_series([PathElement::new(vec![(b.3[0], y + 0.35), (b.3[1], y + 0.35)], BLACK.stroke_width(2))])
-                .map_err(draw)?;
-            let label = if b.1 == b.2 {
-                format!("{}   ({:.3})", b.0, b.1)
-            } else {
-                format!("{}   ({:.3}, {:.3})", b.0, b.1, b.2)
-            };
-            ch.draw_series([Text::new(label, (lo + 0.005 * (hi - lo), y + 0.95), ("sans-serif", 15))]).map_err(draw)?;
-        }
-        root.present().map_err(draw)?;
-    }
-    Ok(format!("<!-- provenance: {} -->\n{svg}", prov.one_line().replace("--", "- -")))
-}
-
 /// Write `histogram_<observable>.svg`, `convergence.svg` and `tornado.svg` (primary observable).
 pub fn charts(plan: &Plan, rows: &[Row], out: &OutputDir, prov: &Provenance) -> Result<Vec<PathBuf>> {
     let names = plan.scene.observable_names();
+    let units = plan.scene.observable_units();
+    let label = |o: usize| format!("{} [{}]", names[o], units[o]);
     let mut files = vec![];
     for (o, name) in names.iter().enumerate() {
         let flat: Vec<f64> = plan.groups(rows, o).into_iter().flatten().collect();
         let (e, c) = histogram(&flat, plan.report.bins);
         let t = format!("{name}: {} runs ({} design)", flat.len(), plan.design.kind.name());
-        files.push(
-            out.write(&format!("histogram_{name}.svg"), histogram_svg(&t, name, &e, &c, Some(prov))?.as_bytes())?,
-        );
+        let svg = histogram_svg(&t, &label(o), "fraction of runs [-]", &e, &c, Some(prov))?;
+        files.push(out.write(&format!("histogram_{name}.svg"), svg.as_bytes())?);
     }
     let p = plan.report.primary;
     let conv = stats::convergence(&plan.groups(rows, p));
     let mean: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean)).collect();
-    let up: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean + 1.96 * c.se_mean)).collect();
-    let dn: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean - 1.96 * c.se_mean)).collect();
-    let sdp: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean + c.sd)).collect();
-    let sdm: Vec<(f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean - c.sd)).collect();
+    let se: Vec<(f64, f64, f64)> =
+        conv.iter().map(|c| (c.n as f64, c.mean - 1.96 * c.se_mean, c.mean + 1.96 * c.se_mean)).collect();
+    let sd: Vec<(f64, f64, f64)> = conv.iter().map(|c| (c.n as f64, c.mean - c.sd, c.mean + c.sd)).collect();
     let chart = Chart {
         title: format!("Convergence of the {} estimates", names[p]),
-        x_label: "samples".into(),
-        y_label: names[p].clone(),
+        x_label: "samples N [-]".into(),
+        y_label: label(p),
         log_x: true,
         log_y: false,
         series: vec![
+            Series::band("mean +- standard deviation", sd),
+            Series::band("95% interval of the mean (+-1.96 se)", se),
             Series::new("mean", mean, Style::Line),
-            Series::new("mean + 1.96 standard error", up, Style::Dashed),
-            Series::new("mean - 1.96 standard error", dn, Style::Dashed),
-            Series::new("mean + standard deviation", sdp, Style::Points),
-            Series::new("mean - standard deviation", sdm, Style::Points),
         ],
     };
     files.push(out.write("convergence.svg", chart.to_svg(Some(prov))?.as_bytes())?);
     let (title, xlab, mut bars) = match sensitivity(plan, rows, p) {
         Sensitivity::Sobol(s, _) => (
-            format!("Sobol' indices of {}: (first order: dark, total: light; line: 95% CI of total)", names[p]),
-            "index",
-            s.into_iter().map(|(n, i)| (n, i.first, i.total, i.total_ci95)).collect::<Vec<_>>(),
+            format!("Sobol' indices of {} (first order: dark, total: light; line: 95% interval of total)", names[p]),
+            "Sobol' index [-]",
+            s.into_iter()
+                .map(|(n, i)| Bar { name: n, first: i.first, total: i.total, ci95: i.total_ci95 })
+                .collect::<Vec<_>>(),
         ),
         Sensitivity::RankCorrelation(r) => (
-            format!("Spearman rank correlation of {} with each parameter: (rho)", names[p]),
-            "Spearman rank correlation",
-            r.into_iter().map(|(n, x)| (n, x, x, [x, x])).collect(),
+            format!("Spearman rank correlation of {} with each parameter", names[p]),
+            "Spearman rank correlation rho [-]",
+            r.into_iter().map(|(n, x)| Bar { name: n, first: x, total: x, ci95: [x, x] }).collect(),
         ),
     };
-    bars.sort_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
-    files.push(out.write("tornado.svg", tornado_svg(&title, &bars, xlab, prov)?.as_bytes())?);
+    bars.sort_by(|a, b| a.total.abs().total_cmp(&b.total.abs()));
+    files.push(out.write("tornado.svg", tornado_svg(&title, xlab, &bars, Some(prov))?.as_bytes())?);
     Ok(files)
 }

@@ -57,6 +57,11 @@ pub trait Scene: Sync {
     fn defaults(&self) -> ParamValues;
     /// The observables [`run`](Self::run) returns, in order.
     fn observable_names(&self) -> Vec<String>;
+    /// The unit of each observable, in the order of
+    /// [`observable_names`](Self::observable_names), for axis labels (`-`: none).
+    fn observable_units(&self) -> Vec<&'static str> {
+        vec!["-"; self.observable_names().len()]
+    }
     /// Whether the result depends on the seed (then replicas measure seed-to-seed spread).
     fn stochastic(&self) -> bool;
     /// The deposition a run makes, for scenes that make one (its size is checked
@@ -90,6 +95,14 @@ impl ImpactObservable {
                 Some(v) if v.is_finite() && v > 0.0 => Ok(Self::Restitution(v, s.to_string())),
                 _ => Err(InvalidParam::new("scene.observables", s, allowed)),
             },
+        }
+    }
+
+    /// Its unit: m/s for the sticking velocities, none (`-`) for a restitution.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Self::StickingVelocity | Self::UndampedStickingVelocity => "m/s",
+            Self::Restitution(..) => "-",
         }
     }
 
@@ -170,6 +183,10 @@ impl Scene for ImpactScene {
 
     fn observable_names(&self) -> Vec<String> {
         self.observables.iter().map(|o| o.name()).collect()
+    }
+
+    fn observable_units(&self) -> Vec<&'static str> {
+        self.observables.iter().map(|o| o.unit()).collect()
     }
 
     fn stochastic(&self) -> bool {

@@ -135,7 +135,7 @@ pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<Pac
 /// Two-sample Kolmogorov-Smirnov statistic `D = sup |F_a - F_b|` of two samples.
 ///
 /// ```
-/// use jkrdem::study::reduce_packing::ks_distance;
+/// use jkrdem::study::reduce::depositions::ks_distance;
 /// assert_eq!(ks_distance(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]), 0.0);
 /// assert_eq!(ks_distance(&[1.0, 2.0], &[3.0, 4.0]), 1.0);
 /// ```
