@@ -283,3 +283,34 @@ fn wall_resistance_overrides_the_particles_at_the_wall_only() {
     let err = PackingStudy::from_toml(&bad, "pack_small").unwrap_err().to_string();
     assert!(err.contains("partner.resistance.rolling_stiffness"), "{err}");
 }
+
+/// `[reduction]` in a packing study runs the reduced set of model.md §5: the modulus
+/// (particle and wall) times lambda, the surface energy times lambda^(2/5) for `fast`,
+/// the time step longer by lambda^(-2/5), the scene's durations kept in seconds; the
+/// same scene as the reduce study's for that law.
+#[test]
+fn a_packing_study_runs_a_reduced_set_with_the_real_durations() {
+    use jkrdem::contact::reduction::{Reduction, ReductionLaw};
+    let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml")).unwrap();
+    let wall = base.replace("kind = \"rigid_wall\"", "kind = \"wall\"\nyoungs = 2e7\npoisson = 0.3");
+    let real = PackingStudy::from_toml(&wall, "real").unwrap();
+    let lambda = 1e-2;
+    let text = format!("{wall}\n[reduction]\nlaw = \"fast\"\nlambda = {lambda}\n");
+    let red = PackingStudy::from_toml(&text, "reduced").unwrap();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(red.particle.youngs, lambda * real.particle.youngs) < 1e-12);
+    match (red.wall, real.wall) {
+        (Partner::Wall { youngs: a, .. }, Partner::Wall { youngs: b, .. }) => assert!(rel(a, lambda * b) < 1e-12),
+        w => panic!("wall kept: {w:?}"),
+    }
+    assert!(rel(red.surface_energy, real.surface_energy * lambda.powf(0.4)) < 1e-12);
+    assert!(rel(red.time_step(), real.time_step() * lambda.powf(-0.4)) < 1e-12);
+    assert!(rel(red.max_time(), real.max_time()) < 1e-15);
+    assert!(rel(red.run.rest_time * red.collision_time(), real.run.rest_time * real.collision_time()) < 1e-12);
+    let via_law = real.with_material(&Reduction::new(ReductionLaw::Fast, lambda).unwrap().apply(&real.material()).set);
+    assert_eq!(format!("{via_law:?}"), format!("{red:?}"));
+    // A bad factor is named in its section.
+    let bad = text.replace(&format!("lambda = {lambda}"), "lambda = 2.0");
+    let e = PackingStudy::from_toml(&bad, "bad").unwrap_err().to_string();
+    assert!(e.contains("reduction.lambda") && e.contains("(0, 1]"), "{e}");
+}

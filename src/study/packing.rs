@@ -6,7 +6,8 @@
 
 use super::file::StudyFile;
 use super::kind::{RunOptions, Study, StudyOutcome};
-use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerSection};
+use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerSection, ReductionSection};
+use crate::contact::reduction::{Reduced, Reduction};
 use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
@@ -40,11 +41,34 @@ pub struct PackingStudy {
     pub run: Option<RunParams>,
     /// Structure analysis.
     pub structure: Option<StructureParams>,
+    /// A stiffness reduction of the real set in `[particle]`, `[partner]` and
+    /// `[contact]` (model.md §5), the scene's durations kept in seconds.
+    pub reduction: Option<ReductionSection>,
 }
 
 impl PackingStudy {
-    /// The checked deposition scene.
+    /// The checked deposition scene, reduced if the file asks.
     pub fn config(&self) -> Result<PackingConfig> {
+        let cfg = self.real_config()?;
+        Ok(match self.reduced(&cfg)? {
+            Some(r) => cfg.with_material(&r.set),
+            None => cfg,
+        })
+    }
+
+    /// What `[reduction]` does to the real set, if the file has one.
+    pub fn reduced(&self, real: &PackingConfig) -> Result<Option<Reduced>> {
+        match &self.reduction {
+            None => Ok(None),
+            Some(r) => {
+                let law = Reduction::new(r.law()?, r.lambda()?).map_err(|e| e.in_section("reduction"))?;
+                Ok(Some(law.apply(&real.material())))
+            }
+        }
+    }
+
+    /// The deposition scene of the real (unreduced) sections.
+    pub fn real_config(&self) -> Result<PackingConfig> {
         PackingSections {
             particle: &self.particle,
             partner: self.partner.as_ref(),
@@ -112,7 +136,12 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: PackingStudy = file.parse()?;
     let cfg = s.config()?;
     check_size(&cfg, 1, opts)?;
-    let prov = file.provenance(contact_options(&cfg), vec![cfg.deposition.seed])?;
+    let mut options = contact_options(&cfg);
+    if let Some(r) = s.reduced(&s.real_config()?)? {
+        options["reduction"] =
+            serde_json::to_value(&r).map_err(|e| crate::Error::Input(format!("reduction record: {e}")))?;
+    }
+    let prov = file.provenance(options, vec![cfg.deposition.seed])?;
     Ok(Box::new(PackingPlan { name: s.name, cfg, prov }))
 }
 

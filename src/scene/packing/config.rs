@@ -3,6 +3,7 @@
 //! sections (`[particle]`, `[partner]`, `[contact]`, `[deposition]`, `[run]`,
 //! `[structure]`) are read by [`crate::study`] and turned into a [`PackingConfig`].
 
+use crate::contact::reduction::MaterialSet;
 use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
 use crate::error::{check, InvalidParam};
 use serde::{Deserialize, Serialize};
@@ -161,6 +162,51 @@ impl Default for StructureParams {
 }
 
 impl PackingConfig {
+    /// The parameters a stiffness reduction acts on (model.md §5), as this scene has them.
+    pub fn material(&self) -> MaterialSet {
+        MaterialSet {
+            youngs: self.particle.youngs,
+            wall_youngs: match self.wall {
+                Partner::Wall { youngs, .. } => Some(youngs),
+                _ => None,
+            },
+            surface_energy: self.surface_energy,
+            friction: self.resistance.mu,
+            rolling_angle: self.resistance.theta_crit,
+            rolling_stiffness: self.resistance.rolling_stiffness_factor,
+        }
+    }
+
+    /// This scene with the (reduced) parameter set `set` in place of
+    /// [`material`](Self::material).
+    ///
+    /// The scene's durations stay those of this one, in seconds: the rest duration
+    /// (`run.rest_time`, counted in collision times) is rescaled to the new collision
+    /// time and the time limit is carried over, so that a reduced run simulates the
+    /// same physical time and its step count falls as the time step grows
+    /// (`lambda^(-2/5)`). A separate wall resistance is scaled as the particles' is.
+    pub fn with_material(&self, set: &MaterialSet) -> PackingConfig {
+        let mut s = self.clone();
+        let (tc, max_time, real) = (self.collision_time(), self.max_time(), self.material());
+        s.particle.youngs = set.youngs;
+        if let (Partner::Wall { poisson, .. }, Some(e)) = (s.wall, set.wall_youngs) {
+            s.wall = Partner::Wall { youngs: e, poisson };
+        }
+        s.surface_energy = set.surface_energy;
+        s.resistance.mu = set.friction;
+        s.resistance.theta_crit = set.rolling_angle;
+        s.resistance.rolling_stiffness_factor = set.rolling_stiffness;
+        if let Some(w) = s.wall_resistance.as_mut() {
+            let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
+            w.mu *= ratio(set.friction, real.friction);
+            w.theta_crit *= ratio(set.rolling_angle, real.rolling_angle);
+            w.rolling_stiffness_factor *= ratio(set.rolling_stiffness, real.rolling_stiffness);
+        }
+        s.run.rest_time = self.run.rest_time * tc / s.collision_time();
+        s.run.max_time = Some(max_time);
+        s
+    }
+
     /// The particle of mean radius, checked.
     pub fn particle(&self) -> Result<Particle, InvalidParam> {
         let p = &self.particle;

@@ -5,7 +5,6 @@
 //! distributions, and the cost (steps, wall time).
 
 use crate::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
-use crate::contact::Partner;
 use crate::error::{InvalidParam, Result};
 use crate::observe::Silent;
 use crate::scene::packing::{deposit, summarize, PackingConfig};
@@ -37,48 +36,14 @@ impl PackingScene {
 
     /// The real parameter set the laws act on.
     pub fn real(&self) -> MaterialSet {
-        let b = &self.base;
-        MaterialSet {
-            youngs: b.particle.youngs,
-            wall_youngs: match b.wall {
-                Partner::Wall { youngs, .. } => Some(youngs),
-                _ => None,
-            },
-            surface_energy: b.surface_energy,
-            friction: b.resistance.mu,
-            rolling_angle: b.resistance.theta_crit,
-            rolling_stiffness: b.resistance.rolling_stiffness_factor,
-        }
+        self.base.material()
     }
 
-    /// The base scene with a (reduced) parameter set and a seed.
-    ///
-    /// The durations of the scene stay those of the real material: the rest duration
-    /// (`run.rest_time`, given in collision times of the real properties) and the time
-    /// limit are carried over in seconds, so that a reduced run simulates the same
-    /// physical time and its step count falls as `dt` grows (`lambda^(-2/5)`).
+    /// The base scene with a (reduced) parameter set and a seed (durations those of
+    /// the real material: [`PackingConfig::with_material`]).
     pub fn spec(&self, set: &MaterialSet, seed: u64) -> PackingConfig {
-        let mut s = self.base.clone();
-        let (tc_real, max_time) = (self.base.collision_time(), self.base.max_time());
-        s.particle.youngs = set.youngs;
-        if let (Partner::Wall { poisson, .. }, Some(e)) = (s.wall, set.wall_youngs) {
-            s.wall = Partner::Wall { youngs: e, poisson };
-        }
-        s.surface_energy = set.surface_energy;
-        s.resistance.mu = set.friction;
-        s.resistance.theta_crit = set.rolling_angle;
-        s.resistance.rolling_stiffness_factor = set.rolling_stiffness;
-        // A separate wall resistance (peer-mapping option) is reduced alike.
-        if let Some(w) = s.wall_resistance.as_mut() {
-            let real = self.real();
-            let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
-            w.mu *= ratio(set.friction, real.friction);
-            w.theta_crit *= ratio(set.rolling_angle, real.rolling_angle);
-            w.rolling_stiffness_factor *= ratio(set.rolling_stiffness, real.rolling_stiffness);
-        }
+        let mut s = self.base.with_material(set);
         s.deposition.seed = seed;
-        s.run.rest_time = self.base.run.rest_time * tc_real / s.collision_time();
-        s.run.max_time = Some(max_time);
         s
     }
 }
