@@ -345,12 +345,12 @@ fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
 }
 
 /// The paper's finding on the shipped packing scene (studies/reduce_packing.toml,
-/// about 5 minutes on 2 cores; run with `cargo test --release -- --ignored`): at
+/// 9.6e9 particle-steps, 6-16 minutes on 2 cores; run with `cargo test --release -- --ignored`): at
 /// `lambda = 1e-2`, `fast` keeps the packing fraction and the coordination number
 /// within 2 seed-to-seed sd of the real runs, while `none` moves the packing fraction
 /// by more than 2 sd.
 #[test]
-#[ignore = "5 minutes: the shipped packing reduction study"]
+#[ignore = "9.6e9 particle-steps (6-16 minutes on 2 cores): the shipped packing reduction study"]
 fn fast_keeps_the_packing_none_does_not() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = std::env::temp_dir().join(format!("jkrdem-reduce-paper-{}", std::process::id()));

@@ -61,6 +61,8 @@ pub struct PackingRun {
     pub max_relative_overlap: f64,
     /// Steps.
     pub steps: u64,
+    /// Particle-steps (the work: the sum over steps of the particles present).
+    pub particle_steps: u64,
     /// Wall time \[s\].
     pub wall_time_s: f64,
     /// Whether it met the rest criterion.
@@ -90,6 +92,7 @@ pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<Pac
         coordination_number: st.coordination_number,
         max_relative_overlap: max_rel,
         steps: sum.steps,
+        particle_steps: sum.particle_steps,
         wall_time_s: sum.wall_time,
         settled: sum.settled,
         contact_numbers: slab.iter().map(|&i| pp[i] as f64).collect(),
@@ -164,7 +167,9 @@ pub struct PackingRow {
     pub speedup_steps: f64,
     /// `lambda^(-2/5)`, the expected speed-up.
     pub speedup_expected: f64,
-    /// Total wall time of the depositions \[s\].
+    /// Particle-steps of all the depositions (the work).
+    pub particle_steps: f64,
+    /// Total wall time of the depositions \[s\] (one thread each, run side by side).
     pub wall_time_s: f64,
     /// All seeds settled.
     pub settled: bool,
@@ -235,6 +240,7 @@ pub fn compare(
                     steps,
                     speedup_steps: steps0 / steps,
                     speedup_expected: lambda.powf(-0.4),
+                    particle_steps: runs.iter().map(|r| r.particle_steps as f64).sum(),
                     wall_time_s: runs.iter().map(|r| r.wall_time_s).sum(),
                     settled: runs.iter().all(|r| r.settled),
                 },

@@ -49,17 +49,24 @@ pub fn provenance(study: &StudyFile, plan: &Plan) -> Result<Provenance> {
 }
 
 /// Write the results of complete rows: `samples.csv` in `(sample, replica)` order,
-/// `summary.json` and the charts.
+/// `summary.json` (statistics, bootstrap intervals, Sobol' indices) and the charts,
+/// reporting each of the three stages to `obs`.
 pub fn write_results(
     plan: &Plan,
     rows: &[store::Row],
     out: &OutputDir,
     prov: &Provenance,
+    obs: &dyn Observer,
 ) -> Result<Vec<std::path::PathBuf>> {
+    obs.begin(&format!("statistics of {} runs (store, summary, charts)", rows.len()), 3);
     let text = store::render(&prov.csv_comment(), &plan.header(), rows);
     let mut files = vec![out.write(STORE, text.as_bytes())?];
+    obs.advance(1);
     files.push(out.write_json("summary.json", &report::summary(plan, rows, prov))?);
+    obs.advance(1);
     files.extend(report::charts(plan, rows, out, prov)?);
+    obs.advance(1);
+    obs.finish();
     Ok(files)
 }
 
@@ -100,7 +107,7 @@ pub fn run_plan(
     let n_obs = plan.scene.observable_names().len();
     let rows = store::read(&path, &plan.header(), plan.parameter_names().len(), n_obs)?;
     let rows = plan.complete_rows(rows, &path)?;
-    let files = write_results(plan, &rows, out, prov)?;
+    let files = write_results(plan, &rows, out, prov, obs)?;
     Ok(StudyOutcome {
         output: out.path().to_path_buf(),
         files,
@@ -111,7 +118,7 @@ pub fn run_plan(
 
 /// Merge the shard stores in `out` into the results of a single run (every shard
 /// present, every run exactly once).
-pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<StudyOutcome> {
+pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance, obs: &dyn Observer) -> Result<StudyOutcome> {
     let n_obs = plan.scene.observable_names().len();
     let mut all = vec![];
     for (s, path) in shard::shard_files(out.path())? {
@@ -128,7 +135,7 @@ pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance) -> Result<Stu
         all.extend(plan.check_rows(rows, &path)?);
     }
     let rows = plan.complete_rows(all, out.path())?;
-    let files = write_results(plan, &rows, out, prov)?;
+    let files = write_results(plan, &rows, out, prov, obs)?;
     Ok(StudyOutcome {
         output: out.path().to_path_buf(),
         files,
@@ -164,7 +171,7 @@ impl Study for UncertaintyPlan {
     /// results; or merge the shards in `out`.
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         if self.merge {
-            merge_plan(&self.plan, out, &self.prov)
+            merge_plan(&self.plan, out, &self.prov, obs)
         } else {
             run_plan(&self.plan, out, &self.prov, self.shard, obs)
         }
