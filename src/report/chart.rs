@@ -113,6 +113,12 @@ impl Series {
         Self::new(label, vec![(f64::NAN, y)], Style::HLine)
     }
 
+    /// Points flagged as failures (large dark rings); `None` when there are none, so
+    /// that no legend entry names an empty set.
+    pub fn flags(label: impl Into<String>, points: Vec<(f64, f64)>) -> Option<Self> {
+        (!points.is_empty()).then(|| Self::new(label, points, Style::Points).with_marker(Marker::Ring))
+    }
+
     /// Texts along the top of the plot at the given `x` values.
     pub fn x_marks(label: impl Into<String>, marks: Vec<(f64, String)>) -> Self {
         let pts = marks.iter().map(|m| (m.0, f64::NAN)).collect();
@@ -282,6 +288,20 @@ fn wrap(s: &str, width: usize) -> Vec<String> {
 }
 
 impl Chart {
+    /// A chart with both axes logarithmic (error against step or speed-up).
+    ///
+    /// ```
+    /// use jkrdem::report::chart::{Chart, Series, Style};
+    /// let mut s = vec![Series::new("fast", vec![(2.5, 1e-3), (6.3, 2e-3)], Style::LinePoints)];
+    /// s.extend(Series::flags("fails: overlap", vec![(6.3, 2e-3)]));
+    /// s.extend(Series::flags("never shown", vec![]));
+    /// let svg = Chart::log_log("t", "speed-up [-]", "error [-]", s).to_svg(None).unwrap();
+    /// assert!(svg.contains("fails: overlap") && !svg.contains("never shown"));
+    /// ```
+    pub fn log_log(title: impl Into<String>, x_label: &str, y_label: &str, series: Vec<Series>) -> Self {
+        Self { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), log_x: true, log_y: true, series }
+    }
+
     /// The look of each series.
     fn looks(&self) -> Vec<Look> {
         let is_line = |s: &Series| matches!(s.style, Style::Line | Style::Dashed | Style::LinePoints);

@@ -8,7 +8,7 @@ use crate::contact::{Particle, Partner};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, Provenance};
 use crate::observe::Observer;
-use crate::report::chart::{Chart, Marker, Series, Style};
+use crate::report::chart::{Chart, Series, Style};
 use crate::report::ticks;
 use crate::scene::impact::batch::{grid, sweep};
 use crate::scene::impact::sticking::{sticking_velocity, DEFAULT_REL_TOL};
@@ -202,18 +202,12 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         if let Some(f) = failed {
             series.push(Series::vline(format!("engine failure at h = {}", f.step), f.step));
         }
-        let chart = Chart {
-            title: if failed.is_some() {
-                "Impact integrator: error against step, up to failure".into()
-            } else {
-                "Impact integrator: error against step (no failure in the swept range)".into()
-            },
-            x_label: "step parameter h [-]".into(),
-            y_label: "max |e - e_ref| [-]".into(),
-            log_x: true,
-            log_y: true,
-            series,
+        let title = if failed.is_some() {
+            "Impact integrator: error against step, up to failure"
+        } else {
+            "Impact integrator: error against step (no failure in the swept range)"
         };
+        let chart = Chart::log_log(title, "step parameter h [-]", "max |e - e_ref| [-]", series);
         files.push(("stability.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
     }
 
@@ -237,20 +231,13 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         .filter(|r| r.lambda < 1.0 && r.max_relative_overlap > plan.overlap_limit)
         .map(|r| (r.speedup, r.error.max(FLOOR)))
         .collect();
-    if !over.is_empty() {
-        series.push(
-            Series::new(format!("fails: overlap > {} radius", plan.overlap_limit), over, Style::Points)
-                .with_marker(Marker::Ring),
-        );
-    }
-    let chart = Chart {
-        title: format!("Stiffness reduction: error against speed-up (errors below {FLOOR:e} drawn at {FLOOR:e})"),
-        x_label: "speed-up lambda^(-2/5) [-]".into(),
-        y_label: "error max(|de|, |dv_s|/v_s) [-]".into(),
-        log_x: true,
-        log_y: true,
+    series.extend(Series::flags(format!("fails: overlap > {} radius", plan.overlap_limit), over));
+    let chart = Chart::log_log(
+        format!("Stiffness reduction: error against speed-up (errors below {FLOOR:e} drawn at {FLOOR:e})"),
+        "speed-up lambda^(-2/5) [-]",
+        "error max(|de|, |dv_s|/v_s) [-]",
         series,
-    };
+    );
     files.push(("tradeoff.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
 
     let summary = json!({

@@ -8,7 +8,7 @@ use crate::contact::reduction::ReductionLaw;
 use crate::error::Result;
 use crate::io::{table, Provenance};
 use crate::observe::Observer;
-use crate::report::chart::{Chart, Marker, Series, Style};
+use crate::report::chart::{Chart, Series, Style};
 use crate::report::ticks;
 use serde::Serialize;
 use serde_json::json;
@@ -112,20 +112,13 @@ pub(super) fn packing_part(
         .filter(|r| r.lambda < 1.0 && (r.max_relative_overlap > c.overlap_limit || !r.settled))
         .map(|r| (r.speedup_steps, err(r)))
         .collect();
-    if !flagged.is_empty() {
-        series.push(
-            Series::new(format!("fails: overlap > {} radius or not settled", c.overlap_limit), flagged, Style::Points)
-                .with_marker(Marker::Ring),
-        );
-    }
-    let chart = Chart {
-        title: format!("Packings: error against measured speed-up (errors below {FLOOR} drawn at {FLOOR})"),
-        x_label: "speed-up in steps, real / reduced [-]".into(),
-        y_label: "max(|d phi|, |d Z|) / real seed-to-seed sd [-]".into(),
-        log_x: true,
-        log_y: true,
+    series.extend(Series::flags(format!("fails: overlap > {} radius or not settled", c.overlap_limit), flagged));
+    let chart = Chart::log_log(
+        format!("Packings: error against measured speed-up (errors below {FLOOR} drawn at {FLOOR})"),
+        "speed-up in steps, real / reduced [-]",
+        "max(|d phi|, |d Z|) / real seed-to-seed sd [-]",
         series,
-    };
+    );
     files.push(("tradeoff_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
 
     // Time-step sweep on the real-property deposition (first seed), up to the failure.
@@ -164,17 +157,16 @@ pub(super) fn packing_part(
         if let Some(f) = failed {
             series.push(Series::vline(format!("engine failure at f_c = {}", f.time_step_factor), f.time_step_factor));
         }
-        let chart = Chart {
-            title: format!(
-                "Packing: error against time-step factor{}",
-                if failed.is_some() { ", up to failure" } else { " (no failure in the swept range)" }
-            ),
-            x_label: "time-step factor f_c = dt / t_c [-]".into(),
-            y_label: "|d phi| (below 1e-6 drawn at 1e-6) [-]".into(),
-            log_x: true,
-            log_y: true,
+        let title = format!(
+            "Packing: error against time-step factor{}",
+            if failed.is_some() { ", up to failure" } else { " (no failure in the swept range)" }
+        );
+        let chart = Chart::log_log(
+            title,
+            "time-step factor f_c = dt / t_c [-]",
+            "|d phi| (below 1e-6 drawn at 1e-6) [-]",
             series,
-        };
+        );
         files.push(("stability_packing.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
     }
     let text = answer
