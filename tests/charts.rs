@@ -58,30 +58,30 @@ fn check_common(name: &str, svg: &str) {
     assert!(svg.starts_with("<!-- provenance:") && svg.contains("<svg"), "{name}: provenance");
 }
 
-#[test]
-fn impact_sweep_and_fit_charts() {
-    let out = run(&root().join("studies/quickstart.toml"), "quick");
+/// Run a shipped study and check what every one of its charts must show.
+fn run_checked(study: &str, tag: &str) -> PathBuf {
+    let out = run(&root().join("studies").join(study), tag);
     for (n, s) in svgs(&out) {
         check_common(&n, &s);
     }
+    out
+}
+
+#[test]
+fn impact_sweep_and_fit_charts() {
+    let out = run_checked("quickstart.toml", "quick");
     let r = std::fs::read_to_string(out.join("restitution.svg")).unwrap();
     assert!(r.contains("restitution e [-]") && r.contains("sticking velocity"));
 
     // Data with standard deviations: drawn with error bars, labelled so.
-    let out = run(&root().join("studies/fit_af_on_si_thornton_ning.toml"), "fit");
-    for (n, s) in svgs(&out) {
-        check_common(&n, &s);
-    }
+    let out = run_checked("fit_af_on_si_thornton_ning.toml", "fit");
     let f = std::fs::read_to_string(out.join("fit.svg")).unwrap();
     assert!(f.contains("data (bars: 1 sd)") && f.contains("68% band of the fit"), "fit legend");
 }
 
 #[test]
 fn reduction_charts_show_the_overlap_limit_and_name_a_failure_only_when_there_is_one() {
-    let out = run(&root().join("studies/reduce_impacts.toml"), "reduce");
-    for (n, s) in svgs(&out) {
-        check_common(&n, &s);
-    }
+    let out = run_checked("reduce_impacts.toml", "reduce");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("reduce.json")).unwrap()).unwrap();
     let summary = &json["impacts"];

@@ -34,8 +34,7 @@ pub fn histogram_svg(
         let mut x1 = edges.last().copied().unwrap_or(1.0);
         let narrow = (x1 - x0).partial_cmp(&(1e-9 * x0.abs().max(x1.abs()))) != Some(std::cmp::Ordering::Greater);
         if narrow {
-            let w = 0.1 * x0.abs().max(1e-300);
-            (x0, x1) = (x0 - w, x1 + w);
+            (x0, x1) = ticks::around(x0);
         }
         let ymax = fractions.iter().copied().fold(0.0, f64::max).max(1e-12) * 1.1;
         let mut chart = ChartBuilder::on(&root)
@@ -157,12 +156,8 @@ mod tests {
     fn a_degenerate_histogram_has_distinct_ticks() {
         let svg =
             histogram_svg("settled", "settled [1 = yes]", "fraction of runs [-]", &[1.0, 1.0], &[1.0], None).unwrap();
-        let labels: Vec<&str> = svg
-            .split("<text")
-            .skip(1)
-            .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")).map(|p| p.0.trim()))
-            .filter(|t| t.parse::<f64>().is_ok())
-            .collect();
+        let labels: Vec<String> =
+            crate::report::chart::svg_texts(&svg).into_iter().filter(|t| t.parse::<f64>().is_ok()).collect();
         let mut uniq = labels.clone();
         uniq.sort();
         uniq.dedup();

@@ -219,8 +219,7 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         let pad = 0.05 * (hi - lo);
         (lo - pad, hi + pad)
     } else {
-        let w = 0.1 * lo.abs().max(1e-300);
-        (lo - w, hi + w)
+        ticks::around(lo)
     }
 }
 
@@ -538,17 +537,19 @@ pub(crate) fn with_comment(svg: String, prov: Option<&Provenance>) -> String {
     }
 }
 
+/// The text elements of an SVG, in document order (for the unit tests of the charts).
+#[cfg(test)]
+pub(crate) fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+        .map(|(t, _)| t.trim().to_string())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn texts(svg: &str) -> Vec<String> {
-        svg.split("<text")
-            .skip(1)
-            .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
-            .map(|(t, _)| t.trim().to_string())
-            .collect()
-    }
 
     #[test]
     fn one_legend_entry_per_series_and_no_data_hidden_behind_it() {
@@ -565,7 +566,7 @@ mod tests {
             ],
         };
         let svg = c.to_svg(None).unwrap();
-        let t = texts(&svg);
+        let t = svg_texts(&svg);
         for l in ["alpha line", "the band", "points", "x [m]", "y [-]"] {
             assert_eq!(t.iter().filter(|s| s.as_str() == l).count(), 1, "{l}: {t:?}");
         }

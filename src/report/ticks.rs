@@ -67,6 +67,19 @@ pub fn log(v: f64) -> String {
     }
 }
 
+/// An axis window around a single value `v` (an axis whose data do not spread): +-10 %
+/// of `v`, or +-0.5 around zero.
+///
+/// ```
+/// use jkrdem::report::ticks::around;
+/// assert_eq!(around(1.0), (0.9, 1.1));
+/// assert_eq!(around(0.0), (-0.5, 0.5));
+/// ```
+pub fn around(v: f64) -> (f64, f64) {
+    let w = if v == 0.0 { 0.5 } else { 0.1 * v.abs() };
+    (v - w, v + w)
+}
+
 /// Tick positions for a logarithmic axis from `lo` to `hi` (0 < lo < hi): every
 /// decade when the axis spans many (thinned to at most ten), 1-2-5 per decade over
 /// a few, finer within one, and never fewer than two.

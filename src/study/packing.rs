@@ -49,20 +49,19 @@ pub struct PackingStudy {
 impl PackingStudy {
     /// The checked deposition scene, reduced if the file asks.
     pub fn config(&self) -> Result<PackingConfig> {
-        let cfg = self.real_config()?;
-        Ok(match self.reduced(&cfg)? {
-            Some(r) => cfg.with_material(&r.set),
-            None => cfg,
-        })
+        Ok(self.reduced_config()?.0)
     }
 
-    /// What `[reduction]` does to the real set, if the file has one.
-    pub fn reduced(&self, real: &PackingConfig) -> Result<Option<Reduced>> {
+    /// The scene that runs, and what `[reduction]` did to the real set (if the file
+    /// has one).
+    pub fn reduced_config(&self) -> Result<(PackingConfig, Option<Reduced>)> {
+        let real = self.real_config()?;
         match &self.reduction {
-            None => Ok(None),
+            None => Ok((real, None)),
             Some(r) => {
                 let law = Reduction::new(r.law()?, r.lambda()?).map_err(|e| e.in_section("reduction"))?;
-                Ok(Some(law.apply(&real.material())))
+                let reduced = law.apply(&real.material());
+                Ok((real.with_material(&reduced.set), Some(reduced)))
             }
         }
     }
@@ -134,10 +133,10 @@ pub struct PackingPlan {
 /// Plan a packing study file.
 pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: PackingStudy = file.parse()?;
-    let cfg = s.config()?;
+    let (cfg, reduced) = s.reduced_config()?;
     check_size(&cfg, 1, opts)?;
     let mut options = contact_options(&cfg);
-    if let Some(r) = s.reduced(&s.real_config()?)? {
+    if let Some(r) = reduced {
         options["reduction"] =
             serde_json::to_value(&r).map_err(|e| crate::Error::Input(format!("reduction record: {e}")))?;
     }

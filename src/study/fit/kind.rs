@@ -2,7 +2,8 @@
 //! checked), run (the fit), written (`fit.json`, `fit_curve.csv`, `fit.svg`,
 //! `posterior.csv`).
 
-use super::report::{fit_data, study_data, study_run, write_outputs, FitRun};
+use super::output::write_outputs;
+use super::report::{fit_data, study_data, study_run, FitRun};
 use super::{FitData, FitSpec, KnownProperties};
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};

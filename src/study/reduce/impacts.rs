@@ -218,8 +218,8 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         .laws
         .iter()
         .map(|l| {
-            let mine: Vec<&ReduceRow> = rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0).collect();
-            Series::new(l.name(), mine.iter().map(|r| (r.speedup, r.error.max(FLOOR))).collect(), Style::LinePoints)
+            let mine = rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0);
+            Series::new(l.name(), mine.map(|r| (r.speedup, r.error.max(FLOOR))).collect(), Style::LinePoints)
         })
         .collect();
     // The speed-up lambda^(-2/5) is the same for every law: one lambda scale on top.

@@ -127,10 +127,8 @@ pub fn histogram(x: &[f64], bins: usize) -> (Vec<f64>, Vec<f64>) {
     let mut lo = x.iter().copied().fold(f64::INFINITY, f64::min);
     let mut hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if hi <= lo {
-        // One value: a window of +-10% around it (the value in the middle bin).
-        let w = 0.1 * lo.abs().max(1e-300);
-        lo -= w;
-        hi += w;
+        // One value: a window around it (the value in the middle bin).
+        (lo, hi) = crate::report::ticks::around(lo);
     }
     let w = (hi - lo) / bins as f64;
     let edges: Vec<f64> = (0..=bins).map(|i| lo + w * i as f64).collect();
