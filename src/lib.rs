@@ -20,6 +20,7 @@ pub mod dem;
 pub mod error;
 pub mod io;
 pub mod observe;
+pub mod peer;
 pub mod report;
 pub mod scene;
 pub mod study;

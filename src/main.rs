@@ -77,6 +77,16 @@ enum Command {
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
     },
+    /// Write a study's or a fit's parameter set for another DEM code, with a check deck.
+    Export {
+        #[command(subcommand)]
+        peer: ExportPeer,
+    },
+    /// Read another DEM code's contact parameters into this model's terms.
+    Import {
+        #[command(subcommand)]
+        peer: ImportPeer,
+    },
     /// Merge the shard stores of an uncertainty study into the results of a single run.
     Merge {
         /// The study file (TOML).
@@ -84,6 +94,22 @@ enum Command {
         #[command(flatten)]
         out: OutArgs,
     },
+}
+
+/// The peers `export` writes for.
+#[derive(Subcommand)]
+enum ExportPeer {
+    /// LAMMPS pair_style granular: an include file, a check deck (in.check_impacts)
+    /// and this model's expected e(v) (docs/lammps.md).
+    Lammps(cli::peer::ExportArgs),
+}
+
+/// The peers `import` reads.
+#[derive(Subcommand)]
+enum ImportPeer {
+    /// A LAMMPS `pair_coeff ... jkr` line: e(v), sticking velocity, alpha, and the
+    /// distance from the reductions of the real set (docs/lammps.md).
+    Lammps(cli::peer::ImportArgs),
 }
 
 /// Where a study's results go, and how it reports.
@@ -207,6 +233,8 @@ fn main() -> ExitCode {
             .map_err(jkrdem::Error::from)
             .and_then(|shard| Ok(RunOptions { shard, ..out.options(None)? }))
             .and_then(|o| run_file(&study, o, out.quiet)),
+        Command::Export { peer: ExportPeer::Lammps(a) } => cli::peer::export_lammps(&a).and_then(|s| emit(&s)),
+        Command::Import { peer: ImportPeer::Lammps(a) } => cli::peer::import_lammps(&a).and_then(|s| emit(&s)),
         Command::Merge { study, out } => {
             out.options(None).and_then(|o| run_file(&study, RunOptions { merge: true, ..o }, out.quiet))
         }

@@ -1,0 +1,9 @@
+//! Other DEM codes: this model's parameters written in their conventions and read
+//! back from them. One peer so far, LAMMPS `pair_style granular` ([`lammps`]); the
+//! map, what it holds exactly and what only approximately: docs/lammps.md.
+//!
+//! Layer: above the studies (it reads study files and fit folders through
+//! [`source`]), below the binary.
+
+pub mod lammps;
+pub mod source;

@@ -1,0 +1,339 @@
+//! The LAMMPS export and import, through the binary, checked by running LAMMPS.
+//!
+//! The tests that run `lmp` need Debian's `lammps` package (`apt-get install lammps`;
+//! `.ci/run` installs it when `lmp` is missing). Without `lmp` they fail under CI
+//! (`CI` set) and are skipped, saying so, elsewhere.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn jkrdem(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_jkrdem")).args(args).output().expect("binary runs")
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("jkrdem-lammps-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Whether `lmp` can run here; under CI its absence is a failure, not a skip.
+fn have_lmp(test: &str) -> bool {
+    let ok = Command::new("lmp").arg("-h").output().is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(std::env::var_os("CI").is_none(), "{test}: lmp not found under CI (.ci/run installs Debian's lammps)");
+        eprintln!("SKIPPED {test}: lmp not found (apt-get install lammps)");
+    }
+    ok
+}
+
+fn ok(o: &Output) -> String {
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// One row of `check_impacts.csv`.
+struct Row {
+    scene: String,
+    k: usize,
+    v: f64,
+    e: f64,
+    e_jkrdem: f64,
+    attached: bool,
+    t: f64,
+    t_jkrdem: f64,
+}
+
+/// Run the check deck in `dir` at time step `dt` (None: the recommended one); returns
+/// the rows `(scene, k, v, e_lammps, e_jkrdem, attached, t_lammps, t_jkrdem)`.
+fn run_deck(dir: &Path, dt: Option<f64>) -> Vec<Row> {
+    let mut c = Command::new("lmp");
+    c.current_dir(dir).args(["-log", "none", "-screen", "none"]);
+    if let Some(dt) = dt {
+        c.args(["-var", "dt", &format!("{dt:e}")]);
+    }
+    let o = c.args(["-in", "in.check_impacts"]).output().expect("lmp runs");
+    assert!(o.status.success(), "lmp failed: {}", String::from_utf8_lossy(&o.stdout));
+    let text = std::fs::read_to_string(dir.join("check_impacts.csv")).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            Row {
+                scene: f[0].to_string(),
+                k: f[1].parse().unwrap(),
+                v: f[2].parse().unwrap(),
+                e: f[3].parse().unwrap(),
+                e_jkrdem: f[4].parse().unwrap(),
+                attached: f[5] == "1",
+                t: f[6].parse().unwrap(),
+                t_jkrdem: f[7].parse().unwrap(),
+            }
+        })
+        .collect()
+}
+
+/// The sticking velocity LAMMPS shows in the bracket rows (k = 1..40) of `scene`: the
+/// midpoint of the fastest stuck and the slowest released speed (all stuck below it,
+/// all released above it).
+fn lammps_sticking(rows: &[Row], scene: &str) -> f64 {
+    let b: Vec<_> = rows.iter().filter(|r| r.scene == scene && r.k <= 40).collect();
+    let stuck = b.iter().filter(|r| r.attached).map(|r| r.v).fold(0.0, f64::max);
+    let free = b.iter().filter(|r| !r.attached).map(|r| r.v).fold(f64::INFINITY, f64::min);
+    assert!(stuck < free, "{scene}: stuck and released speeds interleave");
+    assert!(stuck > 0.0 && free.is_finite(), "{scene}: the bracket does not straddle the sticking velocity");
+    0.5 * (stuck + free)
+}
+
+/// Largest |e_lammps - e_jkrdem| over the e(v) rows (k > 40, all above 1.05 v_s).
+fn max_de(rows: &[Row], scene: &str) -> f64 {
+    rows.iter().filter(|r| r.scene == scene && r.k > 40).map(|r| (r.e - r.e_jkrdem).abs()).fold(0.0, f64::max)
+}
+
+/// Largest relative contact-time difference over the rows of `scene` from `k0` on.
+fn max_dt_rel(rows: &[Row], scene: &str, k0: usize) -> f64 {
+    rows.iter().filter(|r| r.scene == scene && r.k >= k0).map(|r| (r.t / r.t_jkrdem - 1.0).abs()).fold(0.0, f64::max)
+}
+
+fn sticking_of(export_json: &Path, label: &str) -> f64 {
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(export_json).unwrap()).unwrap();
+    j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()["sticking_velocity"].as_f64().unwrap()
+}
+
+/// A reduced packing scene with the LAMMPS break rule: polystyrene-like spheres on an
+/// elastic wall with its own surface energy, the fast law at lambda = 0.01.
+const PACKING_LAMMPS: &str = r#"
+kind = "packing"
+name = "ps_lammps"
+[particle]
+radius = 2e-6
+density = 1050.0
+youngs = 3.4e9
+poisson = 0.34
+[contact]
+surface_energy = 0.02
+damping = { restitution = 0.7 }
+break_rule = "lammps"
+[contact.resistance]
+mu = 0.4
+theta_crit = 0.02
+[partner]
+kind = "wall"
+youngs = 7e10
+poisson = 0.22
+surface_energy = 0.035
+[reduction]
+law = "fast"
+lambda = 0.01
+[deposition]
+count = 100
+box_width = 6.0
+velocity = 1.0
+"#;
+
+#[test]
+fn lammps_reproduces_the_exported_set_and_converges_with_the_step() {
+    if !have_lmp("lammps_reproduces_the_exported_set_and_converges_with_the_step") {
+        return;
+    }
+    let d = tmp("lammps-rule");
+    let study = d.join("ps.toml");
+    std::fs::write(&study, PACKING_LAMMPS).unwrap();
+    let out = d.join("export");
+    ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]));
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let dt = j["export"]["timestep"].as_f64().unwrap();
+    let mut last = [f64::INFINITY; 2];
+    for (k, f) in [1.0, 0.5, 0.25].iter().enumerate() {
+        let rows = run_deck(&out, Some(dt * f));
+        for (s, scene) in ["particle-particle", "particle-wall"].iter().enumerate() {
+            let de = max_de(&rows, scene);
+            let vs = lammps_sticking(&rows, scene);
+            let target = sticking_of(&out.join("export.json"), scene);
+            eprintln!("{scene}: dt = {:e} s: max |de| = {de:.3e}, LAMMPS sticking velocity / jkrdem = {:.5}", dt * f, vs / target);
+            assert!((vs / target - 1.0).abs() < 0.01, "{scene}: sticking velocity off by more than 1 %");
+            if k == 0 {
+                assert!(de < 5e-3, "{scene}: max |de| = {de} at the recommended step");
+                let dtc = max_dt_rel(&rows, scene, 41);
+                eprintln!("{scene}: max relative contact-time difference {dtc:.2e}");
+                assert!(dtc < 0.01, "{scene}: contact times differ by {dtc}");
+            }
+            // first order in dt: halving the step must shrink the worst error
+            assert!(de < 0.8 * last[s], "{scene}: max |de| {de} did not fall from {}", last[s]);
+            last[s] = de;
+        }
+    }
+}
+
+#[test]
+fn a_matched_marshall_export_gives_lammps_the_marshall_sticking_velocity() {
+    if !have_lmp("a_matched_marshall_export_gives_lammps_the_marshall_sticking_velocity") {
+        return;
+    }
+    let d = tmp("matched");
+    let out = d.join("export");
+    let study = root().join("studies/quickstart.toml");
+    let o = jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "a Marshall set must be refused without --match");
+    assert!(!out.join("jkrdem.lammps").exists());
+    ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap(), "--match", "sticking-velocity"]));
+    // The Marshall target from the normal-impact engine (quickstart: 5 um silica on steel).
+    let target: f64 = ok(&jkrdem(&[
+        "sticking", "--radius", "5e-6", "--density", "2500", "--youngs", "7e10", "--poisson", "0.17", "--surface-energy", "0.05",
+        "--restitution", "0.9", "--wall-youngs", "2e11", "--wall-poisson", "0.29", "--partner", "wall",
+    ]))
+    .lines()
+    .nth(1)
+    .unwrap()
+    .parse()
+    .unwrap();
+    let rows = run_deck(&out, None);
+    let vs = lammps_sticking(&rows, "particle-wall");
+    eprintln!("matched: LAMMPS sticking velocity {vs:e} m/s, Marshall target {target:e} m/s, ratio {:.5}", vs / target);
+    assert!((vs / target - 1.0).abs() < 0.01);
+    // Above it LAMMPS follows the Marshall curve up to the stated residual and its step error.
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let wall = j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == "particle-wall").unwrap().clone();
+    let residual = wall["matched"]["max_restitution_difference"].as_f64().unwrap();
+    let speeds: Vec<String> = rows.iter().filter(|r| r.scene == "particle-wall" && r.k > 40).map(|r| format!("{:e}", r.v)).collect();
+    let csv = ok(&jkrdem(&[
+        "impact", "--radius", "5e-6", "--density", "2500", "--youngs", "7e10", "--poisson", "0.17", "--surface-energy", "0.05",
+        "--restitution", "0.9", "--wall-youngs", "2e11", "--wall-poisson", "0.29", "--partner", "wall", "--velocity", &speeds.join(","),
+    ]));
+    let header: Vec<&str> = csv.lines().find(|l| !l.starts_with('#')).unwrap().split(',').collect();
+    let ie = header.iter().position(|h| *h == "e").unwrap();
+    let marshall: Vec<f64> = csv.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| l.split(',').nth(ie).unwrap().parse().unwrap()).collect();
+    let lam: Vec<f64> = rows.iter().filter(|r| r.scene == "particle-wall" && r.k > 40).map(|r| r.e).collect();
+    let worst = lam.iter().zip(&marshall).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    eprintln!("matched: max |e_lammps - e_marshall| = {worst:.3e} (stated residual {residual:.3e})");
+    assert!(worst < residual + 5e-3);
+}
+
+#[test]
+fn a_wall_without_adhesion_is_a_flat_floor_that_lammps_reproduces() {
+    if !have_lmp("a_wall_without_adhesion_is_a_flat_floor_that_lammps_reproduces") {
+        return;
+    }
+    // The packing peer scene: its floor has surface energy 1e-9 J/m^2.
+    let d = tmp("floor");
+    let out = d.join("export");
+    let study = root().join("benches/pack/peer_template.toml");
+    ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]));
+    assert!(out.join("floor.lammps").exists());
+    let rows = run_deck(&out, None);
+    let floor: Vec<&Row> = rows.iter().filter(|r| r.scene == "particle-floor").collect();
+    assert_eq!(floor.len(), 12);
+    assert!(rows.iter().all(|r| r.scene != "particle-wall"), "the sphere wall cannot resolve this neck");
+    let de = floor.iter().map(|r| (r.e - r.e_jkrdem).abs()).fold(0.0, f64::max);
+    let dtc = max_dt_rel(&rows, "particle-floor", 1);
+    eprintln!("floor: max |de| = {de:.2e}, max relative contact-time difference {dtc:.2e}");
+    // The contact time sees the modulus (t ~ E*^(-2/5)): wall/gran's E / (2 (1 - nu)) convention.
+    assert!(de < 1e-3 && dtc < 0.01);
+    let de_pp = max_de(&rows, "particle-particle");
+    assert!(de_pp < 5e-3, "particle-particle max |de| = {de_pp}");
+}
+
+#[test]
+fn import_of_the_export_is_the_set() {
+    let d = tmp("roundtrip");
+    let study = d.join("ps.toml");
+    // The peer-mapping rolling options make every number of the set map exactly.
+    let text = PACKING_LAMMPS.replace(
+        "theta_crit = 0.02",
+        "theta_crit = 0.02\ndamping = 0.2\nrolling_stiffness = 5.0\nrolling_friction = 0.05\nrolling_damping = 0.6",
+    );
+    std::fs::write(&study, text).unwrap();
+    let out = d.join("export");
+    ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]));
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let inc = out.join("jkrdem.lammps");
+    for (label, types, bodies) in [("particle-particle", "1 1", "particles"), ("particle-wall", "1 2", "wall")] {
+        let law = &j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()["source"]["law"];
+        let imp: serde_json::Value = serde_json::from_str(&ok(&jkrdem(&[
+            "import", "lammps", inc.to_str().unwrap(), "--units", "si", "--types", types, "--bodies", bodies, "--radius", "2e-6",
+            "--density", "1050", "--json",
+        ])))
+        .unwrap();
+        let back = &imp["law"];
+        let rel = |p: &str| {
+            let (a, b) = (law.pointer(p).unwrap().as_f64().unwrap(), back.pointer(p).unwrap().as_f64().unwrap());
+            assert!((a / b - 1.0).abs() < 1e-12, "{label} {p}: exported {a}, imported {b}");
+        };
+        for p in [
+            "/pair/radius", "/pair/mass", "/pair/youngs", "/pair/shear", "/pair/surface_energy", "/inertia", "/alpha",
+            "/resistance/mu", "/resistance/rolling_stiffness", "/resistance/rolling_friction", "/resistance/rolling_damping",
+            "/resistance/damping",
+        ] {
+            // the wall's R* differs from the pair's only through the bodies; both are exact here
+            rel(p);
+        }
+        assert_eq!(back["rule"], "lammps");
+        assert_eq!(back["resistance"]["twisting"], true);
+    }
+}
+
+#[test]
+fn import_reads_the_peer_benchmark_input_and_reports_against_the_real_modulus() {
+    // benches/pack/in.pack: variables, continuation lines, formulas with PI and ^.
+    let o = ok(&jkrdem(&[
+        "import", "lammps", root().join("benches/pack/in.pack").to_str().unwrap(), "--radius", "5e-6", "--density", "2500", "--var",
+        "Efac=0.01", "--real-youngs", "7e10", "--real-surface-energy", "0.05", "--json",
+    ]));
+    let j: serde_json::Value = serde_json::from_str(&o).unwrap();
+    let alpha = j["law"]["alpha"].as_f64().unwrap();
+    let target = -(5f64.sqrt()) * 0.9f64.ln() / (std::f64::consts::PI.powi(2) + 0.9f64.ln().powi(2)).sqrt();
+    assert!((alpha / target - 1.0).abs() < 2e-3, "tsuji 0.86212 is alpha(e = 0.9): {alpha} vs {target}");
+    assert!((j["law"]["pair"]["youngs"].as_f64().unwrap() - 7e8 / (2.0 * (1.0 - 0.17f64 * 0.17))).abs() < 1.0);
+    let r = &j["reductions"];
+    assert!((r["lambda"].as_f64().unwrap() - 0.01).abs() < 1e-15);
+    // in.pack keeps the real surface energy at E/100: 100^(2/5) = 6.31 times the sticking law's.
+    let sticking = &r["laws"][0];
+    assert!((sticking["surface_energy_ratio"].as_f64().unwrap() - 0.01f64.powf(-0.4)).abs() < 1e-9);
+    assert!(sticking["sticking_velocity_ratio"].as_f64().unwrap() > 4.0);
+}
+
+#[test]
+fn bad_inputs_are_named_and_nothing_is_written() {
+    let d = tmp("bad");
+    let out = d.join("out");
+    let o_str = out.to_str().unwrap();
+    let no_contact = d.join("nc.toml");
+    std::fs::write(&no_contact, "kind = \"packing\"\nname = \"x\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\nyoungs = 1e9\npoisson = 0.3\n").unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["export".into(), "lammps".into(), no_contact.display().to_string(), "--output".into(), o_str.into()], "[contact]"),
+        (vec!["export".into(), "lammps".into(), d.join("missing.toml").display().to_string(), "--output".into(), o_str.into()], "SOURCE"),
+        (vec!["export".into(), "lammps".into(), d.display().to_string(), "--output".into(), o_str.into()], "fit.json"),
+    ];
+    for (args, want) in cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = jkrdem(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {err}");
+        assert!(err.contains(want) && err.trim().lines().count() == 1, "{a:?}: {err}");
+        assert!(!out.exists(), "{a:?} wrote {}", out.display());
+    }
+    let lmp_file = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let imports = [
+        (lmp_file("lj.in", "units lj\npair_style granular\npair_coeff * * jkr 1 0 0.3 1 damping velocity tangential mindlin NULL 1 0.5\n"), "units lj"),
+        (lmp_file("nounits.in", "pair_style granular\npair_coeff * * jkr 1e9 0 0.3 0.01 damping velocity tangential mindlin NULL 1 0.5\n"), "--units si"),
+        (lmp_file("hertz.in", "units si\npair_style granular\npair_coeff * * hertz/material 1e9 0.9 0.3 tangential mindlin NULL 1 0.5\n"), "hertz/material"),
+        (lmp_file("nan.in", "units si\npair_style granular\npair_coeff * * jkr 1e9 abc 0.3 0.01 damping tsuji tangential mindlin NULL 1 0.5\n"), "'abc'"),
+        (lmp_file("visc.in", "units si\npair_style granular\npair_coeff * * jkr 1e9 0.5 0.3 0.01 tangential mindlin NULL 1 0.5\n"), "viscoelastic"),
+    ];
+    for (f, want) in imports {
+        let o = jkrdem(&["import", "lammps", &f, "--radius", "1e-6", "--density", "1000"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{f}: {err}");
+        assert!(err.contains(want) && err.trim().lines().count() == 1, "{f}: {err}");
+        assert!(o.stdout.is_empty());
+    }
+}
