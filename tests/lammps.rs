@@ -11,6 +11,17 @@ fn jkrdem(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_jkrdem")).args(args).output().expect("binary runs")
 }
 
+mod common;
+
+/// `jkrdem CMD` with the quickstart's particle on its steel-like wall, then `more`.
+fn quickstart_args<'a>(cmd: &'a str, more: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![cmd];
+    a.extend(common::IMPACT_FLAGS);
+    a.extend(["--wall-youngs", "2e11", "--wall-poisson", "0.29", "--partner", "wall"]);
+    a.extend(more);
+    a
+}
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -102,7 +113,9 @@ fn max_dt_rel(rows: &[Row], scene: &str, k0: usize) -> f64 {
 
 fn sticking_of(export_json: &Path, label: &str) -> f64 {
     let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(export_json).unwrap()).unwrap();
-    j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()["sticking_velocity"].as_f64().unwrap()
+    j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()["sticking_velocity"]
+        .as_f64()
+        .unwrap()
 }
 
 /// A reduced packing scene with the LAMMPS break rule: polystyrene-like spheres on an
@@ -146,7 +159,8 @@ fn lammps_reproduces_the_exported_set_and_converges_with_the_step() {
     std::fs::write(&study, PACKING_LAMMPS).unwrap();
     let out = d.join("export");
     ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]));
-    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
     let dt = j["export"]["timestep"].as_f64().unwrap();
     let mut last = [f64::INFINITY; 2];
     for (k, f) in [1.0, 0.5, 0.25].iter().enumerate() {
@@ -155,7 +169,11 @@ fn lammps_reproduces_the_exported_set_and_converges_with_the_step() {
             let de = max_de(&rows, scene);
             let vs = lammps_sticking(&rows, scene);
             let target = sticking_of(&out.join("export.json"), scene);
-            eprintln!("{scene}: dt = {:e} s: max |de| = {de:.3e}, LAMMPS sticking velocity / jkrdem = {:.5}", dt * f, vs / target);
+            eprintln!(
+                "{scene}: dt = {:e} s: max |de| = {de:.3e}, LAMMPS sticking velocity / jkrdem = {:.5}",
+                dt * f,
+                vs / target
+            );
             assert!((vs / target - 1.0).abs() < 0.01, "{scene}: sticking velocity off by more than 1 %");
             if k == 0 {
                 assert!(de < 5e-3, "{scene}: max |de| = {de} at the recommended step");
@@ -181,33 +199,44 @@ fn a_matched_marshall_export_gives_lammps_the_marshall_sticking_velocity() {
     let o = jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "a Marshall set must be refused without --match");
     assert!(!out.join("jkrdem.lammps").exists());
-    ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap(), "--match", "sticking-velocity"]));
+    ok(&jkrdem(&[
+        "export",
+        "lammps",
+        study.to_str().unwrap(),
+        "--output",
+        out.to_str().unwrap(),
+        "--match",
+        "sticking-velocity",
+    ]));
     // The Marshall target from the normal-impact engine (quickstart: 5 um silica on steel).
-    let target: f64 = ok(&jkrdem(&[
-        "sticking", "--radius", "5e-6", "--density", "2500", "--youngs", "7e10", "--poisson", "0.17", "--surface-energy", "0.05",
-        "--restitution", "0.9", "--wall-youngs", "2e11", "--wall-poisson", "0.29", "--partner", "wall",
-    ]))
-    .lines()
-    .nth(1)
-    .unwrap()
-    .parse()
-    .unwrap();
+    let target: f64 = ok(&jkrdem(&quickstart_args("sticking", &[]))).lines().nth(1).unwrap().parse().unwrap();
     let rows = run_deck(&out, None);
     let vs = lammps_sticking(&rows, "particle-wall");
     eprintln!("matched: LAMMPS sticking velocity {vs:e} m/s, Marshall target {target:e} m/s, ratio {:.5}", vs / target);
     assert!((vs / target - 1.0).abs() < 0.01);
     // Above it LAMMPS follows the Marshall curve up to the stated residual and its step error.
-    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
-    let wall = j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == "particle-wall").unwrap().clone();
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let wall = j["export"]["laws"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["source"]["label"] == "particle-wall")
+        .unwrap()
+        .clone();
     let residual = wall["matched"]["max_restitution_difference"].as_f64().unwrap();
-    let speeds: Vec<String> = rows.iter().filter(|r| r.scene == "particle-wall" && r.k > 40).map(|r| format!("{:e}", r.v)).collect();
-    let csv = ok(&jkrdem(&[
-        "impact", "--radius", "5e-6", "--density", "2500", "--youngs", "7e10", "--poisson", "0.17", "--surface-energy", "0.05",
-        "--restitution", "0.9", "--wall-youngs", "2e11", "--wall-poisson", "0.29", "--partner", "wall", "--velocity", &speeds.join(","),
-    ]));
+    let speeds: Vec<String> =
+        rows.iter().filter(|r| r.scene == "particle-wall" && r.k > 40).map(|r| format!("{:e}", r.v)).collect();
+    let velocity = speeds.join(",");
+    let csv = ok(&jkrdem(&quickstart_args("impact", &["--velocity", &velocity])));
     let header: Vec<&str> = csv.lines().find(|l| !l.starts_with('#')).unwrap().split(',').collect();
     let ie = header.iter().position(|h| *h == "e").unwrap();
-    let marshall: Vec<f64> = csv.lines().filter(|l| !l.starts_with('#')).skip(1).map(|l| l.split(',').nth(ie).unwrap().parse().unwrap()).collect();
+    let marshall: Vec<f64> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').nth(ie).unwrap().parse().unwrap())
+        .collect();
     let lam: Vec<f64> = rows.iter().filter(|r| r.scene == "particle-wall" && r.k > 40).map(|r| r.e).collect();
     let worst = lam.iter().zip(&marshall).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     eprintln!("matched: max |e_lammps - e_marshall| = {worst:.3e} (stated residual {residual:.3e})");
@@ -250,13 +279,29 @@ fn import_of_the_export_is_the_set() {
     std::fs::write(&study, text).unwrap();
     let out = d.join("export");
     ok(&jkrdem(&["export", "lammps", study.to_str().unwrap(), "--output", out.to_str().unwrap()]));
-    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
-    let inc = out.join("jkrdem.lammps");
-    for (label, types, bodies) in [("particle-particle", "1 1", "particles"), ("particle-wall", "1 2", "wall")] {
-        let law = &j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()["source"]["law"];
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    for (label, types, bodies, file) in
+        [("particle-particle", "1 1", "particles", "jkrdem.lammps"), ("particle-wall", "1 2", "wall", "wall.lammps")]
+    {
+        let inc = out.join(file);
+        let law = &j["export"]["laws"].as_array().unwrap().iter().find(|l| l["source"]["label"] == label).unwrap()
+            ["source"]["law"];
         let imp: serde_json::Value = serde_json::from_str(&ok(&jkrdem(&[
-            "import", "lammps", inc.to_str().unwrap(), "--units", "si", "--types", types, "--bodies", bodies, "--radius", "2e-6",
-            "--density", "1050", "--json",
+            "import",
+            "lammps",
+            inc.to_str().unwrap(),
+            "--units",
+            "si",
+            "--types",
+            types,
+            "--bodies",
+            bodies,
+            "--radius",
+            "2e-6",
+            "--density",
+            "1050",
+            "--json",
         ])))
         .unwrap();
         let back = &imp["law"];
@@ -265,8 +310,17 @@ fn import_of_the_export_is_the_set() {
             assert!((a / b - 1.0).abs() < 1e-12, "{label} {p}: exported {a}, imported {b}");
         };
         for p in [
-            "/pair/radius", "/pair/mass", "/pair/youngs", "/pair/shear", "/pair/surface_energy", "/inertia", "/alpha",
-            "/resistance/mu", "/resistance/rolling_stiffness", "/resistance/rolling_friction", "/resistance/rolling_damping",
+            "/pair/radius",
+            "/pair/mass",
+            "/pair/youngs",
+            "/pair/shear",
+            "/pair/surface_energy",
+            "/inertia",
+            "/alpha",
+            "/resistance/mu",
+            "/resistance/rolling_stiffness",
+            "/resistance/rolling_friction",
+            "/resistance/rolling_damping",
             "/resistance/damping",
         ] {
             // the wall's R* differs from the pair's only through the bodies; both are exact here
@@ -281,8 +335,20 @@ fn import_of_the_export_is_the_set() {
 fn import_reads_the_peer_benchmark_input_and_reports_against_the_real_modulus() {
     // benches/pack/in.pack: variables, continuation lines, formulas with PI and ^.
     let o = ok(&jkrdem(&[
-        "import", "lammps", root().join("benches/pack/in.pack").to_str().unwrap(), "--radius", "5e-6", "--density", "2500", "--var",
-        "Efac=0.01", "--real-youngs", "7e10", "--real-surface-energy", "0.05", "--json",
+        "import",
+        "lammps",
+        root().join("benches/pack/in.pack").to_str().unwrap(),
+        "--radius",
+        "5e-6",
+        "--density",
+        "2500",
+        "--var",
+        "Efac=0.01",
+        "--real-youngs",
+        "7e10",
+        "--real-surface-energy",
+        "0.05",
+        "--json",
     ]));
     let j: serde_json::Value = serde_json::from_str(&o).unwrap();
     let alpha = j["law"]["alpha"].as_f64().unwrap();
@@ -303,10 +369,26 @@ fn bad_inputs_are_named_and_nothing_is_written() {
     let out = d.join("out");
     let o_str = out.to_str().unwrap();
     let no_contact = d.join("nc.toml");
-    std::fs::write(&no_contact, "kind = \"packing\"\nname = \"x\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\nyoungs = 1e9\npoisson = 0.3\n").unwrap();
+    std::fs::write(
+        &no_contact,
+        "kind = \"packing\"\nname = \"x\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\nyoungs = 1e9\npoisson = 0.3\n",
+    )
+    .unwrap();
     let cases: Vec<(Vec<String>, &str)> = vec![
-        (vec!["export".into(), "lammps".into(), no_contact.display().to_string(), "--output".into(), o_str.into()], "[contact]"),
-        (vec!["export".into(), "lammps".into(), d.join("missing.toml").display().to_string(), "--output".into(), o_str.into()], "SOURCE"),
+        (
+            vec!["export".into(), "lammps".into(), no_contact.display().to_string(), "--output".into(), o_str.into()],
+            "[contact]",
+        ),
+        (
+            vec![
+                "export".into(),
+                "lammps".into(),
+                d.join("missing.toml").display().to_string(),
+                "--output".into(),
+                o_str.into(),
+            ],
+            "SOURCE",
+        ),
         (vec!["export".into(), "lammps".into(), d.display().to_string(), "--output".into(), o_str.into()], "fit.json"),
     ];
     for (args, want) in cases {
@@ -336,4 +418,57 @@ fn bad_inputs_are_named_and_nothing_is_written() {
         assert!(err.contains(want) && err.trim().lines().count() == 1, "{f}: {err}");
         assert!(o.stdout.is_empty());
     }
+}
+
+#[test]
+fn a_fit_folder_exports_its_set_and_lammps_reproduces_it() {
+    let d = tmp("fit");
+    let fit = d.join("fit");
+    let study = root().join("studies/fit_synthetic_ps_pair_lammps.toml");
+    ok(&jkrdem(&["run", study.to_str().unwrap(), "--output", fit.to_str().unwrap(), "--quiet"]));
+    ok(&jkrdem(&["export", "lammps", fit.to_str().unwrap()]));
+    let out = fit.join("lammps");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("export.json")).unwrap()).unwrap();
+    let f: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(fit.join("fit.json")).unwrap()).unwrap();
+    let law = &j["export"]["laws"][0]["source"]["law"];
+    assert_eq!(j["export"]["laws"].as_array().unwrap().len(), 1, "a particle-pair fit has one law");
+    assert_eq!(law["alpha"], f["derived"]["alpha"]);
+    assert_eq!(law["pair"]["surface_energy"], f["derived"]["surface_energy"]);
+    // A wall fit at a reduced modulus, exported at the real one (Marshall: matched).
+    let fit2 = d.join("fit2");
+    ok(&jkrdem(&[
+        "run",
+        root().join("studies/fit_synthetic_silica_on_si.toml").to_str().unwrap(),
+        "--output",
+        fit2.to_str().unwrap(),
+        "--quiet",
+    ]));
+    let real = d.join("real");
+    ok(&jkrdem(&[
+        "export",
+        "lammps",
+        fit2.to_str().unwrap(),
+        "--set",
+        "real",
+        "--match",
+        "sticking-velocity",
+        "--output",
+        real.to_str().unwrap(),
+    ]));
+    let inc = std::fs::read_to_string(real.join("jkrdem.lammps")).unwrap();
+    let wall = std::fs::read_to_string(real.join("wall.lammps")).unwrap();
+    assert!(inc.contains("ASSUMED") && wall.contains("MATCHED") && inc.contains("set: real"));
+    let j2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(real.join("export.json")).unwrap()).unwrap();
+    assert_eq!(j2["export"]["source"]["particle"]["youngs"].as_f64().unwrap(), 7e10);
+    if !have_lmp("a_fit_folder_exports_its_set_and_lammps_reproduces_it") {
+        return;
+    }
+    let rows = run_deck(&out, None);
+    let vs = lammps_sticking(&rows, "particle-particle");
+    let target = sticking_of(&out.join("export.json"), "particle-particle");
+    let de = max_de(&rows, "particle-particle");
+    eprintln!("fit export: LAMMPS sticking velocity / jkrdem = {:.5}, max |de| = {de:.2e}", vs / target);
+    assert!((vs / target - 1.0).abs() < 0.01 && de < 5e-3);
 }

@@ -292,7 +292,8 @@ fn wall_resistance_overrides_the_particles_at_the_wall_only() {
 fn a_packing_study_runs_a_reduced_set_with_the_real_durations() {
     use jkrdem::contact::reduction::{Reduction, ReductionLaw};
     let base = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml")).unwrap();
-    let wall = base.replace("kind = \"rigid_wall\"", "kind = \"wall\"\nyoungs = 2e7\npoisson = 0.3");
+    let wall =
+        base.replace("kind = \"rigid_wall\"", "kind = \"wall\"\nyoungs = 2e7\npoisson = 0.3\nsurface_energy = 2e-3");
     let real = PackingStudy::from_toml(&wall, "real").unwrap();
     let lambda = 1e-2;
     let text = format!("{wall}\n[reduction]\nlaw = \"fast\"\nlambda = {lambda}\n");
@@ -304,6 +305,7 @@ fn a_packing_study_runs_a_reduced_set_with_the_real_durations() {
         w => panic!("wall kept: {w:?}"),
     }
     assert!(rel(red.surface_energy, real.surface_energy * lambda.powf(0.4)) < 1e-12);
+    assert!(rel(red.wall_surface_energy.unwrap(), 2e-3 * lambda.powf(0.4)) < 1e-12);
     assert!(rel(red.time_step(), real.time_step() * lambda.powf(-0.4)) < 1e-12);
     assert!(rel(red.max_time(), real.max_time()) < 1e-15);
     assert!(rel(red.run.rest_time * red.collision_time(), real.run.rest_time * real.collision_time()) < 1e-12);

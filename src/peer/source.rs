@@ -66,15 +66,20 @@ pub struct ExportSource {
 fn section<T: DeserializeOwned>(path: &Path, table: &toml::Table, name: &str) -> Result<Option<T>> {
     match table.get(name) {
         None => Ok(None),
-        Some(v) => v
-            .clone()
-            .try_into()
-            .map(Some)
-            .map_err(|e: toml::de::Error| Error::Input(format!("{}: [{name}]: {}", path.display(), e.message().replace('\n', " ")))),
+        Some(v) => v.clone().try_into().map(Some).map_err(|e: toml::de::Error| {
+            Error::Input(format!("{}: [{name}]: {}", path.display(), e.message().replace('\n', " ")))
+        }),
     }
 }
 
-fn law_of(particle: &Particle, partner: &Partner, gamma: f64, alpha: f64, rule: BreakRule, res: Resistance) -> Result<PairLaw> {
+fn law_of(
+    particle: &Particle,
+    partner: &Partner,
+    gamma: f64,
+    alpha: f64,
+    rule: BreakRule,
+    res: Resistance,
+) -> Result<PairLaw> {
     let pair: Pair = Pair::new(particle, partner, gamma)?;
     let i = inertia(particle.mass(), particle.radius, matches!(partner, Partner::Particle));
     Ok(PairLaw { pair, inertia: i, alpha, rule, resistance: res })
@@ -99,8 +104,9 @@ fn scale_resistance(r: &mut Resistance, real: &MaterialSet, set: &MaterialSet) {
 pub fn from_study(path: &Path, which: Which) -> Result<ExportSource> {
     let f = crate::study::file::load(path)?;
     let t = &f.table;
-    let p: ParticleSection = section(path, t, "particle")?
-        .ok_or_else(|| Error::Input(format!("{}: no [particle] section: an export needs the particle", path.display())))?;
+    let p: ParticleSection = section(path, t, "particle")?.ok_or_else(|| {
+        Error::Input(format!("{}: no [particle] section: an export needs the particle", path.display()))
+    })?;
     let c: ContactSection = section(path, t, "contact")?.ok_or_else(|| {
         Error::Input(format!(
             "{}: no [contact] section: an export needs the surface energy and the damping (export a fit's output folder instead)",
@@ -208,7 +214,9 @@ fn speed_of(t: &toml::Table) -> Option<f64> {
     for sec in ["sweep", "impacts"] {
         for key in ["to", "velocities", "speeds", "max"] {
             match get(sec, key) {
-                Some(toml::Value::Array(a)) => a.iter().filter_map(num).for_each(|v| best = Some(best.map_or(v, |b| b.max(v)))),
+                Some(toml::Value::Array(a)) => {
+                    a.iter().filter_map(num).for_each(|v| best = Some(best.map_or(v, |b| b.max(v))))
+                }
                 Some(v) => {
                     if let Some(x) = num(&v) {
                         best = Some(best.map_or(x, |b| b.max(x)));
@@ -234,7 +242,11 @@ fn field<'a>(j: &'a serde_json::Value, path: &Path, pointer: &str) -> Result<&'a
 
 fn number(j: &serde_json::Value, path: &Path, pointer: &str) -> Result<f64> {
     field(j, path, pointer)?.as_f64().ok_or_else(|| {
-        Error::Input(format!("{}: fit.json field {} is not a number", path.display(), pointer.trim_start_matches('/').replace('/', ".")))
+        Error::Input(format!(
+            "{}: fit.json field {} is not a number",
+            path.display(),
+            pointer.trim_start_matches('/').replace('/', ".")
+        ))
     })
 }
 
@@ -246,8 +258,9 @@ fn number(j: &serde_json::Value, path: &Path, pointer: &str) -> Result<f64> {
 /// (`pp_surface_energy` overrides the surface energy).
 pub fn from_fit(dir: &Path, which: Which, pp_surface_energy: Option<f64>) -> Result<ExportSource> {
     let file = dir.join("fit.json");
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| Error::Input(format!("cannot read {}: {e} (a fit's output folder holds fit.json)", file.display())))?;
+    let text = std::fs::read_to_string(&file).map_err(|e| {
+        Error::Input(format!("cannot read {}: {e} (a fit's output folder holds fit.json)", file.display()))
+    })?;
     let j: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| Error::Input(format!("{}: not JSON: {e}", file.display())))?;
     let known: crate::contact::Particle = serde_json::from_value(field(&j, &file, "/known/particle")?.clone())
@@ -287,7 +300,8 @@ pub fn from_fit(dir: &Path, which: Which, pp_surface_energy: Option<f64>) -> Res
     }
     match th {
         Some(t) => res.theta_crit = t,
-        None => notes.push(format!("the fit study gives no rolling angle: jkrdem's default theta_crit = {}", res.theta_crit)),
+        None => notes
+            .push(format!("the fit study gives no rolling angle: jkrdem's default theta_crit = {}", res.theta_crit)),
     }
     let max_speed = j
         .pointer("/data/v_in")

@@ -13,7 +13,7 @@
 //! limit (LAMMPS `(2/3) a`, ours `3 pi a / 16`: 13 % higher in LAMMPS); LAMMPS
 //! counts the dashpot inside the sliding limit where we hold the spring alone.
 
-use crate::contact::{BreakRule, Pair, Resistance};
+use crate::contact::{BreakRule, ContactLaw, Pair, Resistance};
 use crate::error::{Error, Result};
 use serde::Serialize;
 
@@ -158,24 +158,17 @@ pub struct Mapped {
 }
 
 impl PairLaw {
-    /// The pull-off force of the sliding and rolling limits, `F_L` \[N\]
-    /// (`Resistance::limit_pull_off_force`, else `F_C`).
-    fn limit_force(&self) -> f64 {
-        self.resistance.limit_pull_off_force.unwrap_or_else(|| self.pair.pull_off_force())
-    }
-
-    /// The tangential dashpot coefficient `alpha_t` \[-\] (docs/contact.md).
-    fn alpha_t(&self) -> f64 {
-        self.resistance.damping.unwrap_or(self.alpha)
-    }
-
-    /// The rolling dashpot coefficient `alpha_r` \[-\].
-    fn alpha_r(&self) -> f64 {
-        self.resistance.rolling_damping.unwrap_or_else(|| self.alpha_t())
+    /// The engine's contact law of this pair ([`ContactLaw`]: the packing engine
+    /// evaluates exactly this), whose numbers the export reads.
+    pub fn contact_law(&self) -> ContactLaw {
+        ContactLaw::new(&self.pair, self.inertia, self.alpha, self.rule, &self.resistance)
     }
 
     /// LAMMPS coefficients for this law (`poisson`: the `nu` to write; it enters only
-    /// `E*`). Fails, naming the input, where LAMMPS cannot represent the law: the
+    /// `E*`). The numbers are read off the engine's [`ContactLaw`]: the dashpot ratio
+    /// `eta_T / eta_N`, the sliding limit, and the rolling spring, dashpot and limit at
+    /// the zero-load equilibrium contact `ah = 1` (where the seed's rolling law is
+    /// matched). Fails, naming the input, where LAMMPS cannot represent the law: the
     /// `marshall` break rule (use [`super::matching::match_sticking_velocity`] first),
     /// `alpha` outside `tsuji`'s range, tangential damping without normal damping.
     ///
@@ -197,6 +190,8 @@ impl PairLaw {
                 self.rule.name()
             )));
         }
+        let law = self.contact_law();
+        let f_c = law.normal.pull_off_force;
         let mut maps = Vec::new();
         let mut add = |keyword, value, exact: bool, meaning: String| {
             maps.push(Mapping { keyword, value, fidelity: if exact { "exact" } else { "approximate" }, meaning });
@@ -233,35 +228,36 @@ impl PairLaw {
             NormalDamping::Tsuji { restitution: e }
         };
         let gamma = add("jkr gamma", p.surface_energy, true, "surface energy, F_C = 3 pi gamma R*, w = 2 gamma".into());
-        let kt = add("tangential mindlin k_t", 8.0 * p.shear, true, format!("8 G*, G* = {:e} Pa (k_T = 8 G* a)", p.shear));
-        let xg = if self.alpha_t() == 0.0 {
+        let kt = add(
+            "tangential mindlin k_t",
+            8.0 * law.shear,
+            true,
+            format!("8 G*, G* = {:e} Pa (k_T = 8 G* a)", law.shear),
+        );
+        // Both dashpots grow as sqrt(a): their ratio is the law's eta_T / eta_N at any a.
+        let xg = if law.alpha_t == 0.0 {
             0.0
-        } else if self.alpha == 0.0 {
+        } else if law.normal.eta_scale == 0.0 {
             return Err(Error::Input(format!(
                 "contact.resistance.damping = {}: LAMMPS sets the tangential dashpot as a multiple of the normal one, which is 0 here (alpha = 0)",
-                self.alpha_t()
+                law.alpha_t
             )));
         } else {
-            (self.alpha_t() / self.alpha) * (6.0 * p.shear / p.youngs).sqrt()
+            law.eta_t_scale / law.normal.eta_scale
         };
         add(
             "tangential mindlin x_gamma",
             xg,
             true,
-            format!("eta_T / eta_N = (alpha_t / alpha) sqrt(8 G* / ((4/3) E*)), alpha_t = {}", self.alpha_t()),
+            format!("eta_T / eta_N = (alpha_t / alpha) sqrt(8 G* / ((4/3) E*)), alpha_t = {}", law.alpha_t),
         );
-        let ratio = self.limit_force() / p.pull_off_force();
         let mu = add(
             "tangential mindlin mu_s",
-            r.mu * ratio,
+            law.mu * law.limit_force / f_c,
             true,
-            format!("mu F_L / F_C = {} x {ratio}: limit mu_s |F_ne + 2 F_C| (Eq. 3a)", r.mu),
+            format!("mu F_L / F_C = {} x {}: limit mu_s |F_ne + 2 F_C| (Eq. 3a)", law.mu, law.limit_force / f_c),
         );
-        let rolling = if !r.rolling {
-            None
-        } else {
-            Some(self.rolling(&mut add))
-        };
+        let rolling = if !r.rolling { None } else { Some(Self::rolling(&law, r, &mut add)) };
         if r.twisting {
             add(
                 "twisting marshall",
@@ -284,40 +280,42 @@ impl PairLaw {
         Ok(Mapped { coeff, mappings: maps })
     }
 
-    /// The `sds` rolling coefficients: exact for the peer-mapping options
-    /// (`rolling_stiffness`, `rolling_friction`), else the seed law (Eqs. 1d, 3c) at
-    /// the zero-load equilibrium contact `ah = 1`.
-    fn rolling(&self, add: &mut impl FnMut(&'static str, f64, bool, String) -> f64) -> Sds {
-        let p = &self.pair;
-        let r = &self.resistance;
-        let f_c = p.pull_off_force();
-        let (k, k_exact, k_text) = match r.rolling_stiffness {
-            Some(k) => (k, true, "rolling_stiffness as given (couple k_roll R* xi)".to_string()),
-            None => (
-                4.0 * r.rolling_stiffness_factor * f_c / p.radius,
-                false,
-                format!(
-                    "the seed's k_R / R* = 4 c_R F_C ah^(3/2) / R* at ah = 1 (zero load), c_R = {}: LAMMPS's spring does not stiffen with the contact",
-                    r.rolling_stiffness_factor
-                ),
-            ),
+    /// The `sds` rolling coefficients: the law's rolling spring, dashpot and limit at
+    /// the zero-load equilibrium contact `ah = 1` (where `F_ne = 0`), over `R*`: exact
+    /// for the peer-mapping options (`rolling_stiffness`, `rolling_friction`), which
+    /// do not change with the contact; the seed law's (Eqs. 1d, 3c) otherwise.
+    fn rolling(law: &ContactLaw, r: &Resistance, add: &mut impl FnMut(&'static str, f64, bool, String) -> f64) -> Sds {
+        let rs = law.radius;
+        let f_c = law.normal.pull_off_force;
+        let k_exact = r.rolling_stiffness.is_some();
+        let k_text = if k_exact {
+            "rolling_stiffness as given (couple k_roll R* xi)".to_string()
+        } else {
+            format!(
+                "the seed's k_R / R* = 4 c_R F_C ah^(3/2) / R* at ah = 1 (zero load), c_R = {}: LAMMPS's spring does not stiffen with the contact",
+                r.rolling_stiffness_factor
+            )
         };
-        let k = add("rolling sds k_roll", k, k_exact, k_text);
+        let k = add("rolling sds k_roll", law.rolling_stiffness(1.0) / rs, k_exact, k_text);
+        // eta_R = eta_r_scale ah^(3/4) (seed) or eta_r_scale (constant spring): at ah = 1 both eta_r_scale.
         let g = add(
             "rolling sds gamma_roll",
-            self.alpha_r() * (self.inertia * k / p.radius).sqrt() / p.radius.sqrt(),
+            law.eta_r_scale / rs,
             k_exact,
-            format!("alpha_r sqrt(I* k_roll) / R*, alpha_r = {} (eta_R = alpha_r sqrt(I* k_R / R*))", self.alpha_r()),
+            format!(
+                "eta_R / R* at ah = 1, eta_R = alpha_r sqrt(I* k_R / R*), alpha_r = {}",
+                r.rolling_damping.unwrap_or(law.alpha_t)
+            ),
         );
-        let ratio = self.limit_force() / f_c;
-        let (mu, exact, text) = match r.rolling_friction {
-            Some(m) => (m * ratio, true, format!("rolling_friction x F_L / F_C = {m} x {ratio}")),
+        // |F_ne + 2 F_C| = 2 F_C at ah = 1.
+        let mu = law.rolling_limit(1.0) / (rs * 2.0 * f_c);
+        let (exact, text) = match r.rolling_friction {
+            Some(m) => (true, format!("rolling_friction x F_L / F_C = {m} x {}", law.limit_force / f_c)),
             None => (
-                2.0 * r.theta_crit * ratio,
                 false,
                 format!(
                     "2 theta_crit F_L / F_C (theta_crit = {}): the seed's limit 4 F_L ah^(3/2) theta_crit R at ah = 1",
-                    r.theta_crit
+                    law.theta_crit
                 ),
             ),
         };
@@ -398,7 +396,8 @@ impl PairCoeff {
             shear: self.tangential_stiffness / 8.0,
             surface_energy: self.surface_energy,
         };
-        let alpha_t = if alpha == 0.0 { 0.0 } else { self.tangential_damping * alpha / (6.0 * pair.shear / e_star).sqrt() };
+        let alpha_t =
+            if alpha == 0.0 { 0.0 } else { self.tangential_damping * alpha / (6.0 * pair.shear / e_star).sqrt() };
         let mut resistance = Resistance {
             mu: self.friction,
             theta_crit: 0.0,
@@ -476,7 +475,13 @@ mod tests {
             rolling_damping: Some(0.7),
             ..Resistance::default()
         };
-        let law = PairLaw { pair, inertia: inertia(p.mass(), p.radius, true), alpha: 0.3, rule: BreakRule::Lammps, resistance: res };
+        let law = PairLaw {
+            pair,
+            inertia: inertia(p.mass(), p.radius, true),
+            alpha: 0.3,
+            rule: BreakRule::Lammps,
+            resistance: res,
+        };
         let back = law.to_lammps(0.17).unwrap().coeff.to_law(pair.radius, pair.mass, law.inertia).unwrap();
         let rel = |a: f64, b: f64| (a / b - 1.0).abs();
         assert!(rel(back.pair.youngs, pair.youngs) < 1e-14);
@@ -492,7 +497,8 @@ mod tests {
     fn marshall_and_out_of_range_damping_are_refused() {
         let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
         let pair = Pair::particles(&p, &p, 0.05).unwrap();
-        let law = PairLaw { pair, inertia: 1.0, alpha: 0.3, rule: BreakRule::Marshall, resistance: Resistance::default() };
+        let law =
+            PairLaw { pair, inertia: 1.0, alpha: 0.3, rule: BreakRule::Marshall, resistance: Resistance::default() };
         assert!(law.to_lammps(0.17).unwrap_err().to_string().contains("--match sticking-velocity"));
         let law = PairLaw { rule: BreakRule::Lammps, alpha: 1.5, ..law };
         assert!(law.to_lammps(0.17).unwrap_err().to_string().contains("tsuji"));

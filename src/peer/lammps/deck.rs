@@ -76,7 +76,13 @@ pub fn recommended_step(laws: &[LawExport]) -> f64 {
 }
 
 /// Fill in the check quantities of a law exported at top speed `top` \[m/s\].
-pub fn law_export(source: TypedLaw, matched: Option<Matched>, mapped: Mapped, v_s: f64, top: f64) -> crate::Result<LawExport> {
+pub fn law_export(
+    source: TypedLaw,
+    matched: Option<Matched>,
+    mapped: Mapped,
+    v_s: f64,
+    top: f64,
+) -> crate::Result<LawExport> {
     let law = exported_law(&source, &matched);
     let checks = check_speeds(v_s, top)
         .into_iter()
@@ -118,56 +124,105 @@ fn num(x: f64) -> String {
     format!("{x:e}")
 }
 
-/// The include file. `header` lines come first, as comments.
-pub fn include_file(header: &[String], laws: &[LawExport], dt: f64) -> String {
+/// The comments and `pair_coeff` lines of one law.
+fn law_block(l: &LawExport) -> String {
+    let mut s = String::new();
+    let p = &l.source.law.pair;
+    let _ = writeln!(
+        s,
+        "#\n# {} (types {} {}): R* = {} m, m* = {} kg, E* = {} Pa, G* = {} Pa, alpha = {}, sticking velocity {} m/s",
+        l.source.label,
+        l.source.types.0,
+        l.source.types.1,
+        num(p.radius),
+        num(p.mass),
+        num(p.youngs),
+        num(p.shear),
+        l.source.law.alpha,
+        num(l.sticking_velocity)
+    );
+    if let Some(a) = &l.source.assumed {
+        let _ = writeln!(s, "# ASSUMED: {a}");
+    }
+    if let Some(m) = &l.matched {
+        let _ = writeln!(
+            s,
+            "# MATCHED: this model breaks contacts at -delta_C (Marshall), LAMMPS at the tensile force peak. The surface energy {} J/m^2 is written as {} J/m^2 so that LAMMPS's sticking velocity equals this model's, {} m/s (unchanged it would be {:.4} times lower). Above it e(v) differs by up to {:.4} (at {:.3} v_s; {:.4} at 2 v_s).",
+            num(m.surface_energy),
+            num(m.lammps_surface_energy),
+            num(m.sticking_velocity),
+            1.0 / m.unmatched_ratio,
+            m.max_restitution_difference,
+            m.at_speed_ratio,
+            m.difference_at_twice
+        );
+    }
+    for m in &l.mapped.mappings {
+        let _ = writeln!(s, "#   {} = {} [{}]: {}", m.keyword, num(m.value), m.fidelity, m.meaning);
+    }
+    let _ = writeln!(s, "pair_coeff {} {} {}", l.source.types.0, l.source.types.1, l.mapped.coeff.args());
+    if l.source.types == (1, 2) {
+        s.push_str("# wall bodies never meet each other (frozen): the same numbers\n");
+        let _ = writeln!(s, "pair_coeff 2 2 {}", l.mapped.coeff.args());
+    }
+    s
+}
+
+/// The include files: `jkrdem.lammps` (the pair style, the particle-particle law and
+/// the time step) and, with a wall law, `wall.lammps` (the particle-wall law for
+/// frozen type-2 bodies). `header` lines come first in both, as comments.
+pub fn include_files(header: &[String], laws: &[LawExport], dt: f64) -> Vec<(String, String)> {
     let mut s = String::new();
     for h in header {
         let _ = writeln!(s, "# {h}");
     }
+    let head = s.clone();
     s.push_str("#\n# Include after the atoms exist (read_data or create_box): include jkrdem.lammps\n");
     s.push_str("# Needs: units si, atom_style sphere. Type 1: the particles (radius and density from your data).\n");
-    if laws.iter().any(|l| l.source.types.1 == 2) {
-        s.push_str("# Type 2: wall bodies, kept still by 'fix freeze' (LAMMPS then takes m* = the particle's mass).\n");
+    let wall = laws.iter().find(|l| l.source.types == (1, 2));
+    if let Some(w) = wall {
+        s.push_str("# The wall: wall.lammps (frozen type-2 bodies: include it after this file)");
+        if !w.flat_checks.is_empty() {
+            s.push_str(", or floor.lammps (a flat plane, its adhesion dropped)");
+        }
+        s.push_str(".\n");
     }
     s.push_str("comm_modify vel yes\npair_style granular\n");
-    for l in laws {
-        let p = &l.source.law.pair;
-        let _ = writeln!(s, "#\n# {} (types {} {}): R* = {} m, m* = {} kg, E* = {} Pa, G* = {} Pa, alpha = {}, sticking velocity {} m/s",
-            l.source.label, l.source.types.0, l.source.types.1, num(p.radius), num(p.mass), num(p.youngs), num(p.shear),
-            l.source.law.alpha, num(l.sticking_velocity));
-        if let Some(a) = &l.source.assumed {
-            let _ = writeln!(s, "# ASSUMED: {a}");
-        }
-        if let Some(m) = &l.matched {
-            let _ = writeln!(s, "# MATCHED: this model breaks contacts at -delta_C (Marshall), LAMMPS at the tensile force peak. The surface energy {} J/m^2 is written as {} J/m^2 so that LAMMPS's sticking velocity equals this model's, {} m/s (unchanged it would be {:.4} times lower). Above it e(v) differs by up to {:.4} (at {:.3} v_s; {:.4} at 2 v_s).",
-                num(m.surface_energy), num(m.lammps_surface_energy), num(m.sticking_velocity), 1.0 / m.unmatched_ratio,
-                m.max_restitution_difference, m.at_speed_ratio, m.difference_at_twice);
-        }
-        for m in &l.mapped.mappings {
-            let _ = writeln!(s, "#   {} = {} [{}]: {}", m.keyword, num(m.value), m.fidelity, m.meaning);
-        }
-        let _ = writeln!(s, "pair_coeff {} {} {}", l.source.types.0, l.source.types.1, l.mapped.coeff.args());
-        if l.source.types == (1, 2) {
-            s.push_str("# wall bodies never meet each other (frozen): the same numbers\n");
-            let _ = writeln!(s, "pair_coeff 2 2 {}", l.mapped.coeff.args());
-        }
-    }
-    if laws.iter().any(|l| l.source.types.1 == 2) {
-        s.push_str("#\n# WALL: in LAMMPS 29 Sep 2021 'fix wall/gran granular jkr' never releases a particle (its position\n");
-        s.push_str("# turns NaN) and takes E* = E / (2 (1 - nu)): no flat adhesive wall can be written for it. Make the\n");
-        s.push_str("# wall of frozen type-2 bodies: one sphere of radius >= 1e5 r for impacts (R* = r to 1e-5; what\n");
-        s.push_str("# in.check_impacts does), or a frozen layer of type-2 particles for a floor (a rough floor, not\n");
-        s.push_str("# the flat wall of jkrdem's packings: docs/lammps.md).\n");
-        if let Some(l) = laws.iter().find(|l| !l.flat_checks.is_empty()) {
-            let _ = writeln!(s, "# This wall's adhesion is negligible (sticking velocity {} m/s): floor.lammps, beside this file, writes it as a flat hertz/material wall/gran (include it after this file).", num(l.sticking_velocity));
-        }
+    for l in laws.iter().filter(|l| l.source.types == (1, 1)) {
+        s.push_str(&law_block(l));
     }
     let _ = writeln!(s, "#\n# TIME STEP: the smaller of {HERTZ_FRACTION} t_H (Hertz contact time at the top speed) and {NECK_FRACTION} delta_C / v_s (a late snap-in or break then costs about 0.2 % of the kinetic energy at the sticking velocity):");
     for l in laws {
-        let _ = writeln!(s, "#   {}: {HERTZ_FRACTION} x {} s, {NECK_FRACTION} x {} s", l.source.label, num(l.hertz_time), num(l.neck_time));
+        let _ = writeln!(
+            s,
+            "#   {}: {HERTZ_FRACTION} x {} s, {NECK_FRACTION} x {} s",
+            l.source.label,
+            num(l.hertz_time),
+            num(l.neck_time)
+        );
     }
     let _ = writeln!(s, "timestep {}", num(dt));
-    s
+    let mut files = vec![("jkrdem.lammps".to_string(), s)];
+    if let Some(w) = wall {
+        let mut t = head;
+        t.push_str("#\n# Include after jkrdem.lammps, with 2 atom types: type 2 are the wall bodies, kept still by\n");
+        t.push_str("# 'fix freeze' (LAMMPS then takes m* = the particle's mass).\n");
+        t.push_str(&law_block(w));
+        t.push_str(
+            "#\n# WALL: in LAMMPS 29 Sep 2021 'fix wall/gran granular jkr' never releases a particle (its position\n",
+        );
+        t.push_str(
+            "# turns NaN) and takes E* = E / (2 (1 - nu)): no flat adhesive wall can be written for it. Make the\n",
+        );
+        t.push_str("# wall of frozen type-2 bodies: one sphere of radius >= 1e5 r for impacts (R* = r to 1e-5; what\n");
+        t.push_str("# in.check_impacts does), or a frozen layer of type-2 particles for a floor (a rough floor, not\n");
+        t.push_str("# the flat wall of jkrdem's packings: docs/lammps.md).\n");
+        if !w.flat_checks.is_empty() {
+            let _ = writeln!(t, "# This wall's adhesion is negligible (sticking velocity {} m/s): floor.lammps writes it as a flat hertz/material wall/gran.", num(w.sticking_velocity));
+        }
+        files.push(("wall.lammps".to_string(), t));
+    }
+    files
 }
 
 /// `floor.lammps`: the flat wall `fix` of a wall law with negligible adhesion, for
@@ -187,14 +242,10 @@ pub fn floor_file(laws: &[LawExport]) -> Option<String> {
     };
     let mut s = String::new();
     let _ = writeln!(s, "# A flat floor for the particle-wall law, ADHESION DROPPED: its sticking velocity {} m/s is below {FLAT_WALL_FRACTION} of the top speed.", num(l.sticking_velocity));
-    s.push_str("# LAMMPS 29 Sep 2021's wall/gran jkr never releases a particle; hertz/material is the non-adhesive limit of the same law.
-");
-    let _ = writeln!(s, "# hertz/material E = 2 (1 - nu) E* = {} Pa (wall/gran's modulus convention), E* = {} Pa; the other numbers as pair_coeff 1 2 in jkrdem.lammps.", num(e_w), num(p.youngs));
-    s.push_str("# Include after the atoms exist; set the planes first if needed: variable jkrdem_floor_lo index 0.0 / variable jkrdem_floor_hi index NULL
-");
-    s.push_str("variable jkrdem_floor_lo index 0.0
-variable jkrdem_floor_hi index NULL
-");
+    s.push_str("# LAMMPS 29 Sep 2021's wall/gran jkr never releases a particle; hertz/material is the non-adhesive limit of the same law.\n");
+    let _ = writeln!(s, "# hertz/material E = 2 (1 - nu) E* = {} Pa (wall/gran's modulus convention), E* = {} Pa; the other numbers as pair_coeff 1 2 in wall.lammps.", num(e_w), num(p.youngs));
+    s.push_str("# Include after the atoms exist; set the planes first if needed: variable jkrdem_floor_lo index 0.0 / variable jkrdem_floor_hi index NULL\n");
+    s.push_str("variable jkrdem_floor_lo index 0.0\nvariable jkrdem_floor_hi index NULL\n");
     let _ = writeln!(
         s,
         "fix jkrdem_floor all wall/gran granular hertz/material {} {} {} damping {after_jkr} zplane ${{jkrdem_floor_lo}} ${{jkrdem_floor_hi}}",
@@ -218,11 +269,29 @@ fn floor_block(l: &LawExport, radius: f64, density: f64, dt: f64, types: usize) 
     let mut vel = String::new();
     for (k, c) in l.flat_checks.iter().enumerate() {
         let (x, y) = ((k % side) as f64 * spacing, (k / side) as f64 * spacing);
-        let _ = writeln!(atoms, "{} 1 {} {} {} {} {}", k + 1, num(2.0 * r), num(density), num(x), num(y), num(r + c.0 * t_touch));
+        let _ = writeln!(
+            atoms,
+            "{} 1 {} {} {} {} {}",
+            k + 1,
+            num(2.0 * r),
+            num(density),
+            num(x),
+            num(y),
+            num(r + c.0 * t_touch)
+        );
         let _ = writeln!(vel, "{} 0 0 {} 0 0 0", k + 1, num(-c.0));
     }
     let mut data = format!("flat floor check impacts (jkrdem export)\n\n{n} atoms\n{types} atom types\n\n");
-    let _ = writeln!(data, "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi", num(-spacing), num(spacing * side as f64), num(-spacing), num(spacing * side as f64), num(-r), num(40.0 * r));
+    let _ = writeln!(
+        data,
+        "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi",
+        num(-spacing),
+        num(spacing * side as f64),
+        num(-spacing),
+        num(spacing * side as f64),
+        num(-r),
+        num(40.0 * r)
+    );
     let _ = write!(data, "\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vel}");
     let mut deck = String::new();
     let _ = writeln!(deck, "\n# ---- particle-floor (flat, adhesion dropped: floor.lammps): {n} impacts ----");
@@ -232,7 +301,13 @@ fn floor_block(l: &LawExport, radius: f64, density: f64, dt: f64, types: usize) 
     let speeds: Vec<String> = l.flat_checks.iter().map(|c| num(c.0)).collect();
     let expected: Vec<String> = l.flat_checks.iter().map(|c| format!("{:.10}", c.1)).collect();
     let times: Vec<String> = l.flat_checks.iter().map(|c| num(c.3)).collect();
-    let _ = writeln!(deck, "variable vin index {}\nvariable ejk index {}\nvariable tjk index {}\nvariable k loop {n}\nlabel next_floor", speeds.join(" "), expected.join(" "), times.join(" "));
+    let _ = writeln!(
+        deck,
+        "variable vin index {}\nvariable ejk index {}\nvariable tjk index {}\nvariable k loop {n}\nlabel next_floor",
+        speeds.join(" "),
+        expected.join(" "),
+        times.join(" ")
+    );
     deck.push_str("variable i equal ${k}\nvariable vout equal vz[${i}]\nvariable att equal (fz[${i}]!=0.0)\nvariable tl equal f_tc[${i}]*v_nrun*v_dt\n");
     deck.push_str("print \"particle-floor,${k},${vin},$(v_vout/v_vin*(1-v_att):%.10f),${ejk},$(v_att),$(v_tl:%.6e),${tjk}\" append check_impacts.csv screen yes\n");
     deck.push_str("next vin\nnext ejk\nnext tjk\nnext k\njump SELF next_floor\n");
@@ -272,8 +347,17 @@ fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool, typ
             let n_hat = [x / norm, y / norm, rw / norm];
             let d = rw + r + c.0 * t_touch;
             let id = k + 2;
-            let _ = writeln!(atoms, "{id} 1 {} {} {} {} {}", num(2.0 * r), num(density), num(d * n_hat[0]), num(d * n_hat[1]), num(d * n_hat[2]));
-            let _ = writeln!(vel, "{id} {} {} {} 0 0 0", num(-c.0 * n_hat[0]), num(-c.0 * n_hat[1]), num(-c.0 * n_hat[2]));
+            let _ = writeln!(
+                atoms,
+                "{id} 1 {} {} {} {} {}",
+                num(2.0 * r),
+                num(density),
+                num(d * n_hat[0]),
+                num(d * n_hat[1]),
+                num(d * n_hat[2])
+            );
+            let _ =
+                writeln!(vel, "{id} {} {} {} 0 0 0", num(-c.0 * n_hat[0]), num(-c.0 * n_hat[1]), num(-c.0 * n_hat[2]));
         }
         count = n + 1;
         let l_box = 1.1 * rw;
@@ -283,8 +367,10 @@ fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool, typ
         for (k, c) in l.checks.iter().enumerate() {
             let (y, z) = ((k % side) as f64 * spacing, (k / side) as f64 * spacing);
             let x = r + 0.5 * c.0 * t_touch;
-            let _ = writeln!(atoms, "{} 1 {} {} {} {} {}", 2 * k + 1, num(2.0 * r), num(density), num(-x), num(y), num(z));
-            let _ = writeln!(atoms, "{} 1 {} {} {} {} {}", 2 * k + 2, num(2.0 * r), num(density), num(x), num(y), num(z));
+            let _ =
+                writeln!(atoms, "{} 1 {} {} {} {} {}", 2 * k + 1, num(2.0 * r), num(density), num(-x), num(y), num(z));
+            let _ =
+                writeln!(atoms, "{} 1 {} {} {} {} {}", 2 * k + 2, num(2.0 * r), num(density), num(x), num(y), num(z));
             let _ = writeln!(vel, "{} {} 0 0 0 0 0", 2 * k + 1, num(0.5 * c.0));
             let _ = writeln!(vel, "{} {} 0 0 0 0 0", 2 * k + 2, num(-0.5 * c.0));
         }
@@ -307,9 +393,11 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
     let _ = writeln!(deck, "# Run in this folder:  lmp -in in.check_impacts        (a smaller step: lmp -var dt 1e-12 -in in.check_impacts)");
     let _ = writeln!(deck, "# Writes check_impacts.csv: scene,k,v_in,e_lammps,e_jkrdem,attached,t_lammps,t_jkrdem (attached = still in contact at the end: stuck, e_lammps then 0; t: contact times [s]).");
     let _ = writeln!(deck, "variable dt index {}", num(dt));
-    let _ = writeln!(deck, "print \"scene,k,v_in,e_lammps,e_jkrdem,attached,t_lammps,t_jkrdem\" file check_impacts.csv screen no");
+    let _ = writeln!(
+        deck,
+        "print \"scene,k,v_in,e_lammps,e_jkrdem,attached,t_lammps,t_jkrdem\" file check_impacts.csv screen no"
+    );
     let mut files = vec![];
-    let types = if laws.iter().any(|l| l.source.types.1 == 2) { 2 } else { 1 };
     for l in laws {
         let wall = l.source.types == (1, 2);
         if wall && !l.flat_checks.is_empty() {
@@ -319,16 +407,22 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
             continue;
         }
         let tag = if wall { "wall" } else { "pairs" };
-        let (data, run) = check_data(l, radius, density, dt, wall, types);
+        let (data, run) = check_data(l, radius, density, dt, wall, if wall { 2 } else { 1 });
         let data_name = format!("check_{tag}.data");
         let _ = writeln!(deck, "\n# ---- {}: {} impacts ----", l.source.label, l.checks.len());
         deck.push_str("clear\nunits si\natom_style sphere\natom_modify map array\nboundary f f f\n");
         if !wall {
             deck.push_str("processors 1 * *\n");
         }
-        let _ = writeln!(deck, "read_data {data_name}\ninclude jkrdem.lammps\ntimestep ${{dt}}");
+        let _ = writeln!(deck, "read_data {data_name}\ninclude jkrdem.lammps");
         if wall {
-            deck.push_str("group wall id 1\ngroup part subtract all wall\nfix frz wall freeze\nfix nve part nve/sphere\n");
+            deck.push_str("include wall.lammps\n");
+        }
+        deck.push_str("timestep ${dt}\n");
+        if wall {
+            deck.push_str(
+                "group wall id 1\ngroup part subtract all wall\nfix frz wall freeze\nfix nve part nve/sphere\n",
+            );
         } else {
             deck.push_str("fix nve all nve/sphere\n");
         }
@@ -359,7 +453,7 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
         files.push((data_name, data));
     }
     for l in laws.iter().filter(|l| !l.flat_checks.is_empty()) {
-        let (block, data) = floor_block(l, radius, density, dt, types);
+        let (block, data) = floor_block(l, radius, density, dt, 1);
         deck.push_str(&block);
         files.push(("check_floor.data".to_string(), data));
     }

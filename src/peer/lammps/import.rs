@@ -121,11 +121,10 @@ pub fn import(input: &Input, opts: &ImportOptions) -> Result<Imported> {
             )))
         }
         None if opts.assume_si => {}
-        None => {
-            return Err(Error::Input(
-                "the file sets no units (LAMMPS's default is lj): pass --units si if its numbers are SI (an include file)".into(),
-            ))
-        }
+        None => return Err(Error::Input(
+            "the file sets no units (LAMMPS's default is lj): pass --units si if its numbers are SI (an include file)"
+                .into(),
+        )),
     }
     let r = check::positive("--radius", opts.radius)?;
     let rho = check::positive("--density", opts.density)?;
@@ -133,7 +132,11 @@ pub fn import(input: &Input, opts: &ImportOptions) -> Result<Imported> {
         None => input.coeffs.first().ok_or_else(|| Error::Input("no pair_coeff line in the file".into()))?,
         Some(t) => input.coeffs.iter().find(|c| &c.types == t).ok_or_else(|| {
             let have: Vec<String> = input.coeffs.iter().map(|c| format!("{} {}", c.types.0, c.types.1)).collect();
-            InvalidParam::new("--types", format!("{} {}", t.0, t.1), format!("one of the file's pair_coeff types: {}", have.join(", ")))
+            InvalidParam::new(
+                "--types",
+                format!("{} {}", t.0, t.1),
+                format!("one of the file's pair_coeff types: {}", have.join(", ")),
+            )
         })?,
     };
     let m = rho * 4.0 / 3.0 * PI * r.powi(3);
@@ -149,10 +152,8 @@ pub fn import(input: &Input, opts: &ImportOptions) -> Result<Imported> {
     } else {
         opts.speeds.iter().map(|&v| check::positive("--speeds", v)).collect::<Result<Vec<_>, _>>()?
     };
-    let curve = speeds
-        .iter()
-        .map(|&v| law_impact(&law, v).map(|(e, s, t)| (v, e, s, t)))
-        .collect::<Result<Vec<_>>>()?;
+    let curve =
+        speeds.iter().map(|&v| law_impact(&law, v).map(|(e, s, t)| (v, e, s, t))).collect::<Result<Vec<_>>>()?;
     let reductions = match opts.real {
         None => None,
         Some(real) => Some(compare(&law, &line.coeff, &real, v_s)?),
@@ -243,9 +244,15 @@ impl Imported {
             ));
         }
         if let Some(r) = &self.reductions {
-            s.push_str(&format!("# against the real modulus: lambda = {:.6e}, time-step gain lambda^(-2/5) = {:.4}\n", r.lambda, r.time_step_gain));
+            s.push_str(&format!(
+                "# against the real modulus: lambda = {:.6e}, time-step gain lambda^(-2/5) = {:.4}\n",
+                r.lambda, r.time_step_gain
+            ));
             for v in &r.laws {
-                s.push_str(&format!("#   {} law: implied real surface energy {:e} J/m^2, friction {}", v.law, v.implied_real_surface_energy, v.implied_real_friction));
+                s.push_str(&format!(
+                    "#   {} law: implied real surface energy {:e} J/m^2, friction {}",
+                    v.law, v.implied_real_surface_energy, v.implied_real_friction
+                ));
                 if let Some(t) = v.implied_real_rolling_angle {
                     s.push_str(&format!(", rolling angle {t}"));
                 }

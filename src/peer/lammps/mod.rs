@@ -19,7 +19,7 @@ pub mod parse;
 use crate::error::{Error, Result};
 use crate::io::{OutputDir, Provenance};
 use crate::peer::source::ExportSource;
-use deck::{check_deck, include_file, law_export, recommended_step, LawExport};
+use deck::{check_deck, include_files, law_export, recommended_step, LawExport};
 use matching::{match_sticking_velocity, sticking_velocity};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -94,7 +94,9 @@ pub fn export(src: &ExportSource, opts: &ExportOptions, prov: &Provenance) -> Re
     let v_s_max = prepared.iter().map(|p| p.3).fold(0.0, f64::max);
     let top = match opts.speed {
         Some(v) => crate::error::check::positive("--speed", v)?,
-        None => src.max_speed.or(src.relative_max_speed.map(|k| k * v_s_max)).unwrap_or(20.0 * v_s_max).max(1.5 * v_s_max),
+        None => {
+            src.max_speed.or(src.relative_max_speed.map(|k| k * v_s_max)).unwrap_or(20.0 * v_s_max).max(1.5 * v_s_max)
+        }
     };
     // No check speed may overlap more than MAX_OVERLAP_RATIO radii (Hertz estimate).
     for p in &prepared {
@@ -127,10 +129,10 @@ pub fn export(src: &ExportSource, opts: &ExportOptions, prov: &Provenance) -> Re
         "units: SI. [exact]: the number reproduces this model's term; [approximate]: what differs is said on its line.".into(),
     ];
     header.extend(src.notes.iter().map(|n| format!("NOTE: {n}")));
-    let mut files = vec![("jkrdem.lammps".to_string(), include_file(&header, &laws, dt))];
+    let mut files = include_files(&header, &laws, dt);
     files.extend(check_deck(&laws, src.particle.radius, src.particle.density, dt));
     if let Some(f) = deck::floor_file(&laws) {
-        files.insert(1, ("floor.lammps".to_string(), f));
+        files.push(("floor.lammps".to_string(), f));
     }
     Ok(Exported { laws, timestep: dt, recommended_timestep: recommended, top_speed: top, source: src.clone(), files })
 }
@@ -164,7 +166,10 @@ impl Exported {
             }
             s.push('\n');
         }
-        s.push_str(&format!("timestep {:e} s (recommended {:e} s); check deck: lmp -in in.check_impacts\n", self.timestep, self.recommended_timestep));
+        s.push_str(&format!(
+            "timestep {:e} s (recommended {:e} s); check deck: lmp -in in.check_impacts\n",
+            self.timestep, self.recommended_timestep
+        ));
         s
     }
 }

@@ -58,7 +58,9 @@ impl Vars {
 
     fn value(&self, name: &str, line: usize, depth: usize) -> Result<String> {
         match self.values.get(name) {
-            None => Err(Error::Input(format!("line {line}: variable '{name}' is not defined (define it in the file or pass --var {name} VALUE)"))),
+            None => Err(Error::Input(format!(
+                "line {line}: variable '{name}' is not defined (define it in the file or pass --var {name} VALUE)"
+            ))),
             Some(Var::Text(t)) => Ok(t.clone()),
             Some(Var::Formula(f)) => Ok(format_num(eval(f, self, line, depth + 1)?)),
         }
@@ -234,7 +236,8 @@ impl Expr<'_> {
                 let start = self.i;
                 while self.i < self.s.len() {
                     let c = self.s[self.i];
-                    let exp_sign = (c == b'-' || c == b'+') && self.i > start && matches!(self.s[self.i - 1], b'e' | b'E');
+                    let exp_sign =
+                        (c == b'-' || c == b'+') && self.i > start && matches!(self.s[self.i - 1], b'e' | b'E');
                     if c.is_ascii_digit() || c == b'.' || c == b'e' || c == b'E' || exp_sign {
                         self.i += 1;
                     } else {
@@ -322,12 +325,14 @@ pub fn read(text: &str, mut vars: Vars) -> Result<Input> {
             Some("variable") if words.len() >= 4 => {
                 let (name, style) = (words[1].to_string(), words[2]);
                 let value = words[3..].join(" ");
+                let first = words[3].trim_matches('"').to_string();
                 match style {
-                    "index" | "string" | "loop" | "getenv" | "world" | "universe" | "uloop" => {
-                        if style == "string" || !vars.values.contains_key(&name) {
-                            let first = words[3].trim_matches('"').to_string();
-                            vars.values.insert(name, Var::Text(first));
-                        }
+                    // an index variable set on the command line (--var) is kept
+                    "index" if !vars.values.contains_key(&name) => {
+                        vars.values.insert(name, Var::Text(first));
+                    }
+                    "string" => {
+                        vars.values.insert(name, Var::Text(first));
                     }
                     "equal" => {
                         vars.values.insert(name, Var::Formula(value.trim_matches('"').to_string()));
@@ -385,7 +390,9 @@ fn number(w: &[&str], k: usize, what: &str, line: usize) -> Result<f64> {
 /// assert!(coeff(&["hertz/material", "7e10", "0.9", "0.17", "tangential", "mindlin", "NULL", "1", "0.5"], 1).is_err());
 /// ```
 pub fn coeff(w: &[&str], line: usize) -> Result<PairCoeff> {
-    let refuse = |k: &str, allowed: &str| Error::Input(format!("line {line}: pair_coeff keyword '{k}' cannot be imported: allowed {allowed}"));
+    let refuse = |k: &str, allowed: &str| {
+        Error::Input(format!("line {line}: pair_coeff keyword '{k}' cannot be imported: allowed {allowed}"))
+    };
     let mut jkr = None;
     let mut damping_model = None;
     let mut tangential = None;
@@ -407,20 +414,29 @@ pub fn coeff(w: &[&str], line: usize) -> Result<PairCoeff> {
                 let m = *w.get(i + 1).ok_or_else(|| refuse("damping", "damping tsuji or damping velocity"))?;
                 match m {
                     "tsuji" | "velocity" => damping_model = Some(m),
-                    other => return Err(refuse(&format!("damping {other}"), "damping tsuji (this model's dashpot), or velocity with 0 (undamped)")),
+                    other => {
+                        return Err(refuse(
+                            &format!("damping {other}"),
+                            "damping tsuji (this model's dashpot), or velocity with 0 (undamped)",
+                        ))
+                    }
                 }
                 i += 2;
             }
             "tangential" => {
                 let m = *w.get(i + 1).ok_or_else(|| refuse("tangential", "tangential mindlin"))?;
                 if m != "mindlin" {
-                    return Err(refuse(&format!("tangential {m}"), "tangential mindlin (this model's k_T = 8 G a with a displacement history)"));
+                    return Err(refuse(
+                        &format!("tangential {m}"),
+                        "tangential mindlin (this model's k_T = 8 G a with a displacement history)",
+                    ));
                 }
                 let kt = match w.get(i + 2) {
                     Some(&"NULL") => None,
                     _ => Some(number(w, i + 2, "mindlin k_t", line)?),
                 };
-                tangential = Some((kt, number(w, i + 3, "mindlin x_gamma", line)?, number(w, i + 4, "mindlin mu_s", line)?));
+                tangential =
+                    Some((kt, number(w, i + 3, "mindlin x_gamma", line)?, number(w, i + 4, "mindlin mu_s", line)?));
                 i += 5;
             }
             "rolling" => match w.get(i + 1).copied() {
@@ -433,7 +449,9 @@ pub fn coeff(w: &[&str], line: usize) -> Result<PairCoeff> {
                     });
                     i += 5;
                 }
-                other => return Err(refuse(&format!("rolling {}", other.unwrap_or("")), "rolling sds or rolling none")),
+                other => {
+                    return Err(refuse(&format!("rolling {}", other.unwrap_or("")), "rolling sds or rolling none"))
+                }
             },
             "twisting" => match w.get(i + 1).copied() {
                 Some("none") => i += 2,
@@ -442,7 +460,10 @@ pub fn coeff(w: &[&str], line: usize) -> Result<PairCoeff> {
                     i += 2
                 }
                 other => {
-                    return Err(refuse(&format!("twisting {}", other.unwrap_or("")), "twisting marshall (this model's twisting spring) or twisting none"))
+                    return Err(refuse(
+                        &format!("twisting {}", other.unwrap_or("")),
+                        "twisting marshall (this model's twisting spring) or twisting none",
+                    ))
                 }
             },
             "cutoff" => i += 2,
@@ -468,7 +489,8 @@ pub fn coeff(w: &[&str], line: usize) -> Result<PairCoeff> {
             ))
         }
     };
-    let (kt, xg, mu) = tangential.ok_or_else(|| refuse("(no tangential)", "tangential mindlin (LAMMPS requires a tangential model)"))?;
+    let (kt, xg, mu) = tangential
+        .ok_or_else(|| refuse("(no tangential)", "tangential mindlin (LAMMPS requires a tangential model)"))?;
     // LAMMPS's NULL: 8 G* of two spheres of this (E, nu).
     let kt = kt.unwrap_or(8.0 * e / (4.0 * (2.0 - nu) * (1.0 + nu)));
     Ok(PairCoeff {

@@ -184,7 +184,8 @@ impl PackingConfig {
     /// (`run.rest_time`, counted in collision times) is rescaled to the new collision
     /// time and the time limit is carried over, so that a reduced run simulates the
     /// same physical time and its step count falls as the time step grows
-    /// (`lambda^(-2/5)`). A separate wall resistance is scaled as the particles' is.
+    /// (`lambda^(-2/5)`). A separate wall surface energy and wall resistance are scaled
+    /// as the particles' are.
     pub fn with_material(&self, set: &MaterialSet) -> PackingConfig {
         let mut s = self.clone();
         let (tc, max_time, real) = (self.collision_time(), self.max_time(), self.material());
@@ -193,6 +194,10 @@ impl PackingConfig {
             s.wall = Partner::Wall { youngs: e, poisson };
         }
         s.surface_energy = set.surface_energy;
+        // A floor with its own surface energy is reduced by the same law.
+        if let Some(g) = s.wall_surface_energy.as_mut() {
+            *g *= set.surface_energy / real.surface_energy;
+        }
         s.resistance.mu = set.friction;
         s.resistance.theta_crit = set.rolling_angle;
         s.resistance.rolling_stiffness_factor = set.rolling_stiffness;
