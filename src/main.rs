@@ -3,7 +3,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
-use cli::args::{impact_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs};
+use cli::args::{impact_csv, oblique_csv, quick_fit_csv, sticking_csv, ImpactArgs, KnownArgs, ObliqueArgs};
 use cli::progress::{install_interrupt, Bars};
 use jkrdem::scene::impact::sticking::DEFAULT_REL_TOL;
 use jkrdem::study::budget::{Budget, GIB};
@@ -29,6 +29,14 @@ enum Command {
         /// Incident speeds [m/s], comma separated.
         #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
         velocity: Vec<f64>,
+    },
+    /// Oblique particle-wall impacts at the given angles (normal and tangential
+    /// restitution, rebound angle and spin); CSV on stdout (docs/oblique.md).
+    Oblique {
+        #[command(flatten)]
+        args: ImpactArgs,
+        #[command(flatten)]
+        oblique: ObliqueArgs,
     },
     /// The sticking velocity (speed above which the particle rebounds); CSV on stdout.
     Sticking {
@@ -214,6 +222,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).and_then(|s| emit(&s)),
+        Command::Oblique { args, oblique } => oblique_csv(&args, &oblique).and_then(|s| emit(&s)),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).and_then(|s| emit(&s)),
         Command::Fit { study: Some(study), out, .. } => {
             out.options(Some("fit")).and_then(|o| run_file(&study, o, out.quiet))

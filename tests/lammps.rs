@@ -374,7 +374,7 @@ fn bad_inputs_are_named_and_nothing_is_written() {
         "kind = \"packing\"\nname = \"x\"\n[particle]\nradius = 1e-6\ndensity = 1000.0\nyoungs = 1e9\npoisson = 0.3\n",
     )
     .unwrap();
-    let cases: Vec<(Vec<String>, &str)> = vec![
+    let mut cases: Vec<(Vec<String>, &str)> = vec![
         (
             vec!["export".into(), "lammps".into(), no_contact.display().to_string(), "--output".into(), o_str.into()],
             "[contact]",
@@ -391,6 +391,17 @@ fn bad_inputs_are_named_and_nothing_is_written() {
         ),
         (vec!["export".into(), "lammps".into(), d.display().to_string(), "--output".into(), o_str.into()], "fit.json"),
     ];
+    let fit = d.join("fit");
+    std::fs::create_dir_all(&fit).unwrap();
+    std::fs::write(
+        fit.join("fit.json"),
+        r#"{"known": {"particle": {"radius": 1e-6, "density": 1000.0, "youngs": 1e9, "poisson": 0.3}}}"#,
+    )
+    .unwrap();
+    cases.push((
+        vec!["export".into(), "lammps".into(), fit.display().to_string(), "--output".into(), o_str.into()],
+        "known.partner",
+    ));
     for (args, want) in cases {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
         let o = jkrdem(&a);

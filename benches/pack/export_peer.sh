@@ -25,7 +25,7 @@ for S in $SEEDS; do
       -var inc export/jkrdem.lammps -var floor export/floor.lammps -var mode settle -var tag s$S -log log.s$S > /dev/null
     A=$($BR analyze final_s$S.dump pairs_s$S.dump 3 3)
     STEPS=$(grep -m1 "^Loop time" log.s$S | awk '{print $9}')
-    python3 -c "import json;a=json.loads('$A');t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['structure']['packing_fraction'],a['structure']['packing_fraction_voronoi'],a['structure']['coordination_number'],a['structure']['coordination_number_no_rattlers'],$STEPS,t[0],t[1]])))" >> results.csv
+    python3 -c "import json;a=json.loads('$A');a=a.get('structure',a);t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['packing_fraction'],a['packing_fraction_voronoi'],a['coordination_number'],a['coordination_number_no_rattlers'],$STEPS,t[0],t[1]])))" >> results.csv
   fi
   tail -2 results.csv
 done

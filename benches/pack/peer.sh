@@ -45,7 +45,7 @@ for S in $SEEDS; do
   A=$($BR analyze final_s$S.dump pairs_s$S.dump 3 3)
   STEPS=$(grep -m1 "^Loop time" log.s$S | awk '{print $9}')
   PK_LMP=$(grep "^Loop time" log.s$S | sed -n 3p | awk -v n=$N -v s=$NPACKED '{ if (s>0) printf "%g", n*s/$4; else print 0 }')
-  python3 -c "import json;a=json.loads('$A');t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['structure']['packing_fraction'],a['structure']['packing_fraction_voronoi'],a['structure']['coordination_number'],a['structure']['coordination_number_no_rattlers'],$STEPS,t[0],t[1],'$PK_LMP'])))" >> results.csv
+  python3 -c "import json;a=json.loads('$A');a=a.get('structure',a);t=open('time_lmp_$S').read().split();print(','.join(map(str,['lammps',$S,a['packing_fraction'],a['packing_fraction_voronoi'],a['coordination_number'],a['coordination_number_no_rattlers'],$STEPS,t[0],t[1],'$PK_LMP'])))" >> results.csv
   fi
   cat > jk_$S.toml <<EOT
 kind = "packing"

@@ -212,3 +212,118 @@ pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
     }
     Ok(s)
 }
+
+/// The tangential flags of `jkrdem oblique` (docs/contact.md, `[contact.resistance]`).
+#[derive(Debug, Clone, Args)]
+pub struct ObliqueArgs {
+    /// Impact angles [deg from the normal, in [0, 90)], comma separated.
+    #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+    pub angle: Vec<f64>,
+    /// Impact speed [m/s] (normal speed v cos(angle), tangential v sin(angle)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: f64,
+    /// Incident spin [rad/s] about the axis normal to the plane of impact (positive:
+    /// topspin, reducing the slip of a particle moving in +x).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+    pub spin: f64,
+    /// Sliding friction coefficient mu >= 0.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.3)]
+    pub friction: f64,
+    /// Critical rolling angle theta_crit [rad] >= 0.
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.01)]
+    pub theta_crit: f64,
+    /// Damping coefficient alpha_t of the tangential and rolling dashpots (default: the normal alpha).
+    #[arg(long, allow_hyphen_values = true)]
+    pub tangential_damping: Option<f64>,
+    /// Damping coefficient of the rolling dashpot alone (default: --tangential-damping).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rolling_damping: Option<f64>,
+    /// No rolling resistance.
+    #[arg(long)]
+    pub no_rolling: bool,
+}
+
+/// The header of `jkrdem oblique`'s CSV.
+pub const OBLIQUE_HEADER: [&str; 16] = [
+    "angle",
+    "v_n",
+    "v_t",
+    "spin_in",
+    "e_n",
+    "e_t",
+    "beta",
+    "rebound_angle",
+    "spin_out",
+    "v_t_out",
+    "regime",
+    "slip_fraction",
+    "stuck",
+    "contact_time",
+    "max_overlap",
+    "steps",
+];
+
+/// `jkrdem oblique`: the CSV table of oblique impacts at the given angles.
+pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
+    use jkrdem::contact::Resistance;
+    use jkrdem::scene::oblique::{check_angle, ObliqueModel};
+    let base = args.model()?;
+    let integ = args.integrator()?;
+    let res = Resistance {
+        mu: o.friction,
+        theta_crit: o.theta_crit,
+        damping: o.tangential_damping,
+        rolling_damping: o.rolling_damping,
+        rolling: !o.no_rolling,
+        ..Resistance::default()
+    };
+    res.validate().map_err(|e| {
+        let flag = match e.field.as_str() {
+            "mu" => "--friction".to_string(),
+            "damping" => "--tangential-damping".to_string(),
+            f => format!("--{}", f.replace('_', "-")),
+        };
+        InvalidParam { field: flag, ..e }
+    })?;
+    for &a in &o.angle {
+        check_angle(a).map_err(InvalidParam::as_flag)?;
+    }
+    jkrdem::error::check::positive("--speed", o.speed)?;
+    if !o.spin.is_finite() {
+        return Err(InvalidParam::new("--spin", o.spin, "a finite number [rad/s]").into());
+    }
+    let model = ObliqueModel::new(
+        base.particle,
+        base.partner,
+        base.pair.surface_energy,
+        Damping::Alpha(base.alpha),
+        base.rule,
+        &res,
+    )
+    .map_err(|e| if e.field == "partner" { InvalidParam { field: "--partner".into(), ..e } } else { e.as_flag() })?;
+    base.check_speed("--speed", o.speed)?;
+    let impacts = model.sweep(o.speed, &o.angle, o.spin, &integ)?;
+    let mut s = OBLIQUE_HEADER.join(",");
+    s.push('\n');
+    for (a, i) in o.angle.iter().zip(&impacts) {
+        let regime = serde_json::to_value(i.regime).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+        s.push_str(&format!(
+            "{a},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{}\n",
+            i.v_n,
+            i.v_t,
+            i.spin_in,
+            i.normal.e,
+            i.e_t,
+            i.beta,
+            i.rebound_angle,
+            i.spin_out,
+            i.v_t_out,
+            i.slip_fraction,
+            u8::from(i.normal.stuck),
+            i.normal.contact_time,
+            i.normal.max_overlap,
+            i.normal.steps
+        ));
+    }
+    Ok(s)
+}

@@ -127,6 +127,7 @@ pub fn export(src: &ExportSource, opts: &ExportOptions, prov: &Provenance) -> Re
         format!("created {} by jkrdem {}{}", prov.created_utc, crate::VERSION, crate::io::provenance::COMMIT.map(|c| format!(" ({c})")).unwrap_or_default()),
         format!("particle: r = {:e} m, rho = {:e} kg/m^3, E = {:e} Pa, nu = {}", src.particle.radius, src.particle.density, src.particle.youngs, src.particle.poisson),
         "units: SI. [exact]: the number reproduces this model's term; [approximate]: what differs is said on its line.".into(),
+        "every conversion, and what LAMMPS 29 Sep 2021 cannot do: jkrdem's docs/lammps.md, 'The map'".into(),
     ];
     header.extend(src.notes.iter().map(|n| format!("NOTE: {n}")));
     let mut files = include_files(&header, &laws, dt);
