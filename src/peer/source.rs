@@ -116,6 +116,14 @@ pub fn from_study(path: &Path, which: Which) -> Result<ExportSource> {
     let w: Option<PartnerSection> = section(path, t, "partner")?;
     let red: Option<ReductionSection> = section(path, t, "reduction")?;
     let packing = t.contains_key("deposition");
+    if packing && w.as_ref().is_some_and(|s| s.kind == PartnerKind::Particle) {
+        return Err(InvalidParam::new(
+            "partner.kind",
+            "\"particle\"",
+            "\"wall\" or \"rigid_wall\" in a packing (the floor the bed grows on)",
+        )
+        .into());
+    }
     let mut particle = p.build()?;
     let gamma = c.surface_energy()?;
     let alpha = c.damping()?.alpha()?;

@@ -386,6 +386,17 @@ fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool, typ
     (s, run)
 }
 
+/// Position resolution near the frozen wall sphere's surface \[m\]: one ulp of `1e5 r`.
+fn resolution(radius: f64) -> f64 {
+    WALL_SPHERE * radius * f64::EPSILON
+}
+
+/// Whether the frozen wall sphere can check a wall law: its neck `delta_C` is at
+/// least 1e3 times the position resolution there (a 1e-3 relative error in the overlap).
+fn sphere_resolves(l: &LawExport, radius: f64) -> bool {
+    l.source.law.pair.critical_overlap() >= 1e3 * resolution(radius)
+}
+
 /// The check deck and its data files: `(name, contents)` pairs.
 pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec<(String, String)> {
     let mut deck = String::new();
@@ -404,6 +415,15 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
             // Negligible adhesion: its neck (delta_C) is below what positions near the
             // 1e5 r sphere resolve; the flat floor block checks this law instead.
             let _ = writeln!(deck, "\n# ---- particle-wall: adhesion negligible, checked on the flat floor below ----");
+            continue;
+        }
+        if wall && !sphere_resolves(l, radius) {
+            let _ = writeln!(
+                deck,
+                "\n# ---- particle-wall: NOT CHECKED: its neck delta_C = {} m is below 1e3 x the position resolution near a 1e5 r sphere ({} m) ----",
+                num(l.source.law.pair.critical_overlap()),
+                num(resolution(radius))
+            );
             continue;
         }
         let tag = if wall { "wall" } else { "pairs" };
@@ -460,7 +480,7 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
     files.insert(0, ("in.check_impacts".to_string(), deck));
     let mut csv = String::from("scene,k,v_in,e_jkrdem,stuck,contact_time\n");
     for l in laws {
-        let skipped = l.source.types == (1, 2) && !l.flat_checks.is_empty();
+        let skipped = l.source.types == (1, 2) && (!l.flat_checks.is_empty() || !sphere_resolves(l, radius));
         for (k, c) in l.checks.iter().enumerate().filter(|_| !skipped) {
             let _ = writeln!(csv, "{},{},{},{},{},{}", l.source.label, k + 1, c.0, c.1, c.2, c.3);
         }
