@@ -139,6 +139,9 @@ pub fn export_lammps(a: &ExportArgs) -> Result<String> {
     let read_path = if a.source.is_dir() { a.source.join("fit.json") } else { a.source.clone() };
     prov.read_file(&read_path)?;
     let exported = export(&src, &opts, &prov)?;
+    for w in &exported.warnings {
+        eprintln!("{w}");
+    }
     let out = OutputDir::prepare_for(&out_path, "export-lammps", &stem(&a.source), a.overwrite)?;
     let files = exported.write(&out, &prov)?;
     let mut s = exported.summary();

@@ -345,6 +345,13 @@ pub fn from_fit(dir: &Path, which: Which, pp_surface_energy: Option<f64>) -> Res
 }
 
 /// A study file (`*.toml`) or a fit's output folder, by what `path` is.
+///
+/// ```
+/// use jkrdem::peer::source::{read, Which};
+/// let s = read("studies/pack_peer.toml".as_ref(), Which::Reduced, None).unwrap();
+/// assert_eq!(s.laws.len(), 2); // particle-particle and the floor
+/// assert_eq!(s.max_speed, Some(0.5)); // the deposition's velocity
+/// ```
 pub fn read(path: &Path, which: Which, pp_surface_energy: Option<f64>) -> Result<ExportSource> {
     if path.is_dir() {
         return from_fit(path, which, pp_surface_energy);

@@ -197,6 +197,12 @@ impl ObliqueModel {
 }
 
 /// An impact angle [deg from the normal], checked to lie in [0, 90).
+///
+/// ```
+/// use jkrdem::scene::oblique::check_angle;
+/// assert_eq!(check_angle(45.0).unwrap(), 45.0);
+/// assert_eq!(check_angle(90.0).unwrap_err().field, "angle");
+/// ```
 pub fn check_angle(a: f64) -> Result<f64, InvalidParam> {
     if a.is_finite() && (0.0..90.0).contains(&a) {
         Ok(a)

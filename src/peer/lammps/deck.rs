@@ -62,6 +62,12 @@ pub const BRACKET: usize = 40;
 /// (0.98, 1.02) v_s, 0.1 % apart and none at `v_s` itself (the sticking bracket:
 /// the midpoint of the fastest stuck and the slowest released one is within 0.05 %
 /// of the code's sticking velocity), then 12 log-spaced in [1.05 v_s, top].
+///
+/// ```
+/// let v = jkrdem::peer::lammps::deck::check_speeds(1.0, 10.0);
+/// assert_eq!(v.len(), 52);
+/// assert!(v[19] < 1.0 && v[20] > 1.0 && (v[51] - 10.0).abs() < 1e-12);
+/// ```
 pub fn check_speeds(v_s: f64, top: f64) -> Vec<f64> {
     let mut v: Vec<f64> = (0..BRACKET).map(|k| v_s * (0.98 + 0.001 * (k as f64 + 0.5))).collect();
     let (lo, hi) = (1.05 * v_s, top.max(1.5 * v_s));

@@ -100,6 +100,18 @@ pub fn velocity_scale(law: &PairLaw) -> f64 {
 }
 
 /// The sticking velocity \[m/s\] of a law, to relative tolerance 1e-9.
+///
+/// ```
+/// use jkrdem::contact::{BreakRule, Pair, Particle, Partner, Resistance};
+/// use jkrdem::peer::lammps::{coeffs::PairLaw, matching::sticking_velocity};
+/// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+/// let law = PairLaw { pair: Pair::new(&p, &Partner::RigidWall, 0.05).unwrap(), inertia: 1e-24, alpha: 0.0,
+///     rule: BreakRule::Marshall, resistance: Resistance::default() };
+/// // Undamped, Marshall, a wall: 3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3) (model.md §6).
+/// let e = 7e10 / (1.0 - 0.17f64 * 0.17);
+/// let closed = 3.279 * 0.05f64.powf(5.0 / 6.0) / 2500f64.sqrt() / 5e-6f64.powf(5.0 / 6.0) / e.cbrt();
+/// assert!((sticking_velocity(&law).unwrap() / closed - 1.0).abs() < 1e-3);
+/// ```
 pub fn sticking_velocity(law: &PairLaw) -> Result<f64> {
     Ok(scaled_sticking_velocity(law.alpha, law.rule, &Integrator::default(), REL_TOL)? * velocity_scale(law))
 }

@@ -27,6 +27,32 @@ use std::path::PathBuf;
 /// The LAMMPS version whose conventions the export writes and whose runs checked it.
 pub const CHECKED_VERSION: &str = "29 Sep 2021 - Update 2";
 
+/// The version of the `lmp` on this machine's PATH (`lmp -h`'s first line that names
+/// one, e.g. "29 Sep 2021 - Update 2"), or `None` where there is none.
+pub fn installed_version() -> Option<String> {
+    let out = std::process::Command::new("lmp").arg("-h").output().ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines().find_map(|l| l.split_once("Simulator - ").map(|(_, v)| v.trim().to_string()))
+}
+
+/// The header line about the LAMMPS found here, and whether it is another version
+/// than [`CHECKED_VERSION`] (then also a warning).
+fn version_line(found: Option<&str>) -> (String, Option<String>) {
+    match found {
+        None => (
+            format!("no lmp found on this machine's PATH; the conventions are those of LAMMPS {CHECKED_VERSION}"),
+            None,
+        ),
+        Some(v) if v == CHECKED_VERSION => (format!("LAMMPS found on this machine: {v}, the version checked"), None),
+        Some(v) => {
+            let w = format!(
+                "WARNING: the LAMMPS found here is {v}, not {CHECKED_VERSION}, the only version these conventions were checked on (its granular models were rewritten in 2023): run in.check_impacts before trusting the set"
+            );
+            (w.clone(), Some(w))
+        }
+    }
+}
+
 /// What to do with a law that breaks at `-delta_C` (Marshall), which LAMMPS cannot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -62,6 +88,10 @@ pub struct Exported {
     pub top_speed: f64,
     /// The source.
     pub source: ExportSource,
+    /// The `lmp` found on this machine when exporting, if any.
+    pub lammps_found: Option<String>,
+    /// Warnings for the terminal (a LAMMPS of another version).
+    pub warnings: Vec<String>,
     /// The files: `(name, contents)`.
     #[serde(skip)]
     pub files: Vec<(String, String)>,
@@ -129,13 +159,25 @@ pub fn export(src: &ExportSource, opts: &ExportOptions, prov: &Provenance) -> Re
         "units: SI. [exact]: the number reproduces this model's term; [approximate]: what differs is said on its line.".into(),
         "every conversion, and what LAMMPS 29 Sep 2021 cannot do: jkrdem's docs/lammps.md, 'The map'".into(),
     ];
+    let found = installed_version();
+    let (line, warning) = version_line(found.as_deref());
+    header.push(line);
     header.extend(src.notes.iter().map(|n| format!("NOTE: {n}")));
     let mut files = include_files(&header, &laws, dt);
     files.extend(check_deck(&laws, src.particle.radius, src.particle.density, dt));
     if let Some(f) = deck::floor_file(&laws) {
         files.push(("floor.lammps".to_string(), f));
     }
-    Ok(Exported { laws, timestep: dt, recommended_timestep: recommended, top_speed: top, source: src.clone(), files })
+    Ok(Exported {
+        laws,
+        timestep: dt,
+        recommended_timestep: recommended,
+        top_speed: top,
+        source: src.clone(),
+        lammps_found: found,
+        warnings: warning.into_iter().collect(),
+        files,
+    })
 }
 
 impl Exported {
@@ -172,5 +214,18 @@ impl Exported {
             self.timestep, self.recommended_timestep
         ));
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn another_lammps_version_is_warned_about() {
+        assert!(version_line(Some(CHECKED_VERSION)).1.is_none());
+        assert!(version_line(None).0.contains("no lmp"));
+        let (line, w) = version_line(Some("2 Aug 2023"));
+        assert!(line.contains("WARNING") && w.is_some());
     }
 }

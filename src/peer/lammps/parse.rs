@@ -317,6 +317,14 @@ fn logical_lines(text: &str) -> Vec<(usize, String)> {
 }
 
 /// Read `text` (a LAMMPS input or include file) with command-line variables `vars`.
+///
+/// ```
+/// use jkrdem::peer::lammps::parse::{read, Vars};
+/// let text = "units si\nvariable g equal 2*0.025\npair_style granular\n\
+///     pair_coeff * * jkr 7e10 0.86 0.17 ${g} damping tsuji tangential mindlin NULL 1.0 0.5\n";
+/// let input = read(text, Vars::default()).unwrap();
+/// assert_eq!(input.coeffs[0].coeff.surface_energy, 0.05);
+/// ```
 pub fn read(text: &str, mut vars: Vars) -> Result<Input> {
     let mut input = Input { units: None, pair_style: None, coeffs: vec![], notes: vec![] };
     for (line, l) in logical_lines(text) {
