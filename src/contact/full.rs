@@ -55,6 +55,9 @@ pub struct ContactLaw {
     pub rolling: bool,
     /// Whether the twisting resistance acts.
     pub twisting: bool,
+    /// Whether a slipping spring is reset so that spring and dashpot together carry the
+    /// limit (`Resistance::slip_rule = total`), not the spring alone.
+    pub slip_total: bool,
 }
 
 impl ContactLaw {
@@ -75,6 +78,7 @@ impl ContactLaw {
             rolling_mu: res.rolling_friction,
             rolling: res.rolling,
             twisting: res.twisting,
+            slip_total: res.slip_rule == super::resistance::SlipRule::Total,
             scaled_break: rule.scaled_break_overlap(),
             normal,
             radius: pair.radius,

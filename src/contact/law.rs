@@ -79,6 +79,9 @@ pub(crate) struct Switches {
     twisting: bool,
     constant_rolling_spring: bool,
     rolling_friction: bool,
+    /// [`super::resistance::SlipRule::Total`]: a slipping spring is reset so that spring
+    /// and dashpot together carry the limit.
+    slip_total: bool,
 }
 
 impl Switches {
@@ -90,6 +93,7 @@ impl Switches {
             twisting: law.twisting,
             constant_rolling_spring: law.rolling_k.is_some(),
             rolling_friction: law.rolling_mu.is_some(),
+            slip_total: law.slip_total,
         }
     }
 }
@@ -207,10 +211,11 @@ pub(crate) fn rolling_limit<L: Lane>(p: &LawNumbers<L>, sw: Switches, f_scaled: 
 /// The spring-dashpot-slider rule on a vector spring (docs/contact.md): `s` is the
 /// spring already in the tangent plane and advanced by `v dt`; the resistance is
 /// `k s + eta v`; where its magnitude exceeds `limit` it is scaled down to the limit
-/// and the spring reset to the critical stretch `resistance / k`. Stores the spring
-/// in `spring`; returns the resistance and where the limit was reached.
+/// and the spring reset to the critical stretch `resistance / k` (`total`: to
+/// `(resistance - eta v) / k`, spring and dashpot together at the limit). Stores the
+/// spring in `spring`; returns the resistance and where the limit was reached.
 #[inline(always)]
-fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: L) -> (V3<L>, L::Mask) {
+fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: L, total: bool) -> (V3<L>, L::Mask) {
     let mut r = s.scale(k).add(v.scale(eta));
     let len2 = r.dot(r);
     let over = len2.greater(limit * limit);
@@ -218,7 +223,8 @@ fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: 
     if over.any() {
         let r_lim = r.scale(limit / len2.sqrt());
         r = V3::select(over, r_lim, r);
-        *spring = V3::select(over, r_lim.unscale(k), s);
+        let elastic = if total { r_lim.sub(v.scale(eta)) } else { r_lim };
+        *spring = V3::select(over, elastic.unscale(k), s);
     }
     (r, over)
 }
@@ -309,7 +315,7 @@ pub(crate) fn contact<L: Lane>(
     let eta_t = p.eta_t_scale * x;
     let fs_crit = sliding_limit(p.mu_limit, c.f_scaled);
     let slide = s.slide.to_tangent_plane(n).add(vt.scale(dt));
-    let (r, sliding) = slider(&mut s.slide, slide, vt, kt, eta_t, fs_crit);
+    let (r, sliding) = slider(&mut s.slide, slide, vt, kt, eta_t, fs_crit, sw.slip_total);
     let ft = r.neg();
     let force = n.neg().scale(fn_total).add(ft);
     let ti = n.scale(k.lever_i).cross(ft);
@@ -331,7 +337,10 @@ pub(crate) fn contact<L: Lane>(
         if twisting.any() {
             let m_lim = mt_crit.copysign(m);
             mt = L::select(twisting, m_lim, m);
-            s.twist = L::select(twisting, -m_lim / ktw, phi);
+            // m = -(ktw phi + etw Omega): the spring alone at the limit, or (total) the
+            // spring and the dashpot together.
+            let elastic = if sw.slip_total { m_lim + etw * omega_t } else { m_lim };
+            s.twist = L::select(twisting, -elastic / ktw, phi);
         }
     }
     // Rolling: F_R = k_R zeta + eta_R v_L, couple n x F_R.
@@ -343,7 +352,7 @@ pub(crate) fn contact<L: Lane>(
         let eta_r = rolling_damping(p, sw, x);
         let mr_crit = rolling_limit(p, sw, c.f_scaled, c.x3);
         let roll = s.roll.to_tangent_plane(n).add(vl.scale(dt));
-        let (fr, limited) = slider(&mut s.roll, roll, vl, kr, eta_r, mr_crit);
+        let (fr, limited) = slider(&mut s.roll, roll, vl, kr, eta_r, mr_crit, sw.slip_total);
         rolling = limited;
         mr = n.cross(fr);
     }

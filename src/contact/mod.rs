@@ -24,4 +24,4 @@ pub use history::ContactHistory;
 pub use jkr::BreakRule;
 pub use normal::{NormalContact, NormalLaw};
 pub use pair::{Pair, Particle, Partner};
-pub use resistance::Resistance;
+pub use resistance::{Resistance, SlipRule};

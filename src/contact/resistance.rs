@@ -64,6 +64,25 @@ pub struct Resistance {
     /// couple.
     #[serde(default = "yes")]
     pub twisting: bool,
+    /// How a spring at its limit is reset: `spring` (default: the spring alone holds
+    /// the limit) or `total` (spring and dashpot together carry it, as LAMMPS does).
+    /// docs/contact.md; docs/oblique.md for why `total` converges where `spring` does
+    /// not.
+    #[serde(default)]
+    pub slip_rule: SlipRule,
+}
+
+/// How a spring-dashpot-slider at its limit resets its spring (docs/contact.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SlipRule {
+    /// The spring alone is reset to the limit, `limit / k` (the default of this
+    /// version: every packing figure in the docs was measured with it).
+    #[default]
+    Spring,
+    /// The spring is reset to `(limit - eta v) / k`: spring and dashpot together carry
+    /// the limit (LAMMPS's rule); converges with the time step where `spring` does not.
+    Total,
 }
 
 fn one() -> f64 {
@@ -93,6 +112,7 @@ impl Default for Resistance {
             rolling_stiffness_factor: 1.0,
             rolling: true,
             twisting: true,
+            slip_rule: SlipRule::Spring,
         }
     }
 }

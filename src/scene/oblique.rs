@@ -366,14 +366,16 @@ mod tests {
     /// The tangential restitution converges with the normal step: the least-squares
     /// order over h = 0.2 ... 0.025 against h = 0.0015625 is at least 1 (Verlet is second
     /// order between the stick-slip switches, which are not located: first order there).
-    /// Without the tangential dashpot: with it the shared law's slip rule does not
-    /// converge for weakly adhesive contacts (docs/oblique.md, "A finding").
+    /// Without the tangential dashpot, or with it and `slip_rule = total`; with the
+    /// dashpot and the default `spring` rule it does not converge for weakly adhesive
+    /// contacts (docs/oblique.md, "A finding").
     #[test]
     fn the_tangential_restitution_converges_with_the_step() {
         let (p, w) = alumina();
-        let res = Resistance { mu: 0.092, damping: Some(0.0), ..Resistance::default() };
-        let m = ObliqueModel::new(p, w, 1e-9, Damping::Restitution(0.98), BreakRule::Marshall, &res).unwrap();
-        for a in [5.0f64, 10.0, 20.0, 45.0] {
+        let no_dashpot = Resistance { mu: 0.092, damping: Some(0.0), ..Resistance::default() };
+        let total = Resistance { mu: 0.092, slip_rule: crate::contact::SlipRule::Total, ..Resistance::default() };
+        for (res, a) in [5.0f64, 10.0, 20.0, 45.0].iter().flat_map(|&a| [(no_dashpot, a), (total, a)]) {
+            let m = ObliqueModel::new(p, w, 1e-9, Damping::Restitution(0.98), BreakRule::Marshall, &res).unwrap();
             let (s, c) = a.to_radians().sin_cos();
             let e = |h: f64| m.impact(3.9 * c, 3.9 * s, 0.0, &Integrator::with_step(h).unwrap()).unwrap().e_t;
             let reference = e(0.0015625);
@@ -385,17 +387,24 @@ mod tests {
             let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
             let order = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
                 / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
-            assert!(order >= 1.0, "{a} deg: order {order}");
+            assert!(order >= 1.0, "{a} deg, {:?}: order {order}", res.slip_rule);
         }
     }
 
     #[test]
     fn an_impact_never_gains_energy_beyond_the_normal_integration_error() {
-        // Without the tangential dashpot (see docs/oblique.md, "A finding"), at the
-        // default and at a 16 times finer step.
+        // Without the tangential dashpot, or with it and slip_rule = total (see
+        // docs/oblique.md, "A finding"), at the default and a 16 times finer step.
         let (p, w) = alumina();
-        let res = Resistance { mu: 0.092, damping: Some(0.0), ..Resistance::default() };
-        for (e, h) in [(0.98, 0.2), (1.0, 0.2), (1.0, 0.0125)] {
+        let no_dashpot = Resistance { mu: 0.092, damping: Some(0.0), ..Resistance::default() };
+        let total = Resistance { mu: 0.092, slip_rule: crate::contact::SlipRule::Total, ..Resistance::default() };
+        for (e, h, res) in [
+            (0.98, 0.2, no_dashpot),
+            (1.0, 0.2, no_dashpot),
+            (1.0, 0.0125, no_dashpot),
+            (0.98, 0.2, total),
+            (0.98, 0.0125, total),
+        ] {
             let m = ObliqueModel::new(p, w, 1e-9, Damping::Restitution(e), BreakRule::Marshall, &res).unwrap();
             for a in (0..45).map(|k| 2.0 * k as f64) {
                 let (s, c) = a.to_radians().sin_cos();

@@ -13,7 +13,7 @@
 //! limit (LAMMPS `(2/3) a`, ours `3 pi a / 16`: 13 % higher in LAMMPS); LAMMPS
 //! counts the dashpot inside the sliding limit where we hold the spring alone.
 
-use crate::contact::{BreakRule, ContactLaw, Pair, Resistance};
+use crate::contact::{BreakRule, ContactLaw, Pair, Resistance, SlipRule};
 use crate::error::{Error, Result};
 use serde::Serialize;
 
@@ -257,6 +257,15 @@ impl PairLaw {
             true,
             format!("mu F_L / F_C = {} x {}: limit mu_s |F_ne + 2 F_C| (Eq. 3a)", law.mu, law.limit_force / f_c),
         );
+        add(
+            "slip rule",
+            0.0,
+            r.slip_rule == SlipRule::Total,
+            match r.slip_rule {
+                SlipRule::Total => "slip_rule = total: spring and dashpot together carry the limit, as LAMMPS".into(),
+                SlipRule::Spring => "slip_rule = spring: this model resets the spring alone to the limit, LAMMPS spring and dashpot together (about 1 % in sliding impacts of adhesive fines; set slip_rule = \"total\" to match: docs/oblique.md)".into(),
+            },
+        );
         let rolling = if !r.rolling { None } else { Some(Self::rolling(&law, r, &mut add)) };
         if r.twisting {
             add(
@@ -404,6 +413,7 @@ impl PairCoeff {
             damping: Some(alpha_t),
             rolling: self.rolling.is_some(),
             twisting: self.twisting,
+            slip_rule: SlipRule::Total,
             ..Resistance::default()
         };
         if let Some(r) = self.rolling {

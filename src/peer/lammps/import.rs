@@ -235,6 +235,7 @@ impl Imported {
             "# sticking velocity {:e} m/s (undamped {:e} m/s); sliding friction mu = {}\n",
             self.sticking_velocity, self.undamped_sticking_velocity, l.resistance.mu
         ));
+        s.push_str("# slip rule: LAMMPS's, spring and dashpot together at the limit (jkrdem: slip_rule = \"total\")\n");
         if let Some(k) = l.resistance.rolling_stiffness {
             s.push_str(&format!(
                 "# rolling sds: k_roll = {k:e} N/m, i.e. the seed's spring 4 c_R F_C / R* at equilibrium with c_R = {:.6}; mu_roll = {} (seed theta_crit = mu_roll / 2 = {})\n",
