@@ -241,6 +241,18 @@ pub struct ObliqueArgs {
     /// No rolling resistance.
     #[arg(long)]
     pub no_rolling: bool,
+    /// How a spring at its limit is reset: spring (default) or total (as LAMMPS).
+    #[arg(long, value_enum, default_value = "spring")]
+    pub slip_rule: SlipArg,
+}
+
+/// `--slip-rule`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SlipArg {
+    /// The spring alone is reset to the limit.
+    Spring,
+    /// Spring and dashpot together carry the limit (LAMMPS).
+    Total,
 }
 
 /// The header of `jkrdem oblique`'s CSV.
@@ -275,6 +287,10 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         damping: o.tangential_damping,
         rolling_damping: o.rolling_damping,
         rolling: !o.no_rolling,
+        slip_rule: match o.slip_rule {
+            SlipArg::Spring => jkrdem::contact::SlipRule::Spring,
+            SlipArg::Total => jkrdem::contact::SlipRule::Total,
+        },
         ..Resistance::default()
     };
     res.validate().map_err(|e| {

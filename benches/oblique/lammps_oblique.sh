@@ -1,0 +1,91 @@
+#!/bin/bash
+# Oblique impacts side by side: jkrdem oblique and LAMMPS (the exported set's flat floor,
+# fix wall/gran granular hertz/material with tangential mindlin), alumina on glass
+# (d = 5 mm, 3.9 m/s, mu = 0.092, e_n = 0.98, no adhesion in effect, no rolling
+# resistance), angles 0-80 degrees, all impacts in one LAMMPS run.
+# usage: benches/oblique/lammps_oblique.sh OUTDIR [SLIP_RULE] [NANGLES]
+#   SLIP_RULE: total (LAMMPS's rule, default) or spring. Needs: cargo build --release; lmp.
+# Writes OUTDIR/compare.csv: angle,e_t_jkrdem,e_t_lammps,spin_jkrdem,spin_lammps,e_n_jkrdem,e_n_lammps
+set -e
+OUT=$1; SLIP=${2:-total}; NA=${3:-41}
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+JK=$ROOT/target/release/jkrdem
+mkdir -p "$OUT"; cd "$OUT"
+cat > alumina.toml <<EOT
+kind = "packing"
+name = "alumina_on_glass"
+[particle]
+radius = 2.5e-3
+density = 4000.0
+youngs = 3.8e11
+poisson = 0.23
+[contact]
+surface_energy = 1e-9
+damping = { restitution = 0.98 }
+break_rule = "lammps"
+[contact.resistance]
+mu = 0.092
+rolling = false
+twisting = false
+slip_rule = "$SLIP"
+[partner]
+kind = "wall"
+youngs = 7e10
+poisson = 0.25
+[deposition]
+count = 1
+box_width = 4.0
+velocity = 3.9
+EOT
+$JK export lammps alumina.toml --output export --overwrite > export.log
+ANGLES=$(python3 -c "print(','.join(str(80.0*k/($NA-1)) for k in range($NA)))")
+/usr/bin/time -f "%e" -o time_jk $JK oblique --radius 2.5e-3 --density 4000 --youngs 3.8e11 --poisson 0.23 \
+  --surface-energy 1e-9 --restitution 0.98 --wall-youngs 7e10 --wall-poisson 0.25 --break lammps \
+  --friction 0.092 --no-rolling --slip-rule $SLIP --speed 3.9 --angle $ANGLES > jkrdem.csv
+python3 - "$NA" <<'PY'
+import math, sys, json
+na = int(sys.argv[1]); r = 2.5e-3; rho = 4000.0; v = 3.9
+ang = [80.0 * k / (na - 1) for k in range(na)]
+side = math.ceil(math.sqrt(na)); s = 4 * r
+with open("oblique.data", "w") as f:
+    f.write(f"oblique impacts\n\n{na} atoms\n1 atom types\n\n")
+    f.write(f"{-s} {s*side} xlo xhi\n{-s} {s*side} ylo yhi\n{-r} {40*r} zlo zhi\n\nAtoms # sphere\n\n")
+    for k, a in enumerate(ang):
+        f.write(f"{k+1} 1 {2*r} {rho} {s*(k%side)} {s*(k//side)} {r*1.0001}\n")
+    f.write("\nVelocities\n\n")
+    for k, a in enumerate(ang):
+        t = math.radians(a)
+        f.write(f"{k+1} {v*math.sin(t):.17e} 0 {-v*math.cos(t):.17e} 0 0 0\n")
+PY
+DT=$(python3 -c "import json;print(json.load(open('export/export.json'))['export']['laws'][1]['hertz_time']/200)")
+cat > in.oblique <<EOT
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+read_data oblique.data
+include export/jkrdem.lammps
+include export/floor.lammps
+timestep $DT
+fix nve all nve/sphere
+neighbor 1e-4 bin
+thermo 0
+run 600
+write_dump all custom final.dump id vx vz omegay modify sort id format float %.17g
+EOT
+/usr/bin/time -f "%e" -o time_lmp lmp -in in.oblique -log log.oblique -screen none
+python3 - <<'PY'
+import csv, math
+jk = list(csv.DictReader(open("jkrdem.csv")))
+lines = open("final.dump").read().split("ITEM: ATOMS")[-1].strip().splitlines()[1:]
+lm = [list(map(float, l.split())) for l in lines]
+v = 3.9
+with open("compare.csv", "w") as f:
+    f.write("angle,e_t_jkrdem,e_t_lammps,spin_jkrdem,spin_lammps,e_n_jkrdem,e_n_lammps\n")
+    for row, (i, vx, vz, wy) in zip(jk, lm):
+        a = float(row["angle"]); t = math.radians(a)
+        vt, vn = v * math.sin(t), v * math.cos(t)
+        et_l = vx / vt if vt > 0 else float("nan")
+        f.write(f"{a},{row['e_t']},{et_l},{row['spin_out']},{wy},{row['e_n']},{vz/vn}\n")
+PY
+echo "jkrdem $(cat time_jk) s, LAMMPS $(cat time_lmp) s wall"
