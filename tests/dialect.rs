@@ -36,6 +36,7 @@ const UQ: &str = "[[parameter]]\nname = \"surface_energy\"\ndist = \"uniform\"\n
 fn kinds() -> Vec<(&'static str, String)> {
     vec![
         ("impact_sweep", "[sweep]\nvelocities = [0.5, 1.0]\n".to_string()),
+        ("oblique", "[oblique]\nspeeds = [1.0]\nangles = [10.0, 45.0]\n".to_string()),
         ("packing", DEPOSITION.to_string()),
         ("reduce", "[reduce]\nlambdas = [0.1]\n[impacts]\ncount = 4\n".to_string()),
         ("reduce", format!("[reduce]\nlambdas = [0.1]\n[packing]\nseeds = [1, 2]\n{DEPOSITION}")),

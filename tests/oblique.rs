@@ -75,3 +75,51 @@ fn bad_oblique_inputs_are_named() {
         assert!(o.stdout.is_empty());
     }
 }
+
+#[test]
+fn the_oblique_study_writes_its_table_and_charts_and_refuses_bad_angles() {
+    let d = std::env::temp_dir().join(format!("jkrdem-oblique-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let study = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/oblique_alumina.toml");
+    // At a 4 times finer step than the default: the micro-slip region's integration
+    // error at the default step is several 1e-3 in e_t (docs/oblique.md).
+    let fine = d.join("fine.toml");
+    let text = std::fs::read_to_string(study).unwrap().replace("[oblique]", "[integrator]\nstep = 0.05\n\n[oblique]");
+    std::fs::write(&fine, text).unwrap();
+    let out = d.join("out");
+    let o = jkrdem(&["run", fine.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["oblique.csv", "summary.json", "tangential_restitution.svg", "rebound_angle.svg", "spin.svg"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("oblique.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
+        .collect();
+    assert_eq!(rows.len(), 82);
+    // Hertz-Mindlin-Coulomb without adhesion is self-similar in the speed but for the
+    // lever r - delta of the tangential force: e_t(angle) at 3.9 and 1.0 m/s agrees to
+    // the relative overlap delta_max / r of the faster impacts.
+    let (fast, slow) = rows.split_at(41);
+    let worst = fast.iter().zip(slow).skip(1).map(|(a, b)| (a[5] - b[5]).abs()).fold(0.0, f64::max);
+    let lever = fast.iter().map(|r| r[14]).fold(0.0, f64::max) / 2.5e-3;
+    assert!(worst < lever, "e_t differs by {worst} between the speeds (delta_max / r = {lever})");
+    // The classic shape: a minimum between 10 and 30 degrees, back towards 1 at grazing.
+    let (imin, _) =
+        fast.iter().enumerate().skip(1).fold((0, f64::INFINITY), |b, (k, r)| if r[5] < b.1 { (k, r[5]) } else { b });
+    assert!((10.0..30.0).contains(&fast[imin][1]), "minimum of e_t at {} deg", fast[imin][1]);
+    assert!(fast[40][5] > 0.95);
+    // A bad angle is refused before anything is written.
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, std::fs::read_to_string(study).unwrap().replace("to = 80.0", "to = 95.0")).unwrap();
+    let out2 = d.join("out2");
+    let o = jkrdem(&["run", bad.to_str().unwrap(), "--output", out2.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("oblique.angle") && err.contains("[0, 90)"), "{err}");
+    assert!(!out2.join("oblique.csv").exists());
+}

@@ -14,6 +14,7 @@ pub mod file;
 pub mod fit;
 pub mod kind;
 pub mod legacy;
+pub mod oblique;
 pub mod packing;
 pub mod reduce;
 pub mod sections;
