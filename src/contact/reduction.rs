@@ -26,6 +26,7 @@
 //! is exactly `none` here. Energy-conserving laws (keeping the pull-off work
 //! `~ gamma^(5/3) R^(4/3) E^(-2/3)`) are exactly `sticking`.
 
+use super::Resistance;
 use crate::error::InvalidParam;
 use serde::{Deserialize, Serialize};
 
@@ -95,6 +96,31 @@ pub struct MaterialSet {
     pub rolling_angle: f64,
     /// Multiplier `c_R` \[-\] of the seed's rolling spring (1 for the real material).
     pub rolling_stiffness: f64,
+}
+
+impl MaterialSet {
+    /// Scale the surface energy `gamma` [J/m^2] and the resistance `r` of another
+    /// contact kind (a floor's own) as this reduced set scales `real`: by the ratios of
+    /// reduced to real surface energy, `mu`, `theta_crit` and `c_R` (a real value of 0
+    /// keeps the other's).
+    ///
+    /// ```
+    /// use jkrdem::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
+    /// use jkrdem::contact::Resistance;
+    /// let real = MaterialSet { youngs: 7e10, wall_youngs: None, surface_energy: 0.05, friction: 0.3,
+    ///     rolling_angle: 0.01, rolling_stiffness: 1.0 };
+    /// let set = Reduction::new(ReductionLaw::Fast, 0.01).unwrap().apply(&real).set;
+    /// let (mut g, mut r) = (0.02, Resistance { mu: 0.5, ..Resistance::default() });
+    /// set.scale_like(&real, &mut g, &mut r);
+    /// assert!((r.mu / 0.5 - set.friction / 0.3).abs() < 1e-12 && (g / 0.02 - set.surface_energy / 0.05).abs() < 1e-12);
+    /// ```
+    pub fn scale_like(&self, real: &MaterialSet, gamma: &mut f64, r: &mut Resistance) {
+        let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
+        *gamma *= ratio(self.surface_energy, real.surface_energy);
+        r.mu *= ratio(self.friction, real.friction);
+        r.theta_crit *= ratio(self.rolling_angle, real.rolling_angle);
+        r.rolling_stiffness_factor *= ratio(self.rolling_stiffness, real.rolling_stiffness);
+    }
 }
 
 /// One parameter's change, for the record.

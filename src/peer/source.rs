@@ -85,15 +85,6 @@ fn law_of(
     Ok(PairLaw { pair, inertia: i, alpha, rule, resistance: res })
 }
 
-/// Scale the resistances of `r` as the reduction scaled the particles' (ratios of
-/// reduced to real `mu`, `theta_crit`, `c_R`), as `PackingConfig::with_material` does.
-fn scale_resistance(r: &mut Resistance, real: &MaterialSet, set: &MaterialSet) {
-    let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
-    r.mu *= ratio(set.friction, real.friction);
-    r.theta_crit *= ratio(set.rolling_angle, real.rolling_angle);
-    r.rolling_stiffness_factor *= ratio(set.rolling_stiffness, real.rolling_stiffness);
-}
-
 /// Read the set of a study file: `[particle]`, `[partner]` (absent: a rigid wall),
 /// `[contact]` (needs `surface_energy` and `damping`), `[reduction]`. With a
 /// `[deposition]` section the file describes a packing: `[contact]` is the
@@ -162,8 +153,7 @@ pub fn from_study(path: &Path, which: Which) -> Result<ExportSource> {
             partner = Partner::Wall { youngs: e, poisson };
         }
         gamma_set = set.surface_energy;
-        wall_gamma *= set.surface_energy / gamma;
-        scale_resistance(&mut wall_res, &real, &set);
+        set.scale_like(&real, &mut wall_gamma, &mut wall_res);
         res.mu = set.friction;
         res.theta_crit = set.rolling_angle;
         res.rolling_stiffness_factor = set.rolling_stiffness;

@@ -24,7 +24,7 @@ use super::impact::{scaled_impact_with, Impact, ImpactModel, Integrator, StepHoo
 use crate::contact::full::{evaluate, ContactLaw, Kinematics};
 use crate::contact::jkr::{scaled_overlap, X_SNAP};
 use crate::contact::{BreakRule, ContactHistory, Damping, Particle, Partner, Resistance};
-use crate::error::{check, Error, InvalidParam, Result};
+use crate::error::{check, InvalidParam, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -128,13 +128,9 @@ impl ObliqueModel {
         let m = &self.normal;
         let r = m.particle.radius;
         let mut hook = Tangential {
+            model: m,
             law: &self.law,
-            overlap_scale: m.overlap_scale,
-            time_scale: m.time_scale,
-            velocity_scale: m.velocity_scale,
             mass: m.particle.mass(),
-            inertia: self.law.inertia,
-            radius: r,
             hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
             u: v_t,
             w: spin,
@@ -142,10 +138,9 @@ impl ObliqueModel {
             torque: 0.0,
             slip_time: 0.0,
             time: 0.0,
-            slipped: false,
-            stuck_any: false,
         };
-        hook.start(v_n / m.velocity_scale);
+        // The loads at first touch (x = X_SNAP, springs at rest).
+        hook.loads(X_SNAP, v_n / m.velocity_scale, 0.0);
         let s = scaled_impact_with(m.alpha, m.rule, v_n / m.velocity_scale, integ, &mut hook)?;
         let normal = Impact {
             v_in: v_n,
@@ -158,7 +153,9 @@ impl ObliqueModel {
         };
         let slip_in = v_t - r * spin;
         let slip_out = hook.u - r * hook.w;
-        let regime = match (hook.slipped, hook.stuck_any) {
+        // Every step's duration went into `time`, the slipping ones' also into
+        // `slip_time`, in the same order: equal sums mean every step slipped.
+        let regime = match (hook.slip_time > 0.0, hook.slip_time < hook.time) {
             (true, false) => Regime::Sliding,
             (false, _) => Regime::Sticking,
             (true, true) => Regime::Partial,
@@ -213,13 +210,11 @@ pub fn check_angle(a: f64) -> Result<f64, InvalidParam> {
 
 /// The tangential motion riding along the normal integration.
 struct Tangential<'a> {
+    /// The normal impact (its scales, the particle).
+    model: &'a ImpactModel,
     law: &'a ContactLaw,
-    overlap_scale: f64,
-    time_scale: f64,
-    velocity_scale: f64,
+    /// The particle's mass \[kg\], computed once.
     mass: f64,
-    inertia: f64,
-    radius: f64,
     hist: ContactHistory,
     /// Tangential velocity of the centre \[m/s\].
     u: f64,
@@ -229,81 +224,55 @@ struct Tangential<'a> {
     force: f64,
     /// Torque on the particle about `e_y` \[N m\].
     torque: f64,
+    /// Time in contact at the sliding limit \[s\].
     slip_time: f64,
+    /// Time in contact \[s\].
     time: f64,
-    slipped: bool,
-    stuck_any: bool,
 }
 
 impl Tangential<'_> {
     /// The loads at scaled state `(x, v)` with the current velocities, advancing the
-    /// springs by `dt` \[s\]; `false` where the contact no longer exists.
-    fn loads(&mut self, x: f64, v: f64, dt: f64) -> bool {
-        let delta = scaled_overlap(x) * self.overlap_scale;
+    /// springs by `dt` \[s\] (none where the contact no longer exists).
+    fn loads(&mut self, x: f64, v: f64, dt: f64) {
+        let m = self.model;
+        let delta = scaled_overlap(x) * m.overlap_scale;
         // Particle i above the wall: n from i towards the wall, -e_z.
         let k = Kinematics {
             n: Vector3::new(0.0, 0.0, -1.0),
             delta,
-            dv: Vector3::new(self.u, 0.0, -v * self.velocity_scale),
+            dv: Vector3::new(self.u, 0.0, -v * m.velocity_scale),
             w_i: Vector3::new(0.0, self.w, 0.0),
             w_j: Vector3::zeros(),
-            lever_i: self.radius - delta,
+            lever_i: m.particle.radius - delta,
             lever_j: 0.0,
         };
-        match evaluate(self.law, &mut self.hist, &k, dt) {
-            Some(l) => {
-                self.force = l.force.x;
-                self.torque = l.torque_i.y;
-                if dt > 0.0 {
-                    self.time += dt;
-                    if l.sliding {
-                        self.slip_time += dt;
-                        self.slipped = true;
-                    } else {
-                        self.stuck_any = true;
-                    }
-                }
-                true
-            }
-            None => {
-                self.force = 0.0;
-                self.torque = 0.0;
-                false
+        let load = evaluate(self.law, &mut self.hist, &k, dt);
+        self.force = load.map_or(0.0, |l| l.force.x);
+        self.torque = load.map_or(0.0, |l| l.torque_i.y);
+        if let (Some(l), true) = (load, dt > 0.0) {
+            self.time += dt;
+            if l.sliding {
+                self.slip_time += dt;
             }
         }
     }
 
-    /// The loads at first touch (`x = X_SNAP`, springs at rest).
-    fn start(&mut self, v_hat: f64) {
-        self.loads(X_SNAP, v_hat, 0.0);
-    }
-
     /// A velocity-Verlet step of `dt` \[s\] ending at scaled state `(x, v)`.
     fn verlet(&mut self, x: f64, v: f64, dt: f64) {
+        let inertia = self.law.inertia;
         self.u += 0.5 * dt * self.force / self.mass;
-        self.w += 0.5 * dt * self.torque / self.inertia;
+        self.w += 0.5 * dt * self.torque / inertia;
         self.loads(x, v, dt);
         self.u += 0.5 * dt * self.force / self.mass;
-        self.w += 0.5 * dt * self.torque / self.inertia;
+        self.w += 0.5 * dt * self.torque / inertia;
     }
 }
 
 impl StepHook for Tangential<'_> {
-    fn step(&mut self, y0: (f64, f64, f64), _h: f64, y1: (f64, f64, f64)) {
-        self.verlet(y1.0, y1.1, (y1.2 - y0.2) * self.time_scale);
-    }
-
-    fn last(&mut self, y0: (f64, f64, f64), _h: f64, y1: (f64, f64, f64)) {
-        // Ends at the break overlap: the law there may already report the contact gone.
-        self.verlet(y1.0, y1.1, (y1.2 - y0.2) * self.time_scale);
-    }
-}
-
-/// The simulation error of an impact, with its angle.
-pub fn with_angle(e: Error, angle: f64) -> Error {
-    match e {
-        Error::Simulation(m) => Error::Simulation(format!("oblique impact at {angle} deg: {m}")),
-        other => other,
+    /// One step; the last ends at the break overlap, where the law may already report
+    /// the contact gone.
+    fn step(&mut self, y0: (f64, f64, f64), y1: (f64, f64, f64)) {
+        self.verlet(y1.0, y1.1, (y1.2 - y0.2) * self.model.time_scale);
     }
 }
 

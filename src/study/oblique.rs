@@ -18,8 +18,12 @@ use serde_json::json;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObliqueStudy {
+    // The header keys, read by `StudyFile`; here so that `deny_unknown_fields` accepts them.
+    #[allow(dead_code)]
     kind: String,
+    #[allow(dead_code)]
     name: String,
+    #[allow(dead_code)]
     output: Option<String>,
     particle: ParticleSection,
     partner: PartnerSection,
@@ -59,7 +63,6 @@ const MAX_IMPACTS: usize = 10_000_000;
 /// Plan an oblique study: every section and value checked before anything runs.
 pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: ObliqueStudy = file.parse()?;
-    let _ = (&s.kind, &s.name, &s.output);
     let normal = impact_model(&s.particle, &s.partner, &s.contact, "oblique")?;
     let res = s.contact.resistance()?;
     let model = ObliqueModel::new(

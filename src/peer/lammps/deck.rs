@@ -28,6 +28,9 @@ pub const HERTZ_FRACTION: f64 = 0.02;
 /// sticking velocity (docs/lammps.md).
 pub const NECK_FRACTION: f64 = 2e-3;
 
+/// One check impact by this model: `(speed [m/s], e, stuck, contact time [s])`.
+pub type Check = (f64, f64, bool, f64);
+
 /// One law's part of the export.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LawExport {
@@ -44,11 +47,11 @@ pub struct LawExport {
     /// The neck time `delta_C / v_s` \[s\].
     pub neck_time: f64,
     /// The check's impacts: `(speed [m/s], e, stuck, contact time [s])` by this model.
-    pub checks: Vec<(f64, f64, bool, f64)>,
+    pub checks: Vec<Check>,
     /// A wall law whose adhesion is negligible (sticking velocity below
     /// [`FLAT_WALL_FRACTION`] of the top speed) is also written as a flat
     /// `fix wall/gran granular hertz/material` (`floor.lammps`), checked by these impacts.
-    pub flat_checks: Vec<(f64, f64, bool, f64)>,
+    pub flat_checks: Vec<Check>,
 }
 
 /// A wall whose sticking velocity is below this fraction of the top speed may be
@@ -263,14 +266,12 @@ pub fn floor_file(laws: &[LawExport]) -> Option<String> {
 }
 
 /// The flat-floor check block: particles falling on `floor.lammps`'s plane at z = 0.
-fn floor_block(l: &LawExport, radius: f64, density: f64, dt: f64, types: usize) -> (String, String) {
+fn floor_block(l: &LawExport, radius: f64, density: f64, dt: f64) -> (String, String) {
     let r = radius;
     let n = l.flat_checks.len();
     let side = (n as f64).sqrt().ceil() as usize;
     let spacing = 6.0 * r;
     let t_touch = TOUCH_STEPS * dt;
-    let t_max = l.flat_checks.iter().map(|c| c.3).fold(0.0, f64::max);
-    let run = t_touch + 1.3 * t_max + 40.0 * dt;
     let mut atoms = String::new();
     let mut vel = String::new();
     for (k, c) in l.flat_checks.iter().enumerate() {
@@ -287,37 +288,54 @@ fn floor_block(l: &LawExport, radius: f64, density: f64, dt: f64, types: usize) 
         );
         let _ = writeln!(vel, "{} 0 0 {} 0 0 0", k + 1, num(-c.0));
     }
-    let mut data = format!("flat floor check impacts (jkrdem export)\n\n{n} atoms\n{types} atom types\n\n");
-    let _ = writeln!(
-        data,
-        "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi",
-        num(-spacing),
-        num(spacing * side as f64),
-        num(-spacing),
-        num(spacing * side as f64),
-        num(-r),
-        num(40.0 * r)
-    );
-    let _ = write!(data, "\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vel}");
+    let top = spacing * side as f64;
+    let data = data_file("flat floor", n, 1, [-spacing, -spacing, -r], [top, top, 40.0 * r], &atoms, &vel);
     let mut deck = String::new();
     let _ = writeln!(deck, "\n# ---- particle-floor (flat, adhesion dropped: floor.lammps): {n} impacts ----");
     deck.push_str("clear\nunits si\natom_style sphere\natom_modify map array\nboundary f f f\nread_data check_floor.data\ninclude jkrdem.lammps\ninclude floor.lammps\ntimestep ${dt}\nfix nve all nve/sphere\n");
     let _ = writeln!(deck, "neighbor {} bin\nneigh_modify delay 0 every 1 check yes\nthermo 0", num(0.2 * r));
-    deck.push_str(&timed_run(run));
-    let speeds: Vec<String> = l.flat_checks.iter().map(|c| num(c.0)).collect();
-    let expected: Vec<String> = l.flat_checks.iter().map(|c| format!("{:.10}", c.1)).collect();
-    let times: Vec<String> = l.flat_checks.iter().map(|c| num(c.3)).collect();
-    let _ = writeln!(
-        deck,
-        "variable vin index {}\nvariable ejk index {}\nvariable tjk index {}\nvariable k loop {n}\nlabel next_floor",
-        speeds.join(" "),
-        expected.join(" "),
-        times.join(" ")
-    );
-    deck.push_str("variable i equal ${k}\nvariable vout equal vz[${i}]\nvariable att equal (fz[${i}]!=0.0)\nvariable tl equal f_tc[${i}]*v_nrun*v_dt\n");
-    deck.push_str("print \"particle-floor,${k},${vin},$(v_vout/v_vin*(1-v_att):%.10f),${ejk},$(v_att),$(v_tl:%.6e),${tjk}\" append check_impacts.csv screen yes\n");
-    deck.push_str("next vin\nnext ejk\nnext tjk\nnext k\njump SELF next_floor\n");
+    deck.push_str(&timed_run(run_time(&l.flat_checks, dt)));
+    let per_atom = "variable i equal ${k}\nvariable vout equal vz[${i}]\nvariable att equal (fz[${i}]!=0.0)\n";
+    deck.push_str(&result_loop("particle-floor", "floor", &l.flat_checks, per_atom));
     (deck, data)
+}
+
+/// How long a check block runs \[s\]: to the first touch, then 30 % past the slowest
+/// release this model predicts, and 40 steps more.
+fn run_time(checks: &[Check], dt: f64) -> f64 {
+    let t_max = checks.iter().filter(|c| !c.2).map(|c| c.3).fold(0.0, f64::max);
+    TOUCH_STEPS * dt + 1.3 * t_max + 40.0 * dt
+}
+
+/// A LAMMPS data file (`atom_style sphere`) of `count` atoms of `types` types in the
+/// box `lo`-`hi`, with its `Atoms` and `Velocities` lines.
+fn data_file(title: &str, count: usize, types: usize, lo: [f64; 3], hi: [f64; 3], atoms: &str, vel: &str) -> String {
+    let mut s = format!("{title} check impacts (jkrdem export)\n\n{count} atoms\n{types} atom types\n\n");
+    for (a, (lo, hi)) in ["x", "y", "z"].iter().zip(lo.iter().zip(hi.iter())) {
+        let _ = writeln!(s, "{} {} {a}lo {a}hi", num(*lo), num(*hi));
+    }
+    let _ = write!(s, "\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vel}");
+    s
+}
+
+/// The loop that prints one `check_impacts.csv` row per impact of `checks`:
+/// `per_atom` defines, from the loop index `k`, the atom `i`, its normal rebound
+/// velocity `vout` and whether it is still attached `att`.
+fn result_loop(label: &str, tag: &str, checks: &[Check], per_atom: &str) -> String {
+    let speeds: Vec<String> = checks.iter().map(|c| num(c.0)).collect();
+    let expected: Vec<String> = checks.iter().map(|c| format!("{:.10}", c.1)).collect();
+    let times: Vec<String> = checks.iter().map(|c| if c.2 { "0".into() } else { num(c.3) }).collect();
+    let mut s = String::new();
+    let _ = writeln!(s, "variable vin index {}", speeds.join(" "));
+    let _ = writeln!(s, "variable ejk index {}", expected.join(" "));
+    let _ = writeln!(s, "variable tjk index {}", times.join(" "));
+    let _ = writeln!(s, "variable k loop {}", checks.len());
+    let _ = writeln!(s, "label next_{tag}");
+    s.push_str(per_atom);
+    s.push_str("variable tl equal f_tc[${i}]*v_nrun*v_dt\n");
+    let _ = writeln!(s, "print \"{label},${{k}},${{vin}},$(v_vout/v_vin*(1-v_att):%.10f),${{ejk}},$(v_att),$(v_tl:%.6e),${{tjk}}\" append check_impacts.csv screen yes");
+    let _ = writeln!(s, "next vin\nnext ejk\nnext tjk\nnext k\njump SELF next_{tag}");
+    s
 }
 
 /// The run of a check block lasting `run` seconds, with each atom's steps in contact
@@ -331,14 +349,12 @@ fn timed_run(run: f64) -> String {
 
 /// The data file of a check block and its run time \[s\]. `wall`: particles on the
 /// cap of a frozen sphere (atom 1); else head-on pairs.
-fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool, types: usize) -> (String, f64) {
+fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool) -> (String, f64) {
     let r = radius;
     let n = l.checks.len();
     let side = (n as f64).sqrt().ceil() as usize;
     let spacing = 6.0 * r;
     let t_touch = TOUCH_STEPS * dt;
-    let t_max = l.checks.iter().filter(|c| !c.2).map(|c| c.3).fold(0.0, f64::max);
-    let run = t_touch + 1.3 * t_max + 40.0 * dt;
     let mut atoms = String::new();
     let mut vel = String::new();
     let (count, box_lo, box_hi);
@@ -384,12 +400,8 @@ fn check_data(l: &LawExport, radius: f64, density: f64, dt: f64, wall: bool, typ
         box_lo = [-40.0 * r, -spacing, -spacing];
         box_hi = [40.0 * r, spacing * side as f64, spacing * side as f64];
     }
-    let mut s = format!("{} check impacts (jkrdem export)\n\n{count} atoms\n{types} atom types\n\n", l.source.label);
-    for (a, (lo, hi)) in ["x", "y", "z"].iter().zip(box_lo.iter().zip(box_hi.iter())) {
-        let _ = writeln!(s, "{} {} {a}lo {a}hi", num(*lo), num(*hi));
-    }
-    let _ = write!(s, "\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vel}");
-    (s, run)
+    let types = if wall { 2 } else { 1 };
+    (data_file(l.source.label, count, types, box_lo, box_hi, &atoms, &vel), run_time(&l.checks, dt))
 }
 
 /// Position resolution near the frozen wall sphere's surface \[m\]: one ulp of `1e5 r`.
@@ -401,6 +413,13 @@ fn resolution(radius: f64) -> f64 {
 /// least 1e3 times the position resolution there (a 1e-3 relative error in the overlap).
 fn sphere_resolves(l: &LawExport, radius: f64) -> bool {
     l.source.law.pair.critical_overlap() >= 1e3 * resolution(radius)
+}
+
+/// Whether the check deck runs a law's [`LawExport::checks`]: always for
+/// particle-particle; for a wall only where its adhesion is not negligible (then the
+/// flat floor checks it) and the wall sphere resolves its neck.
+fn checks_run(l: &LawExport, radius: f64) -> bool {
+    l.source.types != (1, 2) || (l.flat_checks.is_empty() && sphere_resolves(l, radius))
 }
 
 /// The check deck and its data files: `(name, contents)` pairs.
@@ -433,7 +452,7 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
             continue;
         }
         let tag = if wall { "wall" } else { "pairs" };
-        let (data, run) = check_data(l, radius, density, dt, wall, if wall { 2 } else { 1 });
+        let (data, run) = check_data(l, radius, density, dt, wall);
         let data_name = format!("check_{tag}.data");
         let _ = writeln!(deck, "\n# ---- {}: {} impacts ----", l.source.label, l.checks.len());
         deck.push_str("clear\nunits si\natom_style sphere\natom_modify map array\nboundary f f f\n");
@@ -454,40 +473,26 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
         }
         let _ = writeln!(deck, "neighbor {} bin\nneigh_modify delay 0 every 1 check yes\nthermo 0", num(0.2 * radius));
         deck.push_str(&timed_run(run));
-        let speeds: Vec<String> = l.checks.iter().map(|c| num(c.0)).collect();
-        let expected: Vec<String> = l.checks.iter().map(|c| format!("{:.10}", c.1)).collect();
-        let times: Vec<String> = l.checks.iter().map(|c| if c.2 { "0".into() } else { num(c.3) }).collect();
-        let _ = writeln!(deck, "variable vin index {}", speeds.join(" "));
-        let _ = writeln!(deck, "variable ejk index {}", expected.join(" "));
-        let _ = writeln!(deck, "variable tjk index {}", times.join(" "));
-        let _ = writeln!(deck, "variable k loop {}", l.checks.len());
-        let _ = writeln!(deck, "label next_{tag}");
-        if wall {
-            deck.push_str("variable i equal ${k}+1\n");
-            deck.push_str("variable dist equal sqrt(x[${i}]^2+y[${i}]^2+z[${i}]^2)\n");
-            deck.push_str("variable vout equal (vx[${i}]*x[${i}]+vy[${i}]*y[${i}]+vz[${i}]*z[${i}])/v_dist\n");
-            deck.push_str("variable att equal (fx[${i}]!=0.0)||(fy[${i}]!=0.0)||(fz[${i}]!=0.0)\n");
-            deck.push_str("variable tl equal f_tc[${i}]*v_nrun*v_dt\n");
+        let per_atom = if wall {
+            "variable i equal ${k}+1\n\
+             variable dist equal sqrt(x[${i}]^2+y[${i}]^2+z[${i}]^2)\n\
+             variable vout equal (vx[${i}]*x[${i}]+vy[${i}]*y[${i}]+vz[${i}]*z[${i}])/v_dist\n\
+             variable att equal (fx[${i}]!=0.0)||(fy[${i}]!=0.0)||(fz[${i}]!=0.0)\n"
         } else {
-            deck.push_str("variable i equal 2*${k}-1\nvariable j equal 2*${k}\n");
-            deck.push_str("variable vout equal vx[${j}]-vx[${i}]\n");
-            deck.push_str("variable att equal (fx[${i}]!=0.0)\n");
-            deck.push_str("variable tl equal f_tc[${i}]*v_nrun*v_dt\n");
-        }
-        let _ = writeln!(deck, "print \"{},${{k}},${{vin}},$(v_vout/v_vin*(1-v_att):%.10f),${{ejk}},$(v_att),$(v_tl:%.6e),${{tjk}}\" append check_impacts.csv screen yes", l.source.label);
-        let _ = writeln!(deck, "next vin\nnext ejk\nnext tjk\nnext k\njump SELF next_{tag}");
+            "variable i equal 2*${k}-1\nvariable j equal 2*${k}\nvariable vout equal vx[${j}]-vx[${i}]\nvariable att equal (fx[${i}]!=0.0)\n"
+        };
+        deck.push_str(&result_loop(l.source.label, tag, &l.checks, per_atom));
         files.push((data_name, data));
     }
     for l in laws.iter().filter(|l| !l.flat_checks.is_empty()) {
-        let (block, data) = floor_block(l, radius, density, dt, 1);
+        let (block, data) = floor_block(l, radius, density, dt);
         deck.push_str(&block);
         files.push(("check_floor.data".to_string(), data));
     }
     files.insert(0, ("in.check_impacts".to_string(), deck));
     let mut csv = String::from("scene,k,v_in,e_jkrdem,stuck,contact_time\n");
     for l in laws {
-        let skipped = l.source.types == (1, 2) && (!l.flat_checks.is_empty() || !sphere_resolves(l, radius));
-        for (k, c) in l.checks.iter().enumerate().filter(|_| !skipped) {
+        for (k, c) in l.checks.iter().enumerate().filter(|_| checks_run(l, radius)) {
             let _ = writeln!(csv, "{},{},{},{},{},{}", l.source.label, k + 1, c.0, c.1, c.2, c.3);
         }
         for (k, c) in l.flat_checks.iter().enumerate() {

@@ -136,23 +136,19 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
     scaled_impact_with(alpha, rule, v_hat, integ, &mut ())
 }
 
-/// What rides along the normal integration: called after every accepted Runge-Kutta
-/// step with the scaled state `(x, v, t)` before it and the step length `h`, and at the
-/// end with the located partial step. The oblique impact integrates its tangential
-/// motion here; the normal impact passes `()`, which does nothing, so the normal
-/// arithmetic is the same either way.
+/// What rides along the normal integration: called with the scaled states
+/// `(x, v, t)` before and after every accepted Runge-Kutta step, the last one ending at
+/// the located separation. The oblique impact integrates its tangential motion here;
+/// the normal impact passes `()`, which does nothing, so the normal arithmetic is the
+/// same either way.
 pub trait StepHook {
-    /// One full step from `y0 = (x, v, t)` of length `h` to `y1`.
-    fn step(&mut self, y0: (f64, f64, f64), h: f64, y1: (f64, f64, f64));
-    /// The last, located step from `y0` of length `h` to the separation state `y1`.
-    fn last(&mut self, y0: (f64, f64, f64), h: f64, y1: (f64, f64, f64));
+    /// One step from `y0` to `y1`.
+    fn step(&mut self, y0: (f64, f64, f64), y1: (f64, f64, f64));
 }
 
 impl StepHook for () {
     #[inline(always)]
-    fn step(&mut self, _: (f64, f64, f64), _: f64, _: (f64, f64, f64)) {}
-    #[inline(always)]
-    fn last(&mut self, _: (f64, f64, f64), _: f64, _: (f64, f64, f64)) {}
+    fn step(&mut self, _: (f64, f64, f64), _: (f64, f64, f64)) {}
 }
 
 /// [`scaled_impact`] with a [`StepHook`] called along the way.
@@ -193,8 +189,8 @@ pub fn scaled_impact_with<H: StepHook>(
             x_max = x_max.max(ym.0).max(x).max(xn);
         }
         if vn < 0.0 && xn <= xb {
-            let (sb, yb) = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
-            hook.last((x, v, t), sb, yb);
+            let (_, yb) = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
+            hook.step((x, v, t), yb);
             return Ok(ScaledImpact { e: -yb.1 / v_hat, stuck: false, x_max, time: yb.2, steps });
         }
         if v < 0.0 && vn >= 0.0 {
@@ -202,13 +198,13 @@ pub fn scaled_impact_with<H: StepHook>(
             // at or beyond x_break, possible where the break force is not zero, `lammps`).
             let (sm, ym) = locate(a2, (x, v, t), h, v, vn, |y| y.1);
             if ym.0 <= xb {
-                let (sb, yb) = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
-                hook.last((x, v, t), sb, yb);
+                let (_, yb) = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
+                hook.step((x, v, t), yb);
                 let e = (-yb.1).max(0.0) / v_hat;
                 return Ok(ScaledImpact { e, stuck: false, x_max, time: yb.2, steps });
             }
         }
-        hook.step((x, v, t), h, (xn, vn, tn));
+        hook.step((x, v, t), (xn, vn, tn));
         (x, v, t) = (xn, vn, tn);
         let en = energy(x, v);
         if !en.is_finite() {

@@ -194,19 +194,14 @@ impl PackingConfig {
             s.wall = Partner::Wall { youngs: e, poisson };
         }
         s.surface_energy = set.surface_energy;
-        // A floor with its own surface energy is reduced by the same law.
-        if let Some(g) = s.wall_surface_energy.as_mut() {
-            *g *= set.surface_energy / real.surface_energy;
-        }
         s.resistance.mu = set.friction;
         s.resistance.theta_crit = set.rolling_angle;
         s.resistance.rolling_stiffness_factor = set.rolling_stiffness;
-        if let Some(w) = s.wall_resistance.as_mut() {
-            let ratio = |reduced: f64, real: f64| if real > 0.0 { reduced / real } else { 1.0 };
-            w.mu *= ratio(set.friction, real.friction);
-            w.theta_crit *= ratio(set.rolling_angle, real.rolling_angle);
-            w.rolling_stiffness_factor *= ratio(set.rolling_stiffness, real.rolling_stiffness);
-        }
+        // A floor with its own surface energy or resistance is reduced by the same law.
+        let (mut g, mut w) = (s.wall_surface_energy.unwrap_or(0.0), s.wall_resistance.unwrap_or_default());
+        set.scale_like(&real, &mut g, &mut w);
+        s.wall_surface_energy = s.wall_surface_energy.map(|_| g);
+        s.wall_resistance = s.wall_resistance.map(|_| w);
         s.run.rest_time = self.run.rest_time * tc / s.collision_time();
         s.run.max_time = Some(max_time);
         s
