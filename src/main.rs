@@ -30,7 +30,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
         velocity: Vec<f64>,
     },
-    /// Oblique particle-wall impacts at the given angles (normal and tangential
+    /// Oblique particle-wall and particle-particle impacts (normal and tangential
     /// restitution, rebound angle and spin); CSV on stdout (docs/oblique.md).
     Oblique {
         #[command(flatten)]

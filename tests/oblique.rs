@@ -34,29 +34,79 @@ fn run(extra: &[&str]) -> Output {
     jkrdem(&a)
 }
 
+/// The CSV as rows of named columns.
+fn table(o: &Output) -> Vec<std::collections::HashMap<String, String>> {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout.clone()).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines.map(|l| head.iter().cloned().zip(l.split(',').map(String::from)).collect()).collect()
+}
+
+fn num(row: &std::collections::HashMap<String, String>, col: &str) -> f64 {
+    row[col].parse().unwrap()
+}
+
 #[test]
 fn the_table_has_one_row_per_angle_and_normal_incidence_is_the_normal_impact() {
     let o = run(&["--friction", "0.092", "--speed", "3.9", "--angle", "0,30,60"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = String::from_utf8(o.stdout).unwrap();
-    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows[0][..6], ["angle", "v_n", "v_t", "spin_in", "e_n", "e_t"]);
-    assert_eq!(rows.len(), 4);
+    let text = String::from_utf8(o.stdout.clone()).unwrap();
+    assert!(text.starts_with("angle,v_n,v_t,spin_in,partner_spin_in,e_n,e_t"), "{text}");
+    let rows = table(&o);
+    assert_eq!(rows.len(), 3);
     let mut a = vec!["impact"];
     a.extend(ALUMINA);
     a.extend(["--velocity", "3.9"]);
     let n = String::from_utf8(jkrdem(&a).stdout).unwrap();
     let data: Vec<&str> = n.lines().filter(|l| !l.starts_with('#')).collect();
     let ie = data[0].split(',').position(|h| h == "e").unwrap();
-    assert_eq!(
-        rows[1][4],
-        data[1].split(',').nth(ie).unwrap(),
-        "normal incidence: e_n is the normal impact's, to the bit"
-    );
+    assert_eq!(rows[0]["e_n"], data[1].split(',').nth(ie).unwrap(), "normal incidence: e_n is the normal impact's, to the bit");
     // At 60 degrees the contact slides throughout; its rebound angle is below the incidence.
-    assert_eq!(rows[3][10], "sliding");
-    let rebound: f64 = rows[3][7].parse().unwrap();
+    assert_eq!(rows[2]["regime"], "sliding");
+    let rebound = num(&rows[2], "rebound_angle");
     assert!(rebound > 50.0 && rebound < 60.0, "{rebound}");
+}
+
+#[test]
+fn normal_and_tangential_speeds_give_the_same_impacts_as_speed_and_angle() {
+    let polar = table(&run(&["--friction", "0.092", "--speed", "3.9", "--angle", "30,60"]));
+    let (s30, c30) = 30f64.to_radians().sin_cos();
+    let (s60, c60) = 60f64.to_radians().sin_cos();
+    for (row, (vn, vt)) in polar.iter().zip([(3.9 * c30, 3.9 * s30), (3.9 * c60, 3.9 * s60)]) {
+        let split = table(&run(&[
+            "--friction",
+            "0.092",
+            "--normal-speed",
+            &vn.to_string(),
+            "--tangential-speed",
+            &vt.to_string(),
+        ]));
+        for col in ["angle", "e_n", "e_t", "spin_out", "rebound_angle"] {
+            let (a, b) = (num(row, col), num(&split[0], col));
+            assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{col}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
+fn two_particles_spin_alike_and_a_partner_spin_is_kept_apart() {
+    let pp = |extra: &[&str]| {
+        let mut a = vec!["oblique"];
+        a.extend(&ALUMINA[..12]);
+        a.extend(["--partner", "particle", "--friction", "0.092", "--speed", "3.9", "--angle", "45"]);
+        a.extend(extra);
+        table(&jkrdem(&a))
+    };
+    let r = &pp(&[])[0];
+    // Equal spheres, no incident spin: the friction couple spins both the same way.
+    assert!(num(r, "spin_out") > 0.0);
+    assert!((num(r, "spin_out") - num(r, "partner_spin_out")).abs() < 1e-9 * num(r, "spin_out"));
+    assert_eq!(r["regime"], "sliding");
+    // In gross sliding the relative tangential impulse is mu (1 + e_n) m* v_n, whatever
+    // the spins: a partner spin changes the spins, not e_t (to the levers' delta/r).
+    let s = &pp(&["--partner-spin", "200"])[0];
+    assert!((num(s, "e_t") - num(r, "e_t")).abs() < 1e-3, "{} vs {}", s["e_t"], r["e_t"]);
+    assert!((num(s, "partner_spin_out") - num(r, "partner_spin_out") - 200.0).abs() < 1.0);
 }
 
 #[test]
@@ -67,6 +117,15 @@ fn bad_oblique_inputs_are_named() {
         (vec!["--speed", "3.9", "--angle", "30", "--friction", "-0.1"], "--friction"),
         (vec!["--speed", "-1", "--angle", "30"], "--speed"),
         (vec!["--speed", "3.9", "--angle", "30", "--theta-crit", "-1"], "--theta-crit"),
+        (vec!["--speed", "3.9", "--angle", "30", "--normal-speed", "1", "--tangential-speed", "1"], "--speed/--angle"),
+        (vec!["--speed", "3.9", "--tangential-speed", "1"], "--speed/--angle"),
+        (vec!["--speed", "3.9"], "--angle"),
+        (vec!["--angle", "30"], "--speed"),
+        (vec!["--normal-speed", "1"], "--tangential-speed"),
+        (vec!["--tangential-speed", "1"], "--normal-speed"),
+        (vec!["--normal-speed", "0", "--tangential-speed", "1"], "--normal-speed"),
+        (vec![], "--speed"),
+        (vec!["--speed", "3.9", "--angle", "30", "--partner-spin", "5"], "--partner-spin"),
     ] {
         let o = run(&extra);
         let err = String::from_utf8_lossy(&o.stderr);

@@ -214,18 +214,29 @@ pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
 }
 
 /// The tangential flags of `jkrdem oblique` (docs/contact.md, `[contact.resistance]`).
+/// The impacts are given either as `--speed` and `--angle`, or as `--normal-speed` and
+/// `--tangential-speed`.
 #[derive(Debug, Clone, Args)]
 pub struct ObliqueArgs {
-    /// Impact angles [deg from the normal, in [0, 90)], comma separated.
-    #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+    /// Impact angles [deg from the normal, in [0, 90)], comma separated (with --speed).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub angle: Vec<f64>,
     /// Impact speed [m/s] (normal speed v cos(angle), tangential v sin(angle)).
     #[arg(long, allow_hyphen_values = true)]
-    pub speed: f64,
+    pub speed: Option<f64>,
+    /// Normal (approach) speed [m/s] (with --tangential-speed, instead of --speed and --angle).
+    #[arg(long, allow_hyphen_values = true)]
+    pub normal_speed: Option<f64>,
+    /// Tangential speeds [m/s], comma separated (with --normal-speed).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub tangential_speed: Vec<f64>,
     /// Incident spin [rad/s] about the axis normal to the plane of impact (positive:
     /// topspin, reducing the slip of a particle moving in +x).
     #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
     pub spin: f64,
+    /// Incident spin of the partner particle [rad/s] (--partner particle only).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+    pub partner_spin: f64,
     /// Sliding friction coefficient mu >= 0.
     #[arg(long, allow_hyphen_values = true, default_value_t = 0.3)]
     pub friction: f64,
@@ -241,9 +252,73 @@ pub struct ObliqueArgs {
     /// No rolling resistance.
     #[arg(long)]
     pub no_rolling: bool,
-    /// How a spring at its limit is reset: spring (default) or total (as LAMMPS).
-    #[arg(long, value_enum, default_value = "spring")]
+    /// How a spring at its limit is reset: total (default; spring and dashpot together
+    /// carry the limit, as LAMMPS) or spring (the spring alone).
+    #[arg(long, value_enum, default_value = "total")]
     pub slip_rule: SlipArg,
+}
+
+impl ObliqueArgs {
+    /// The impacts asked for, as `(angle [deg], v_n, v_t)` [m/s]: one of the two ways
+    /// of giving them, each checked; both, neither or half of one is an error naming
+    /// the flags.
+    pub fn impacts(&self) -> Result<Vec<(f64, f64, f64)>> {
+        use jkrdem::error::check;
+        use jkrdem::scene::oblique::check_angle;
+        let polar = self.speed.is_some() || !self.angle.is_empty();
+        let split = self.normal_speed.is_some() || !self.tangential_speed.is_empty();
+        match (polar, split) {
+            (true, true) => Err(InvalidParam::new(
+                "--speed/--angle",
+                "given with --normal-speed/--tangential-speed",
+                "one way of giving the impacts: --speed with --angle, or --normal-speed with --tangential-speed",
+            )
+            .into()),
+            (false, false) => Err(InvalidParam::new(
+                "--speed",
+                "missing",
+                "--speed with --angle, or --normal-speed with --tangential-speed",
+            )
+            .into()),
+            (true, false) => {
+                let v = check::positive("--speed", self.speed.ok_or_else(|| missing("--speed", "--angle"))?)?;
+                if self.angle.is_empty() {
+                    return Err(missing("--angle", "--speed").into());
+                }
+                self.angle
+                    .iter()
+                    .map(|&a| {
+                        check_angle(a).map_err(InvalidParam::as_flag)?;
+                        let (s, c) = a.to_radians().sin_cos();
+                        Ok((a, v * c, v * s))
+                    })
+                    .collect()
+            }
+            (false, true) => {
+                let vn = check::positive(
+                    "--normal-speed",
+                    self.normal_speed.ok_or_else(|| missing("--normal-speed", "--tangential-speed"))?,
+                )?;
+                if self.tangential_speed.is_empty() {
+                    return Err(missing("--tangential-speed", "--normal-speed").into());
+                }
+                self.tangential_speed
+                    .iter()
+                    .map(|&vt| {
+                        if !vt.is_finite() {
+                            return Err(InvalidParam::new("--tangential-speed", vt, "a finite number [m/s]").into());
+                        }
+                        Ok((vt.atan2(vn).to_degrees(), vn, vt))
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+/// The error of a flag that needs another.
+fn missing(flag: &str, with: &str) -> InvalidParam {
+    InvalidParam::new(flag, "missing", &format!("required with {with}"))
 }
 
 /// `--slip-rule`.
@@ -256,16 +331,18 @@ pub enum SlipArg {
 }
 
 /// The header of `jkrdem oblique`'s CSV.
-pub const OBLIQUE_HEADER: [&str; 16] = [
+pub const OBLIQUE_HEADER: [&str; 18] = [
     "angle",
     "v_n",
     "v_t",
     "spin_in",
+    "partner_spin_in",
     "e_n",
     "e_t",
     "beta",
     "rebound_angle",
     "spin_out",
+    "partner_spin_out",
     "v_t_out",
     "regime",
     "slip_fraction",
@@ -278,7 +355,7 @@ pub const OBLIQUE_HEADER: [&str; 16] = [
 /// `jkrdem oblique`: the CSV table of oblique impacts at the given angles.
 pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
     use jkrdem::contact::Resistance;
-    use jkrdem::scene::oblique::{check_angle, ObliqueModel};
+    use jkrdem::scene::oblique::ObliqueModel;
     let base = args.model()?;
     let integ = args.integrator()?;
     let res = Resistance {
@@ -301,12 +378,14 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         };
         InvalidParam { field: flag, ..e }
     })?;
-    for &a in &o.angle {
-        check_angle(a).map_err(InvalidParam::as_flag)?;
+    let impacts = o.impacts()?;
+    for (field, v) in [("--spin", o.spin), ("--partner-spin", o.partner_spin)] {
+        if !v.is_finite() {
+            return Err(InvalidParam::new(field, v, "a finite number [rad/s]").into());
+        }
     }
-    jkrdem::error::check::positive("--speed", o.speed)?;
-    if !o.spin.is_finite() {
-        return Err(InvalidParam::new("--spin", o.spin, "a finite number [rad/s]").into());
+    if o.partner_spin != 0.0 && base.partner != jkrdem::contact::Partner::Particle {
+        return Err(InvalidParam::new("--partner-spin", o.partner_spin, "0 unless --partner particle").into());
     }
     let model = ObliqueModel::new(
         base.particle,
@@ -316,23 +395,28 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         base.rule,
         &res,
     )
-    .map_err(|e| if e.field == "partner" { InvalidParam { field: "--partner".into(), ..e } } else { e.as_flag() })?;
-    base.check_speed("--speed", o.speed)?;
-    let impacts = model.sweep(o.speed, &o.angle, o.spin, &integ)?;
+    .map_err(InvalidParam::as_flag)?;
+    for &(_, vn, _) in &impacts {
+        base.check_speed("--speed", vn)?;
+    }
+    let speeds: Vec<(f64, f64)> = impacts.iter().map(|&(_, vn, vt)| (vn, vt)).collect();
+    let results = model.batch(&speeds, (o.spin, o.partner_spin), &integ)?;
     let mut s = OBLIQUE_HEADER.join(",");
     s.push('\n');
-    for (a, i) in o.angle.iter().zip(&impacts) {
+    for ((a, ..), i) in impacts.iter().zip(&results) {
         let regime = serde_json::to_value(i.regime).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
         s.push_str(&format!(
-            "{a},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{}\n",
+            "{a},{},{},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{}\n",
             i.v_n,
             i.v_t,
             i.spin_in,
+            i.partner_spin_in,
             i.normal.e,
             i.e_t,
             i.beta,
             i.rebound_angle,
             i.spin_out,
+            i.partner_spin_out,
             i.v_t_out,
             i.slip_fraction,
             u8::from(i.normal.stuck),

@@ -223,6 +223,29 @@ pub struct ContactLoad {
 #[inline(always)]
 pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt: f64) -> Option<ContactLoad> {
     let x = solve_x(law, k.delta / law.normal.overlap_scale, hist.x)?;
+    Some(evaluate_at(law, hist, k, x, dt))
+}
+
+/// [`evaluate`] where the contact state `x = ah^(1/2)` on the attached branch is
+/// already known (the oblique impact integrates it: its overlap is `k.delta`), so no
+/// solve is needed; `x` must lie on the branch at `k.delta` (not checked).
+///
+/// ```
+/// use jkrdem::contact::full::{evaluate, evaluate_at, solve_x, ContactLaw, Kinematics};
+/// use jkrdem::contact::{BreakRule, ContactHistory, Pair, Particle, Partner, Resistance};
+/// use nalgebra::Vector3;
+/// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+/// let pair = Pair::new(&p, &Partner::RigidWall, 0.05).unwrap();
+/// let law = ContactLaw::new(&pair, 1e-21, 0.1, BreakRule::Marshall, &Resistance::default());
+/// let k = Kinematics { n: -Vector3::z(), delta: 2.0 * law.normal.overlap_scale, dv: Vector3::new(0.1, 0.0, -0.2),
+///     w_i: Vector3::zeros(), w_j: Vector3::zeros(), lever_i: 5e-6, lever_j: 0.0 };
+/// let (mut h1, mut h2) = (ContactHistory { x: 1.2, ..Default::default() }, ContactHistory { x: 1.2, ..Default::default() });
+/// let a = evaluate(&law, &mut h1, &k, 1e-9).unwrap();
+/// let x = solve_x(&law, 2.0, 1.2).unwrap();
+/// assert_eq!(a, evaluate_at(&law, &mut h2, &k, x, 1e-9));
+/// ```
+#[inline(always)]
+pub fn evaluate_at(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, x: f64, dt: f64) -> ContactLoad {
     hist.x = x;
     let (dv, w_i, w_j) = (k.dv.into(), k.w_i.into(), k.w_j.into());
     let kin = Kin { n: k.n.into(), dv: &dv, w_i: &w_i, w_j: &w_j, lever_i: k.lever_i, lever_j: k.lever_j };
@@ -231,7 +254,7 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
     hist.slide = s.slide.into();
     hist.twist = s.twist;
     hist.roll = s.roll.into();
-    Some(ContactLoad {
+    ContactLoad {
         force: l.force.into(),
         torque_i: l.torque_i.into(),
         torque_j: l.torque_j.into(),
@@ -240,7 +263,7 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
         sliding: l.sliding,
         twisting: l.twisting,
         rolling: l.rolling,
-    })
+    }
 }
 
 /// `x = ah^(1/2)` on the attached branch at scaled overlap `d` (model.md §2), or `None`

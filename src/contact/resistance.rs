@@ -64,10 +64,10 @@ pub struct Resistance {
     /// couple.
     #[serde(default = "yes")]
     pub twisting: bool,
-    /// How a spring at its limit is reset: `spring` (default: the spring alone holds
-    /// the limit) or `total` (spring and dashpot together carry it, as LAMMPS does).
-    /// docs/contact.md; docs/oblique.md for why `total` converges where `spring` does
-    /// not.
+    /// How a spring at its limit is reset: `total` (default: spring and dashpot
+    /// together carry it, as LAMMPS does) or `spring` (the spring alone holds the
+    /// limit; the default before 2026-12-15). docs/contact.md; docs/oblique.md for why
+    /// `total` converges where `spring` does not.
     #[serde(default)]
     pub slip_rule: SlipRule,
 }
@@ -76,12 +76,14 @@ pub struct Resistance {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SlipRule {
-    /// The spring alone is reset to the limit, `limit / k` (the default of this
-    /// version: every packing figure in the docs was measured with it).
-    #[default]
+    /// The spring alone is reset to the limit, `limit / k` (the default before
+    /// 2026-12-15; it stores the dashpot's share in the spring, which does not converge
+    /// with the step and can create energy in weakly adhesive micro-slip,
+    /// docs/oblique.md).
     Spring,
     /// The spring is reset to `(limit - eta v) / k`: spring and dashpot together carry
-    /// the limit (LAMMPS's rule); converges with the time step where `spring` does not.
+    /// the limit (LAMMPS's rule); converges with the time step. The default.
+    #[default]
     Total,
 }
 
@@ -112,7 +114,7 @@ impl Default for Resistance {
             rolling_stiffness_factor: 1.0,
             rolling: true,
             twisting: true,
-            slip_rule: SlipRule::Spring,
+            slip_rule: SlipRule::Total,
         }
     }
 }

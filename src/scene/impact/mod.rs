@@ -94,20 +94,21 @@ pub struct ScaledImpact {
 }
 
 #[inline(always)]
-fn rhs(a2: f64, x: f64, v: f64) -> (f64, f64, f64) {
+fn rhs(a2: f64, c: f64, x: f64, v: f64) -> (f64, f64, f64) {
     let x3 = x * x * x;
     let gp = 4.0 * x3 - 2.0 / 3.0;
     let f = 4.0 * x3 * (x3 - 1.0);
-    (v, gp * (-f - a2 * x * v), gp)
+    (v, gp * (-f - a2 * x * v - c), gp)
 }
 
-/// One classical RK4 step of length `h` from `(x, v, t)`.
+/// One classical RK4 step of length `h` from `(x, v, t)`, with a constant extra
+/// scaled load `c` resisting the approach (0 in the normal impact).
 #[inline(always)]
-fn rk4(a2: f64, x: f64, v: f64, t: f64, h: f64) -> (f64, f64, f64) {
-    let (k1x, k1v, k1t) = rhs(a2, x, v);
-    let (k2x, k2v, k2t) = rhs(a2, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
-    let (k3x, k3v, k3t) = rhs(a2, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
-    let (k4x, k4v, k4t) = rhs(a2, x + h * k3x, v + h * k3v);
+fn rk4(a2: f64, c: f64, x: f64, v: f64, t: f64, h: f64) -> (f64, f64, f64) {
+    let (k1x, k1v, k1t) = rhs(a2, c, x, v);
+    let (k2x, k2v, k2t) = rhs(a2, c, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    let (k3x, k3v, k3t) = rhs(a2, c, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    let (k4x, k4v, k4t) = rhs(a2, c, x + h * k3x, v + h * k3v);
     let w = h / 6.0;
     (
         x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
@@ -144,6 +145,22 @@ pub fn scaled_impact(alpha: f64, rule: BreakRule, v_hat: f64, integ: &Integrator
 pub trait StepHook {
     /// One step from `y0` to `y1`.
     fn step(&mut self, y0: (f64, f64, f64), y1: (f64, f64, f64));
+
+    /// An extra scaled load (in units of `F_C`) resisting the approach, held over the
+    /// next step: the centrifugal load `m* u^2 / (rho F_C)` of a particle pair whose
+    /// line of centres turns (the oblique particle-particle impact). Default 0.
+    #[inline(always)]
+    fn normal_load(&self) -> f64 {
+        0.0
+    }
+
+    /// Scaled energy (units `F_C a0^2 / R`) that the hook's motion could still give
+    /// the normal motion on its way out: added to the mechanical energy in the proof
+    /// of sticking. Default 0.
+    #[inline(always)]
+    fn escape_energy(&self) -> f64 {
+        0.0
+    }
 }
 
 impl StepHook for () {
@@ -168,7 +185,8 @@ pub fn scaled_impact_with<H: StepHook>(
     let mut steps = 0u64;
     let e0 = energy(x, v);
     let e_limit = e0 + ENERGY_GROWTH_LIMIT * e0.max(w_break);
-    let mut stuck = e0 <= w_break;
+    let mut stuck = e0 + hook.escape_energy() <= w_break;
+    let mut load_work = 0.0;
     loop {
         if stuck && v <= 0.0 {
             return Ok(ScaledImpact { e: 0.0, stuck: true, x_max, time: t, steps });
@@ -181,30 +199,35 @@ pub fn scaled_impact_with<H: StepHook>(
         }
         let x2 = x * x;
         let h = integ.step / (1.0 + omega * x2 * x2 + v.abs() / x);
-        let (xn, vn, tn) = rk4(a2, x, v, t, h);
+        let c = hook.normal_load();
+        let (xn, vn, tn) = rk4(a2, c, x, v, t, h);
         steps += 1;
         if v > 0.0 && vn <= 0.0 {
             // Maximum of x inside the step: where v = 0.
-            let (_, ym) = locate(a2, (x, v, t), h, v, vn, |y| y.1);
+            let (_, ym) = locate((a2, c), (x, v, t), h, v, vn, |y| y.1);
             x_max = x_max.max(ym.0).max(x).max(xn);
         }
         if vn < 0.0 && xn <= xb {
-            let (_, yb) = locate(a2, (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
+            let (_, yb) = locate((a2, c), (x, v, t), h, x - xb, xn - xb, |y| y.0 - xb);
             hook.step((x, v, t), yb);
             return Ok(ScaledImpact { e: -yb.1 / v_hat, stuck: false, x_max, time: yb.2, steps });
         }
         if v < 0.0 && vn >= 0.0 {
             // A minimum of x inside the step: the break may lie before it (a turning point
             // at or beyond x_break, possible where the break force is not zero, `lammps`).
-            let (sm, ym) = locate(a2, (x, v, t), h, v, vn, |y| y.1);
+            let (sm, ym) = locate((a2, c), (x, v, t), h, v, vn, |y| y.1);
             if ym.0 <= xb {
-                let (_, yb) = locate(a2, (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
+                let (_, yb) = locate((a2, c), (x, v, t), sm, x - xb, ym.0 - xb, |y| y.0 - xb);
                 hook.step((x, v, t), yb);
                 let e = (-yb.1).max(0.0) / v_hat;
                 return Ok(ScaledImpact { e, stuck: false, x_max, time: yb.2, steps });
             }
         }
         hook.step((x, v, t), (xn, vn, tn));
+        if c != 0.0 {
+            // The extra load's work on the normal motion, out of the energy balance.
+            load_work += c * (jkr::scaled_overlap(xn) - jkr::scaled_overlap(x));
+        }
         (x, v, t) = (xn, vn, tn);
         let en = energy(x, v);
         if !en.is_finite() {
@@ -213,14 +236,14 @@ pub fn scaled_impact_with<H: StepHook>(
                 integ.step
             )));
         }
-        if en > e_limit {
+        if en + load_work > e_limit {
             return Err(Error::Simulation(format!(
                 "energy grew by {:.3e} of the initial energy without a source (limit {ENERGY_GROWTH_LIMIT:e}) in impact at v/V = {v_hat}: the step h = {} is too large",
-                (en - e0) / e0.max(w_break),
+                (en + load_work - e0) / e0.max(w_break),
                 integ.step
             )));
         }
-        if !stuck && en <= w_break {
+        if !stuck && en + hook.escape_energy() <= w_break {
             stuck = true;
         }
     }
@@ -230,7 +253,7 @@ pub fn scaled_impact_with<H: StepHook>(
 /// sign from `z0` (at 0) to `z1` (at `h`): Illinois method on the RK4 step length, so
 /// the located state is a fourth-order solution. Returns the step length and the state there.
 fn locate(
-    a2: f64,
+    (a2, c): (f64, f64),
     y0: (f64, f64, f64),
     h: f64,
     z0: f64,
@@ -241,13 +264,13 @@ fn locate(
     let (mut lo, mut flo) = (0.0, z0);
     let (mut hi, mut fhi) = (h, z1);
     let mut side = 0i8;
-    let mut best = (h, rk4(a2, x0, v0, t0, h));
+    let mut best = (h, rk4(a2, c, x0, v0, t0, h));
     for _ in 0..60 {
         if flo == fhi {
             break;
         }
         let s = (lo * fhi - hi * flo) / (fhi - flo);
-        let y = rk4(a2, x0, v0, t0, s);
+        let y = rk4(a2, c, x0, v0, t0, s);
         best = (s, y);
         let fs = z(y);
         if fs == 0.0 || (hi - lo) <= 1e-14 * h {
