@@ -370,3 +370,150 @@ fn fast_keeps_the_packing_none_does_not() {
     assert!(err("none", "error_packing_fraction") > 2.0, "{}", row("none"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A small oblique reduction study: the reduce_impacts material with `mu = 0.1`, no
+/// rolling resistance, two speeds (10 and 19 real sticking velocities) and four angles,
+/// the two largest in gross sliding.
+const OBLIQUE_STUDY: &str = r#"
+kind = "reduce"
+name = "ro"
+[particle]
+radius = 5e-6
+density = 2500.0
+youngs = 7e10
+poisson = 0.17
+[partner]
+kind = "wall"
+youngs = 2e11
+poisson = 0.29
+[contact]
+surface_energy = 0.05
+damping = { restitution = 0.9 }
+[contact.resistance]
+mu = 0.1
+rolling = false
+slip_rule = "total"
+[reduce]
+laws = ["none", "sticking", "fast"]
+lambdas = [0.1, 1e-3]
+[oblique]
+speeds = [0.5, 1.0]
+angles = [0.0, 30.0, 60.0, 75.0]
+"#;
+
+/// Without rolling resistance the oblique particle-wall problem under `sticking` (`gamma
+/// lambda^(2/5)`, `mu` kept) is self-similar but for the lever `r - delta` (forces
+/// scale by `lambda^(2/5)`, lengths and times by `lambda^(-2/5)`, so does `k_T = 8 G a`
+/// against the normal stiffness; the limit `mu |F_ne + 2 F_C|` scales with the forces
+/// only if `mu` is kept): in gross sliding `e_t` does not involve the lever and is
+/// reproduced to rounding; elsewhere the error stays below the growth of
+/// `delta_max / r`. `fast` multiplies `mu` by `lambda^(-2/5)` and fails at once.
+#[test]
+fn oblique_reduction_sticking_is_self_similar_fast_is_not() {
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-oblique-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("o.toml");
+    std::fs::write(&f, OBLIQUE_STUDY).unwrap();
+    let out =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
+            .unwrap();
+    for name in [
+        "reduce_oblique.csv",
+        "reduce_oblique_impacts.csv",
+        "tradeoff_oblique.svg",
+        "oblique_tangential.svg",
+        "oblique_spin.svg",
+        "reduce.json",
+    ] {
+        assert!(out.output.join(name).exists(), "{name}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let o = &json["oblique"];
+    let rows = o["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 9, "three laws x (real + two factors)");
+    let row = |law: &str, lam: f64| rows.iter().find(|r| r["law"] == law && r["lambda"] == lam).unwrap().clone();
+    let num = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k}: {r}"));
+    for law in ["none", "sticking", "fast"] {
+        let r = row(law, 1.0);
+        assert_eq!(num(&r, "error"), 0.0, "{law}: the real run is its own reference");
+        assert_eq!(r["impacts"], 8);
+    }
+    // The real run slides throughout at the two largest angles of both speeds.
+    assert_eq!(row("sticking", 1.0)["sliding"], 4);
+    let table = std::fs::read_to_string(out.output.join("reduce_oblique_impacts.csv")).unwrap();
+    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(table.as_bytes());
+    let head = rdr.headers().unwrap().clone();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (mut sliding_checked, real_ov) = (0, num(&row("sticking", 1.0), "max_relative_overlap"));
+    for rec in rdr.records() {
+        let rec = rec.unwrap();
+        let f = |n: &str| rec[col(n)].parse::<f64>().unwrap();
+        if &rec[col("law")] == "sticking" && &rec[col("regime")] == "sliding" {
+            let d = (f("e_t") - f("e_t_real")).abs();
+            assert!(d < 1e-12, "sticking, gross sliding at {} deg: |de_t| = {d}", f("angle"));
+            sliding_checked += 1;
+        }
+    }
+    assert_eq!(sliding_checked, 12, "four sliding impacts in each of three sticking rows");
+    for lam in [0.1, 1e-3] {
+        let s = row("sticking", lam);
+        let grown = num(&s, "max_relative_overlap") - real_ov;
+        assert!(num(&s, "error") > 0.0 && num(&s, "error") < grown, "sticking {lam}: {s} (delta_max/r grew {grown})");
+        let fast = row("fast", lam);
+        assert!(num(&fast, "error") > 0.1, "fast {lam}: {fast}");
+        assert!(num(&fast, "sliding") < 4.0, "fast {lam}: the larger friction ends the gross sliding");
+    }
+    let ans = o["answer"].as_array().unwrap();
+    let get = |law: &str| ans.iter().find(|a| a["law"] == law).unwrap().clone();
+    assert_eq!(get("sticking")["smallest_lambda"], 1e-3);
+    assert!(get("fast")["smallest_lambda"].is_null());
+    assert!(get("fast")["first_failure"][1].as_str().unwrap().contains("tolerance"));
+    // The shipped study (under a second): the answers docs/reduction.md reports.
+    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/reduce_oblique.toml");
+    let out = jkrdem::study::run_study(
+        &shipped,
+        &jkrdem::study::RunOptions::into_dir(dir.join("shipped")),
+        &jkrdem::observe::Silent,
+    )
+    .unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
+    let both = json["binary_answer"].as_array().unwrap();
+    let lam = |law: &str| both.iter().find(|a| a["law"] == law).unwrap()["smallest_lambda"].as_f64();
+    assert_eq!(lam("sticking"), Some(0.03));
+    for law in ["none", "fast", "fast_limits", "linear"] {
+        assert_eq!(lam(law), None, "{law}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_oblique_reduction_inputs_are_refused_before_anything_runs() {
+    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-oblique-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (from, to, want) in [
+        ("angles = [0.0, 30.0, 60.0, 75.0]", "angles = [0.0, 90.0]", "oblique.angle"),
+        ("angles = [0.0, 30.0, 60.0, 75.0]", "from = 0.0\nto = 95.0\ncount = 3", "[0, 90)"),
+        ("speeds = [0.5, 1.0]", "speeds = [-0.5, 1.0]", "oblique.speeds"),
+        ("speeds = [0.5, 1.0]", "speeds = [0.5]\nspin = nan", "oblique.spin"),
+        ("kind = \"wall\"\nyoungs = 2e11\npoisson = 0.29", "kind = \"particle\"", "partner"),
+    ] {
+        let text = OBLIQUE_STUDY.replace(from, to);
+        assert_ne!(text, OBLIQUE_STUDY, "{from}");
+        let f = dir.join("bad.toml");
+        std::fs::write(&f, text).unwrap();
+        let out = dir.join("out");
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_jkrdem"))
+            .args(["run", f.to_str().unwrap(), "--output", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{want}: {err}");
+        assert!(err.contains(want) && err.trim().lines().count() == 1, "{want}: {err}");
+        assert!(!out.exists(), "{want}: no output folder");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

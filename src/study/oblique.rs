@@ -4,13 +4,16 @@
 
 use super::file::StudyFile;
 use super::kind::{RunOptions, Study, StudyOutcome};
-use super::sections::{impact_model, ContactSection, IntegratorSection, ParticleSection, PartnerSection};
-use crate::error::{InvalidParam, Result};
+use super::sections::{
+    impact_model, oblique_model, ContactSection, IntegratorSection, ObliqueGrid, ObliqueSection, ParticleSection,
+    PartnerSection,
+};
+use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::Integrator;
-use crate::scene::oblique::{check_angle, ObliqueImpact, ObliqueModel};
+use crate::scene::oblique::{ObliqueImpact, ObliqueModel};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -29,23 +32,7 @@ struct ObliqueStudy {
     partner: PartnerSection,
     contact: ContactSection,
     integrator: Option<IntegratorSection>,
-    oblique: ObliqueSpec,
-}
-
-/// `[oblique]`: the impacts.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ObliqueSpec {
-    /// Impact speeds \[m/s\].
-    speeds: Vec<f64>,
-    /// Angles [deg from the normal, in [0, 90)]: a list.
-    angles: Option<Vec<f64>>,
-    /// Or a range: `from`, `to` [deg], `count`.
-    from: Option<f64>,
-    to: Option<f64>,
-    count: Option<usize>,
-    /// Incident spin [rad/s] (default 0).
-    spin: Option<f64>,
+    oblique: ObliqueSection,
 }
 
 struct ObliquePlan {
@@ -57,72 +44,20 @@ struct ObliquePlan {
     prov: Provenance,
 }
 
-/// The largest number of impacts a study may ask for.
-const MAX_IMPACTS: usize = 10_000_000;
-
 /// Plan an oblique study: every section and value checked before anything runs.
 pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: ObliqueStudy = file.parse()?;
     let normal = impact_model(&s.particle, &s.partner, &s.contact, "oblique")?;
     let res = s.contact.resistance()?;
-    let model = ObliqueModel::new(
-        normal.particle,
-        normal.partner,
-        normal.pair.surface_energy,
-        crate::contact::Damping::Alpha(normal.alpha),
-        normal.rule,
-        &res,
-    )
-    .map_err(|e| {
-        let section = if e.field == "partner" { "partner" } else { "contact.resistance" };
-        e.in_section(section)
-    })?;
+    let model = oblique_model(&normal, &res)?;
     let integ = IntegratorSection::build(s.integrator.as_ref())?;
-    let o = &s.oblique;
-    let angles = match (&o.angles, o.from, o.to, o.count) {
-        (Some(a), None, None, None) => a.clone(),
-        (None, Some(from), Some(to), Some(n)) => {
-            if n < 1 {
-                return Err(InvalidParam::new("oblique.count", n, ">= 1").into());
-            }
-            (0..n).map(|k| if n == 1 { from } else { from + (to - from) * k as f64 / (n - 1) as f64 }).collect()
-        }
-        _ => {
-            return Err(InvalidParam::new(
-                "oblique.angles",
-                "missing or mixed",
-                "either angles = [a1, a2, ...] or from, to and count [deg]",
-            )
-            .into())
-        }
-    };
-    if angles.is_empty() || o.speeds.is_empty() {
-        return Err(InvalidParam::new("oblique.speeds/angles", "empty", "at least one speed and one angle").into());
-    }
-    for &a in &angles {
-        check_angle(a).map_err(|e| e.in_section("oblique"))?;
-    }
-    for &v in &o.speeds {
-        model.normal.check_speed("oblique.speeds", v)?;
-    }
-    if angles.len() * o.speeds.len() > MAX_IMPACTS {
-        return Err(InvalidParam::new(
-            "oblique",
-            angles.len() * o.speeds.len(),
-            format!("at most {MAX_IMPACTS} impacts"),
-        )
-        .into());
-    }
-    let spin = o.spin.unwrap_or(0.0);
-    if !spin.is_finite() {
-        return Err(InvalidParam::new("oblique.spin", spin, "a finite number [rad/s]").into());
-    }
+    let ObliqueGrid { speeds, angles, spin } = s.oblique.grid(&model.normal)?;
     let prov = file.provenance(
         json!({"break_rule": model.normal.rule.name(), "damping_alpha": model.normal.alpha, "resistance": res,
                "integrator": integ, "scene": "oblique particle-wall, docs/oblique.md"}),
         vec![],
     )?;
-    Ok(Box::new(ObliquePlan { model, integ, speeds: o.speeds.clone(), angles, spin, prov }))
+    Ok(Box::new(ObliquePlan { model, integ, speeds, angles, spin, prov }))
 }
 
 /// The CSV columns.

@@ -1,6 +1,7 @@
 //! The study-file sections every kind of study shares, one spelling of each physical
 //! input: `[particle]`, `[partner]`, `[contact]` (with `[contact.resistance]`),
-//! `[reduction]`, `[integrator]`, and the deposition's `[deposition]`, `[run]`,
+//! `[reduction]`, `[integrator]`, `[oblique]` (the oblique impacts of the `oblique`
+//! and `reduce` kinds), and the deposition's `[deposition]`, `[run]`,
 //! `[structure]`. Each kind says which it needs; the conversions into model
 //! parameters live here, once. Field errors name the section: `particle.radius`.
 //! The table of spellings is in docs/study-files.md.
@@ -9,6 +10,7 @@ use crate::contact::reduction::ReductionLaw;
 use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
 use crate::error::{check, InvalidParam, Result};
 use crate::scene::impact::{ImpactModel, Integrator};
+use crate::scene::oblique::ObliqueModel;
 use crate::scene::packing::{DepositionParams, PackingConfig, RunParams, StructureParams};
 use serde::{Deserialize, Serialize};
 
@@ -244,6 +246,88 @@ pub fn impact_model(p: &ParticleSection, w: &PartnerSection, c: &ContactSection,
     let gamma = c.surface_energy()?;
     let damping = c.damping()?;
     Ok(ImpactModel::new(particle, partner, gamma, damping, c.break_rule).map_err(|e| e.in_section("contact"))?)
+}
+
+/// `[oblique]`: oblique impacts, speeds x angles (the `oblique` and `reduce` kinds).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObliqueSection {
+    /// Impact speeds \[m/s\], each > 0.
+    pub speeds: Vec<f64>,
+    /// Angles [deg from the normal, each in [0, 90)]: a list ...
+    pub angles: Option<Vec<f64>>,
+    /// ... or a range, evenly spaced: first angle \[deg\],
+    pub from: Option<f64>,
+    /// last angle \[deg\],
+    pub to: Option<f64>,
+    /// and the number of angles (>= 1).
+    pub count: Option<usize>,
+    /// Incident spin [rad/s] about the axis normal to the plane of impact (default 0).
+    pub spin: Option<f64>,
+}
+
+/// The impacts of an `[oblique]` section, checked.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObliqueGrid {
+    /// Speeds \[m/s\], as given.
+    pub speeds: Vec<f64>,
+    /// Angles [deg from the normal], as given or from the range.
+    pub angles: Vec<f64>,
+    /// Incident spin [rad/s].
+    pub spin: f64,
+}
+
+/// The largest number of impacts (speeds x angles) an `[oblique]` section may ask for.
+pub const MAX_OBLIQUE_IMPACTS: usize = 10_000_000;
+
+impl ObliqueSection {
+    /// The checked impacts: every angle in [0, 90) degrees, every speed > 0 and within
+    /// `normal`'s valid range (its overlap), at least one of each, a finite spin. Errors
+    /// name the field (`oblique.angle`, `oblique.speeds`, ...) and its allowed range.
+    pub fn grid(&self, normal: &ImpactModel) -> Result<ObliqueGrid, InvalidParam> {
+        let angles = match (&self.angles, self.from, self.to, self.count) {
+            (Some(a), None, None, None) => a.clone(),
+            (None, Some(from), Some(to), Some(n)) => {
+                if n < 1 {
+                    return Err(InvalidParam::new("oblique.count", n, ">= 1"));
+                }
+                (0..n).map(|k| if n == 1 { from } else { from + (to - from) * k as f64 / (n - 1) as f64 }).collect()
+            }
+            _ => {
+                return Err(InvalidParam::new(
+                    "oblique.angles",
+                    "missing or mixed",
+                    "either angles = [a1, a2, ...] or from, to and count [deg]",
+                ))
+            }
+        };
+        if angles.is_empty() || self.speeds.is_empty() {
+            return Err(InvalidParam::new("oblique.speeds/angles", "empty", "at least one speed and one angle"));
+        }
+        for &a in &angles {
+            crate::scene::oblique::check_angle(a).map_err(|e| e.in_section("oblique"))?;
+        }
+        for &v in &self.speeds {
+            normal.check_speed("oblique.speeds", v)?;
+        }
+        let n = angles.len() * self.speeds.len();
+        if n > MAX_OBLIQUE_IMPACTS {
+            return Err(InvalidParam::new("oblique", n, format!("at most {MAX_OBLIQUE_IMPACTS} impacts")));
+        }
+        let spin = self.spin.unwrap_or(0.0);
+        if !spin.is_finite() {
+            return Err(InvalidParam::new("oblique.spin", spin, "a finite number [rad/s]"));
+        }
+        Ok(ObliqueGrid { speeds: self.speeds.clone(), angles, spin })
+    }
+}
+
+/// The oblique particle-wall model of a normal impact model with the resistances `res`
+/// (errors named in the file's sections: `partner`, `contact.resistance.*`).
+pub fn oblique_model(normal: &ImpactModel, res: &Resistance) -> Result<ObliqueModel> {
+    let damping = Damping::Alpha(normal.alpha);
+    let m = ObliqueModel::new(normal.particle, normal.partner, normal.pair.surface_energy, damping, normal.rule, res);
+    Ok(m.map_err(|e| if e.field == "partner" { e } else { e.in_section("contact.resistance") })?)
 }
 
 /// The sections of a deposition, as a study file has them.

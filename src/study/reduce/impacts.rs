@@ -2,9 +2,9 @@
 //! and factor against the real-property run, the answer per law, and the stability of
 //! the impact integrator as its step grows.
 
-use super::{answer_line, Common, ImpactSceneSpec, Part, ReduceStudy};
+use super::materials::Materials;
+use super::{answer_line, ImpactSceneSpec, Part, ReduceStudy};
 use crate::contact::reduction::{MaterialSet, Reduced, Reduction, ReductionLaw};
-use crate::contact::{Particle, Partner};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{table, Provenance};
 use crate::observe::Observer;
@@ -12,8 +12,7 @@ use crate::report::chart::{Chart, Series, Style};
 use crate::report::ticks;
 use crate::scene::impact::batch::{grid, sweep};
 use crate::scene::impact::sticking::{sticking_velocity, DEFAULT_REL_TOL};
-use crate::scene::impact::{Impact, ImpactModel, Integrator};
-use crate::study::sections::{ContactSection, IntegratorSection};
+use crate::scene::impact::{Impact, Integrator};
 use serde::Serialize;
 use serde_json::json;
 
@@ -46,46 +45,14 @@ pub struct ReduceRow {
 }
 
 pub(super) struct Plan {
-    pub(super) particle: Particle,
-    pub(super) partner: Partner,
-    pub(super) contact: ContactSection,
-    pub(super) integ: Integrator,
-    pub(super) laws: Vec<ReductionLaw>,
-    pub(super) lambdas: Vec<f64>,
-    pub(super) tolerance: f64,
-    pub(super) overlap_limit: f64,
-    pub(super) real: MaterialSet,
+    pub(super) m: Materials,
     pub(super) speeds_rel: Vec<f64>,
     pub(super) stability: Vec<f64>,
 }
 
 impl ReduceStudy {
     pub(super) fn plan(&self) -> Result<Plan> {
-        let missing = |f: &str| InvalidParam::new(f, "missing", "needed with [impacts]");
-        let ps = self.particle.as_ref().ok_or_else(|| missing("particle"))?;
-        let ws = self.partner.as_ref().ok_or_else(|| missing("partner"))?;
-        let contact = self.contact.ok_or_else(|| missing("contact"))?;
-        let model = crate::study::sections::impact_model(ps, ws, &contact, "reduce")?;
-        let (particle, partner) = (model.particle, model.partner);
-        let integ = IntegratorSection::build(self.integrator.as_ref())?;
-        let r = &self.reduce;
-        let sec = |e: InvalidParam| e.in_section("reduce");
-        let Common { laws, lambdas, overlap_limit, .. } = self.common()?;
-        let tolerance = check::positive("tolerance", r.tolerance.unwrap_or(0.01)).map_err(sec)?;
-        let res = contact.resistance()?;
-        let (friction, rolling_angle) = (res.mu, res.theta_crit);
-        let wall_youngs = match partner {
-            Partner::Wall { youngs, .. } => Some(youngs),
-            _ => None,
-        };
-        let real = MaterialSet {
-            youngs: particle.youngs,
-            wall_youngs,
-            surface_energy: contact.surface_energy()?,
-            friction,
-            rolling_angle,
-            rolling_stiffness: 1.0,
-        };
+        let m = self.materials("[impacts]")?;
         let default_impacts = ImpactSceneSpec { from: None, to: None, count: None };
         let i = self.impacts.as_ref().unwrap_or(&default_impacts);
         let isec = |e: InvalidParam| e.in_section("impacts");
@@ -107,37 +74,15 @@ impl ReduceStudy {
                 steps.clone()
             }
         };
-        Ok(Plan {
-            particle,
-            partner,
-            contact,
-            integ,
-            laws,
-            lambdas,
-            tolerance,
-            overlap_limit,
-            real,
-            speeds_rel: grid(from, to, count, true),
-            stability,
-        })
+        Ok(Plan { m, speeds_rel: grid(from, to, count, true), stability })
     }
 }
 
 impl Plan {
-    pub(super) fn model(&self, set: &MaterialSet) -> Result<ImpactModel> {
-        let particle = Particle { youngs: set.youngs, ..self.particle };
-        let partner = match (self.partner, set.wall_youngs) {
-            (Partner::Wall { poisson, .. }, Some(e)) => Partner::Wall { youngs: e, poisson },
-            (p, _) => p,
-        };
-        let damping = self.contact.damping()?;
-        Ok(ImpactModel::new(particle, partner, set.surface_energy, damping, self.contact.break_rule)?)
-    }
-
     /// Run one parameter set over the speeds: (impacts, sticking velocity, wall time).
     fn run_set(&self, set: &MaterialSet, speeds: &[f64], integ: &Integrator) -> Result<(Vec<Impact>, f64, f64)> {
         let t0 = std::time::Instant::now();
-        let m = self.model(set)?;
+        let m = self.m.model(set)?;
         let vs = sticking_velocity(&m, integ, DEFAULT_REL_TOL)?;
         let imp = sweep(&m, speeds, integ)?;
         Ok((imp, vs, t0.elapsed().as_secs_f64()))
@@ -146,23 +91,23 @@ impl Plan {
 
 /// The impact scene: every law and factor against the real run.
 pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) -> Result<Part> {
-    let real_model = plan.model(&plan.real)?;
-    let v_s_real = sticking_velocity(&real_model, &plan.integ, DEFAULT_REL_TOL)?;
+    let real_model = plan.m.model(&plan.m.real)?;
+    let v_s_real = sticking_velocity(&real_model, &plan.m.integ, DEFAULT_REL_TOL)?;
     let speeds: Vec<f64> = plan.speeds_rel.iter().map(|k| k * v_s_real).collect();
-    let (real_imp, _, real_wall) = plan.run_set(&plan.real, &speeds, &plan.integ)?;
-    let radius = plan.particle.radius;
+    let (real_imp, _, real_wall) = plan.run_set(&plan.m.real, &speeds, &plan.m.integ)?;
+    let radius = plan.m.particle.radius;
 
     let mut rows = Vec::new();
     let mut records: Vec<Reduced> = Vec::new();
-    obs.begin("reduced impact sets", (plan.laws.len() * plan.lambdas.len()) as u64);
-    for &law in &plan.laws {
-        for &lambda in &plan.lambdas {
+    obs.begin("reduced impact sets", (plan.m.laws.len() * plan.m.lambdas.len()) as u64);
+    for &law in &plan.m.laws {
+        for &lambda in &plan.m.lambdas {
             if obs.cancelled() {
                 return Err(crate::Error::Cancelled);
             }
             obs.advance(1);
-            let red = Reduction::new(law, lambda)?.apply(&plan.real);
-            let (imp, vs, wall) = plan.run_set(&red.set, &speeds, &plan.integ)?;
+            let red = Reduction::new(law, lambda)?.apply(&plan.m.real);
+            let (imp, vs, wall) = plan.run_set(&red.set, &speeds, &plan.m.integ)?;
             let err_e = imp.iter().zip(&real_imp).map(|(a, b)| (a.e - b.e).abs()).fold(0.0, f64::max);
             let err_s = (vs / v_s_real - 1.0).abs();
             let (top, top_real) = (imp.last().copied(), real_imp.last().copied());
@@ -186,7 +131,7 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
             records.push(red);
         }
     }
-    let answer = answer(&rows, &plan.laws, plan.tolerance, plan.overlap_limit);
+    let answer = answer(&rows, &plan.m.laws, plan.m.tolerance, plan.m.overlap_limit);
 
     let csv = table::render_records(Some(prov), &rows)?;
     let mut files = vec![("reduce.csv".to_string(), csv.into_bytes())];
@@ -211,40 +156,20 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         files.push(("stability.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
     }
 
-    // Trade-off chart: error against speed-up, one line per law, each point labelled
-    // with its lambda; points past the overlap limit ringed.
-    const FLOOR: f64 = 1e-12;
-    let mut series: Vec<Series> = plan
-        .laws
-        .iter()
-        .map(|l| {
-            let mine = rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0);
-            Series::new(l.name(), mine.map(|r| (r.speedup, r.error.max(FLOOR))).collect(), Style::LinePoints)
-        })
-        .collect();
-    // The speed-up lambda^(-2/5) is the same for every law: one lambda scale on top.
-    let marks = plan.lambdas.iter().filter(|l| **l < 1.0).map(|l| (l.powf(-0.4), format!("lambda {}", ticks::log(*l))));
-    series.push(Series::x_marks("lambda of each speed-up", marks.collect()));
-    series.push(Series::hline(format!("tolerance {}", plan.tolerance), plan.tolerance));
-    let over: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.lambda < 1.0 && r.max_relative_overlap > plan.overlap_limit)
-        .map(|r| (r.speedup, r.error.max(FLOOR)))
-        .collect();
-    series.extend(Series::flags(format!("fails: overlap > {} radius", plan.overlap_limit), over));
-    let chart = Chart::log_log(
-        format!("Stiffness reduction: error against speed-up (errors below {FLOOR:e} drawn at {FLOOR:e})"),
-        "speed-up lambda^(-2/5) [-]",
+    let chart = tradeoff_chart(
+        &rows,
+        &plan.m,
+        "Stiffness reduction: error against speed-up",
         "error max(|de|, |dv_s|/v_s) [-]",
-        series,
+        "fails: overlap",
     );
     files.push(("tradeoff.svg".into(), chart.to_svg(Some(prov))?.into_bytes()));
 
     let summary = json!({
         "real_sticking_velocity": v_s_real,
         "speeds_over_sticking_velocity": plan.speeds_rel,
-        "tolerance": plan.tolerance,
-        "overlap_limit": plan.overlap_limit,
+        "tolerance": plan.m.tolerance,
+        "overlap_limit": plan.m.overlap_limit,
         "rows": rows,
         "answer": answer,
         "reductions": records,
@@ -255,7 +180,7 @@ pub(super) fn impact_part(plan: &Plan, prov: &Provenance, obs: &dyn Observer) ->
         .map(|a| answer_line(a.law, a.smallest_lambda, a.smallest_lambda.map(|l| l.powf(-0.4)), "", &a.first_failure))
         .collect::<Vec<_>>()
         .join("\n");
-    Ok(Part { files, json: summary, text })
+    Ok(Part { files, json: summary, text, answers: Some(answer) })
 }
 
 /// For one law: the largest reduction meeting the tolerance.
@@ -272,25 +197,61 @@ pub struct Answer {
     pub first_failure: Option<(f64, String)>,
 }
 
+/// A row of a reduction scene that the answer grades: one law and factor, its error and
+/// its largest overlap.
+pub trait Graded {
+    /// Law name.
+    fn law(&self) -> &str;
+    /// Factor `lambda` \[-\].
+    fn lambda(&self) -> f64;
+    /// The row's error \[-\] (the scene says what it is).
+    fn error(&self) -> f64;
+    /// Largest overlap / radius \[-\].
+    fn max_relative_overlap(&self) -> f64;
+    /// A failure of the row's own kind, checked before the tolerance (default none).
+    fn own_failure(&self) -> Option<String> {
+        None
+    }
+}
+
+impl Graded for ReduceRow {
+    fn law(&self) -> &str {
+        self.law
+    }
+    fn lambda(&self) -> f64 {
+        self.lambda
+    }
+    fn error(&self) -> f64 {
+        self.error
+    }
+    fn max_relative_overlap(&self) -> f64 {
+        self.max_relative_overlap
+    }
+}
+
 /// The largest safe reduction per law (rows sorted by decreasing lambda per law): every
-/// tested lambda down to it has `error <= tol` and `max_relative_overlap <= overlap_limit`.
-pub fn answer(rows: &[ReduceRow], laws: &[ReductionLaw], tol: f64, overlap_limit: f64) -> Vec<Answer> {
+/// tested lambda down to it has no failure of its own kind ([`Graded::own_failure`]),
+/// `error <= tol` and `max_relative_overlap <= overlap_limit`.
+pub fn answer<R: Graded>(rows: &[R], laws: &[ReductionLaw], tol: f64, overlap_limit: f64) -> Vec<Answer> {
     laws.iter()
         .map(|l| {
             let mut best = None;
             let mut fail = None;
-            for r in rows.iter().filter(|r| r.law == l.name() && r.lambda < 1.0) {
-                let why = if r.error.is_nan() || r.error > tol {
-                    Some(format!("error {:.3e} > tolerance {tol}", r.error))
-                } else if r.max_relative_overlap.is_nan() || r.max_relative_overlap > overlap_limit {
-                    Some(format!("overlap/radius {:.4} > limit {overlap_limit}", r.max_relative_overlap))
+            for r in rows.iter().filter(|r| r.law() == l.name() && r.lambda() < 1.0) {
+                let (err, ov) = (r.error(), r.max_relative_overlap());
+                let why = if let Some(w) = r.own_failure() {
+                    Some(w)
+                } else if err.is_nan() || err > tol {
+                    Some(format!("error {err:.3e} > tolerance {tol}"))
+                } else if ov.is_nan() || ov > overlap_limit {
+                    Some(format!("overlap/radius {ov:.4} > limit {overlap_limit}"))
                 } else {
                     None
                 };
                 match why {
-                    None => best = Some((r.lambda, r.error)),
+                    None => best = Some((r.lambda(), err)),
                     Some(w) => {
-                        fail = Some((r.lambda, w));
+                        fail = Some((r.lambda(), w));
                         break;
                     }
                 }
@@ -298,6 +259,39 @@ pub fn answer(rows: &[ReduceRow], laws: &[ReductionLaw], tol: f64, overlap_limit
             Answer { law: l.name(), smallest_lambda: best.map(|b| b.0), error: best.map(|b| b.1), first_failure: fail }
         })
         .collect()
+}
+
+/// The trade-off chart of a binary scene: error against speed-up `lambda^(-2/5)`, one
+/// line per law, the lambda of each speed-up along the top, the tolerance dashed, and
+/// every point that fails for a reason other than its error (its overlap, or
+/// its own failure) ringed, under the label `flag`.
+pub(super) fn tradeoff_chart<R: Graded>(rows: &[R], m: &Materials, title: &str, y_label: &str, flag: &str) -> Chart {
+    const FLOOR: f64 = 1e-12;
+    let mut series: Vec<Series> = m
+        .laws
+        .iter()
+        .map(|l| {
+            let mine = rows.iter().filter(|r| r.law() == l.name() && r.lambda() < 1.0);
+            let pts = mine.map(|r| (r.lambda().powf(-0.4), r.error().max(FLOOR))).collect();
+            Series::new(l.name(), pts, Style::LinePoints)
+        })
+        .collect();
+    // The speed-up lambda^(-2/5) is the same for every law: one lambda scale on top.
+    let marks = m.lambdas.iter().filter(|l| **l < 1.0).map(|l| (l.powf(-0.4), format!("lambda {}", ticks::log(*l))));
+    series.push(Series::x_marks("lambda of each speed-up", marks.collect()));
+    series.push(Series::hline(format!("tolerance {}", m.tolerance), m.tolerance));
+    let flagged: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.lambda() < 1.0 && (r.max_relative_overlap() > m.overlap_limit || r.own_failure().is_some()))
+        .map(|r| (r.lambda().powf(-0.4), r.error().max(FLOOR)))
+        .collect();
+    series.extend(Series::flags(format!("{flag} > {} radius", m.overlap_limit), flagged));
+    Chart::log_log(
+        format!("{title} (errors below {FLOOR:e} drawn at {FLOOR:e})"),
+        "speed-up lambda^(-2/5) [-]",
+        y_label,
+        series,
+    )
 }
 
 /// One step of the stability sweep.
@@ -316,9 +310,9 @@ fn stability_sweep(plan: &Plan, speeds: &[f64]) -> Result<Vec<StabilityPoint>> {
     steps.sort_by(|a, b| a.total_cmp(b));
     let mut out = Vec::new();
     for h in steps {
-        let fine = Integrator { step: h / 16.0, ..plan.integ };
-        let integ = Integrator { step: h, ..plan.integ };
-        let m = plan.model(&plan.real)?;
+        let fine = Integrator { step: h / 16.0, ..plan.m.integ };
+        let integ = Integrator { step: h, ..plan.m.integ };
+        let m = plan.m.model(&plan.m.real)?;
         let refe = sweep(&m, speeds, &fine)?;
         match sweep(&m, speeds, &integ) {
             Ok(r) => {

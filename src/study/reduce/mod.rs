@@ -3,8 +3,12 @@
 //! and the cost; the largest reduction that meets a tolerance; and the stability of
 //! the integrator as its step grows.
 //!
-//! Scene: binary impacts (`[impacts]`): e(v) on a grid of speeds and the sticking
+//! Scenes: binary impacts (`[impacts]`): e(v) on a grid of speeds and the sticking
 //! velocity. The error of a reduced run is `max(max_v |e_r(v) - e(v)|, |v_s,r / v_s - 1|)`.
+//! Oblique particle-wall impacts (`[oblique]`, [`oblique`]): the tangential
+//! restitution, rebound angle and spin over speeds x angles. Packings (`[packing]`).
+//! With both binary scenes, a law's binary answer is the milder of the two answers
+//! (both must hold).
 //! Impacts are deterministic, so there is no seed-to-seed spread to measure errors in.
 //! The cost of a DEM run at a fixed time-step factor `f_c` scales with `1 / t_c`,
 //! `t_c = r (rho^2 / (E^2 U))^(1/5)` (model.md §4): the speed-up is `t_c(E_r) / t_c(E)
@@ -12,7 +16,9 @@
 
 use super::file::StudyFile;
 use super::kind::{RunOptions, Study, StudyOutcome};
-use super::sections::{ContactSection, IntegratorSection, PackingSections, ParticleSection, PartnerSection};
+use super::sections::{
+    ContactSection, IntegratorSection, ObliqueSection, PackingSections, ParticleSection, PartnerSection,
+};
 use crate::contact::reduction::{Reduction, ReductionLaw};
 use crate::error::{check, InvalidParam, Result};
 use crate::io::{OutputDir, Provenance};
@@ -24,9 +30,12 @@ use serde::{Deserialize, Serialize};
 
 pub mod depositions;
 mod impacts;
+mod materials;
+mod oblique;
 mod packing;
 
-pub use impacts::{answer, Answer, ReduceRow, StabilityPoint};
+pub use impacts::{answer, Answer, Graded, ReduceRow, StabilityPoint};
+pub use oblique::{ObliquePoint, ObliqueRow};
 pub use packing::{packing_answer, PackingAnswer, PackingStability};
 
 /// The study file of a reduction study.
@@ -53,6 +62,9 @@ pub struct ReduceStudy {
     pub reduce: ReduceSpec,
     /// The impact scene (needs `[particle]`, `[partner]`, `[contact]`).
     pub impacts: Option<ImpactSceneSpec>,
+    /// The oblique impact scene (needs `[particle]`, `[partner]` (a wall), `[contact]`):
+    /// speeds \[m/s\], angles \[deg\], spin [rad/s], spelt as in the `oblique` kind.
+    pub oblique: Option<ObliqueSection>,
     /// The packing scene's seeds (`[packing] seeds = [...]`); the deposition is the
     /// `[particle]`, `[partner]`, `[contact]`, `[deposition]`, `[run]`, `[structure]`
     /// sections, with real properties (see [`depositions`]).
@@ -123,11 +135,14 @@ struct Part {
     files: Vec<(String, Vec<u8>)>,
     json: serde_json::Value,
     text: String,
+    /// A binary scene's answer per law (combined across the binary scenes).
+    answers: Option<Vec<Answer>>,
 }
 
 /// A checked reduction study: its scenes, settings and provenance.
 pub struct ReducePlan {
     impacts: Option<Plan>,
+    oblique: Option<oblique::ObliquePlan>,
     packing: Option<depositions::PackingScene>,
     common: Common,
     time_step_factors: Vec<f64>,
@@ -137,12 +152,16 @@ pub struct ReducePlan {
 /// Plan a reduction study file: every scene's inputs checked, nothing run.
 pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let study: ReduceStudy = file.parse()?;
-    if study.impacts.is_none() && study.packing.is_none() {
-        return Err(
-            InvalidParam::new("impacts/packing", "missing", "at least one scene: [impacts] or [packing]").into()
-        );
+    if study.impacts.is_none() && study.oblique.is_none() && study.packing.is_none() {
+        return Err(InvalidParam::new(
+            "impacts/oblique/packing",
+            "missing",
+            "at least one scene: [impacts], [oblique] or [packing]",
+        )
+        .into());
     }
     let impacts = if study.impacts.is_some() { Some(study.plan()?) } else { None };
+    let oblique = study.oblique_plan()?;
     let packing = study.packing_scene()?;
     if let Some(p) = &packing {
         crate::study::packing::check_size(&p.base, p.seeds.len().min(rayon::current_num_threads()), opts)?;
@@ -150,7 +169,13 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let common = study.common()?;
     let mut options = serde_json::Map::new();
     if let Some(p) = &impacts {
-        options.insert("impacts".into(), crate::study::sweep::contact_options(&p.model(&p.real)?, &p.integ));
+        options.insert("impacts".into(), crate::study::sweep::contact_options(&p.m.model(&p.m.real)?, &p.m.integ));
+    }
+    if let Some(p) = &oblique {
+        let mut o = crate::study::sweep::contact_options(&p.m.model(&p.m.real)?, &p.m.integ);
+        o["resistance"] = serde_json::to_value(p.m.resistance).map_err(|e| crate::Error::Report(e.to_string()))?;
+        o["scene"] = "oblique particle-wall, docs/oblique.md".into();
+        options.insert("oblique".into(), o);
     }
     if let Some(p) = &packing {
         options.insert("packing".into(), crate::study::packing::contact_options(&p.base));
@@ -163,7 +188,7 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             return Err(InvalidParam::new("stability.time_step_factors", f, "in (0, 0.5]").into());
         }
     }
-    Ok(Box::new(ReducePlan { impacts, packing, common, time_step_factors, prov }))
+    Ok(Box::new(ReducePlan { impacts, oblique, packing, common, time_step_factors, prov }))
 }
 
 impl Study for ReducePlan {
@@ -173,6 +198,9 @@ impl Study for ReducePlan {
         let mut parts = Vec::new();
         if let Some(p) = &self.impacts {
             parts.push(("impacts", impact_part(p, prov, obs)?));
+        }
+        if let Some(p) = &self.oblique {
+            parts.push(("oblique", oblique::oblique_part(p, prov, obs)?));
         }
         if let Some(p) = &self.packing {
             parts.push(("packing", packing_part(p, &self.common, &self.time_step_factors, prov, obs)?));
@@ -184,6 +212,12 @@ impl Study for ReducePlan {
             serde_json::to_value(prov).map_err(|e| crate::Error::Report(format!("provenance: {e}")))?,
         );
         let mut text = Vec::new();
+        let binary: Vec<&Vec<Answer>> = parts.iter().filter_map(|(_, p)| p.answers.as_ref()).collect();
+        if let [a, b] = binary[..] {
+            let both = binary_answer(a, b);
+            text.push(format!("impacts and oblique (both must hold):\n{}", both.1));
+            summary.insert("binary_answer".into(), both.0);
+        }
         for (name, part) in parts {
             for (f, bytes) in &part.files {
                 files.push(out.write(f, bytes)?);
@@ -258,6 +292,31 @@ impl ReduceStudy {
             overlap_limit: check::positive("overlap_limit", r.overlap_limit.unwrap_or(0.05)).map_err(sec)?,
         })
     }
+}
+
+/// The binary answer of two binary scenes' answers (same laws, same order): per law the
+/// milder of the two smallest safe lambdas (none if either has none); JSON and text.
+fn binary_answer(a: &[Answer], b: &[Answer]) -> (serde_json::Value, String) {
+    let mut lines = Vec::new();
+    let rows: Vec<serde_json::Value> = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let l = match (x.smallest_lambda, y.smallest_lambda) {
+                (Some(p), Some(q)) => Some(p.max(q)),
+                _ => None,
+            };
+            // The failure that sets the limit: the scene whose answer is the milder one.
+            let limit = if y.smallest_lambda.unwrap_or(f64::INFINITY) > x.smallest_lambda.unwrap_or(f64::INFINITY) {
+                y
+            } else {
+                x
+            };
+            lines.push(answer_line(x.law, l, l.map(|l| l.powf(-0.4)), "", &limit.first_failure));
+            serde_json::json!({"law": x.law, "smallest_lambda": l, "impacts": x.smallest_lambda, "oblique": y.smallest_lambda})
+        })
+        .collect();
+    (serde_json::Value::Array(rows), lines.join("\n"))
 }
 
 /// One summary line of a law's answer: its largest safe reduction and speed-up, or that

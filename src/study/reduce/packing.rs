@@ -182,5 +182,5 @@ pub(super) fn packing_part(
         "answer": answer,
         "stability": stab,
     });
-    Ok(Part { files, json, text })
+    Ok(Part { files, json, text, answers: None })
 }
