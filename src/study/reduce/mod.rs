@@ -5,7 +5,7 @@
 //!
 //! Scenes: binary impacts (`[impacts]`): e(v) on a grid of speeds and the sticking
 //! velocity. The error of a reduced run is `max(max_v |e_r(v) - e(v)|, |v_s,r / v_s - 1|)`.
-//! Oblique particle-wall impacts (`[oblique]`, [`oblique`]): the tangential
+//! Oblique particle-wall impacts (`[oblique]`, `src/study/reduce/oblique.rs`): the tangential
 //! restitution, rebound angle and spin over speeds x angles. Packings (`[packing]`).
 //! With both binary scenes, a law's binary answer is the milder of the two answers
 //! (both must hold).
