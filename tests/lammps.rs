@@ -483,3 +483,149 @@ fn a_fit_folder_exports_its_set_and_lammps_reproduces_it() {
     eprintln!("fit export: LAMMPS sticking velocity / jkrdem = {:.5}, max |de| = {de:.2e}", vs / target);
     assert!((vs / target - 1.0).abs() < 0.01 && de < 5e-3);
 }
+
+/// Oblique impacts side by side, in one LAMMPS run: the alumina sphere on glass (no
+/// adhesion in effect, e_n = 0.999, mu = 0.092, no rolling), 17 angles 0-80 degrees at
+/// 3.9 m/s, on the exported flat floor (`fix wall/gran ... tangential mindlin`) and
+/// against a second sphere (`pair granular ... tangential mindlin`; the line of centres
+/// turns), at dt = t_H / 200, beside `jkrdem oblique` at its default step. Compared in
+/// the lab frame (for pairs: jkrdem's frame at separation turned back by its `turn`).
+/// The allowances are what this build measures with margin (docs/oblique.md, "LAMMPS").
+#[test]
+fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
+    if !have_lmp("oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres") {
+        return;
+    }
+    let dir = tmp("oblique");
+    let (r, rho, v) = (2.5e-3, 4000.0, 3.9);
+    std::fs::write(
+        dir.join("alumina.toml"),
+        "kind = \"packing\"\nname = \"alumina_on_glass\"\n\
+         [particle]\nradius = 2.5e-3\ndensity = 4000.0\nyoungs = 3.8e11\npoisson = 0.23\n\
+         [contact]\nsurface_energy = 1e-9\ndamping = { restitution = 0.999 }\nbreak_rule = \"lammps\"\n\
+         [contact.resistance]\nmu = 0.092\nrolling = false\ntwisting = false\n\
+         [partner]\nkind = \"wall\"\nyoungs = 7e10\npoisson = 0.25\n\
+         [deposition]\ncount = 1\nbox_width = 4.0\nvelocity = 3.9\n",
+    )
+    .unwrap();
+    let export = dir.join("export");
+    ok(&jkrdem(&["export", "lammps", dir.join("alumina.toml").to_str().unwrap(), "--output", export.to_str().unwrap()]));
+    let angles: Vec<f64> = (0..17).map(|k| 5.0 * k as f64).collect();
+    let list = angles.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(",");
+    let jk = |partner: &[&str]| -> Vec<std::collections::HashMap<String, f64>> {
+        let mut a = vec![
+            "oblique", "--radius", "2.5e-3", "--density", "4000", "--youngs", "3.8e11", "--poisson", "0.23",
+            "--surface-energy", "1e-9", "--restitution", "0.999", "--break", "lammps", "--friction", "0.092",
+            "--no-rolling", "--speed", "3.9", "--angle", &list,
+        ];
+        a.extend(partner);
+        let text = ok(&jkrdem(&a));
+        let mut lines = text.lines();
+        let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        lines.map(|l| head.iter().cloned().zip(l.split(',').map(|x| x.parse().unwrap_or(f64::NAN))).collect()).collect()
+    };
+    let wall = jk(&["--wall-youngs", "7e10", "--wall-poisson", "0.25"]);
+    let pair = jk(&["--partner", "particle"]);
+    // Atoms: per angle one sphere just above the floor, and a pair far above it.
+    let n = angles.len();
+    let s = 6.0 * r;
+    let mut data = format!(
+        "oblique impacts\n\n{} atoms\n1 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\nAtoms # sphere\n\n",
+        3 * n,
+        -s,
+        s * n as f64,
+        -s,
+        s,
+        -r,
+        60.0 * r
+    );
+    let mut vel = String::from("\nVelocities\n\n");
+    for (k, a) in angles.iter().enumerate() {
+        let (sa, ca) = a.to_radians().sin_cos();
+        let x = s * k as f64;
+        let id = 3 * k + 1;
+        data.push_str(&format!("{id} 1 {} {rho} {x} 0 {}\n", 2.0 * r, r * 1.0001));
+        // The pair meets at x, line of centres along z, after a free flight of tau:
+        // started there minus its flight, so that the impact is at the angle asked.
+        let tau = 1e-7;
+        let (hx, hz) = (0.5 * v * sa * tau, -0.5 * v * ca * tau);
+        data.push_str(&format!("{} 1 {} {rho} {:.17e} 0 {:.17e}\n", id + 1, 2.0 * r, x - hx, 30.0 * r + r - hz));
+        data.push_str(&format!("{} 1 {} {rho} {:.17e} 0 {:.17e}\n", id + 2, 2.0 * r, x + hx, 30.0 * r - r + hz));
+        vel.push_str(&format!("{id} {:.17e} 0 {:.17e} 0 0 0\n", v * sa, -v * ca));
+        vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 1, 0.5 * v * sa, -0.5 * v * ca));
+        vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 2, -0.5 * v * sa, 0.5 * v * ca));
+    }
+    std::fs::write(dir.join("oblique.data"), data + &vel).unwrap();
+    let ej: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(export.join("export.json")).unwrap()).unwrap();
+    let t_h = ej["export"]["laws"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["hertz_time"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    std::fs::write(
+        dir.join("in.oblique"),
+        format!(
+            "units si\natom_style sphere\natom_modify map array\nboundary f f f\nread_data oblique.data\n\
+             include export/jkrdem.lammps\ninclude export/floor.lammps\ntimestep {:e}\nfix nve all nve/sphere\n\
+             neighbor 1e-4 bin\nthermo 0\nrun {}\n\
+             write_dump all custom final.dump id x z vx vz omegay modify sort id format float %.17g\n",
+            t_h / 200.0,
+            // three Hertz times
+            600
+        ),
+    )
+    .unwrap();
+    let o = Command::new("lmp").current_dir(&dir).args(["-in", "in.oblique", "-log", "none", "-screen", "none"]).output();
+    ok(&o.unwrap());
+    let dump = std::fs::read_to_string(dir.join("final.dump")).unwrap();
+    let atoms: Vec<Vec<f64>> = dump.split("ITEM: ATOMS").last().unwrap().lines().skip(1)
+        .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(atoms.len(), 3 * n);
+    let (mut de_wall, mut de_pair, mut dw_wall, mut dw_pair, mut dn) = (0f64, 0f64, 0f64, 0f64, 0f64);
+    // e_t in gross sliding (35 degrees and above), wall and pair.
+    let (mut ds_wall, mut ds_pair) = (0f64, 0f64);
+    for (k, a) in angles.iter().enumerate() {
+        let (sa, ca) = a.to_radians().sin_cos();
+        let (vt, vn) = (v * sa, v * ca);
+        // The gross-sliding spin, the scale of the spin differences.
+        let w_scale = 2.5 * 0.092 * 2.0 * vn / r;
+        let (fl, pi, pj) = (&atoms[3 * k], &atoms[3 * k + 1], &atoms[3 * k + 2]);
+        let (w, p) = (&wall[k], &pair[k]);
+        dn = dn.max((fl[4] / -vn + 0.0 - w["e_n"]).abs().min((fl[4] / vn - w["e_n"]).abs()));
+        if vt > 0.0 {
+            de_wall = de_wall.max((fl[3] / vt - w["e_t"]).abs());
+            if *a >= 35.0 {
+                ds_wall = ds_wall.max((fl[3] / vt - w["e_t"]).abs());
+            }
+        }
+        dw_wall = dw_wall.max((fl[5] - w["spin_out"]).abs() / w_scale);
+        // jkrdem's pair in the lab frame: e_n v_n along n(turn), u_out along t(turn).
+        let (st, ct) = p["turn"].sin_cos();
+        let (u_out, v_out) = (p["v_t_out"], p["e_n"] * vn);
+        let (dvx, dvz) = (v_out * st + u_out * ct, v_out * ct - u_out * st);
+        let (lx, lz) = (pi[3] - pj[3], pi[4] - pj[4]);
+        dn = dn.max((lz - dvz).abs() / vn);
+        if vt > 0.0 {
+            de_pair = de_pair.max((lx - dvx).abs() / vt);
+            if *a >= 35.0 {
+                ds_pair = ds_pair.max((lx - dvx).abs() / vt);
+            }
+        }
+        let w_pair = 0.5 * w_scale;
+        dw_pair = dw_pair.max((pi[5] - p["spin_out"]).abs().max((pj[5] - p["partner_spin_out"]).abs()) / w_pair);
+    }
+    eprintln!(
+        "oblique vs LAMMPS: e_t wall {de_wall:.2e} (sliding {ds_wall:.2e}), pair {de_pair:.2e} (sliding {ds_pair:.2e}); \
+         spin / sliding spin wall {dw_wall:.2e}, pair {dw_pair:.2e}; e_n {dn:.2e}"
+    );
+    // Measured 2026-12-15: e_n 3.4e-6; gross sliding 2.3e-4 (wall and pair); all angles:
+    // pair 1.5e-3 in e_t, 1.2e-3 in spin; wall 6.4e-3 and 5.8e-3 (micro-slip, 5-15
+    // degrees: LAMMPS's flat wall differs there, its pair does not; docs/oblique.md).
+    assert!(dn < 2e-5, "e_n: {dn}");
+    assert!(ds_wall < 5e-4 && ds_pair < 5e-4, "gross sliding e_t: wall {ds_wall}, pair {ds_pair}");
+    assert!(de_pair < 3e-3 && dw_pair < 3e-3, "pair: e_t {de_pair}, spin {dw_pair}");
+    assert!(de_wall < 1e-2 && dw_wall < 1e-2, "wall: e_t {de_wall}, spin {dw_wall}");
+}

@@ -331,7 +331,7 @@ pub enum SlipArg {
 }
 
 /// The header of `jkrdem oblique`'s CSV.
-pub const OBLIQUE_HEADER: [&str; 18] = [
+pub const OBLIQUE_HEADER: [&str; 19] = [
     "angle",
     "v_n",
     "v_t",
@@ -349,6 +349,7 @@ pub const OBLIQUE_HEADER: [&str; 18] = [
     "stuck",
     "contact_time",
     "max_overlap",
+    "turn",
     "steps",
 ];
 
@@ -406,7 +407,7 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
     for ((a, ..), i) in impacts.iter().zip(&results) {
         let regime = serde_json::to_value(i.regime).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
         s.push_str(&format!(
-            "{a},{},{},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{}\n",
+            "{a},{},{},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{},{}\n",
             i.v_n,
             i.v_t,
             i.spin_in,
@@ -422,6 +423,7 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
             u8::from(i.normal.stuck),
             i.normal.contact_time,
             i.normal.max_overlap,
+            i.turn,
             i.normal.steps
         ));
     }

@@ -108,6 +108,10 @@ pub struct ObliqueImpact {
     pub regime: Regime,
     /// Fraction of the contact time spent at the sliding limit \[-\].
     pub slip_fraction: f64,
+    /// Angle the line of centres turned from first touch to separation \[rad\]
+    /// (positive towards `u`; 0 for a wall): the frame of `e_n`, `e_t` and the rebound
+    /// angle is the one at separation.
+    pub turn: f64,
 }
 
 impl ObliqueModel {
@@ -199,6 +203,7 @@ impl ObliqueModel {
             torque_j: 0.0,
             slip_time: 0.0,
             time: 0.0,
+            turn: 0.0,
         };
         // The loads at first touch (x = X_SNAP, springs at rest).
         hook.loads(X_SNAP, v_n / m.velocity_scale, 0.0);
@@ -238,6 +243,7 @@ impl ObliqueModel {
             rebound_angle: if s.stuck { f64::NAN } else { hook.u.atan2(normal.v_out).to_degrees() },
             regime,
             slip_fraction,
+            turn: hook.turn,
         })
     }
 
@@ -324,6 +330,8 @@ struct Tangential<'a> {
     slip_time: f64,
     /// Time in contact \[s\].
     time: f64,
+    /// Angle turned by the line of centres \[rad\].
+    turn: f64,
 }
 
 impl Tangential<'_> {
@@ -379,6 +387,11 @@ impl StepHook for Tangential<'_> {
     fn step(&mut self, y0: (f64, f64, f64), y1: (f64, f64, f64)) {
         let dt = (y1.2 - y0.2) * self.model.time_scale;
         self.kick(y0.0, y0.1, dt);
+        if self.inv_j > 0.0 {
+            // The frame turns at u / rho (u at the half step, rho at the midpoint).
+            let d_mid = 0.5 * (scaled_overlap(y0.0) + scaled_overlap(y1.0)) * self.model.overlap_scale;
+            self.turn += dt * self.u / (self.centres - d_mid);
+        }
         self.loads(y1.0, y1.1, dt);
         self.kick(y1.0, y1.1, dt);
     }
@@ -522,8 +535,9 @@ mod tests {
     /// engine's pieces only: two bodies in 3D, the pair geometry of
     /// `Kinematics::of_pair` (the normal turns, the springs are rotated onto the tangent
     /// plane by the law), velocity Verlet at a fixed step `dt` \[s\]. Returns
-    /// `(e_n, u_out / u_in, w_i, w_j)` in the frame of the line of centres at separation.
-    fn lab_frame_pair(m: &ObliqueModel, v_n: f64, v_t: f64, spins: (f64, f64), dt: f64) -> (f64, f64, f64, f64) {
+    /// `(e_n, u_out / u_in, w_i, w_j, turn)` in the frame of the line of centres at
+    /// separation, and the angle it turned.
+    fn lab_frame_pair(m: &ObliqueModel, v_n: f64, v_t: f64, spins: (f64, f64), dt: f64) -> (f64, f64, f64, f64, f64) {
         use crate::contact::full::evaluate;
         let (r, mass, inertia) = (m.normal.particle.radius, m.normal.particle.mass(), m.inertia);
         let (mut pi, mut pj) = (Vector3::new(0.0, 0.0, 2.0 * r), Vector3::zeros());
@@ -554,7 +568,7 @@ mod tests {
         let n = (pi - pj).normalize();
         let t = Vector3::new(n.z, 0.0, -n.x);
         let dv = vi - vj;
-        (dv.dot(&n) / v_n, dv.dot(&t) / v_t, wi.y, wj.y)
+        (dv.dot(&n) / v_n, dv.dot(&t) / v_t, wi.y, wj.y, n.x.atan2(n.z))
     }
 
     /// Two alumina spheres, no adhesion, 5-70 degrees: the turning-frame scene against
@@ -573,7 +587,7 @@ mod tests {
         for (a, spins) in [(5.0f64, (0.0, 0.0)), (20.0, (0.0, 0.0)), (45.0, (0.0, 0.0)), (70.0, (300.0, -200.0))] {
             let (s, c) = a.to_radians().sin_cos();
             let (vn, vt) = (3.9 * c, 3.9 * s);
-            let (en, et, wi, wj) = lab_frame_pair(&m, vn, vt, spins, 2.5e-10);
+            let (en, et, wi, wj, turn) = lab_frame_pair(&m, vn, vt, spins, 2.5e-10);
             let w_scale = 1.25 * 0.092 * 1.98 * vn / r;
             // (step, e_n, e_t, spin / w_scale, angular momentum) allowances
             for (h, tol_n, tol_t, tol_w, tol_l) in [(0.2, 1e-5, 5e-3, 4e-3, 1e-4), (0.0125, 1e-6, 2e-4, 2e-4, 1e-5)] {
@@ -585,8 +599,9 @@ mod tests {
                     (i.e_t - et).abs() / tol_t,
                     (i.spin_out - wi).abs().max((i.partner_spin_out - wj).abs()) / w_scale / tol_w,
                     (l_out / l_in - 1.0).abs() / tol_l,
+                    (i.turn - turn).abs() / (tol_t * turn.abs()),
                 ];
-                assert!(errs.iter().all(|&e| e < 1.0), "{a} deg, h = {h}: errors / allowances (e_n, e_t, spin, L) {errs:?}");
+                assert!(errs.iter().all(|&e| e < 1.0), "{a} deg, h = {h}: errors / allowances (e_n, e_t, spin, L, turn) {errs:?}");
             }
         }
     }
@@ -601,7 +616,7 @@ mod tests {
         let m = ObliqueModel::new(p, Partner::Particle, 1e-9, Damping::Restitution(0.98), BreakRule::Marshall, &total)
             .unwrap();
         let (s, c) = 40f64.to_radians().sin_cos();
-        let (_, et, _, _) = lab_frame_pair(&m, 3.9 * c, 3.9 * s, (0.0, 0.0), 2.5e-10);
+        let (_, et, _, _, _) = lab_frame_pair(&m, 3.9 * c, 3.9 * s, (0.0, 0.0), 2.5e-10);
         let integ = Integrator::with_step(0.0125).unwrap();
         let with = m.impact(3.9 * c, 3.9 * s, 0.0, &integ).unwrap().e_t;
         // The same hook with the frame held still (centres infinitely far apart).
@@ -624,6 +639,7 @@ mod tests {
                 torque_j: 0.0,
                 slip_time: 0.0,
                 time: 0.0,
+                turn: 0.0,
             };
             t.loads(X_SNAP, 3.9 * c / m.normal.velocity_scale, 0.0);
             scaled_impact_with(m.normal.alpha, m.normal.rule, 3.9 * c / m.normal.velocity_scale, &integ, &mut t).unwrap();
