@@ -143,7 +143,10 @@ impl ObliqueModel {
         let partner_inertia = if partner == Partner::Particle { inertia } else { 0.0 };
         // I* = (1/I_i + 1/I_j)^-1; a wall: I_i.
         let effective = if partner_inertia > 0.0 { 0.5 * inertia } else { inertia };
-        let law = ContactLaw::new(&normal.pair, effective, normal.alpha, rule, res);
+        // The scene is planar: the spins are normal to the contact normal, so the
+        // twisting rate and spring are zero throughout; the law goes without them.
+        let planar = Resistance { twisting: false, ..*res };
+        let law = ContactLaw::new(&normal.pair, effective, normal.alpha, rule, &planar);
         Ok(Self { normal, law, inertia, partner_inertia })
     }
 
