@@ -75,6 +75,11 @@ pub struct Kind {
 pub const KINDS: &[Kind] = &[
     Kind { name: "impact_sweep", about: "e(v) over a grid of speeds and parameters", plan: super::sweep::plan },
     Kind { name: "fit", about: "damping and adhesion fitted to restitution data", plan: super::fit::plan },
+    Kind {
+        name: "fit_oblique",
+        about: "friction and rolling fitted to oblique-impact data",
+        plan: super::fit::tangential::plan,
+    },
     Kind { name: "packing", about: "one deposition packing and its structure", plan: super::packing::plan },
     Kind { name: "oblique", about: "oblique particle-wall impacts over angles and speeds", plan: super::oblique::plan },
     Kind { name: "reduce", about: "how far the stiffness can be reduced", plan: super::reduce::plan },

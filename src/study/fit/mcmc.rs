@@ -4,7 +4,8 @@
 //! Walkers are split in two halves; each half moves in parallel given the other:
 //! for walker `k`, a partner `j` from the other half, `z ~ g(z) ∝ z^(-1/2)` on
 //! `[1/a, a]` (`z = ((a - 1) U + 1)^2 / a`), proposal `Y = X_j + z (X_k - X_j)`,
-//! accepted with probability `min(1, z^(d-1) exp(ln p(Y) - ln p(X_k)))`, `d = 2`.
+//! accepted with probability `min(1, z^(d-1) exp(ln p(Y) - ln p(X_k)))`, `d` the
+//! dimension ([`sample_n`]: any `d`; [`sample`]: the normal fit's `d = 2`).
 //! Walker `k` owns the stream `StdRng::seed_from_u64(seed + k)`.
 
 use crate::error::{InvalidParam, Result};
@@ -35,12 +36,13 @@ impl Default for McmcSettings {
     }
 }
 
-/// Posterior samples of `theta = (alpha, ln v_c0)`.
+/// Posterior samples of `theta` (the normal fit: `(alpha, ln v_c0)`; the tangential
+/// fit: its free parameters in their order).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Chain {
-    /// Samples in order of (step, walker).
+    /// Samples in order of (step, walker), each of the sampler's dimension.
     #[serde(skip)]
-    pub samples: Vec<[f64; 2]>,
+    pub samples: Vec<Vec<f64>>,
     /// `ln p` of each sample.
     #[serde(skip)]
     pub log_post: Vec<f64>,
@@ -57,17 +59,37 @@ pub struct Chain {
 }
 
 struct Walker {
-    x: [f64; 2],
+    x: Vec<f64>,
     lp: f64,
     rng: StdRng,
     accepted: u64,
 }
 
-/// Sample `ln p` (`-inf` outside the support) with walkers started at
-/// `init + init_sd * N(0, 1)` (restarted until finite).
+/// Sample `ln p` (`-inf` outside the support) of `theta = (alpha, ln v_c0)` with
+/// walkers started at `init + init_sd * N(0, 1)` (restarted until finite): [`sample_n`]
+/// in two dimensions.
 pub fn sample<F>(log_p: F, init: [f64; 2], init_sd: [f64; 2], s: &McmcSettings) -> Result<Chain>
 where
     F: Fn([f64; 2]) -> f64 + Sync,
+{
+    sample_n(|x| log_p([x[0], x[1]]), &init, &init_sd, s)
+}
+
+/// Sample `ln p` (`-inf` outside the support) in `d = init.len()` dimensions with
+/// walkers started at `init + init_sd * N(0, 1)` coordinate by coordinate (restarted
+/// until finite).
+///
+/// ```
+/// use jkrdem::study::fit::mcmc::{marginal, sample_n, McmcSettings};
+/// let s = McmcSettings { walkers: 16, samples: 4000, burn_in: 200, ..McmcSettings::default() };
+/// // A standard normal in 3 dimensions.
+/// let c = sample_n(|x| -0.5 * x.iter().map(|v| v * v).sum::<f64>(), &[0.0; 3], &[1.0; 3], &s).unwrap();
+/// let m = marginal(&c.samples.iter().map(|x| x[2]).collect::<Vec<_>>());
+/// assert!(m.mean.abs() < 0.2 && (m.sd - 1.0).abs() < 0.2);
+/// ```
+pub fn sample_n<F>(log_p: F, init: &[f64], init_sd: &[f64], s: &McmcSettings) -> Result<Chain>
+where
+    F: Fn(&[f64]) -> f64 + Sync,
 {
     if s.walkers < 4 || !s.walkers.is_multiple_of(2) {
         return Err(InvalidParam::new("fit.walkers", s.walkers, "even and >= 4").into());
@@ -78,24 +100,29 @@ where
     if s.stretch.is_nan() || s.stretch <= 1.0 {
         return Err(InvalidParam::new("stretch", s.stretch, "> 1").into());
     }
+    let d = init.len();
+    if d == 0 || init_sd.len() != d {
+        return Err(InvalidParam::new("sampler dimension", d, ">= 1, with one init_sd per coordinate").into());
+    }
     let mut ws: Vec<Walker> = (0..s.walkers)
         .into_par_iter()
         .map(|k| {
             let mut rng = StdRng::seed_from_u64(s.seed.wrapping_add(k as u64));
-            let mut x = init;
+            let mut x = init.to_vec();
             let mut lp = f64::NEG_INFINITY;
             for _ in 0..1000 {
-                let z0: f64 = StandardNormal.sample(&mut rng);
-                let z1: f64 = StandardNormal.sample(&mut rng);
-                x = [init[0] + init_sd[0] * z0, init[1] + init_sd[1] * z1];
-                lp = log_p(x);
+                for i in 0..d {
+                    let z: f64 = StandardNormal.sample(&mut rng);
+                    x[i] = init[i] + init_sd[i] * z;
+                }
+                lp = log_p(&x);
                 if lp.is_finite() {
                     break;
                 }
             }
             if !lp.is_finite() {
-                x = init;
-                lp = log_p(x);
+                x = init.to_vec();
+                lp = log_p(&x);
             }
             Walker { x, lp, rng, accepted: 0 }
         })
@@ -103,6 +130,7 @@ where
     let half = s.walkers / 2;
     let steps = s.burn_in + s.samples.div_ceil(s.walkers);
     let a = s.stretch;
+    let dm1 = (d - 1) as f64;
     let mut chain = Chain {
         samples: Vec::with_capacity(steps * s.walkers),
         log_post: Vec::new(),
@@ -115,15 +143,15 @@ where
         for h in 0..2 {
             let (first, second) = ws.split_at_mut(half);
             let (moving, other) = if h == 0 { (first, &*second) } else { (second, &*first) };
-            let others: Vec<[f64; 2]> = other.iter().map(|w| w.x).collect();
+            let others: Vec<&[f64]> = other.iter().map(|w| w.x.as_slice()).collect();
             moving.par_iter_mut().for_each(|w| {
                 let j = w.rng.random_range(0..others.len());
                 let u: f64 = w.rng.random();
                 let z = ((a - 1.0) * u + 1.0).powi(2) / a;
                 let xj = others[j];
-                let y = [xj[0] + z * (w.x[0] - xj[0]), xj[1] + z * (w.x[1] - xj[1])];
-                let lpy = log_p(y);
-                let ln_acc = z.ln() + lpy - w.lp; // z^(d-1), d = 2
+                let y: Vec<f64> = (0..d).map(|i| xj[i] + z * (w.x[i] - xj[i])).collect();
+                let lpy = log_p(&y);
+                let ln_acc = dm1 * z.ln() + lpy - w.lp; // z^(d-1)
                 let r: f64 = w.rng.random();
                 if lpy.is_finite() && r.ln() < ln_acc {
                     w.x = y;
@@ -138,7 +166,7 @@ where
         if step >= s.burn_in {
             for (k, w) in ws.iter().enumerate() {
                 if chain.samples.len() < s.samples {
-                    chain.samples.push(w.x);
+                    chain.samples.push(w.x.clone());
                     chain.log_post.push(w.lp);
                     chain.walker.push(k);
                     chain.step.push(step - s.burn_in);

@@ -35,6 +35,19 @@ pub struct Misfit {
 /// Assess residuals `res` (rebound points, ordered by speed), `chi2` with `dof`
 /// degrees of freedom; `sd_known`: whether the data gave `e_sd`.
 pub fn assess(res: &[f64], chi2: f64, dof: usize, sd_known: bool) -> Misfit {
+    assess_along(res, chi2, dof, sd_known, "speed", "e_sd")
+}
+
+/// [`assess`] for residuals ordered along `axis` (`"speed"`, `"angle"`), whose stated
+/// standard deviations are the column `sd_name` (`"e_sd"`), both named in the flags.
+///
+/// ```
+/// use jkrdem::study::fit::misfit::assess_along;
+/// let blocks: Vec<f64> = (0..20).map(|i| if i < 10 { 1.0 } else { -1.0 }).collect();
+/// let m = assess_along(&blocks, 18.0, 18, true, "angle", "e_t_sd");
+/// assert!(m.flags[0].contains("along angle"));
+/// ```
+pub fn assess_along(res: &[f64], chi2: f64, dof: usize, sd_known: bool, axis: &str, sd_name: &str) -> Misfit {
     let reduced = if dof > 0 { chi2 / dof as f64 } else { f64::NAN };
     let mut flags = Vec::new();
     let p = if sd_known && dof > 0 { ChiSquared::new(dof as f64).ok().map(|d| d.sf(chi2)) } else { None };
@@ -42,12 +55,12 @@ pub fn assess(res: &[f64], chi2: f64, dof: usize, sd_known: bool) -> Misfit {
         if p < 1e-3 {
             flags.push(format!(
                 "chi-square too large: reduced chi-square {reduced:.3} (p = {p:.2e}): the model \
-                 does not fit these data within their stated uncertainty, or e_sd is underestimated"
+                 does not fit these data within their stated uncertainty, or {sd_name} is underestimated"
             ));
         } else if p > 0.999 {
             flags.push(format!(
                 "chi-square too small: reduced chi-square {reduced:.3} (p(lower) = {:.2e}): \
-                 e_sd looks overestimated",
+                 {sd_name} looks overestimated",
                 1.0 - p
             ));
         }
@@ -62,7 +75,7 @@ pub fn assess(res: &[f64], chi2: f64, dof: usize, sd_known: bool) -> Misfit {
     let z = if var > 0.0 { (runs as f64 - mu) / var.sqrt() } else { f64::NAN };
     if z < -2.5 {
         flags.push(format!(
-            "systematic residuals: {runs} runs of equal sign along speed where {mu:.1} are \
+            "systematic residuals: {runs} runs of equal sign along {axis} where {mu:.1} are \
              expected (runs-test z = {z:.2}): the model misses the shape of the curve"
         ));
     }

@@ -18,7 +18,9 @@
 //! profiles), [`mcmc`] (ensemble sampler), [`derive`](mod@derive) (the reduced parameter set),
 //! [`misfit`] (honest reporting), [`thornton_ning`] (the pseudo-experiment),
 //! [`synth`] (the shipped synthetic sets), [`spec`] (the study file), [`report`]
-//! (outputs), [`kind`] (the study kind).
+//! (outputs), [`kind`] (the study kind); [`tangential`]: the tangential fit from
+//! oblique impacts (study kind `fit_oblique`), on the same least squares, sampler and
+//! misfit tests.
 
 pub mod curve;
 pub mod data;
@@ -35,6 +37,7 @@ pub mod report;
 pub mod spec;
 pub mod staged;
 pub mod synth;
+pub mod tangential;
 pub mod thornton_ning;
 
 pub use data::{FitData, Measured};
