@@ -332,7 +332,9 @@ fn table_fit_matches_direct_fit() {
 fn studies_parse_and_quick_fit_rows() {
     for entry in std::fs::read_dir(root().join("studies")).unwrap() {
         let p = entry.unwrap().path();
-        if !p.file_name().unwrap().to_string_lossy().starts_with("fit_") {
+        let file = p.file_name().unwrap().to_string_lossy().to_string();
+        // The normal fits (`fit_oblique_*` is the tangential fit: tests/fit_oblique.rs).
+        if !file.starts_with("fit_") || file.starts_with("fit_oblique") {
             continue;
         }
         let s = FitSpec::read(&p).unwrap();
