@@ -2,7 +2,7 @@
 //! the free parameters ([`lsq::minimise_in_box`]), the linearised covariance
 //! `s^2 (J^T J)^-1` ([`lsq::jacobian_in_box`]), profiles, the ensemble posterior with
 //! flat priors on the box ([`mcmc::sample_n`]), what the data identify, and the misfit
-//! ([`misfit::assess_along`]) per observable.
+//! ([`assess_along`]) per observable.
 //!
 //! A parameter is reported **identified** when its linearised sd and (when sampled)
 //! its posterior sd are both below half the sd of its flat prior `(hi - lo) /
@@ -89,7 +89,7 @@ pub struct Estimate {
 pub struct SeriesFit {
     /// Which.
     pub observable: Observable,
-    /// Angles of its measured rows [deg].
+    /// Angles of its measured rows \[deg\].
     pub angle: Vec<f64>,
     /// Data.
     pub data: Vec<f64>,
@@ -109,7 +109,7 @@ pub struct Identifiability {
     /// Parameters they leave to the bounds.
     pub not_determined: Vec<String>,
     /// Angle above which an impact slides throughout without adhesion,
-    /// `atan((7/2) mu (1 + e_n))` at the fitted mu [deg].
+    /// `atan((7/2) mu (1 + e_n))` at the fitted mu \[deg\].
     pub gross_sliding_above_deg: f64,
     /// Measured rows above / below that angle.
     pub rows_sliding: usize,
