@@ -499,7 +499,7 @@ fn bad_oblique_reduction_inputs_are_refused_before_anything_runs() {
         ("angles = [0.0, 30.0, 60.0, 75.0]", "from = 0.0\nto = 95.0\ncount = 3", "[0, 90)"),
         ("speeds = [0.5, 1.0]", "speeds = [-0.5, 1.0]", "oblique.speeds"),
         ("speeds = [0.5, 1.0]", "speeds = [0.5]\nspin = nan", "oblique.spin"),
-        ("kind = \"wall\"\nyoungs = 2e11\npoisson = 0.29", "kind = \"particle\"", "partner"),
+        ("speeds = [0.5, 1.0]", "speeds = [0.5, inf]", "oblique.speeds"),
     ] {
         let text = OBLIQUE_STUDY.replace(from, to);
         assert_ne!(text, OBLIQUE_STUDY, "{from}");

@@ -682,4 +682,69 @@ mod tests {
         }
         assert!(stuck > 0 && apart > 0, "stuck {stuck}, apart {apart}");
     }
+
+    /// An undamped constant rolling spring returns its energy: at normal incidence with
+    /// spin and no friction (adhesive silica on a rigid wall, rebounding), the spin's
+    /// energy at separation plus the spring's `k_roll |zeta|^2 / 2` is the incident spin
+    /// energy (the spin's equation `I dw/dt = -k_roll R zeta`, `d zeta/dt = R w`) to the
+    /// integration error, which falls at second order; with the rolling dashpot on,
+    /// energy is lost. (The seed's spring `4 F_C ah^(3/2)`
+    /// changes with the contact and is not conservative by construction.)
+    #[test]
+    fn an_undamped_rolling_spring_returns_its_energy() {
+        let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+        let k_roll = 5e3;
+        let run = |damping: f64, h: f64| {
+            let res = Resistance {
+                mu: 0.0,
+                theta_crit: 1e3,
+                damping: Some(0.0),
+                rolling_damping: Some(damping),
+                rolling_stiffness: Some(k_roll),
+                ..Resistance::default()
+            };
+            let m = ObliqueModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.0), BreakRule::Marshall, &res)
+                .unwrap();
+            let n = &m.normal;
+            let (v, w0) = (0.5, 2e5);
+            let mut hook = Tangential {
+                model: n,
+                law: &m.law,
+                inv_i: 1.0 / m.inertia,
+                inv_j: 0.0,
+                centres: f64::INFINITY,
+                force_scale: n.velocity_scale.powi(2) * m.law.mass / n.overlap_scale,
+                break_overlap: 0.0,
+                hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
+                u: 0.0,
+                w_i: w0,
+                w_j: 0.0,
+                delta: 0.0,
+                force: 0.0,
+                torque_i: 0.0,
+                torque_j: 0.0,
+                slip_time: 0.0,
+                time: 0.0,
+                turn: 0.0,
+            };
+            hook.loads(X_SNAP, v / n.velocity_scale, 0.0);
+            let integ = Integrator::with_step(h).unwrap();
+            let s = scaled_impact_with(n.alpha, n.rule, v / n.velocity_scale, &integ, &mut hook).unwrap();
+            assert!(!s.stuck);
+            let e_in = 0.5 * m.inertia * w0 * w0;
+            let stored = 0.5 * k_roll * hook.hist.roll.norm_squared();
+            // the spin did turn: the spring matters here
+            assert!((hook.w_i - w0).abs() > 0.05 * w0, "{} vs {w0}", hook.w_i);
+            (0.5 * m.inertia * hook.w_i * hook.w_i + stored) / e_in
+        };
+        // The balance closes as the step shrinks, at second order (Verlet): measured
+        // 4.8e-4 at the default step, 7.0e-7 at h = 0.0125.
+        let errs: Vec<f64> = [0.2, 0.1, 0.05, 0.025, 0.0125].iter().map(|&h| (run(0.0, h) - 1.0).abs()).collect();
+        assert!(errs[0] < 1e-3 && errs[4] < 2e-6, "{errs:?}");
+        for w in errs.windows(2) {
+            assert!(w[1] < w[0] / 3.5, "halving the step: {errs:?}");
+        }
+        let damped = run(0.3, 0.2);
+        assert!(damped < 1.0 - 1e-2, "damped: energy out / in = {damped}");
+    }
 }
