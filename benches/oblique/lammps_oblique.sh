@@ -6,6 +6,9 @@
 # usage: benches/oblique/lammps_oblique.sh OUTDIR [SLIP_RULE] [NANGLES]
 #   SLIP_RULE: total (LAMMPS's rule, default) or spring. Needs: cargo build --release; lmp.
 # Writes OUTDIR/compare.csv: angle,e_t_jkrdem,e_t_lammps,spin_jkrdem,spin_lammps,e_n_jkrdem,e_n_lammps
+# and prints both codes' wall times and impact rates on one core each (jkrdem with
+# RAYON_NUM_THREADS=1, LAMMPS on one MPI rank, one after the other), and their ratio.
+# The speed benchmark of docs/performance.md: NANGLES = 20000.
 set -e
 OUT=$1; SLIP=${2:-total}; NA=${3:-41}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -38,10 +41,22 @@ box_width = 4.0
 velocity = 3.9
 EOT
 $JK export lammps alumina.toml --output export --overwrite > export.log
-ANGLES=$(python3 -c "print(','.join(str(80.0*k/($NA-1)) for k in range($NA)))")
-/usr/bin/time -f "%e" -o time_jk $JK oblique --radius 2.5e-3 --density 4000 --youngs 3.8e11 --poisson 0.23 \
-  --surface-energy 1e-9 --restitution 0.98 --wall-youngs 7e10 --wall-poisson 0.25 --break lammps \
-  --friction 0.092 --no-rolling --slip-rule $SLIP --speed 3.9 --angle $ANGLES > jkrdem.csv
+# The angles in chunks of 2000 (one command line each; the whole list is too long for
+# one argument); the chunks' process starts are counted in jkrdem's time.
+python3 -c "
+na=$NA; a=[str(80.0*k/(na-1)) for k in range(na)]
+for i in range(0, na, 2000): open(f'angles_{i//2000:04d}', 'w').write(','.join(a[i:i+2000]))"
+cat > run_jk.sh <<EOT
+set -e
+: > jkrdem.csv
+for f in angles_*; do
+  $JK oblique --radius 2.5e-3 --density 4000 --youngs 3.8e11 --poisson 0.23 \\
+    --surface-energy 1e-9 --restitution 0.98 --wall-youngs 7e10 --wall-poisson 0.25 --break lammps \\
+    --friction 0.092 --no-rolling --slip-rule $SLIP --speed 3.9 --angle \$(cat \$f) > part.csv
+  if [ -s jkrdem.csv ]; then tail -n +2 part.csv >> jkrdem.csv; else cat part.csv > jkrdem.csv; fi
+done
+EOT
+RAYON_NUM_THREADS=1 /usr/bin/time -f "%e" -o time_jk bash run_jk.sh
 python3 - "$NA" <<'PY'
 import math, sys, json
 na = int(sys.argv[1]); r = 2.5e-3; rho = 4000.0; v = 3.9
@@ -88,4 +103,8 @@ with open("compare.csv", "w") as f:
         et_l = vx / vt if vt > 0 else float("nan")
         f.write(f"{a},{row['e_t']},{et_l},{row['spin_out']},{wy},{row['e_n']},{vz/vn}\n")
 PY
-echo "jkrdem $(cat time_jk) s, LAMMPS $(cat time_lmp) s wall"
+python3 - "$NA" <<'PY'
+import sys
+n = int(sys.argv[1]); jk = float(open("time_jk").read()); lm = float(open("time_lmp").read())
+print(f"{n} impacts: jkrdem {jk:.2f} s ({n/jk:.3e} impacts/s), LAMMPS {lm:.2f} s ({n/lm:.3e} impacts/s), ratio {lm/jk:.1f}")
+PY
