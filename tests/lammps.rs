@@ -509,14 +509,39 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
     )
     .unwrap();
     let export = dir.join("export");
-    ok(&jkrdem(&["export", "lammps", dir.join("alumina.toml").to_str().unwrap(), "--output", export.to_str().unwrap()]));
+    ok(&jkrdem(&[
+        "export",
+        "lammps",
+        dir.join("alumina.toml").to_str().unwrap(),
+        "--output",
+        export.to_str().unwrap(),
+    ]));
     let angles: Vec<f64> = (0..17).map(|k| 5.0 * k as f64).collect();
     let list = angles.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(",");
     let jk = |partner: &[&str]| -> Vec<std::collections::HashMap<String, f64>> {
         let mut a = vec![
-            "oblique", "--radius", "2.5e-3", "--density", "4000", "--youngs", "3.8e11", "--poisson", "0.23",
-            "--surface-energy", "1e-9", "--restitution", "0.999", "--break", "lammps", "--friction", "0.092",
-            "--no-rolling", "--speed", "3.9", "--angle", &list,
+            "oblique",
+            "--radius",
+            "2.5e-3",
+            "--density",
+            "4000",
+            "--youngs",
+            "3.8e11",
+            "--poisson",
+            "0.23",
+            "--surface-energy",
+            "1e-9",
+            "--restitution",
+            "0.999",
+            "--break",
+            "lammps",
+            "--friction",
+            "0.092",
+            "--no-rolling",
+            "--speed",
+            "3.9",
+            "--angle",
+            &list,
         ];
         a.extend(partner);
         let text = ok(&jkrdem(&a));
@@ -577,10 +602,16 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
         ),
     )
     .unwrap();
-    let o = Command::new("lmp").current_dir(&dir).args(["-in", "in.oblique", "-log", "none", "-screen", "none"]).output();
+    let o =
+        Command::new("lmp").current_dir(&dir).args(["-in", "in.oblique", "-log", "none", "-screen", "none"]).output();
     ok(&o.unwrap());
     let dump = std::fs::read_to_string(dir.join("final.dump")).unwrap();
-    let atoms: Vec<Vec<f64>> = dump.split("ITEM: ATOMS").last().unwrap().lines().skip(1)
+    let atoms: Vec<Vec<f64>> = dump
+        .split("ITEM: ATOMS")
+        .last()
+        .unwrap()
+        .lines()
+        .skip(1)
         .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(atoms.len(), 3 * n);

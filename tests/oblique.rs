@@ -60,7 +60,11 @@ fn the_table_has_one_row_per_angle_and_normal_incidence_is_the_normal_impact() {
     let n = String::from_utf8(jkrdem(&a).stdout).unwrap();
     let data: Vec<&str> = n.lines().filter(|l| !l.starts_with('#')).collect();
     let ie = data[0].split(',').position(|h| h == "e").unwrap();
-    assert_eq!(rows[0]["e_n"], data[1].split(',').nth(ie).unwrap(), "normal incidence: e_n is the normal impact's, to the bit");
+    assert_eq!(
+        rows[0]["e_n"],
+        data[1].split(',').nth(ie).unwrap(),
+        "normal incidence: e_n is the normal impact's, to the bit"
+    );
     // At 60 degrees the contact slides throughout; its rebound angle is below the incidence.
     assert_eq!(rows[2]["regime"], "sliding");
     let rebound = num(&rows[2], "rebound_angle");

@@ -110,7 +110,10 @@ fn scene(c: &Case, angles: &[f64], step: f64) -> Vec<(f64, f64)> {
 /// Angles whose `Psi_1` spans 0.1-10 (stick, micro-slip, gross sliding).
 fn angles(c: &Case) -> Vec<f64> {
     let q = c.kappa() / c.mu;
-    [0.1, 0.3, 0.6, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0].iter().map(|psi: &f64| (psi / q).atan().to_degrees()).collect()
+    [0.1, 0.3, 0.6, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0]
+        .iter()
+        .map(|psi: &f64| (psi / q).atan().to_degrees())
+        .collect()
 }
 
 #[test]

@@ -318,7 +318,7 @@ impl ObliqueArgs {
 
 /// The error of a flag that needs another.
 fn missing(flag: &str, with: &str) -> InvalidParam {
-    InvalidParam::new(flag, "missing", &format!("required with {with}"))
+    InvalidParam::new(flag, "missing", format!("required with {with}"))
 }
 
 /// `--slip-rule`.

@@ -176,7 +176,13 @@ impl ObliqueModel {
     /// // Both spin up the same way: the friction turns both contact points back.
     /// assert!(i.spin_out > 0.0 && (i.partner_spin_out - i.spin_out).abs() < 1e-9 * i.spin_out);
     /// ```
-    pub fn impact_spins(&self, v_n: f64, v_t: f64, (w_i, w_j): (f64, f64), integ: &Integrator) -> Result<ObliqueImpact> {
+    pub fn impact_spins(
+        &self,
+        v_n: f64,
+        v_t: f64,
+        (w_i, w_j): (f64, f64),
+        integ: &Integrator,
+    ) -> Result<ObliqueImpact> {
         let v_n = self.normal.check_speed("normal speed", v_n)?;
         for (field, v) in [("tangential speed", v_t), ("spin", w_i), ("partner spin", w_j)] {
             if !v.is_finite() {
@@ -434,8 +440,11 @@ mod tests {
     fn normal_incidence_is_the_normal_impact_bit_for_bit() {
         let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
         let partners = [Partner::RigidWall, Partner::Particle, Partner::Wall { youngs: 2e11, poisson: 0.29 }];
-        for (rule, partner) in [BreakRule::Marshall, BreakRule::Lammps].into_iter().flat_map(|r| partners.map(|p| (r, p))) {
-            let m = ObliqueModel::new(p, partner, 0.05, Damping::Restitution(0.8), rule, &Resistance::default()).unwrap();
+        for (rule, partner) in
+            [BreakRule::Marshall, BreakRule::Lammps].into_iter().flat_map(|r| partners.map(|p| (r, p)))
+        {
+            let m =
+                ObliqueModel::new(p, partner, 0.05, Damping::Restitution(0.8), rule, &Resistance::default()).unwrap();
             for v in [0.02, 0.05, 0.3, 3.0] {
                 let o = m.impact(v, 0.0, 0.0, &Integrator::default()).unwrap();
                 let n = m.normal.impact(v, &Integrator::default()).unwrap();
@@ -604,7 +613,10 @@ mod tests {
                     (l_out / l_in - 1.0).abs() / tol_l,
                     (i.turn - turn).abs() / (tol_t * turn.abs()),
                 ];
-                assert!(errs.iter().all(|&e| e < 1.0), "{a} deg, h = {h}: errors / allowances (e_n, e_t, spin, L, turn) {errs:?}");
+                assert!(
+                    errs.iter().all(|&e| e < 1.0),
+                    "{a} deg, h = {h}: errors / allowances (e_n, e_t, spin, L, turn) {errs:?}"
+                );
             }
         }
     }
@@ -645,7 +657,8 @@ mod tests {
                 turn: 0.0,
             };
             t.loads(X_SNAP, 3.9 * c / m.normal.velocity_scale, 0.0);
-            scaled_impact_with(m.normal.alpha, m.normal.rule, 3.9 * c / m.normal.velocity_scale, &integ, &mut t).unwrap();
+            scaled_impact_with(m.normal.alpha, m.normal.rule, 3.9 * c / m.normal.velocity_scale, &integ, &mut t)
+                .unwrap();
             t.u / (3.9 * s)
         };
         assert!((with - et).abs() < 5e-5, "with the terms: {with} vs {et}");
@@ -703,8 +716,8 @@ mod tests {
                 rolling_stiffness: Some(k_roll),
                 ..Resistance::default()
             };
-            let m = ObliqueModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.0), BreakRule::Marshall, &res)
-                .unwrap();
+            let m =
+                ObliqueModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.0), BreakRule::Marshall, &res).unwrap();
             let n = &m.normal;
             let (v, w0) = (0.5, 2e5);
             let mut hook = Tangential {
