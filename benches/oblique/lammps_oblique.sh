@@ -3,14 +3,16 @@
 # fix wall/gran granular hertz/material with tangential mindlin), alumina on glass
 # (d = 5 mm, 3.9 m/s, mu = 0.092, e_n = 0.98, no adhesion in effect, no rolling
 # resistance), angles 0-80 degrees, all impacts in one LAMMPS run.
-# usage: benches/oblique/lammps_oblique.sh OUTDIR [SLIP_RULE] [NANGLES]
-#   SLIP_RULE: total (LAMMPS's rule, default) or spring. Needs: cargo build --release; lmp.
+# usage: benches/oblique/lammps_oblique.sh OUTDIR [SLIP_RULE] [NANGLES] [STEP] [DIV]
+#   SLIP_RULE: total (LAMMPS's rule, default) or spring; STEP: jkrdem's step (default
+#   0.2); DIV: LAMMPS's dt = t_H / DIV (default 200), run for 3 t_H. Needs: cargo build
+#   --release; lmp.
 # Writes OUTDIR/compare.csv: angle,e_t_jkrdem,e_t_lammps,spin_jkrdem,spin_lammps,e_n_jkrdem,e_n_lammps
 # and prints both codes' wall times and impact rates on one core each (jkrdem with
 # RAYON_NUM_THREADS=1, LAMMPS on one MPI rank, one after the other), and their ratio.
 # The speed benchmark of docs/performance.md: NANGLES = 20000.
 set -e
-OUT=$1; SLIP=${2:-total}; NA=${3:-41}
+OUT=$1; SLIP=${2:-total}; NA=${3:-41}; STEP=${4:-0.2}; DIV=${5:-200}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 JK=$ROOT/target/release/jkrdem
 mkdir -p "$OUT"; cd "$OUT"
@@ -52,7 +54,7 @@ set -e
 for f in angles_*; do
   $JK oblique --radius 2.5e-3 --density 4000 --youngs 3.8e11 --poisson 0.23 \\
     --surface-energy 1e-9 --restitution 0.98 --wall-youngs 7e10 --wall-poisson 0.25 --break lammps \\
-    --friction 0.092 --no-rolling --slip-rule $SLIP --speed 3.9 --angle \$(cat \$f) > part.csv
+    --friction 0.092 --no-rolling --slip-rule $SLIP --step $STEP --speed 3.9 --angle \$(cat \$f) > part.csv
   if [ -s jkrdem.csv ]; then tail -n +2 part.csv >> jkrdem.csv; else cat part.csv > jkrdem.csv; fi
 done
 EOT
@@ -72,7 +74,7 @@ with open("oblique.data", "w") as f:
         t = math.radians(a)
         f.write(f"{k+1} {v*math.sin(t):.17e} 0 {-v*math.cos(t):.17e} 0 0 0\n")
 PY
-DT=$(python3 -c "import json;print(json.load(open('export/export.json'))['export']['laws'][1]['hertz_time']/200)")
+DT=$(python3 -c "import json;print(json.load(open('export/export.json'))['export']['laws'][1]['hertz_time']/$DIV)")
 cat > in.oblique <<EOT
 units si
 atom_style sphere
@@ -85,7 +87,7 @@ timestep $DT
 fix nve all nve/sphere
 neighbor 1e-4 bin
 thermo 0
-run 600
+run $((3 * DIV))
 write_dump all custom final.dump id vx vz omegay modify sort id format float %.17g
 EOT
 /usr/bin/time -f "%e" -o time_lmp lmp -in in.oblique -log log.oblique -screen none
@@ -103,8 +105,18 @@ with open("compare.csv", "w") as f:
         et_l = vx / vt if vt > 0 else float("nan")
         f.write(f"{a},{row['e_t']},{et_l},{row['spin_out']},{wy},{row['e_n']},{vz/vn}\n")
 PY
+# Engine rates, loops only: LAMMPS's "Loop time" (no start-up, no setup) and jkrdem's
+# library loop on one thread (examples/oblique_bench.rs: the same N impacts, 0-80 degrees,
+# same step; e_n = 0.98, rolling resistance on, Marshall break: a little more work than
+# the exported set).
+RAYON_NUM_THREADS=1 $ROOT/target/release/examples/oblique_bench $STEP $NA > bench_jk.txt
 python3 - "$NA" <<'PY'
-import sys
+import sys, re
 n = int(sys.argv[1]); jk = float(open("time_jk").read()); lm = float(open("time_lmp").read())
-print(f"{n} impacts: jkrdem {jk:.2f} s ({n/jk:.3e} impacts/s), LAMMPS {lm:.2f} s ({n/lm:.3e} impacts/s), ratio {lm/jk:.1f}")
+loop = float(re.search(r"Loop time of ([0-9.eE+-]+)", open("log.oblique").read()).group(1))
+b = open("bench_jk.txt").read()
+rate = float(re.search(r"([0-9.eE+-]+) impacts/s", b).group(1))
+print(f"{n} impacts, wall with start-up: jkrdem CLI {jk:.2f} s, LAMMPS {lm:.2f} s; "
+      f"loops: jkrdem {rate:.3e} impacts/s, LAMMPS {n/loop:.3e} impacts/s ({loop:.2f} s), ratio {rate*loop/n:.1f}")
+print(b.strip())
 PY
