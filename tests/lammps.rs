@@ -519,18 +519,9 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
     let angles: Vec<f64> = (0..17).map(|k| 5.0 * k as f64).collect();
     let list = angles.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(",");
     let jk = |partner: &[&str]| -> Vec<std::collections::HashMap<String, f64>> {
-        let mut a = vec![
-            "oblique",
-            "--radius",
-            "2.5e-3",
-            "--density",
-            "4000",
-            "--youngs",
-            "3.8e11",
-            "--poisson",
-            "0.23",
-            "--surface-energy",
-            "1e-9",
+        let mut a = vec!["oblique"];
+        a.extend(common::ALUMINA);
+        a.extend([
             "--restitution",
             "0.999",
             "--break",
@@ -542,7 +533,7 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
             "3.9",
             "--angle",
             &list,
-        ];
+        ]);
         a.extend(partner);
         let text = ok(&jkrdem(&a));
         let mut lines = text.lines();

@@ -7,29 +7,18 @@ fn jkrdem(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_jkrdem")).args(args).output().expect("binary runs")
 }
 
-/// The alumina sphere on a glass plate of the oblique-impact literature (d = 5 mm).
-const ALUMINA: [&str; 16] = [
-    "--radius",
-    "2.5e-3",
-    "--density",
-    "4000",
-    "--youngs",
-    "3.8e11",
-    "--poisson",
-    "0.23",
-    "--surface-energy",
-    "1e-9",
-    "--restitution",
-    "0.98",
-    "--wall-youngs",
-    "7e10",
-    "--wall-poisson",
-    "0.25",
-];
+mod common;
+
+/// The alumina sphere on a glass plate of the oblique-impact literature (d = 5 mm), e_n = 0.98.
+fn alumina() -> Vec<&'static str> {
+    let mut a = common::ALUMINA.to_vec();
+    a.extend(["--restitution", "0.98", "--wall-youngs", "7e10", "--wall-poisson", "0.25"]);
+    a
+}
 
 fn run(extra: &[&str]) -> Output {
     let mut a = vec!["oblique"];
-    a.extend(ALUMINA);
+    a.extend(alumina());
     a.extend(extra);
     jkrdem(&a)
 }
@@ -55,7 +44,7 @@ fn the_table_has_one_row_per_angle_and_normal_incidence_is_the_normal_impact() {
     let rows = table(&o);
     assert_eq!(rows.len(), 3);
     let mut a = vec!["impact"];
-    a.extend(ALUMINA);
+    a.extend(alumina());
     a.extend(["--velocity", "3.9"]);
     let n = String::from_utf8(jkrdem(&a).stdout).unwrap();
     let data: Vec<&str> = n.lines().filter(|l| !l.starts_with('#')).collect();
@@ -96,7 +85,7 @@ fn normal_and_tangential_speeds_give_the_same_impacts_as_speed_and_angle() {
 fn two_particles_spin_alike_and_a_partner_spin_is_kept_apart() {
     let pp = |extra: &[&str]| {
         let mut a = vec!["oblique"];
-        a.extend(&ALUMINA[..12]);
+        a.extend(&alumina()[..12]);
         a.extend(["--partner", "particle", "--friction", "0.092", "--speed", "3.9", "--angle", "45"]);
         a.extend(extra);
         table(&jkrdem(&a))

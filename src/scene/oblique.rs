@@ -194,26 +194,7 @@ impl ObliqueModel {
         }
         let m = &self.normal;
         let r = m.particle.radius;
-        let mut hook = Tangential {
-            model: m,
-            law: &self.law,
-            inv_i: 1.0 / self.inertia,
-            inv_j: if self.two_particles() { 1.0 / self.partner_inertia } else { 0.0 },
-            centres: if self.two_particles() { 2.0 * r } else { f64::INFINITY },
-            force_scale: m.velocity_scale * m.velocity_scale * self.law.mass / m.overlap_scale,
-            break_overlap: scaled_overlap(m.rule.x_break()) * m.overlap_scale,
-            hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
-            u: v_t,
-            w_i,
-            w_j,
-            delta: 0.0,
-            force: 0.0,
-            torque_i: 0.0,
-            torque_j: 0.0,
-            slip_time: 0.0,
-            time: 0.0,
-            turn: 0.0,
-        };
+        let mut hook = Tangential::new(self, v_t, (w_i, w_j));
         // The loads at first touch (x = X_SNAP, springs at rest).
         hook.loads(X_SNAP, v_n / m.velocity_scale, 0.0);
         let s = scaled_impact_with(m.alpha, m.rule, v_n / m.velocity_scale, integ, &mut hook)?;
@@ -343,7 +324,33 @@ struct Tangential<'a> {
     turn: f64,
 }
 
-impl Tangential<'_> {
+impl<'a> Tangential<'a> {
+    /// The tangential state of `model` at first touch: relative tangential velocity `u`
+    /// \[m/s\], spins `(w_i, w_j)` [rad/s], springs at rest.
+    fn new(model: &'a ObliqueModel, u: f64, (w_i, w_j): (f64, f64)) -> Self {
+        let m = &model.normal;
+        Self {
+            model: m,
+            law: &model.law,
+            inv_i: 1.0 / model.inertia,
+            inv_j: if model.two_particles() { 1.0 / model.partner_inertia } else { 0.0 },
+            centres: if model.two_particles() { 2.0 * m.particle.radius } else { f64::INFINITY },
+            force_scale: m.velocity_scale * m.velocity_scale * model.law.mass / m.overlap_scale,
+            break_overlap: scaled_overlap(m.rule.x_break()) * m.overlap_scale,
+            hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
+            u,
+            w_i,
+            w_j,
+            delta: 0.0,
+            force: 0.0,
+            torque_i: 0.0,
+            torque_j: 0.0,
+            slip_time: 0.0,
+            time: 0.0,
+            turn: 0.0,
+        }
+    }
+
     /// The loads at scaled state `(x, v)` with the current velocities, advancing the
     /// springs by `dt` \[s\].
     fn loads(&mut self, x: f64, v: f64, dt: f64) {
@@ -636,26 +643,7 @@ mod tests {
         let with = m.impact(3.9 * c, 3.9 * s, 0.0, &integ).unwrap().e_t;
         // The same hook with the frame held still (centres infinitely far apart).
         let without = {
-            let mut t = Tangential {
-                model: &m.normal,
-                law: &m.law,
-                inv_i: 1.0 / m.inertia,
-                inv_j: 1.0 / m.partner_inertia,
-                centres: f64::INFINITY,
-                force_scale: m.normal.velocity_scale.powi(2) * m.law.mass / m.normal.overlap_scale,
-                break_overlap: 0.0,
-                hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
-                u: 3.9 * s,
-                w_i: 0.0,
-                w_j: 0.0,
-                delta: 0.0,
-                force: 0.0,
-                torque_i: 0.0,
-                torque_j: 0.0,
-                slip_time: 0.0,
-                time: 0.0,
-                turn: 0.0,
-            };
+            let mut t = Tangential { centres: f64::INFINITY, ..Tangential::new(&m, 3.9 * s, (0.0, 0.0)) };
             t.loads(X_SNAP, 3.9 * c / m.normal.velocity_scale, 0.0);
             scaled_impact_with(m.normal.alpha, m.normal.rule, 3.9 * c / m.normal.velocity_scale, &integ, &mut t)
                 .unwrap();
@@ -720,26 +708,7 @@ mod tests {
                 ObliqueModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.0), BreakRule::Marshall, &res).unwrap();
             let n = &m.normal;
             let (v, w0) = (0.5, 2e5);
-            let mut hook = Tangential {
-                model: n,
-                law: &m.law,
-                inv_i: 1.0 / m.inertia,
-                inv_j: 0.0,
-                centres: f64::INFINITY,
-                force_scale: n.velocity_scale.powi(2) * m.law.mass / n.overlap_scale,
-                break_overlap: 0.0,
-                hist: ContactHistory { x: X_SNAP, ..ContactHistory::default() },
-                u: 0.0,
-                w_i: w0,
-                w_j: 0.0,
-                delta: 0.0,
-                force: 0.0,
-                torque_i: 0.0,
-                torque_j: 0.0,
-                slip_time: 0.0,
-                time: 0.0,
-                turn: 0.0,
-            };
+            let mut hook = Tangential::new(&m, 0.0, (w0, 0.0));
             hook.loads(X_SNAP, v / n.velocity_scale, 0.0);
             let integ = Integrator::with_step(h).unwrap();
             let s = scaled_impact_with(n.alpha, n.rule, v / n.velocity_scale, &integ, &mut hook).unwrap();

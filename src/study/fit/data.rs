@@ -35,6 +35,11 @@ pub struct FitData {
     pub source: String,
 }
 
+/// The text of a data file, or `Error::Input` naming it (exit code 2).
+pub(crate) fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Input(format!("cannot read data file {}: {e}", path.display())))
+}
+
 /// Number of fitted parameters (`alpha`, `ln v_c0`).
 pub const N_PARAMS: usize = 2;
 
@@ -42,9 +47,7 @@ impl FitData {
     /// Read and validate a data file (module docs). Malformed files and unusable
     /// data are `Error::Input` or `Error::Param` (exit code 2).
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Input(format!("cannot read data file {}: {e}", path.display())))?;
-        Self::parse(&text, &path.display().to_string())
+        Self::parse(&read_text(path)?, &path.display().to_string())
     }
 
     /// Parse and validate data-file text; `source` names it in messages.

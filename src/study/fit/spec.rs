@@ -45,22 +45,28 @@ pub struct FitOptions {
     pub v_stick_sd: Option<f64>,
 }
 
-fn default_method() -> String {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_method() -> String {
     "all".into()
 }
-fn default_starts() -> usize {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_starts() -> usize {
     8
 }
-fn default_seed() -> u64 {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_seed() -> u64 {
     1
 }
-fn default_samples() -> usize {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_samples() -> usize {
     10_000
 }
-fn default_walkers() -> usize {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_walkers() -> usize {
     32
 }
-fn default_burn_in() -> usize {
+/// The `[fit]` default (shared with the tangential fit).
+pub(crate) fn default_burn_in() -> usize {
     500
 }
 fn default_alpha_max() -> f64 {

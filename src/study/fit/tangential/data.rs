@@ -126,9 +126,7 @@ impl ObliqueData {
     /// Read and validate a data file; every refusal is `Error::Input` or
     /// `Error::Param` (exit code 2) in one line naming the file and the field.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Input(format!("cannot read data file {}: {e}", path.display())))?;
-        Self::parse(&text, &path.display().to_string())
+        Self::parse(&crate::study::fit::data::read_text(path)?, &path.display().to_string())
     }
 
     /// Parse and validate data-file text; `source` names it in messages.

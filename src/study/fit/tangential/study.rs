@@ -13,6 +13,9 @@ use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::Integrator;
 use crate::study::file::StudyFile;
 use crate::study::fit::mcmc::{self, Chain, McmcSettings};
+use crate::study::fit::spec::{
+    default_burn_in, default_method, default_samples, default_seed, default_starts, default_walkers,
+};
 use crate::study::kind::{RunOptions, Study, StudyOutcome};
 use crate::study::sections::{impact_model, ContactSection, IntegratorSection, ParticleSection, PartnerSection};
 use serde::{Deserialize, Serialize};
@@ -82,24 +85,6 @@ pub struct FreeSection {
     pub theta_crit: Option<[f64; 2]>,
 }
 
-fn default_method() -> String {
-    "all".into()
-}
-fn default_starts() -> usize {
-    8
-}
-fn default_seed() -> u64 {
-    1
-}
-fn default_samples() -> usize {
-    10_000
-}
-fn default_walkers() -> usize {
-    32
-}
-fn default_burn_in() -> usize {
-    500
-}
 fn yes() -> bool {
     true
 }
