@@ -15,6 +15,20 @@ const REAL: MaterialSet = MaterialSet {
     rolling_stiffness: 1.0,
 };
 
+/// Write `study` into a fresh temporary folder named by `tag` and run it there; returns
+/// the folder and the outcome (written to `out/` inside it).
+fn run_in_temp(tag: &str, study: &str) -> (std::path::PathBuf, jkrdem::study::StudyOutcome) {
+    let dir = std::env::temp_dir().join(format!("{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("study.toml");
+    std::fs::write(&f, study).unwrap();
+    let out =
+        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
+            .unwrap();
+    (dir, out)
+}
+
 #[test]
 fn arithmetic_of_each_law() {
     for lambda in [0.5, 1e-2, 1e-4] {
@@ -221,14 +235,8 @@ time_step_factors = [0.05, 0.1, 0.3, 0.5]
 
 #[test]
 fn packing_reduction_compares_laws_over_seeds() {
-    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-pack-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("p.toml");
-    std::fs::write(&f, PACKING_STUDY).unwrap();
-    let out =
-        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
-            .unwrap();
+    let (dir, out) = run_in_temp("jkrdem-reduce-pack", PACKING_STUDY);
+    let f = dir.join("study.toml");
     for name in ["reduce_packing.csv", "tradeoff_packing.svg", "stability_packing.svg", "reduce.json"] {
         assert!(out.output.join(name).exists(), "{name}");
     }
@@ -325,14 +333,7 @@ fn reduced_runs_keep_the_physical_durations_and_take_fewer_steps() {
         scene_of(&text).unwrap();
     }
     // The runs end at the same simulated time: steps fall as lambda^(2/5).
-    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-stream-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("s.toml");
-    std::fs::write(&f, STREAM_STUDY).unwrap();
-    let out =
-        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
-            .unwrap();
+    let (dir, out) = run_in_temp("jkrdem-reduce-stream", STREAM_STUDY);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.output.join("reduce.json")).unwrap()).unwrap();
     for r in json["packing"]["rows"].as_array().unwrap() {
@@ -410,14 +411,7 @@ angles = [0.0, 30.0, 60.0, 75.0]
 /// `delta_max / r`. `fast` multiplies `mu` by `lambda^(-2/5)` and fails at once.
 #[test]
 fn oblique_reduction_sticking_is_self_similar_fast_is_not() {
-    let dir = std::env::temp_dir().join(format!("jkrdem-reduce-oblique-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("o.toml");
-    std::fs::write(&f, OBLIQUE_STUDY).unwrap();
-    let out =
-        jkrdem::study::run_study(&f, &jkrdem::study::RunOptions::into_dir(dir.join("out")), &jkrdem::observe::Silent)
-            .unwrap();
+    let (dir, out) = run_in_temp("jkrdem-reduce-oblique", OBLIQUE_STUDY);
     for name in [
         "reduce_oblique.csv",
         "reduce_oblique_impacts.csv",
