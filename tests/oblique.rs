@@ -175,3 +175,49 @@ fn the_oblique_study_writes_its_table_and_charts_and_refuses_bad_angles() {
     assert!(err.contains("oblique.angle") && err.contains("[0, 90)"), "{err}");
     assert!(!out2.join("oblique.csv").exists());
 }
+
+#[test]
+fn the_oblique_study_sweeps_a_grid_of_resistances_and_names_a_bad_one() {
+    let d = std::env::temp_dir().join(format!("jkrdem-oblique-grid-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let shipped =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/oblique_alumina.toml"))
+            .unwrap()
+            .replace("speeds = [3.9, 1.0]", "speeds = [3.9]");
+    let study = |grid: &str| {
+        let f = d.join("g.toml");
+        std::fs::write(&f, format!("{shipped}\n[grid]\n{grid}\n")).unwrap();
+        let out = d.join("out");
+        let _ = std::fs::remove_dir_all(&out);
+        (jkrdem(&["run", f.to_str().unwrap(), "--output", out.to_str().unwrap(), "--quiet"]), out)
+    };
+    let (o, out) = study("mu = [0.05, 0.2]\ndamping = [0.0, 0.1]");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("oblique.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
+    assert_eq!(rows.len(), 4 * 41, "2 x 2 points x 41 angles");
+    let points: std::collections::BTreeSet<(u64, u64)> =
+        rows.iter().map(|r| (r[col("mu")].to_bits(), r[col("damping")].to_bits())).collect();
+    assert_eq!(points.len(), 4);
+    // In gross sliding (60 degrees, both mu) e_t = 1 - mu (1 + e_n) / tan(angle), to 2e-3
+    // (the impulse closed form), whatever the tangential damping.
+    for r in rows.iter().filter(|r| r[col("angle")] == 60.0) {
+        let (mu, e_n) = (r[col("mu")], r[col("e_n")]);
+        let want = 1.0 - mu * (1.0 + e_n) / 60f64.to_radians().tan();
+        assert!((r[col("e_t")] - want).abs() < 2e-3, "mu {mu}: e_t {} vs {want}", r[col("e_t")]);
+    }
+    for (grid, want) in
+        [("mu = [0.1, -0.1]", "grid.mu"), ("theta_crit = []", "grid.theta_crit"), ("friction = [0.1]", "friction")]
+    {
+        let (o, out) = study(grid);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{grid}: {err}");
+        assert!(err.contains(want) && err.trim().lines().count() == 1, "{grid}: {err}");
+        assert!(!out.exists(), "{grid}: nothing written");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -1,14 +1,16 @@
-//! The oblique sweep study (`kind = "oblique"`): particle-wall oblique impacts over
-//! angles x speeds ([`crate::scene::oblique`]), with the tangential restitution, the
-//! rebound angle and the rebound spin against the impact angle (docs/oblique.md).
+//! The oblique sweep study (`kind = "oblique"`): oblique impacts over angles x speeds
+//! x a grid of `[contact.resistance]` values ([`crate::scene::oblique`]), with the
+//! tangential restitution, the rebound angle and the rebound spin against the impact
+//! angle (docs/oblique.md).
 
 use super::file::StudyFile;
 use super::kind::{RunOptions, Study, StudyOutcome};
 use super::sections::{
     impact_model, oblique_model, ContactSection, IntegratorSection, ObliqueGrid, ObliqueSection, ParticleSection,
-    PartnerSection,
+    PartnerSection, MAX_OBLIQUE_IMPACTS,
 };
-use crate::error::Result;
+use crate::contact::Resistance;
+use crate::error::{InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
@@ -33,10 +35,58 @@ struct ObliqueStudy {
     contact: ContactSection,
     integrator: Option<IntegratorSection>,
     oblique: ObliqueSection,
+    grid: Option<ResistanceGrid>,
+}
+
+/// `[grid]`: values of `[contact.resistance]` keys to sweep, in their spelling there;
+/// every combination is run (a key left out keeps its `[contact.resistance]` value).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ResistanceGrid {
+    /// Friction coefficients `mu` \[-\].
+    mu: Option<Vec<f64>>,
+    /// Tangential damping coefficients `alpha_t` \[-\].
+    damping: Option<Vec<f64>>,
+    /// Critical rolling angles \[rad\].
+    theta_crit: Option<Vec<f64>>,
+    /// Multipliers of the seed's rolling spring \[-\].
+    rolling_stiffness_factor: Option<Vec<f64>>,
+}
+
+impl ResistanceGrid {
+    /// Every combination of the listed values over `base`, each checked; errors name
+    /// `grid.KEY`.
+    fn points(&self, base: &Resistance) -> Result<Vec<Resistance>> {
+        let mut points = vec![*base];
+        let keys: [(&str, &Option<Vec<f64>>, fn(&mut Resistance, f64)); 4] = [
+            ("mu", &self.mu, |r, v| r.mu = v),
+            ("damping", &self.damping, |r, v| r.damping = Some(v)),
+            ("theta_crit", &self.theta_crit, |r, v| r.theta_crit = v),
+            ("rolling_stiffness_factor", &self.rolling_stiffness_factor, |r, v| r.rolling_stiffness_factor = v),
+        ];
+        for (key, values, set) in keys {
+            let Some(values) = values else { continue };
+            if values.is_empty() {
+                return Err(InvalidParam::new(format!("grid.{key}"), "[]", "at least one value").into());
+            }
+            points = points
+                .iter()
+                .flat_map(|p| values.iter().map(move |&v| (p, v)))
+                .map(|(p, v)| {
+                    let mut q = *p;
+                    set(&mut q, v);
+                    q.validate().map_err(|e| InvalidParam { field: format!("grid.{key}"), ..e })?;
+                    Ok(q)
+                })
+                .collect::<Result<Vec<_>>>()?;
+        }
+        Ok(points)
+    }
 }
 
 struct ObliquePlan {
-    model: ObliqueModel,
+    /// One model per grid point, with its resistance.
+    models: Vec<(Resistance, ObliqueModel)>,
     integ: Integrator,
     speeds: Vec<f64>,
     angles: Vec<f64>,
@@ -49,19 +99,34 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: ObliqueStudy = file.parse()?;
     let normal = impact_model(&s.particle, &s.partner, &s.contact, "oblique")?;
     let res = s.contact.resistance()?;
-    let model = oblique_model(&normal, &res)?;
+    let points = s.grid.unwrap_or_default().points(&res)?;
+    let models = points
+        .into_iter()
+        .map(|r| Ok((r, oblique_model(&normal, &r)?)))
+        .collect::<Result<Vec<(Resistance, ObliqueModel)>>>()?;
     let integ = IntegratorSection::build(s.integrator.as_ref())?;
-    let ObliqueGrid { speeds, angles, spin } = s.oblique.grid(&model.normal)?;
+    let ObliqueGrid { speeds, angles, spin } = s.oblique.grid(&normal)?;
+    let total = models.len() * speeds.len() * angles.len();
+    if total > MAX_OBLIQUE_IMPACTS {
+        return Err(InvalidParam::new(
+            "grid",
+            format!("{} points x {} speeds x {} angles = {total} impacts", models.len(), speeds.len(), angles.len()),
+            format!("at most {MAX_OBLIQUE_IMPACTS} impacts"),
+        )
+        .into());
+    }
+    let grid: Vec<&Resistance> = models.iter().map(|m| &m.0).collect();
+    let scene = if normal.partner == crate::contact::Partner::Particle { "two particles" } else { "particle-wall" };
     let prov = file.provenance(
-        json!({"break_rule": model.normal.rule.name(), "damping_alpha": model.normal.alpha, "resistance": res,
-               "integrator": integ, "scene": "oblique particle-wall, docs/oblique.md"}),
+        json!({"break_rule": normal.rule.name(), "damping_alpha": normal.alpha, "resistance": res, "grid": grid,
+               "integrator": integ, "scene": format!("oblique {scene}, docs/oblique.md")}),
         vec![],
     )?;
-    Ok(Box::new(ObliquePlan { model, integ, speeds, angles, spin, prov }))
+    Ok(Box::new(ObliquePlan { models, integ, speeds, angles, spin, prov }))
 }
 
 /// The CSV columns.
-const HEADER: [&str; 15] = [
+const HEADER: [&str; 20] = [
     "speed",
     "angle",
     "v_n",
@@ -77,23 +142,33 @@ const HEADER: [&str; 15] = [
     "stuck",
     "contact_time",
     "max_overlap",
+    "point",
+    "mu",
+    "damping",
+    "theta_crit",
+    "rolling_stiffness_factor",
 ];
 
 impl Study for ObliquePlan {
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
-        obs.begin("oblique impacts (speeds)", self.speeds.len() as u64);
-        let mut all: Vec<(f64, Vec<ObliqueImpact>)> = vec![];
-        for &v in &self.speeds {
-            if obs.cancelled() {
-                return Err(crate::Error::Cancelled);
+        obs.begin("oblique impacts (grid points x speeds)", (self.models.len() * self.speeds.len()) as u64);
+        // (point, speed, impacts)
+        let mut all: Vec<(usize, f64, Vec<ObliqueImpact>)> = vec![];
+        for (k, (_, model)) in self.models.iter().enumerate() {
+            for &v in &self.speeds {
+                if obs.cancelled() {
+                    return Err(crate::Error::Cancelled);
+                }
+                all.push((k, v, model.sweep(v, &self.angles, self.spin, &self.integ)?));
+                obs.advance(1);
             }
-            all.push((v, self.model.sweep(v, &self.angles, self.spin, &self.integ)?));
-            obs.advance(1);
         }
         obs.finish();
-        let r = self.model.normal.particle.radius;
+        let normal = &self.models[0].1.normal;
+        let r = normal.particle.radius;
         let mut rows = vec![];
-        for (v, imps) in &all {
+        for (k, v, imps) in &all {
+            let res = &self.models[*k].0;
             for (a, i) in self.angles.iter().zip(imps) {
                 rows.push(vec![
                     *v,
@@ -111,17 +186,32 @@ impl Study for ObliquePlan {
                     f64::from(u8::from(i.normal.stuck)),
                     i.normal.contact_time,
                     i.normal.max_overlap,
+                    *k as f64,
+                    res.mu,
+                    self.models[*k].1.law.alpha_t,
+                    res.theta_crit,
+                    res.rolling_stiffness_factor,
                 ]);
             }
         }
         let mut files = vec![out.write("oblique.csv", table::render(Some(&self.prov), &HEADER, &rows).as_bytes())?];
+        let several = self.models.len() > 1;
         let series = |f: &dyn Fn(&ObliqueImpact, f64) -> f64| -> Vec<Series> {
             all.iter()
-                .take(6)
-                .map(|(v, imps)| {
+                .take(8)
+                .map(|(k, v, imps)| {
                     let pts =
                         self.angles.iter().zip(imps).map(|(a, i)| (*a, f(i, *v))).filter(|p| p.1.is_finite()).collect();
-                    Series::new(format!("v = {v} m/s"), pts, Style::Line)
+                    let res = &self.models[*k].0;
+                    let label = if several {
+                        format!(
+                            "v = {v} m/s, mu = {}, alpha_t = {:.3}, theta_crit = {}",
+                            res.mu, self.models[*k].1.law.alpha_t, res.theta_crit
+                        )
+                    } else {
+                        format!("v = {v} m/s")
+                    };
+                    Series::new(label, pts, Style::Line)
                 })
                 .collect()
         };
@@ -158,12 +248,18 @@ impl Study for ObliquePlan {
         files.push(out.write_json(
             "summary.json",
             &json!({"provenance": self.prov, "impacts": n, "speeds": self.speeds, "angles": self.angles, "spin": self.spin,
-                    "gross_sliding_above_deg_without_adhesion": (3.5 * self.model.law.mu * (1.0 + crate::contact::damping::restitution_from_alpha(self.model.normal.alpha))).atan().to_degrees()}),
+                    "grid_points": self.models.len(),
+                    "gross_sliding_above_deg_without_adhesion": self.models.iter().map(|(_, m)| (3.5 * m.law.mu * (1.0 + crate::contact::damping::restitution_from_alpha(m.normal.alpha))).atan().to_degrees()).collect::<Vec<f64>>()}),
         )?);
         Ok(StudyOutcome {
             output: out.path().into(),
             files,
-            summary: format!("{n} oblique impacts ({} speeds x {} angles)", self.speeds.len(), self.angles.len()),
+            summary: format!(
+                "{n} oblique impacts ({} grid points x {} speeds x {} angles)",
+                self.models.len(),
+                self.speeds.len(),
+                self.angles.len()
+            ),
             warnings: vec![],
         })
     }
