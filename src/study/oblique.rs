@@ -53,12 +53,15 @@ struct ResistanceGrid {
     rolling_stiffness_factor: Option<Vec<f64>>,
 }
 
+/// Sets one `[contact.resistance]` value.
+type Setter = fn(&mut Resistance, f64);
+
 impl ResistanceGrid {
     /// Every combination of the listed values over `base`, each checked; errors name
     /// `grid.KEY`.
     fn points(&self, base: &Resistance) -> Result<Vec<Resistance>> {
         let mut points = vec![*base];
-        let keys: [(&str, &Option<Vec<f64>>, fn(&mut Resistance, f64)); 4] = [
+        let keys: [(&str, &Option<Vec<f64>>, Setter); 4] = [
             ("mu", &self.mu, |r, v| r.mu = v),
             ("damping", &self.damping, |r, v| r.damping = Some(v)),
             ("theta_crit", &self.theta_crit, |r, v| r.theta_crit = v),
