@@ -484,70 +484,66 @@ fn a_fit_folder_exports_its_set_and_lammps_reproduces_it() {
     assert!((vs / target - 1.0).abs() < 0.01 && de < 5e-3);
 }
 
-/// Oblique impacts side by side, in one LAMMPS run: the alumina sphere on glass (no
-/// adhesion in effect, e_n = 0.999, mu = 0.092, no rolling), 17 angles 0-80 degrees at
-/// 3.9 m/s, on the exported flat floor (`fix wall/gran ... tangential mindlin`) and
-/// against a second sphere (`pair granular ... tangential mindlin`; the line of centres
-/// turns), at dt = t_H / 200, beside `jkrdem oblique` at its default step. Compared in
-/// the lab frame (for pairs: jkrdem's frame at separation turned back by its `turn`).
-/// The allowances are what this build measures with margin (docs/oblique.md, "LAMMPS").
-#[test]
-fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
-    if !have_lmp("oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres") {
-        return;
-    }
-    let dir = tmp("oblique");
-    let (r, rho, v) = (2.5e-3, 4000.0, 3.9);
-    std::fs::write(
-        dir.join("alumina.toml"),
-        "kind = \"packing\"\nname = \"alumina_on_glass\"\n\
-         [particle]\nradius = 2.5e-3\ndensity = 4000.0\nyoungs = 3.8e11\npoisson = 0.23\n\
-         [contact]\nsurface_energy = 1e-9\ndamping = { restitution = 0.999 }\nbreak_rule = \"lammps\"\n\
-         [contact.resistance]\nmu = 0.092\nrolling = false\ntwisting = false\n\
-         [partner]\nkind = \"wall\"\nyoungs = 7e10\npoisson = 0.25\n\
-         [deposition]\ncount = 1\nbox_width = 4.0\nvelocity = 3.9\n",
-    )
-    .unwrap();
+/// The largest differences between LAMMPS and `jkrdem oblique` over a set of oblique
+/// impacts (see [`lammps_oblique`]).
+#[derive(Debug, Default)]
+struct ObliqueDiffs {
+    /// `e_n`, all angles, wall and pair.
+    e_n: f64,
+    /// `e_t` on the wall: all angles, and at 35 degrees and above.
+    e_t_wall: f64,
+    e_t_wall_sliding: f64,
+    /// `e_t` of the pair: all angles, and at 35 degrees and above.
+    e_t_pair: f64,
+    e_t_pair_sliding: f64,
+    /// Spin differences over the gross-sliding spin, wall and pair.
+    spin_wall: f64,
+    spin_pair: f64,
+    /// Pairs stuck in both codes (not compared further).
+    stuck: usize,
+}
+
+/// Export `study` (a packing study's sections: particle, contact, wall partner) from
+/// `dir`, then run 17 oblique impacts at 0-80 degrees and speed `v` [m/s] in one LAMMPS
+/// run at dt = t_H / 200, or the export's recommended step where smaller (for 30 t_H),
+/// each against a second sphere (`pair granular`: the
+/// line of centres turns) and, with `floor` (its `jkrdem` flags), on the exported flat
+/// floor; beside `jkrdem oblique` at its default step with the particle and contact
+/// flags `flags`. The pairs are
+/// compared in the lab frame (jkrdem's frame at separation turned back by its `turn`);
+/// they start apart by a free flight placed so that they meet on the intended line of
+/// centres.
+fn lammps_oblique(dir: &Path, study: &str, flags: &[&str], v: f64, mu: f64, floor: Option<&[&str]>) -> ObliqueDiffs {
+    std::fs::write(dir.join("set.toml"), study).unwrap();
     let export = dir.join("export");
-    ok(&jkrdem(&[
-        "export",
-        "lammps",
-        dir.join("alumina.toml").to_str().unwrap(),
-        "--output",
-        export.to_str().unwrap(),
-    ]));
+    ok(&jkrdem(&["export", "lammps", dir.join("set.toml").to_str().unwrap(), "--output", export.to_str().unwrap()]));
     let angles: Vec<f64> = (0..17).map(|k| 5.0 * k as f64).collect();
     let list = angles.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(",");
+    let speed = v.to_string();
     let jk = |partner: &[&str]| -> Vec<std::collections::HashMap<String, f64>> {
         let mut a = vec!["oblique"];
-        a.extend(common::ALUMINA);
-        a.extend([
-            "--restitution",
-            "0.999",
-            "--break",
-            "lammps",
-            "--friction",
-            "0.092",
-            "--no-rolling",
-            "--speed",
-            "3.9",
-            "--angle",
-            &list,
-        ]);
+        a.extend(flags);
+        a.extend(["--speed", &speed, "--angle", &list]);
         a.extend(partner);
         let text = ok(&jkrdem(&a));
         let mut lines = text.lines();
         let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
         lines.map(|l| head.iter().cloned().zip(l.split(',').map(|x| x.parse().unwrap_or(f64::NAN))).collect()).collect()
     };
-    let wall = jk(&["--wall-youngs", "7e10", "--wall-poisson", "0.25"]);
+    let wall = floor.map_or_else(Vec::new, |w| jk(w));
+    let floor = floor.is_some();
     let pair = jk(&["--partner", "particle"]);
-    // Atoms: per angle one sphere just above the floor, and a pair far above it.
+    let ej: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(export.join("export.json")).unwrap()).unwrap();
+    let r: f64 = flags[flags.iter().position(|f| *f == "--radius").unwrap() + 1].parse().unwrap();
+    let rho: f64 = flags[flags.iter().position(|f| *f == "--density").unwrap() + 1].parse().unwrap();
+    // Atoms: per angle a pair far above the floor, and with `floor` one sphere on it.
     let n = angles.len();
+    let per = if floor { 3 } else { 2 };
     let s = 6.0 * r;
     let mut data = format!(
         "oblique impacts\n\n{} atoms\n1 atom types\n\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\nAtoms # sphere\n\n",
-        3 * n,
+        per * n,
         -s,
         s * n as f64,
         -s,
@@ -556,45 +552,49 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
         60.0 * r
     );
     let mut vel = String::from("\nVelocities\n\n");
+    let tau = 1e-3 * ej["export"]["laws"][0]["hertz_time"].as_f64().unwrap();
     for (k, a) in angles.iter().enumerate() {
         let (sa, ca) = a.to_radians().sin_cos();
         let x = s * k as f64;
-        let id = 3 * k + 1;
-        data.push_str(&format!("{id} 1 {} {rho} {x} 0 {}\n", 2.0 * r, r * 1.0001));
-        // The pair meets at x, line of centres along z, after a free flight of tau:
-        // started there minus its flight, so that the impact is at the angle asked.
-        let tau = 1e-7;
+        let id = per * k + 1;
         let (hx, hz) = (0.5 * v * sa * tau, -0.5 * v * ca * tau);
-        data.push_str(&format!("{} 1 {} {rho} {:.17e} 0 {:.17e}\n", id + 1, 2.0 * r, x - hx, 30.0 * r + r - hz));
-        data.push_str(&format!("{} 1 {} {rho} {:.17e} 0 {:.17e}\n", id + 2, 2.0 * r, x + hx, 30.0 * r - r + hz));
-        vel.push_str(&format!("{id} {:.17e} 0 {:.17e} 0 0 0\n", v * sa, -v * ca));
-        vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 1, 0.5 * v * sa, -0.5 * v * ca));
-        vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 2, -0.5 * v * sa, 0.5 * v * ca));
+        data.push_str(&format!("{id} 1 {} {rho} {:.17e} 0 {:.17e}\n", 2.0 * r, x - hx, 30.0 * r + r - hz));
+        data.push_str(&format!("{} 1 {} {rho} {:.17e} 0 {:.17e}\n", id + 1, 2.0 * r, x + hx, 30.0 * r - r + hz));
+        vel.push_str(&format!("{id} {:.17e} 0 {:.17e} 0 0 0\n", 0.5 * v * sa, -0.5 * v * ca));
+        vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 1, -0.5 * v * sa, 0.5 * v * ca));
+        if floor {
+            data.push_str(&format!("{} 1 {} {rho} {x} 0 {}\n", id + 2, 2.0 * r, r * 1.0001));
+            vel.push_str(&format!("{} {:.17e} 0 {:.17e} 0 0 0\n", id + 2, v * sa, -v * ca));
+        }
     }
     std::fs::write(dir.join("oblique.data"), data + &vel).unwrap();
-    let ej: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(export.join("export.json")).unwrap()).unwrap();
     let t_h = ej["export"]["laws"]
         .as_array()
         .unwrap()
         .iter()
         .map(|l| l["hertz_time"].as_f64().unwrap())
         .fold(f64::INFINITY, f64::min);
+    // The export's recommended step where it is smaller (adhesive sets: 0.002 delta_C / v_s).
+    let include = std::fs::read_to_string(export.join("jkrdem.lammps")).unwrap();
+    let recommended: f64 =
+        include.lines().find_map(|l| l.strip_prefix("timestep ")).map(|v| v.trim().parse().unwrap()).unwrap();
+    let dt = (t_h / 200.0).min(recommended);
+    let floor_inc = if floor { "include export/floor.lammps\n" } else { "" };
     std::fs::write(
         dir.join("in.oblique"),
         format!(
             "units si\natom_style sphere\natom_modify map array\nboundary f f f\nread_data oblique.data\n\
-             include export/jkrdem.lammps\ninclude export/floor.lammps\ntimestep {:e}\nfix nve all nve/sphere\n\
-             neighbor 1e-4 bin\nthermo 0\nrun {}\n\
+             include export/jkrdem.lammps\n{floor_inc}timestep {:e}\nfix nve all nve/sphere\n\
+             neighbor {:e} bin\nthermo 0\nrun {}\n\
              write_dump all custom final.dump id x z vx vz omegay modify sort id format float %.17g\n",
-            t_h / 200.0,
-            // three Hertz times
-            600
+            dt,
+            0.04 * r,
+            (30.0 * t_h / dt).ceil()
         ),
     )
     .unwrap();
     let o =
-        Command::new("lmp").current_dir(&dir).args(["-in", "in.oblique", "-log", "none", "-screen", "none"]).output();
+        Command::new("lmp").current_dir(dir).args(["-in", "in.oblique", "-log", "none", "-screen", "none"]).output();
     ok(&o.unwrap());
     let dump = std::fs::read_to_string(dir.join("final.dump")).unwrap();
     let atoms: Vec<Vec<f64>> = dump
@@ -605,49 +605,133 @@ fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
         .skip(1)
         .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
         .collect();
-    assert_eq!(atoms.len(), 3 * n);
-    let (mut de_wall, mut de_pair, mut dw_wall, mut dw_pair, mut dn) = (0f64, 0f64, 0f64, 0f64, 0f64);
-    // e_t in gross sliding (35 degrees and above), wall and pair.
-    let (mut ds_wall, mut ds_pair) = (0f64, 0f64);
+    assert_eq!(atoms.len(), per * n);
+    let mut d = ObliqueDiffs::default();
     for (k, a) in angles.iter().enumerate() {
         let (sa, ca) = a.to_radians().sin_cos();
         let (vt, vn) = (v * sa, v * ca);
-        // The gross-sliding spin, the scale of the spin differences.
-        let w_scale = 2.5 * 0.092 * 2.0 * vn / r;
-        let (fl, pi, pj) = (&atoms[3 * k], &atoms[3 * k + 1], &atoms[3 * k + 2]);
-        let (w, p) = (&wall[k], &pair[k]);
-        dn = dn.max((fl[4] / -vn + 0.0 - w["e_n"]).abs().min((fl[4] / vn - w["e_n"]).abs()));
-        if vt > 0.0 {
-            de_wall = de_wall.max((fl[3] / vt - w["e_t"]).abs());
-            if *a >= 35.0 {
-                ds_wall = ds_wall.max((fl[3] / vt - w["e_t"]).abs());
-            }
+        // The gross-sliding spin of the wall impact, the scale of the spin differences.
+        let w_scale = 2.5 * mu * 2.0 * vn / r;
+        let (pi, pj) = (&atoms[per * k], &atoms[per * k + 1]);
+        let p = &pair[k];
+        if p["stuck"] == 1.0 {
+            // Stuck in jkrdem: still in contact, orbiting, in LAMMPS (centres closer than 2 r).
+            let dist = ((pi[1] - pj[1]).powi(2) + (pi[2] - pj[2]).powi(2)).sqrt();
+            assert!(dist < 2.0 * r, "{a} deg: stuck in jkrdem only");
+            d.stuck += 1;
+            continue;
         }
-        dw_wall = dw_wall.max((fl[5] - w["spin_out"]).abs() / w_scale);
         // jkrdem's pair in the lab frame: e_n v_n along n(turn), u_out along t(turn).
         let (st, ct) = p["turn"].sin_cos();
         let (u_out, v_out) = (p["v_t_out"], p["e_n"] * vn);
         let (dvx, dvz) = (v_out * st + u_out * ct, v_out * ct - u_out * st);
         let (lx, lz) = (pi[3] - pj[3], pi[4] - pj[4]);
-        dn = dn.max((lz - dvz).abs() / vn);
+        d.e_n = d.e_n.max((lz - dvz).abs() / vn);
         if vt > 0.0 {
-            de_pair = de_pair.max((lx - dvx).abs() / vt);
+            d.e_t_pair = d.e_t_pair.max((lx - dvx).abs() / vt);
             if *a >= 35.0 {
-                ds_pair = ds_pair.max((lx - dvx).abs() / vt);
+                d.e_t_pair_sliding = d.e_t_pair_sliding.max((lx - dvx).abs() / vt);
             }
         }
-        let w_pair = 0.5 * w_scale;
-        dw_pair = dw_pair.max((pi[5] - p["spin_out"]).abs().max((pj[5] - p["partner_spin_out"]).abs()) / w_pair);
+        d.spin_pair =
+            d.spin_pair.max((pi[5] - p["spin_out"]).abs().max((pj[5] - p["partner_spin_out"]).abs()) / (0.5 * w_scale));
+        if floor {
+            let (fl, w) = (&atoms[per * k + 2], &wall[k]);
+            d.e_n = d.e_n.max((fl[4] / vn - w["e_n"]).abs());
+            if vt > 0.0 {
+                d.e_t_wall = d.e_t_wall.max((fl[3] / vt - w["e_t"]).abs());
+                if *a >= 35.0 {
+                    d.e_t_wall_sliding = d.e_t_wall_sliding.max((fl[3] / vt - w["e_t"]).abs());
+                }
+            }
+            d.spin_wall = d.spin_wall.max((fl[5] - w["spin_out"]).abs() / w_scale);
+        }
     }
-    eprintln!(
-        "oblique vs LAMMPS: e_t wall {de_wall:.2e} (sliding {ds_wall:.2e}), pair {de_pair:.2e} (sliding {ds_pair:.2e}); \
-         spin / sliding spin wall {dw_wall:.2e}, pair {dw_pair:.2e}; e_n {dn:.2e}"
-    );
+    eprintln!("oblique vs LAMMPS: {d:?}");
+    d
+}
+
+/// Oblique impacts side by side: the alumina sphere on glass (no adhesion in effect,
+/// e_n = 0.999, mu = 0.092, no rolling), 17 angles 0-80 degrees at 3.9 m/s, on the
+/// exported flat floor (`fix wall/gran ... tangential mindlin`) and against a second
+/// sphere (`pair granular ... tangential mindlin`), in one LAMMPS run. The allowances
+/// are what this build measures, with margin (docs/oblique.md, "LAMMPS").
+#[test]
+fn oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres() {
+    if !have_lmp("oblique_impacts_agree_with_lammps_on_a_wall_and_between_two_spheres") {
+        return;
+    }
+    let dir = tmp("oblique");
+    let study = "kind = \"packing\"\nname = \"alumina_on_glass\"\n\
+         [particle]\nradius = 2.5e-3\ndensity = 4000.0\nyoungs = 3.8e11\npoisson = 0.23\n\
+         [contact]\nsurface_energy = 1e-9\ndamping = { restitution = 0.999 }\nbreak_rule = \"lammps\"\n\
+         [contact.resistance]\nmu = 0.092\nrolling = false\ntwisting = false\n\
+         [partner]\nkind = \"wall\"\nyoungs = 7e10\npoisson = 0.25\n\
+         [deposition]\ncount = 1\nbox_width = 4.0\nvelocity = 3.9\n";
+    let mut flags = common::ALUMINA.to_vec();
+    flags.extend(["--restitution", "0.999", "--break", "lammps", "--friction", "0.092", "--no-rolling"]);
+    let wall = ["--wall-youngs", "7e10", "--wall-poisson", "0.25"];
+    let d = lammps_oblique(&dir, study, &flags, 3.9, 0.092, Some(&wall));
     // Measured 2026-12-15: e_n 3.4e-6; gross sliding 2.3e-4 (wall and pair); all angles:
     // pair 1.5e-3 in e_t, 1.2e-3 in spin; wall 6.4e-3 and 5.8e-3 (micro-slip, 5-15
     // degrees: LAMMPS's flat wall differs there, its pair does not; docs/oblique.md).
-    assert!(dn < 2e-5, "e_n: {dn}");
-    assert!(ds_wall < 5e-4 && ds_pair < 5e-4, "gross sliding e_t: wall {ds_wall}, pair {ds_pair}");
-    assert!(de_pair < 3e-3 && dw_pair < 3e-3, "pair: e_t {de_pair}, spin {dw_pair}");
-    assert!(de_wall < 1e-2 && dw_wall < 1e-2, "wall: e_t {de_wall}, spin {dw_wall}");
+    assert!(d.e_n < 2e-5, "{d:?}");
+    assert!(d.e_t_wall_sliding < 5e-4 && d.e_t_pair_sliding < 5e-4, "{d:?}");
+    assert!(d.e_t_pair < 3e-3 && d.spin_pair < 3e-3, "{d:?}");
+    assert!(d.e_t_wall < 1e-2 && d.spin_wall < 1e-2, "{d:?}");
+}
+
+/// Adhesive pairs with rolling resistance side by side: the packing peer scene's
+/// material (5 um, E = 7e8 Pa, gamma = 0.05 J/m^2, e = 0.9, mu = 0.5, the lammps break)
+/// with a constant rolling spring and its dashpot (`rolling sds`, mapped exactly) and
+/// no twisting, 17 angles 0-80 degrees at 3 times the sticking velocity, in one LAMMPS
+/// run.
+#[test]
+fn adhesive_oblique_pairs_with_rolling_agree_with_lammps() {
+    if !have_lmp("adhesive_oblique_pairs_with_rolling_agree_with_lammps") {
+        return;
+    }
+    let dir = tmp("oblique-adhesive");
+    let study = "kind = \"packing\"\nname = \"adhesive_pairs\"\n\
+         [particle]\nradius = 5e-6\ndensity = 2500.0\nyoungs = 7e8\npoisson = 0.17\n\
+         [contact]\nsurface_energy = 0.05\ndamping = { restitution = 0.9 }\nbreak_rule = \"lammps\"\n\
+         [contact.resistance]\nmu = 0.5\ndamping = 0.0642\nrolling_stiffness = 0.5\nrolling_damping = 0.3\nrolling_friction = 0.1\ntwisting = false\n\
+         [partner]\nkind = \"wall\"\nyoungs = 7e8\npoisson = 0.17\nsurface_energy = 1e-9\n\
+         [deposition]\ncount = 1\nbox_width = 4.0\nvelocity = 0.5\n";
+    let flags = [
+        "--radius",
+        "5e-6",
+        "--density",
+        "2500",
+        "--youngs",
+        "7e8",
+        "--poisson",
+        "0.17",
+        "--surface-energy",
+        "0.05",
+        "--restitution",
+        "0.9",
+        "--break",
+        "lammps",
+        "--friction",
+        "0.5",
+        "--rolling-stiffness",
+        "0.5",
+        "--rolling-damping",
+        "0.3",
+        "--rolling-friction",
+        "0.1",
+        "--tangential-damping",
+        "0.0642",
+        "--step",
+        "0.0125",
+    ];
+    let d = lammps_oblique(&dir, study, &flags, 1.0, 0.5, None);
+    // Measured 2026-12-15 (LAMMPS at the export's recommended step, jkrdem at h = 0.0125;
+    // at its default step jkrdem's e_t is off by up to 1e-2 in adhesive micro-slip,
+    // docs/oblique.md): e_n 2.7e-4, e_t 2.2e-3 (7.8e-4 at 35 degrees and above), spin
+    // 6.4e-4 of the gross-sliding spin; the 80-degree pair sticks in both.
+    assert_eq!(d.stuck, 1, "{d:?}");
+    assert!(d.e_n < 1e-3 && d.e_t_pair < 5e-3 && d.spin_pair < 3e-3, "{d:?}");
+    assert!(d.e_t_pair_sliding < 2e-3, "{d:?}");
 }

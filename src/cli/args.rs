@@ -249,6 +249,15 @@ pub struct ObliqueArgs {
     /// Damping coefficient of the rolling dashpot alone (default: --tangential-damping).
     #[arg(long, allow_hyphen_values = true)]
     pub rolling_damping: Option<f64>,
+    /// A constant rolling spring k_roll [N/m] (default: the seed's 4 F_C ah^(3/2)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rolling_stiffness: Option<f64>,
+    /// Multiplier of the seed's rolling spring [-] (default 1).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    pub rolling_stiffness_factor: f64,
+    /// Rolling friction mu_r [-]: the rolling limit mu_r F_L |F_ne/F_C + 2| R instead of the seed's.
+    #[arg(long, allow_hyphen_values = true)]
+    pub rolling_friction: Option<f64>,
     /// No rolling resistance.
     #[arg(long)]
     pub no_rolling: bool,
@@ -365,6 +374,9 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         damping: o.tangential_damping,
         rolling_damping: o.rolling_damping,
         rolling: !o.no_rolling,
+        rolling_stiffness: o.rolling_stiffness,
+        rolling_stiffness_factor: o.rolling_stiffness_factor,
+        rolling_friction: o.rolling_friction,
         slip_rule: match o.slip_rule {
             SlipArg::Spring => jkrdem::contact::SlipRule::Spring,
             SlipArg::Total => jkrdem::contact::SlipRule::Total,
