@@ -530,7 +530,7 @@ fn lammps_oblique(dir: &Path, study: &str, flags: &[&str], v: f64, mu: f64, floo
         let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
         lines.map(|l| head.iter().cloned().zip(l.split(',').map(|x| x.parse().unwrap_or(f64::NAN))).collect()).collect()
     };
-    let wall = floor.map_or_else(Vec::new, |w| jk(w));
+    let wall = floor.map_or_else(Vec::new, &jk);
     let floor = floor.is_some();
     let pair = jk(&["--partner", "particle"]);
     let ej: serde_json::Value =
