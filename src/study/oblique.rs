@@ -129,7 +129,7 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 /// The CSV columns.
-const HEADER: [&str; 20] = [
+const HEADER: [&str; 22] = [
     "speed",
     "angle",
     "v_n",
@@ -150,6 +150,8 @@ const HEADER: [&str; 20] = [
     "damping",
     "theta_crit",
     "rolling_stiffness_factor",
+    "partner_spin_out",
+    "turn",
 ];
 
 impl Study for ObliquePlan {
@@ -194,6 +196,8 @@ impl Study for ObliquePlan {
                     self.models[*k].1.law.alpha_t,
                     res.theta_crit,
                     res.rolling_stiffness_factor,
+                    i.partner_spin_out,
+                    i.turn,
                 ]);
             }
         }
