@@ -381,15 +381,15 @@ impl<'a> Tangential<'a> {
         }
     }
 
-    /// The turning frame's `(d delta / dt) / rho` \[1/s\] at scaled state `(x, v)` (0 for a wall).
-    fn coriolis(&self, x: f64, v: f64) -> f64 {
-        let m = self.model;
-        v * m.velocity_scale / (self.centres - scaled_overlap(x) * m.overlap_scale)
-    }
-
-    /// Half a velocity-Verlet kick of `dt` \[s\] with the current loads, at scaled state `(x, v)`.
-    fn kick(&mut self, x: f64, v: f64, dt: f64) {
-        let c = if self.inv_j > 0.0 { self.coriolis(x, v) * self.u } else { 0.0 };
+    /// Half a velocity-Verlet kick of `dt` \[s\] with the current loads, at scaled
+    /// approach velocity `v` and the overlap of the last evaluation; for two particles
+    /// with the turning frame's `(d delta / dt) u / rho`.
+    fn kick(&mut self, v: f64, dt: f64) {
+        let c = if self.inv_j > 0.0 {
+            v * self.model.velocity_scale / (self.centres - self.delta) * self.u
+        } else {
+            0.0
+        };
         self.u += 0.5 * dt * (self.force / self.law.mass + c);
         self.w_i += 0.5 * dt * self.torque_i * self.inv_i;
         self.w_j += 0.5 * dt * self.torque_j * self.inv_j;
@@ -402,14 +402,15 @@ impl StepHook for Tangential<'_> {
     /// break.
     fn step(&mut self, y0: (f64, f64, f64), y1: (f64, f64, f64)) {
         let dt = (y1.2 - y0.2) * self.model.time_scale;
-        self.kick(y0.0, y0.1, dt);
+        // `delta` is y0's here (the last evaluation ended there), y1's after `loads`.
+        self.kick(y0.1, dt);
+        let d0 = self.delta;
+        self.loads(y1.0, y1.1, dt);
         if self.inv_j > 0.0 {
             // The frame turns at u / rho (u at the half step, rho at the midpoint).
-            let d_mid = 0.5 * (scaled_overlap(y0.0) + scaled_overlap(y1.0)) * self.model.overlap_scale;
-            self.turn += dt * self.u / (self.centres - d_mid);
+            self.turn += dt * self.u / (self.centres - 0.5 * (d0 + self.delta));
         }
-        self.loads(y1.0, y1.1, dt);
-        self.kick(y1.0, y1.1, dt);
+        self.kick(y1.1, dt);
     }
 
     /// The centrifugal load `m* u^2 / (rho F_C)` of two particles (0 for a wall).
