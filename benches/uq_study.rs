@@ -34,7 +34,8 @@ fn time_study(path: &str, threads: usize) -> (f64, f64, usize) {
             let rows =
                 store::read(&out.file(STORE), &plan.header(), plan.parameter_names().len(), n_obs).expect("read");
             let rows = plan.complete_rows(rows, out.path()).expect("complete");
-            pool.install(|| write_results(&plan, &rows, &out, &prov, &jkrdem::observe::Silent)).expect("results");
+            pool.install(|| write_results(&plan, &rows, &rows, None, &out, &prov, &jkrdem::observe::Silent))
+                .expect("results");
             let s = t0.elapsed().as_secs_f64();
             std::fs::remove_dir_all(&dir).expect("clean");
             (s, runs_s, plan.design.runs() * plan.replicas)

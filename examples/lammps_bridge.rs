@@ -69,8 +69,8 @@ fn main() {
                 pp[idx[&(p[1] as i64)]] += 1;
             }
             let pw: Vec<u32> = pos.iter().zip(&r).map(|(p, ri)| (p.z < *ri) as u32).collect();
-            let s =
-                analyze(&pos, &r, &pp, &pw, width, a[4].parse().unwrap(), a[5].parse().unwrap(), 20).expect("analyze");
+            let s = analyze(&pos, &r, &pp, &pw, width, a[4].parse().unwrap(), a[5].parse().unwrap(), 20, None)
+                .expect("analyze");
             println!(
                 "{{\"packing_fraction\": {}, \"packing_fraction_voronoi\": {}, \"coordination_number\": {}, \"coordination_number_no_rattlers\": {}, \"slab_count\": {}}}",
                 s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers, s.slab_count
@@ -84,9 +84,18 @@ fn main() {
             let r: Vec<f64> = t.rows.iter().map(|row| row[c("radius")]).collect();
             let pp: Vec<u32> = t.rows.iter().map(|row| row[c("contacts")] as u32).collect();
             let pw: Vec<u32> = t.rows.iter().map(|row| row[c("wall_contacts")] as u32).collect();
-            let s =
-                analyze(&pos, &r, &pp, &pw, a[3].parse().unwrap(), a[4].parse().unwrap(), a[5].parse().unwrap(), 20)
-                    .expect("analyze");
+            let s = analyze(
+                &pos,
+                &r,
+                &pp,
+                &pw,
+                a[3].parse().unwrap(),
+                a[4].parse().unwrap(),
+                a[5].parse().unwrap(),
+                20,
+                None,
+            )
+            .expect("analyze");
             println!(
                 "{{\"packing_fraction\": {}, \"packing_fraction_voronoi\": {}, \"coordination_number\": {}, \"coordination_number_no_rattlers\": {}, \"slab_count\": {}}}",
                 s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers, s.slab_count

@@ -315,6 +315,12 @@ impl Engine {
             .collect()
     }
 
+    /// Active particle-particle contacts as `(i, j)`, `i < j`, without their geometry
+    /// (cheaper than [`contacts`](Self::contacts): the contact network alone).
+    pub fn contact_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.list.slots.iter().filter(|s| s.active).map(|s| (s.i as usize, s.j as usize))
+    }
+
     /// Whether particle `i` touches the wall.
     pub fn wall_contact(&self, i: usize) -> bool {
         self.walls.active[i]

@@ -83,6 +83,11 @@ pub const KINDS: &[Kind] = &[
     Kind { name: "packing", about: "one deposition packing and its structure", plan: super::packing::plan },
     Kind { name: "oblique", about: "oblique particle-wall impacts over angles and speeds", plan: super::oblique::plan },
     Kind { name: "reduce", about: "how far the stiffness can be reduced", plan: super::reduce::plan },
+    Kind {
+        name: "adhesion_sweep",
+        about: "packing fraction and coordination number against the adhesion number",
+        plan: super::adhesion::plan,
+    },
     Kind { name: "uncertainty", about: "parameter uncertainty propagated to observables", plan: super::uq::plan },
 ];
 

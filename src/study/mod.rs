@@ -5,10 +5,11 @@
 //! `[structure]`) plus its own, is planned into a checked [`Study`] by the table
 //! [`KINDS`] ([`kind`]), and runs with an [`Observer`](crate::observe::Observer).
 //! Kinds: [`sweep`] (impact sweeps), [`fit`] (inversion of restitution data),
-//! [`packing`] (one deposition), [`reduce`] (stiffness-reduction studies, with
+//! [`packing`] (one deposition), [`adhesion`] (packings against the adhesion number), [`reduce`] (stiffness-reduction studies, with
 //! [`reduce::depositions`]), [`uq`] (uncertainty propagation). Old spellings of keys are
 //! refused by [`legacy`].
 
+pub mod adhesion;
 pub mod budget;
 pub mod file;
 pub mod fit;

@@ -2,8 +2,9 @@
 //! with downward velocity `U0`, integrate until all are in and the bed is at rest.
 //!
 //! Injection: one particle every `V_p / (phi_in L^2 U0)` seconds (`V_p` of the mean
-//! radius), its centre `insert_gap` diameters plus one radius above the highest
-//! particle that has touched the bed (or the wall), at a uniformly random `(x, y)`
+//! radius), its centre `insert_gap` diameters plus one radius above the top of the
+//! bed (the highest centre of a particle joined to the wall through the contact
+//! network, [`super::bed`]; the wall itself at first), at a uniformly random `(x, y)`
 //! that keeps it clear of every particle by the contact range; if 100 tries fail
 //! the injection waits a tenth of a period. All injected particles move alike until
 //! they touch something, so the stream never collides with itself.
@@ -11,7 +12,10 @@
 //! Rest criterion: after the last injection, the kinetic energy per particle
 //! (translation and rotation, or translation only) stays below `rest_energy * 0.5 m U0^2` for
 //! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
-//! `settled = false` instead.
+//! `settled = false` instead. Without gravity, the particles that have escaped (free,
+//! above the bed and moving away from it, [`super::bed`]) are left out of that energy:
+//! they never come back. A rebounding particle does not raise the injection height
+//! either, so the stream keeps hitting the bed and what bounces off it.
 
 use super::config::PackingConfig;
 use crate::dem::{DemError, Engine, EngineConfig, Team};
@@ -30,12 +34,19 @@ pub struct Deposit {
     pub wall_time: f64,
     /// Sum over steps of the number of particles present.
     pub particle_steps: u64,
+    /// Sum over steps of the particles integrated (present and not frozen): the work
+    /// that freezing leaves.
+    pub active_particle_steps: u64,
     /// Particles frozen at the end.
     pub frozen: usize,
     /// Wall-clock time of the `extra_steps` window \[s\] (0 without one).
     pub extra_wall_time: f64,
-    /// The normalised kinetic energy at the end.
+    /// The normalised kinetic energy at the end (escaped particles left out).
     pub kinetic_energy_ratio: f64,
+    /// Which particles are joined to the wall through the contact network at the end.
+    pub bed: Vec<bool>,
+    /// Particles that escaped: free, above the bed and moving away (gravity 0 only).
+    pub escaped: usize,
 }
 
 /// The engine settings of a scene (validated first).
@@ -116,13 +127,16 @@ fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<
     let mut t_next = 0.0;
     let mut rest_since: Option<f64> = None;
     let mut particle_steps = 0u64;
+    let mut active_particle_steps = 0u64;
+    let mut frozen_now = 0usize;
     let mut settled = false;
     let mut ke_ratio = f64::INFINITY;
-    let mut z_top_touched: f64 = 0.0;
+    // The bed's top centre [m] (0: the wall), from the contact network at each check.
+    let mut z_top: f64 = 0.0;
     loop {
         if eng.len() < d.count && eng.time() >= t_next {
             let r = if spread > 0.0 { r0 * (1.0 + spread * (2.0 * rng.random::<f64>() - 1.0)) } else { r0 };
-            let z = z_top_touched + r0 + (2.0 * d.insert_gap * r0) + r;
+            let z = z_top + r0 + (2.0 * d.insert_gap * r0) + r;
             let mut placed = false;
             for _ in 0..100 {
                 let p = Vector3::new(rng.random::<f64>() * cfg.width, rng.random::<f64>() * cfg.width, z);
@@ -156,27 +170,29 @@ fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<
         }
         eng.advance(k, team).map_err(with_advice)?;
         particle_steps += k * eng.len() as u64;
+        active_particle_steps += k * (eng.len() - frozen_now) as u64;
         if eng.steps() % 20 == 0 {
-            for i in 0..eng.len() {
-                if eng.touched(i) {
-                    z_top_touched = z_top_touched.max(eng.position(i).z);
-                }
-            }
+            let census = Census::of(&eng, cfg.gravity == 0.0 && eng.len() == d.count);
+            z_top = census.top;
             if let Some(depth) = spec.run.freeze_depth {
-                let zf = z_top_touched - depth * 2.0 * r0;
+                let zf = z_top - depth * 2.0 * r0;
                 for i in 0..eng.len() {
                     if !eng.is_frozen(i)
-                        && eng.touched(i)
+                        && census.bed[i]
                         && eng.position(i).z < zf
                         && eng.velocity(i).norm() < 1e-3 * u0
                         && eng.spin(i).norm() * eng.radius(i) < 1e-3 * u0
                     {
                         eng.freeze(i);
+                        frozen_now += 1;
                     }
                 }
             }
-            let ke = if spec.run.rest_includes_rotation { eng.kinetic_energy() } else { eng.translational_energy() };
-            ke_ratio = ke / (eng.len() as f64 * e_ref);
+            let rot = spec.run.rest_includes_rotation;
+            let ke = if rot { eng.kinetic_energy() } else { eng.translational_energy() };
+            let gone: f64 = census.escaped.iter().map(|&i| particle_energy(&eng, i, rot)).sum();
+            let present = (eng.len() - census.escaped.len()).max(1);
+            ke_ratio = (ke - gone).max(0.0) / (present as f64 * e_ref);
             if eng.len() == d.count {
                 if ke_ratio < spec.run.rest_energy {
                     let since = *rest_since.get_or_insert(eng.time());
@@ -206,13 +222,65 @@ fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<
     obs.message(&format!("t = {:.3e} s, settled: {settled}", eng.time()));
     obs.finish();
     let frozen = (0..eng.len()).filter(|&i| eng.is_frozen(i)).count();
+    let census = Census::of(&eng, cfg.gravity == 0.0 && eng.len() == d.count);
     Ok(Deposit {
         engine: eng,
         settled,
         wall_time,
         particle_steps,
+        active_particle_steps,
         frozen,
         extra_wall_time,
         kinetic_energy_ratio: ke_ratio,
+        escaped: census.escaped.len(),
+        bed: census.bed,
     })
+}
+
+/// The bed and the escaped particles at one moment.
+struct Census {
+    /// Joined to the wall through contacts.
+    bed: Vec<bool>,
+    /// The bed's top centre \[m\] (0: none).
+    top: f64,
+    /// Escaped particles (only counted when `escapes` was asked).
+    escaped: Vec<usize>,
+}
+
+impl Census {
+    /// The bed of `eng`; with `escapes`, also the particles that escaped: no contact,
+    /// moving up, and their bottom above the bed's top particle by more than the
+    /// contact range (in a box without gravity, once every particle is in).
+    fn of(eng: &Engine, escapes: bool) -> Self {
+        let n = eng.len();
+        let pairs: Vec<(usize, usize)> = eng.contact_pairs().collect();
+        let wall: Vec<bool> = (0..n).map(|i| eng.wall_contact(i)).collect();
+        let bed = super::bed::wall_connected(n, pairs.iter().copied(), &wall);
+        let z: Vec<f64> = eng.positions().iter().map(|p| p.z).collect();
+        let top = super::bed::top(&z, &bed);
+        let mut escaped = vec![];
+        if escapes {
+            let mut free = wall.iter().map(|&w| !w).collect::<Vec<bool>>();
+            for &(i, j) in &pairs {
+                free[i] = false;
+                free[j] = false;
+            }
+            let rmax = eng.radii().iter().copied().fold(0.0, f64::max);
+            let clear = top + rmax + eng.config().range;
+            escaped = (0..n).filter(|&i| free[i] && eng.velocity(i).z > 0.0 && z[i] - eng.radius(i) > clear).collect();
+        }
+        Self { bed, top, escaped }
+    }
+}
+
+/// Kinetic energy \[J\] of particle `i`: `m v^2 / 2`, plus `I w^2 / 2` with
+/// `I = 2 m r^2 / 5` when `rotation`.
+fn particle_energy(eng: &Engine, i: usize, rotation: bool) -> f64 {
+    let m = eng.mass(i);
+    let t = 0.5 * m * eng.velocity(i).norm_squared();
+    if rotation {
+        t + 0.2 * m * eng.radius(i).powi(2) * eng.spin(i).norm_squared()
+    } else {
+        t
+    }
 }

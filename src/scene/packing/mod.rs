@@ -4,6 +4,7 @@
 //! cloud ([`cloud`]), the structure analysis of the bed ([`structure`]) and what a run
 //! reports ([`summary`]).
 
+pub mod bed;
 pub mod cloud;
 pub mod config;
 pub mod deposit;

@@ -3,9 +3,11 @@
 //! per-particle (radical) Voronoi cells from voro++ (`voro_rs`), periodic in x, y.
 //!
 //! Bulk slab: particle centres with `bottom_margin d < z < z_top - top_margin d`,
-//! `d` the mean diameter and `z_top` the highest centre of a particle with at least
-//! one contact (a free particle above the bed does not move the slab): this drops the ordered
-//! layers at the wall and the loose, still growing top.
+//! `d` the mean diameter and `z_top` the highest centre of the bed: of a particle joined
+//! to the wall through the contact network ([`super::bed`]) when that is known, else of
+//! a particle with at least one contact (a free particle or a floating cluster above the
+//! bed does not move the slab): this drops the ordered layers at the wall and the loose,
+//! still growing top.
 //! - `packing_fraction = sum_slab V_p / (L^2 (z_hi - z_lo))` (centres counted in the slab)
 //! - `packing_fraction_voronoi = sum_slab V_p / sum_slab V_cell`
 //! - contact number of a particle: its attached contacts (JKR necks at negative
@@ -92,7 +94,8 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
 
 /// Analyse a packing: positions `x` \[m\], radii `r` \[m\], particle-particle contact
 /// numbers `pp` and wall contacts `pw` per particle, box width \[m\], slab margins in
-/// mean diameters and histogram bins.
+/// mean diameters and histogram bins; `bed`: which particles are joined to the wall
+/// (`None`: every particle with a contact counts for the bed's top).
 #[allow(clippy::too_many_arguments)]
 pub fn analyze(
     x: &[Vector3<f64>],
@@ -103,6 +106,7 @@ pub fn analyze(
     bottom_margin: f64,
     top_margin: f64,
     bins: usize,
+    bed: Option<&[bool]>,
 ) -> Result<Structure> {
     let n = x.len();
     if n == 0 {
@@ -110,7 +114,8 @@ pub fn analyze(
     }
     let d = 2.0 * r.iter().sum::<f64>() / n as f64;
     let all_top = x.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
-    let bed_top = (0..n).filter(|&i| pp[i] + pw[i] > 0).map(|i| x[i].z).fold(f64::NEG_INFINITY, f64::max);
+    let in_bed = |i: usize| bed.map_or(pp[i] + pw[i] > 0, |b| b[i]);
+    let bed_top = (0..n).filter(|&i| in_bed(i)).map(|i| x[i].z).fold(f64::NEG_INFINITY, f64::max);
     let top = if bed_top.is_finite() { bed_top } else { all_top };
     let (lo, hi) = (bottom_margin * d, top - top_margin * d);
     if hi <= lo {
@@ -182,7 +187,7 @@ mod tests {
         assert!(vol.iter().all(|v| (v - 1.0).abs() < 1e-9), "{:?}", &vol[..5]);
         let pp = vec![6u32; n];
         let pw = vec![0u32; n];
-        let s = analyze(&x, &r, &pp, &pw, m as f64, 3.0, 3.0, 20).unwrap();
+        let s = analyze(&x, &r, &pp, &pw, m as f64, 3.0, 3.0, 20, None).unwrap();
         assert!((s.packing_fraction_voronoi - PI / 6.0).abs() < 1e-9);
         // Slab (3, 9.5 - 3): layers at 3.5, 4.5, 5.5 -> 3 layers in a height 3.5.
         assert_eq!(s.slab_count, 3 * m * m);

@@ -29,6 +29,8 @@ pub struct PackingSummary {
     /// Particle-steps of the deposition: the sum over steps of the particles present
     /// (the work; `extra_steps` not included).
     pub particle_steps: u64,
+    /// Particle-steps integrated (frozen particles left out, `run.freeze_depth`).
+    pub active_particle_steps: u64,
     /// Time step \[s\].
     pub dt: f64,
     /// Collision time `t_c` \[s\].
@@ -51,6 +53,11 @@ pub struct PackingSummary {
     pub breaks: u64,
     /// Particles frozen at the end.
     pub frozen: usize,
+    /// Particles joined to the wall through the contact network at the end (the bed).
+    pub bed_particles: usize,
+    /// Particles that escaped: free, above the bed and moving away from it, in a box
+    /// without gravity (they never come back; left out of the rest criterion).
+    pub escaped: usize,
 }
 
 /// Summarise a finished deposition.
@@ -63,9 +70,19 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         )));
     }
     let e = &dep.engine;
+    let in_bed = dep.bed.iter().filter(|&&b| b).count();
+    if 2 * in_bed < e.len() {
+        return Err(crate::Error::Simulation(format!(
+            "no bed formed: only {in_bed} of {} particles are joined to the wall through contacts ({} escaped upward), so no packing fraction is reported; add gravity (deposition.gravity), raise deposition.stream_fraction or the damping",
+            e.len(),
+            dep.escaped
+        )));
+    }
     let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
-    let st = analyze(e.positions(), e.radii(), &pp, &pw, e.config().width, s.bottom_margin, s.top_margin, s.bins)?;
+    let width = e.config().width;
+    let bed = Some(dep.bed.as_slice());
+    let st = analyze(e.positions(), e.radii(), &pp, &pw, width, s.bottom_margin, s.top_margin, s.bins, bed)?;
     Ok(PackingSummary {
         count: e.len(),
         requested: spec.deposition.count,
@@ -75,6 +92,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         kinetic_energy_ratio: dep.kinetic_energy_ratio,
         steps: e.steps() - spec.run.extra_steps,
         particle_steps: dep.particle_steps,
+        active_particle_steps: dep.active_particle_steps,
         dt: e.config().dt,
         collision_time: spec.collision_time(),
         simulated_time: e.time(),
@@ -90,6 +108,8 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         rebuilds: e.rebuilds(),
         breaks: e.breaks(),
         frozen: dep.frozen,
+        bed_particles: dep.bed.iter().filter(|&&b| b).count(),
+        escaped: dep.escaped,
     })
 }
 

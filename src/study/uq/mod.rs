@@ -19,6 +19,7 @@ pub mod shard;
 pub mod sobol;
 pub mod spec;
 pub mod stats;
+pub mod stop;
 pub mod store;
 
 use crate::error::Result;
@@ -49,20 +50,24 @@ pub fn provenance(study: &StudyFile, plan: &Plan) -> Result<Provenance> {
 }
 
 /// Write the results of complete rows: `samples.csv` in `(sample, replica)` order,
-/// `summary.json` (statistics, bootstrap intervals, Sobol' indices) and the charts,
-/// reporting each of the three stages to `obs`.
+/// `summary.json` (statistics, bootstrap intervals, Sobol' indices, the adaptive stop)
+/// and the charts, reporting each of the three stages to `obs`. `stored`: every row of
+/// the store, written to `samples.csv` (the same as `rows` but where an adaptive stop
+/// found rows beyond the samples it used).
 pub fn write_results(
     plan: &Plan,
     rows: &[store::Row],
+    stored: &[store::Row],
+    stop: Option<&report::StopRecord>,
     out: &OutputDir,
     prov: &Provenance,
     obs: &dyn Observer,
 ) -> Result<Vec<std::path::PathBuf>> {
     obs.begin(&format!("statistics of {} runs (store, summary, charts)", rows.len()), 3);
-    let text = store::render(&prov.csv_comment(), &plan.header(), rows);
+    let text = store::render(&prov.csv_comment(), &plan.header(), stored);
     let mut files = vec![out.write(STORE, text.as_bytes())?];
     obs.advance(1);
-    files.push(out.write_json("summary.json", &report::summary(plan, rows, prov))?);
+    files.push(out.write_json("summary.json", &report::summary(plan, rows, stop, prov))?);
     obs.advance(1);
     files.extend(report::charts(plan, rows, out, prov)?);
     obs.advance(1);
@@ -105,14 +110,59 @@ pub fn run_plan(
         });
     }
     let n_obs = plan.scene.observable_names().len();
-    let rows = store::read(&path, &plan.header(), plan.parameter_names().len(), n_obs)?;
-    let rows = plan.complete_rows(rows, &path)?;
-    let files = write_results(plan, &rows, out, prov, obs)?;
+    let read = || store::read(&path, &plan.header(), plan.parameter_names().len(), n_obs);
+    let (rows, stored, stop, ran) = match &plan.stop {
+        None => {
+            let rows = plan.complete_rows(read()?, &path)?;
+            (rows.clone(), rows, None, ran)
+        }
+        Some(rule) => {
+            let mut ran = ran;
+            let p = plan.report.primary;
+            let steps = plan.scene.observable_names().iter().position(|o| o == "particle_steps");
+            let mut at = None;
+            for n in rule.checkpoints(plan.design.samples) {
+                ran += plan.execute_upto(&path, &prov.csv_comment(), None, n, obs)?;
+                let rows = plan.prefix_rows(read()?, n, &path)?;
+                let spent: f64 = steps.map_or(0.0, |k| rows.iter().map(|r| r.observables[k]).sum());
+                let groups = plan.groups(&rows, p);
+                if let Some(reason) = rule.decide(&groups, n, plan.design.samples, spent) {
+                    at = Some((n, reason, rows, spent));
+                    break;
+                }
+                if let (_, Some(iv)) = rule.met(&groups) {
+                    obs.message(&format!(
+                        "{n} samples: share in [{:.3}, {:.3}], parameter sd in [{:.3e}, {:.3e}]",
+                        iv.parameter_fraction_ci95[0],
+                        iv.parameter_fraction_ci95[1],
+                        iv.parameter_sd_ci95[0],
+                        iv.parameter_sd_ci95[1]
+                    ));
+                }
+            }
+            let (n, reason, rows, spent) =
+                at.ok_or_else(|| crate::error::Error::Input("design.stop: no checkpoint was reached".into()))?;
+            let mut stored = plan.check_rows(read()?, &path)?;
+            stored.sort_by_key(|r| (r.sample, r.replica));
+            let rec = report::StopRecord { rule: rule.clone(), reason, samples: n, particle_steps: spent };
+            (rows, stored, Some(rec), ran)
+        }
+    };
+    let files = write_results(plan, &rows, &stored, stop.as_ref(), out, prov, obs)?;
+    let warnings = report::resolution_warnings(plan, &rows);
+    let stopped = stop
+        .as_ref()
+        .map(|s| format!("; stopped after {} samples: {}", s.samples, s.reason.describe()))
+        .unwrap_or_default();
     Ok(StudyOutcome {
         output: out.path().to_path_buf(),
         files,
-        summary: format!("{ran} runs in {wall:.2} s ({} already done); {}", rows.len() - ran, headline(plan, &rows)),
-        warnings: vec![],
+        summary: format!(
+            "{ran} runs in {wall:.2} s ({} already done); {}{stopped}",
+            rows.len().saturating_sub(ran),
+            headline(plan, &rows)
+        ),
+        warnings,
     })
 }
 
@@ -135,7 +185,7 @@ pub fn merge_plan(plan: &Plan, out: &OutputDir, prov: &Provenance, obs: &dyn Obs
         all.extend(plan.check_rows(rows, &path)?);
     }
     let rows = plan.complete_rows(all, out.path())?;
-    let files = write_results(plan, &rows, out, prov, obs)?;
+    let files = write_results(plan, &rows, &rows, None, out, prov, obs)?;
     Ok(StudyOutcome {
         output: out.path().to_path_buf(),
         files,
@@ -161,6 +211,14 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     opts.budget.check("design.samples", plan.design.samples, runs as f64 * row * 8.0, &format!("{runs} runs"))?;
     if let Some(p) = plan.scene.packing_config() {
         crate::study::packing::check_size(p, rayon::current_num_threads(), opts)?;
+    }
+    if plan.stop.is_some() && (opts.shard.is_some() || opts.merge) {
+        return Err(crate::error::InvalidParam::new(
+            "design.stop",
+            "given",
+            "absent for --shard / merge (shards cannot stop adaptively: give a fixed design.samples)",
+        )
+        .into());
     }
     let prov = provenance(file, &plan)?;
     Ok(Box::new(UncertaintyPlan { plan, prov, shard: opts.shard, merge: opts.merge }))

@@ -36,13 +36,14 @@ pub const PACKING_PARAMETERS: [&str; 12] = [
 ];
 
 /// Observables of a packing run.
-pub const PACKING_OBSERVABLES: [&str; 6] = [
+pub const PACKING_OBSERVABLES: [&str; 7] = [
     "packing_fraction",
     "coordination_number",
     "packing_fraction_voronoi",
     "coordination_number_no_rattlers",
     "rattler_fraction",
     "settled",
+    "particle_steps", // the work of the run (the budget of an adaptive stop)
 ];
 
 impl PackingScene {
@@ -129,7 +130,14 @@ impl Scene for PackingScene {
 
     fn observable_units(&self) -> Vec<&'static str> {
         // Fractions and contact numbers are plain numbers; `settled` is 1 or 0.
-        PACKING_OBSERVABLES.iter().map(|s| if *s == "settled" { "1 = yes" } else { "-" }).collect()
+        PACKING_OBSERVABLES
+            .iter()
+            .map(|s| match *s {
+                "settled" => "1 = yes",
+                "particle_steps" => "particle-steps",
+                _ => "-",
+            })
+            .collect()
     }
 
     fn stochastic(&self) -> bool {
@@ -152,6 +160,7 @@ impl Scene for PackingScene {
             st.coordination_number_no_rattlers,
             st.rattler_fraction,
             sum.settled as u8 as f64,
+            sum.particle_steps as f64,
         ])
     }
 }

@@ -81,8 +81,64 @@ pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
     Sensitivity::RankCorrelation(rc)
 }
 
-/// The summary JSON of a complete, ordered set of rows (a pure function of them).
-pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
+/// Where and why an adaptive stop ended a study.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StopRecord {
+    /// The rule.
+    pub rule: super::stop::StopRule,
+    /// What ended it.
+    #[serde(flatten)]
+    pub reason: super::stop::StopReason,
+    /// Samples used.
+    pub samples: usize,
+    /// Particle-steps the used runs spent (0 for scenes that do not count them).
+    pub particle_steps: f64,
+}
+
+/// The smallest bed that resolves the parameter effect on observable `o`, from the
+/// measured split: the seed-to-seed sd falls as `N^(-1/2)` with the bed's sphere count
+/// (docs/performance.md, "Seed spread against bed size"), so the seed sd equals the
+/// parameter sd at `N* = N (s_w / s_p)^2`. `s_p` at the upper end of its 95% interval
+/// gives the smallest bed that could: `N*` is then "at least". `None` unless the scene
+/// is a packing and the study has replicas.
+pub fn resolvable_bed(plan: &Plan, rows: &[Row], o: usize) -> Option<Value> {
+    let n = plan.scene.packing_config()?.deposition.count as f64;
+    let iv = super::stats::split_intervals(&plan.groups(rows, o))?;
+    let need = |sp: f64| if sp > 0.0 { (n * (iv.seed_sd / sp).powi(2)).ceil() } else { f64::INFINITY };
+    let resolved = iv.parameter_fraction_ci95[0] > 0.0;
+    Some(json!({
+        "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd",
+        "count": n,
+        "seed_sd": iv.seed_sd,
+        "parameter_sd": iv.parameter_sd,
+        "parameter_sd_ci95": iv.parameter_sd_ci95,
+        "resolved": resolved,
+        "count_needed": if iv.parameter_sd > 0.0 { json!(need(iv.parameter_sd)) } else { Value::Null },
+        "count_needed_at_least": json!(need(iv.parameter_sd_ci95[1])),
+    }))
+}
+
+/// Warnings for a packing study whose bed is too small to resolve the parameter share
+/// of the primary observable: the share's 95% interval reaches 0.
+pub fn resolution_warnings(plan: &Plan, rows: &[Row]) -> Vec<String> {
+    let p = plan.report.primary;
+    let Some(r) = resolvable_bed(plan, rows, p) else { return vec![] };
+    if r["resolved"].as_bool() == Some(true) {
+        return vec![];
+    }
+    let name = &plan.scene.observable_names()[p];
+    let at_least = r["count_needed_at_least"].as_f64().unwrap_or(f64::INFINITY);
+    vec![format!(
+        "the parameter share of the {name} variance is not resolved (its 95% interval reaches 0): seed sd {:.3e} at {} spheres, parameter sd below {:.3e}; a bed of at least {at_least:.0} spheres would resolve it (summary.json, resolvable_bed)",
+        r["seed_sd"].as_f64().unwrap_or(f64::NAN),
+        r["count"],
+        r["parameter_sd_ci95"][1].as_f64().unwrap_or(f64::NAN),
+    )]
+}
+
+/// The summary JSON of a complete, ordered set of rows (a pure function of them and of
+/// the adaptive stop's record, if any).
+pub fn summary(plan: &Plan, rows: &[Row], stop: Option<&StopRecord>, prov: &Provenance) -> Value {
     let obs_names = plan.scene.observable_names();
     let mut obs = serde_json::Map::new();
     for (o, name) in obs_names.iter().enumerate() {
@@ -109,6 +165,10 @@ pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
                 "rank_correlation": r.iter().map(|(n, x)| (n.clone(), json!(x))).collect::<serde_json::Map<_, _>>()})
             }
         };
+        let structural = !matches!(name.as_str(), "settled" | "particle_steps");
+        if let Some(r) = resolvable_bed(plan, rows, o).filter(|_| structural) {
+            v["resolvable_bed"] = r;
+        }
         obs.insert(name.clone(), v);
     }
     json!({
@@ -118,6 +178,7 @@ pub fn summary(plan: &Plan, rows: &[Row], prov: &Provenance) -> Value {
         "design": {"kind": plan.design.kind.name(), "samples": plan.design.samples, "runs": plan.design.runs(),
                     "replicas": plan.replicas, "seed": plan.design.seed, "factors": plan.dist.factor_names()},
         "parameters": plan.parameter_names(),
+        "stop": stop,
         "observables": obs,
     })
 }

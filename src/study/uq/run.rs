@@ -49,6 +49,8 @@ pub struct Plan {
     pub fingerprint: String,
     /// The data files the plan was made from (the posterior file), for the provenance.
     pub files_read: Vec<std::path::PathBuf>,
+    /// The adaptive stop (`[design.stop]`), if any.
+    pub stop: Option<super::stop::StopRule>,
     names: Vec<String>,
 }
 
@@ -83,7 +85,18 @@ impl Plan {
             return Err(crate::error::InvalidParam::new("parameter.name", n, defaults.names.join(", ")).into());
         }
         let fingerprint = format!("{};reduction={}", scene.fingerprint(), reduction.fingerprint());
-        Ok(Self { scene, reduction, dist, design, replicas, report, fingerprint, files_read: vec![], names })
+        Ok(Self {
+            scene,
+            reduction,
+            dist,
+            design,
+            replicas,
+            report,
+            fingerprint,
+            files_read: vec![],
+            stop: None,
+            names,
+        })
     }
 
     /// Names of the sampled parameters (store columns).
@@ -187,20 +200,32 @@ impl Plan {
     /// Run every planned run (of `shard`, if given) not yet in the store at `path`,
     /// appending each as it finishes. Returns the number of runs executed.
     pub fn execute(&self, path: &Path, preamble: &str, shard: Option<Shard>, obs: &dyn Observer) -> Result<usize> {
+        self.execute_upto(path, preamble, shard, self.design.runs(), obs)
+    }
+
+    /// [`execute`](Self::execute) for the design runs `0..limit` only.
+    pub fn execute_upto(
+        &self,
+        path: &Path,
+        preamble: &str,
+        shard: Option<Shard>,
+        limit: usize,
+        obs: &dyn Observer,
+    ) -> Result<usize> {
         let header = self.header();
         let n_obs = self.scene.observable_names().len();
         let existing = self.check_rows(store::read(path, &header, self.names.len(), n_obs)?, path)?;
         let done: std::collections::HashSet<u64> = existing.iter().map(|r| r.key).collect();
-        let todo: Vec<PlannedRun> = (0..self.design.runs())
+        let todo: Vec<PlannedRun> = (0..limit.min(self.design.runs()))
             .filter(|s| shard.is_none_or(|sh| sh.owns(*s)))
             .flat_map(|s| (0..self.replicas).map(move |r| (s, r)))
             .map(|(s, r)| self.planned(s, r))
             .filter(|p| !done.contains(&p.key))
             .collect();
-        let total = todo.len() + existing.len();
+        let total = todo.len() + existing.iter().filter(|r| r.sample < limit).count();
         let appender = Appender::open(path, preamble, &header)?;
         obs.begin("runs", total as u64);
-        obs.advance(existing.len() as u64);
+        obs.advance((total - todo.len()) as u64);
         let primary = self.report.primary;
         let pname = self.scene.observable_names()[primary].clone();
         // Welford running mean and variance of the primary observable, over the runs
@@ -260,12 +285,29 @@ impl Plan {
         Ok(rows)
     }
 
+    /// The rows of the first `samples` design runs, all present (an adaptive stop's
+    /// results), else an input error counting what is missing.
+    pub fn prefix_rows(&self, rows: Vec<Row>, samples: usize, source: &Path) -> Result<Vec<Row>> {
+        let mut rows = self.check_rows(rows, source)?;
+        rows.retain(|r| r.sample < samples);
+        let want = samples * self.replicas;
+        if rows.len() != want {
+            return Err(Error::Input(format!(
+                "{}: {} of the {want} runs of the first {samples} samples present",
+                source.display(),
+                rows.len()
+            )));
+        }
+        Ok(rows)
+    }
+
     /// Rows grouped for statistics of observable `o`: one group (its replicas) per
     /// sample; for a sobol design only the `A` and `B` rows (independent draws of the
-    /// joint distribution).
+    /// joint distribution). `rows`: complete groups, ordered, from sample 0 (all of the
+    /// design, or the prefix an adaptive stop ran).
     pub fn groups(&self, rows: &[Row], o: usize) -> Vec<Vec<f64>> {
         let r = self.replicas;
-        (0..self.design.runs())
+        (0..(rows.len() / r).min(self.design.runs()))
             .filter(|&s| !matches!(self.design.block(s), Block::AB(..)))
             .map(|s| rows[s * r..(s + 1) * r].iter().map(|x| x.observables[o]).collect())
             .collect()

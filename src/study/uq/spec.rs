@@ -123,6 +123,9 @@ pub struct DesignSpec {
     /// Replicas (seeds) per sample (default 1).
     #[serde(default = "one_usize")]
     pub replicas: usize,
+    /// `[design.stop]`: stop adaptively once the variance split is resolved (`mc` only;
+    /// `samples` is then the most that run).
+    pub stop: Option<super::stop::StopSpec>,
 }
 
 fn one() -> u64 {
@@ -486,6 +489,26 @@ impl UncertaintyStudy {
             ReportSettings { quantiles, bootstrap, bins, primary },
         )?;
         plan.files_read = self.posterior.iter().map(|p| base.join(&p.file)).collect();
+        if let Some(stop) = &self.design.stop {
+            if kind != DesignKind::Mc {
+                return Err(InvalidParam::new(
+                    "design.kind",
+                    kind.name(),
+                    "mc with [design.stop] (a prefix of an lhs or sobol design is not one)",
+                )
+                .into());
+            }
+            let rule = stop.rule(self.design.samples, self.design.replicas)?;
+            if rule.budget_particle_steps.is_some() && self.scene.kind != "packing" {
+                return Err(InvalidParam::new(
+                    "design.stop.budget_particle_steps",
+                    "given",
+                    "only with scene.kind = \"packing\"",
+                )
+                .into());
+            }
+            plan.stop = Some(rule);
+        }
         Ok(plan)
     }
 }

@@ -240,6 +240,62 @@ pub fn variance_split(groups: &[Vec<f64>]) -> Option<VarianceSplit> {
     })
 }
 
+/// The 95% intervals of a [`VarianceSplit`]: how well the replicas resolve the
+/// parameter share.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SplitIntervals {
+    /// 95% interval of the parameter share `s_p^2 / (s_p^2 + s_w^2)` (the intraclass
+    /// correlation): the exact normal-theory interval of the balanced one-way random
+    /// effects model (Searle 1971, §9.6): with `F = MS_between / MS_within` on
+    /// `(n - 1, n (R - 1))` degrees of freedom, `F_lo = F / F_{0.975}`, `F_hi = F / F_{0.025}`,
+    /// and the share's bounds `(F_x - 1) / (F_x + R - 1)`, clamped to [0, 1].
+    pub parameter_fraction_ci95: [f64; 2],
+    /// Parameter standard deviation `s_p` (the spread of the mean over the parameters).
+    pub parameter_sd: f64,
+    /// Its 95% interval, `s_w sqrt(q / (1 - q))` at the share's bounds `q` (the seed sd
+    /// taken as known; conservative: 97.5% coverage at 20 samples x 3 replicas).
+    pub parameter_sd_ci95: [f64; 2],
+    /// Seed-to-seed standard deviation `s_w`.
+    pub seed_sd: f64,
+}
+
+/// The intervals of the variance split of groups with equal replica counts `>= 2` (at
+/// least 3 groups); `None` otherwise.
+///
+/// ```
+/// use jkrdem::study::uq::stats::split_intervals;
+/// // Three samples far apart, replicas close: the share is near 1.
+/// let g = vec![vec![0.0, 0.1], vec![5.0, 5.1], vec![10.0, 9.9]];
+/// let iv = split_intervals(&g).unwrap();
+/// assert!(iv.parameter_fraction_ci95[0] > 0.9);
+/// ```
+pub fn split_intervals(groups: &[Vec<f64>]) -> Option<SplitIntervals> {
+    use statrs::distribution::{ContinuousCDF, FisherSnedecor};
+    let split = variance_split(groups)?;
+    let (n, r) = (groups.len(), split.replicas);
+    if n < 3 {
+        return None;
+    }
+    let means: Vec<f64> = groups.iter().map(|g| mean(g)).collect();
+    let (msb, msw) = (r as f64 * sd(&means).powi(2), split.seed_variance);
+    let share = |f: f64| ((f - 1.0) / (f + r as f64 - 1.0)).clamp(0.0, 1.0);
+    let fd = FisherSnedecor::new((n - 1) as f64, (n * (r - 1)) as f64).ok()?;
+    let q = if msw > 0.0 {
+        let f = msb / msw;
+        [share(f / fd.inverse_cdf(0.975)), share(f / fd.inverse_cdf(0.025))]
+    } else {
+        [1.0, 1.0]
+    };
+    let sw = msw.sqrt();
+    let sp = |q: f64| if q >= 1.0 { f64::INFINITY } else { sw * (q / (1.0 - q)).sqrt() };
+    Some(SplitIntervals {
+        parameter_fraction_ci95: q,
+        parameter_sd: split.parameter_variance.sqrt(),
+        parameter_sd_ci95: [sp(q[0]), sp(q[1])],
+        seed_sd: sw,
+    })
+}
+
 /// One point of a convergence curve: estimates from the first `n` samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ConvergencePoint {
@@ -293,6 +349,8 @@ pub struct ObservableStats {
     pub sd_ci95: [f64; 2],
     /// Parameter/seed split (with replicas >= 2).
     pub split: Option<VarianceSplit>,
+    /// Its 95% intervals (with replicas >= 2 and at least 3 samples).
+    pub split_ci95: Option<SplitIntervals>,
     /// Convergence of the estimates with sample count.
     pub convergence: Vec<ConvergencePoint>,
 }
@@ -319,6 +377,7 @@ pub fn observable_stats(groups: &[Vec<f64>], probs: &[f64], resamples: usize, se
         mean_ci95,
         sd_ci95,
         split: variance_split(groups),
+        split_ci95: split_intervals(groups),
         convergence: convergence(groups),
     }
 }
@@ -393,6 +452,33 @@ mod tests {
         // More groups than a batch of `LANES` resamples holds: fewer per batch, one by one.
         let big: Vec<Vec<f64>> = (0..600_000).map(|i| vec![x(i, 0)]).collect();
         assert_eq!(bootstrap_ci(&big, Moment::Sd, 11, 0.9, 5), bootstrap_reference(&big, sd, 11, 0.9, 5));
+    }
+
+    #[test]
+    fn the_share_interval_covers_the_true_share_about_95_percent_of_the_time() {
+        // Share 0.2 (s_p^2 = 0.25, s_w^2 = 1), 20 samples x 3 replicas, 400 studies.
+        let normal = |k: &[u64]| super::super::dist::phi_inv(super::super::key::unit(derive(3, k)));
+        let (mut hit, mut sd_hit, trials) = (0, 0, 400);
+        for t in 0..trials {
+            let groups: Vec<Vec<f64>> = (0..20)
+                .map(|i| {
+                    let p = 0.5 * normal(&[t, i]);
+                    (0..3).map(|r| p + normal(&[t, i, r + 1])).collect()
+                })
+                .collect();
+            let iv = split_intervals(&groups).unwrap();
+            let [lo, hi] = iv.parameter_fraction_ci95;
+            hit += (lo <= 0.2 && 0.2 <= hi) as usize;
+            sd_hit += (iv.parameter_sd_ci95[0] <= 0.5 && 0.5 <= iv.parameter_sd_ci95[1]) as usize;
+            assert!(lo <= hi && (0.0..=1.0).contains(&lo) && hi <= 1.0);
+        }
+        let cover = hit as f64 / trials as f64;
+        // Binomial sd of the coverage at 400 trials: 0.011.
+        assert!((cover - 0.95).abs() < 0.035, "share coverage {cover}");
+        // The seed sd taken as known: conservative, not short.
+        let sd_cover = sd_hit as f64 / trials as f64;
+        assert!((0.93..=0.995).contains(&sd_cover), "parameter sd coverage {sd_cover}");
+        assert!(split_intervals(&[vec![1.0, 2.0], vec![1.0, 3.0]]).is_none());
     }
 
     #[test]

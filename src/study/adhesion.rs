@@ -1,0 +1,399 @@
+//! The adhesion sweep (`kind = "adhesion_sweep"`): the packing fraction and the
+//! coordination number against the adhesion number `Ad = gamma / (rho U0^2 r)`
+//! (model.md §7), the headline result of the adhesive-packing literature.
+//!
+//! The file is a packing study (`[particle]`, `[partner]`, `[contact]` without
+//! `surface_energy`, `[deposition]`, `[run]`, `[structure]`, optional `[reduction]`)
+//! plus a `[sweep]`: at each adhesion number the surface energy is
+//! `gamma = Ad rho U0^2 r` (the real set's, before any reduction), and the deposition
+//! runs once per seed. Output folder: `runs.csv` (one row per deposition),
+//! `summary.json` (per adhesion number: mean, sd and 95% interval of the mean of the
+//! packing fraction and coordination number, cost) and two charts,
+//! `packing_fraction_vs_ad.svg` and `coordination_number_vs_ad.svg`.
+//!
+//! A deposition that forms no bed, or does not settle, is kept as a row with its
+//! reason and no structure; the study fails (after writing everything) when an
+//! adhesion number has no bed at all.
+
+use super::file::StudyFile;
+use super::kind::{RunOptions, Study, StudyOutcome};
+use super::packing::{check_size, contact_options, PackingStudy};
+use crate::error::{Error, InvalidParam, Result};
+use crate::io::{table, OutputDir, Provenance};
+use crate::observe::{Observer, Silent};
+use crate::report::chart::{Chart, Series, Style};
+use crate::scene::packing::{deposit, summarize, PackingConfig};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// `[sweep]` of an adhesion sweep.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    /// Adhesion numbers `Ad = gamma / (rho U0^2 r)` \[-\], each > 0 (at least one).
+    pub adhesion_numbers: Vec<f64>,
+    /// Depositions per adhesion number (seeds `deposition.seed`, `+1`, ...), in
+    /// [1, 1000]. Default 3.
+    #[serde(default = "d_seeds")]
+    pub seeds: usize,
+}
+
+fn d_seeds() -> usize {
+    3
+}
+
+/// An adhesion-sweep study file: a packing study's sections, spelled as there, and
+/// its `[sweep]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AdhesionSweepFile {
+    kind: String,
+    name: String,
+    output: Option<String>,
+    particle: super::sections::ParticleSection,
+    partner: Option<super::sections::PartnerSection>,
+    contact: super::sections::ContactSection,
+    deposition: crate::scene::packing::DepositionParams,
+    run: Option<crate::scene::packing::RunParams>,
+    structure: Option<crate::scene::packing::StructureParams>,
+    reduction: Option<super::sections::ReductionSection>,
+    sweep: SweepSection,
+}
+
+/// One planned point: its adhesion number and the deposition that runs (reduced if
+/// the file asks).
+#[derive(Debug, Clone)]
+struct Point {
+    ad: f64,
+    cfg: PackingConfig,
+}
+
+/// One deposition of the sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepRun {
+    /// Adhesion number of the real set \[-\].
+    pub adhesion_number: f64,
+    /// Surface energy of the real set \[J/m^2\].
+    pub surface_energy: f64,
+    /// Deposition seed.
+    pub seed: u64,
+    /// Bulk packing fraction (NaN without a bed).
+    pub packing_fraction: f64,
+    /// Mean coordination number (NaN without a bed).
+    pub coordination_number: f64,
+    /// Coordination number without rattlers (NaN without a bed).
+    pub coordination_number_no_rattlers: f64,
+    /// Particles joined to the wall at the end.
+    pub bed_particles: usize,
+    /// Particles that escaped upward.
+    pub escaped: usize,
+    /// Whether the rest criterion was met.
+    pub settled: bool,
+    /// Time steps.
+    pub steps: u64,
+    /// Particle-steps (the work).
+    pub particle_steps: u64,
+    /// Wall time \[s\].
+    pub wall_time_s: f64,
+    /// Why the run gave no structure ("" when it did).
+    pub failure: String,
+}
+
+/// Statistics at one adhesion number, over the runs that formed a settled bed.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// Adhesion number \[-\].
+    pub adhesion_number: f64,
+    /// Runs with a settled bed / runs.
+    pub beds: usize,
+    /// Runs.
+    pub runs: usize,
+    /// Mean, sd and 95% Student-t interval of the mean of the packing fraction.
+    pub packing_fraction: Moments,
+    /// The same for the coordination number.
+    pub coordination_number: Moments,
+    /// Mean particle-steps of one deposition.
+    pub particle_steps: f64,
+    /// Mean wall time of one deposition \[s\].
+    pub wall_time_s: f64,
+}
+
+/// Mean, standard deviation and the 95% interval of the mean.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Moments {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (NaN for one value).
+    pub sd: f64,
+    /// `mean -+ t_{0.975, n-1} sd / sqrt(n)` (NaN for one value).
+    pub ci95: [f64; 2],
+}
+
+impl Moments {
+    /// The moments of `x` (at least one value; NaN entries where undefined).
+    ///
+    /// ```
+    /// use jkrdem::study::adhesion::Moments;
+    /// let m = Moments::of(&[1.0, 2.0, 3.0]);
+    /// assert_eq!(m.mean, 2.0);
+    /// assert_eq!(m.sd, 1.0);
+    /// // t_{0.975, 2} = 4.303: 2 -+ 4.303 / sqrt(3).
+    /// assert!((m.ci95[1] - (2.0 + 4.3027 / 3f64.sqrt())).abs() < 1e-3);
+    /// ```
+    pub fn of(x: &[f64]) -> Self {
+        use statrs::distribution::{ContinuousCDF, StudentsT};
+        let n = x.len();
+        let mean = x.iter().sum::<f64>() / n as f64;
+        if n < 2 {
+            return Self { mean, sd: f64::NAN, ci95: [f64::NAN; 2] };
+        }
+        let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        let t = StudentsT::new(0.0, 1.0, (n - 1) as f64).map(|d| d.inverse_cdf(0.975)).unwrap_or(f64::NAN);
+        let h = t * sd / (n as f64).sqrt();
+        Self { mean, sd, ci95: [mean - h, mean + h] }
+    }
+}
+
+/// A checked adhesion sweep.
+pub struct AdhesionPlan {
+    points: Vec<Point>,
+    seeds: Vec<u64>,
+    prov: Provenance,
+}
+
+/// Plan an adhesion sweep: every point's deposition is built and checked.
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let f: AdhesionSweepFile = file.parse()?;
+    let p = &f;
+    if let Some(g) = p.contact.surface_energy {
+        return Err(InvalidParam::new(
+            "contact.surface_energy",
+            g,
+            "absent: the sweep sets it from sweep.adhesion_numbers (gamma = Ad rho U0^2 r)",
+        )
+        .into());
+    }
+    if let Some(g) = p.partner.as_ref().and_then(|w| w.surface_energy) {
+        return Err(InvalidParam::new(
+            "partner.surface_energy",
+            g,
+            "absent: in an adhesion sweep the wall's surface energy is the particles'",
+        )
+        .into());
+    }
+    let ads = &f.sweep.adhesion_numbers;
+    if ads.is_empty() {
+        return Err(InvalidParam::new("sweep.adhesion_numbers", "[]", "at least one value > 0").into());
+    }
+    if let Some(a) = ads.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+        return Err(InvalidParam::new("sweep.adhesion_numbers", a, "> 0").into());
+    }
+    if !(1..=1000).contains(&f.sweep.seeds) {
+        return Err(InvalidParam::new("sweep.seeds", f.sweep.seeds, "in [1, 1000]").into());
+    }
+    let (rho, u0, r) = (p.particle.density, p.deposition.velocity, p.particle.radius);
+    let points = ads
+        .iter()
+        .map(|&ad| {
+            let mut contact = p.contact.clone();
+            contact.surface_energy = Some(ad * rho * u0 * u0 * r);
+            let study = PackingStudy {
+                kind: p.kind.clone(),
+                name: p.name.clone(),
+                output: p.output.clone(),
+                particle: p.particle.clone(),
+                partner: p.partner.clone(),
+                contact,
+                deposition: p.deposition,
+                run: p.run,
+                structure: p.structure,
+                reduction: p.reduction.clone(),
+            };
+            Ok(Point { ad, cfg: study.config()? })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let threads = rayon::current_num_threads();
+    check_size(&points[0].cfg, threads, opts)?;
+    let seeds: Vec<u64> = (0..f.sweep.seeds as u64).map(|k| p.deposition.seed.wrapping_add(k)).collect();
+    let mut options = contact_options(&points[0].cfg);
+    options["adhesion_numbers"] = serde_json::json!(ads);
+    let prov = file.provenance(options, seeds.clone())?;
+    Ok(Box::new(AdhesionPlan { points, seeds, prov }))
+}
+
+/// Run one deposition of the sweep; a run without a settled bed is a row with its reason.
+fn run_one(point: &Point, seed: u64) -> Result<SweepRun> {
+    let mut cfg = point.cfg.clone();
+    cfg.deposition.seed = seed;
+    let real_gamma = point.ad * cfg.particle.density * cfg.deposition.velocity.powi(2) * cfg.particle.radius;
+    let dep = deposit(&cfg, &Silent)?;
+    let mut row = SweepRun {
+        adhesion_number: point.ad,
+        surface_energy: real_gamma,
+        seed,
+        packing_fraction: f64::NAN,
+        coordination_number: f64::NAN,
+        coordination_number_no_rattlers: f64::NAN,
+        bed_particles: dep.bed.iter().filter(|&&b| b).count(),
+        escaped: dep.escaped,
+        settled: dep.settled,
+        steps: dep.engine.steps(),
+        particle_steps: dep.particle_steps,
+        wall_time_s: dep.wall_time,
+        failure: String::new(),
+    };
+    match summarize(&cfg, &dep) {
+        Ok(sum) => {
+            if let Some(why) = sum.shortfall(cfg.max_time()) {
+                row.failure = why;
+            } else {
+                let st = &sum.structure;
+                row.packing_fraction = st.packing_fraction;
+                row.coordination_number = st.coordination_number;
+                row.coordination_number_no_rattlers = st.coordination_number_no_rattlers;
+            }
+        }
+        Err(Error::Simulation(why)) => row.failure = why,
+        Err(e) => return Err(e),
+    }
+    Ok(row)
+}
+
+/// The statistics of each adhesion number over its settled beds.
+pub fn points(rows: &[SweepRun]) -> Vec<SweepPoint> {
+    let mut ads: Vec<f64> = rows.iter().map(|r| r.adhesion_number).collect();
+    ads.sort_by(f64::total_cmp);
+    ads.dedup();
+    ads.iter()
+        .map(|&ad| {
+            let at: Vec<&SweepRun> = rows.iter().filter(|r| r.adhesion_number == ad).collect();
+            let ok: Vec<&&SweepRun> = at.iter().filter(|r| r.failure.is_empty()).collect();
+            let phi: Vec<f64> = ok.iter().map(|r| r.packing_fraction).collect();
+            let z: Vec<f64> = ok.iter().map(|r| r.coordination_number).collect();
+            let n = at.len() as f64;
+            SweepPoint {
+                adhesion_number: ad,
+                beds: ok.len(),
+                runs: at.len(),
+                packing_fraction: Moments::of(&phi),
+                coordination_number: Moments::of(&z),
+                particle_steps: at.iter().map(|r| r.particle_steps as f64).sum::<f64>() / n,
+                wall_time_s: at.iter().map(|r| r.wall_time_s).sum::<f64>() / n,
+            }
+        })
+        .collect()
+}
+
+/// A chart of one observable against Ad: every run, and the means with their 95% intervals.
+fn chart(rows: &[SweepRun], pts: &[SweepPoint], phi: bool, prov: &Provenance) -> Result<String> {
+    let (name, label) =
+        if phi { ("packing fraction", "packing fraction phi [-]") } else { ("coordination number", "Z [-]") };
+    let pick = |m: &SweepPoint| if phi { m.packing_fraction } else { m.coordination_number };
+    let runs: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.failure.is_empty())
+        .map(|r| (r.adhesion_number, if phi { r.packing_fraction } else { r.coordination_number }))
+        .collect();
+    let with_ci: Vec<&SweepPoint> = pts.iter().filter(|p| pick(p).ci95[0].is_finite()).collect();
+    let mut series = vec![
+        Series::new("each deposition", runs, Style::Points),
+        Series::new(
+            "mean (bars: 95% interval of the mean)",
+            with_ci.iter().map(|p| (p.adhesion_number, pick(p).mean)).collect(),
+            Style::ErrorBars,
+        )
+        .with_errors(with_ci.iter().map(|p| pick(p).ci95[1] - pick(p).mean).collect()),
+    ];
+    // The literature's limits (model.md §7): random close packing at small Ad, the
+    // loosest adhesive packings reported at large Ad.
+    if phi {
+        series.push(Series::hline("random close packing, 0.64", 0.64));
+        series.push(Series::hline("loosest reported adhesive packing, 0.135", 0.135));
+    } else {
+        series.push(Series::hline("random close packing, Z = 6", 6.0));
+        series.push(Series::hline("loosest reported adhesive packing, Z = 2.11", 2.11));
+    }
+    let c = Chart {
+        title: format!("The {name} against the adhesion number Ad = gamma / (rho U0^2 r)"),
+        x_label: "adhesion number Ad [-]".into(),
+        y_label: label.into(),
+        log_x: true,
+        log_y: false,
+        series,
+    };
+    c.to_svg(Some(prov))
+}
+
+impl Study for AdhesionPlan {
+    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
+        let jobs: Vec<(usize, u64)> =
+            (0..self.points.len()).flat_map(|p| self.seeds.iter().map(move |&s| (p, s))).collect();
+        obs.begin("depositions", jobs.len() as u64);
+        let done = AtomicUsize::new(0);
+        let rows: Vec<SweepRun> = jobs
+            .par_iter()
+            .map(|&(p, seed)| {
+                if obs.cancelled() {
+                    return Err(Error::Cancelled);
+                }
+                let r = run_one(&self.points[p], seed)?;
+                done.fetch_add(1, Ordering::Relaxed);
+                let what = if r.failure.is_empty() {
+                    format!("phi {:.4}, Z {:.3}", r.packing_fraction, r.coordination_number)
+                } else {
+                    "no settled bed".to_string()
+                };
+                obs.message(&format!("Ad = {:.3e}, seed {seed}: {what}", r.adhesion_number));
+                obs.advance(1);
+                Ok(r)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        obs.finish();
+        let pts = points(&rows);
+        let mut files = vec![out.write("runs.csv", table::render_records(Some(&self.prov), &rows)?.as_bytes())?];
+        files.push(out.write_json(
+            "summary.json",
+            &serde_json::json!({
+                "provenance": self.prov,
+                "definition": "Ad = gamma / (rho U0^2 r), real-property gamma (model.md §7)",
+                "seeds": self.seeds,
+                "points": pts,
+                "particle_steps": rows.iter().map(|r| r.particle_steps).sum::<u64>(),
+                "wall_time_s": rows.iter().map(|r| r.wall_time_s).sum::<f64>(),
+            }),
+        )?);
+        files.push(out.write("packing_fraction_vs_ad.svg", chart(&rows, &pts, true, &self.prov)?.as_bytes())?);
+        files.push(out.write("coordination_number_vs_ad.svg", chart(&rows, &pts, false, &self.prov)?.as_bytes())?);
+        let warnings: Vec<String> = rows
+            .iter()
+            .filter(|r| !r.failure.is_empty())
+            .map(|r| format!("Ad = {:.3e}, seed {}: {}", r.adhesion_number, r.seed, r.failure))
+            .collect();
+        if let Some(p) = pts.iter().find(|p| p.beds == 0) {
+            return Err(Error::Simulation(format!(
+                "no settled bed at Ad = {:.3e} in {} deposition(s): {} (results written to {}/)",
+                p.adhesion_number,
+                p.runs,
+                warnings.first().cloned().unwrap_or_default(),
+                out.path().display()
+            )));
+        }
+        let line: Vec<String> = pts
+            .iter()
+            .map(|p| {
+                format!(
+                    "Ad {:.3}: phi {:.3} Z {:.2}",
+                    p.adhesion_number, p.packing_fraction.mean, p.coordination_number.mean
+                )
+            })
+            .collect();
+        let ps: u64 = rows.iter().map(|r| r.particle_steps).sum();
+        Ok(StudyOutcome {
+            output: out.path().to_path_buf(),
+            files,
+            summary: format!("{} depositions, {:.3e} particle-steps; {}", rows.len(), ps as f64, line.join("; ")),
+            warnings,
+        })
+    }
+}
