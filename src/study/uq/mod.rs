@@ -2,13 +2,15 @@
 //! distributions ([`dist`]) sampled by a design ([`design`]), each sample run through a
 //! [`scene::Scene`] after the study's reduction law ([`reduce`]), every finished run
 //! appended to a resumable store ([`store`]), shards ([`shard`]) merged into exactly the
-//! result of one run, and the statistics ([`stats`], [`sobol`]) and charts ([`report`]).
+//! result of one run, and the statistics ([`stats`], [`sobol`]) and charts ([`report`]);
+//! [`emulator`] is a Gaussian-process emulator of an observable over the parameters.
 //!
 //! Output folder: `samples.csv` (or `samples.shard-K-of-N.csv`), `summary.json`,
 //! `histogram_<observable>.svg`, `convergence.svg`, `tornado.svg`.
 
 pub mod design;
 pub mod dist;
+pub mod emulator;
 pub mod key;
 pub mod packing;
 pub mod reduce;
