@@ -3,13 +3,15 @@
 //! [`scene::Scene`] after the study's reduction law ([`reduce`]), every finished run
 //! appended to a resumable store ([`store`]), shards ([`shard`]) merged into exactly the
 //! result of one run, and the statistics ([`stats`], [`sobol`]) and charts ([`report`]);
-//! [`emulator`] is a Gaussian-process emulator of an observable over the parameters.
+//! [`emulator`] is a Gaussian-process emulator of an observable over the parameters, and
+//! [`emulated`] the study that runs a few samples and emulates the rest (`[emulator]`).
 //!
 //! Output folder: `samples.csv` (or `samples.shard-K-of-N.csv`), `summary.json`,
 //! `histogram_<observable>.svg`, `convergence.svg`, `tornado.svg`.
 
 pub mod design;
 pub mod dist;
+pub mod emulated;
 pub mod emulator;
 pub mod key;
 pub mod packing;
@@ -98,6 +100,9 @@ pub fn run_plan(
     shard: Option<Shard>,
     obs: &dyn Observer,
 ) -> Result<StudyOutcome> {
+    if let Some(set) = &plan.emulator {
+        return emulated::run_emulated(plan, set, out, prov, obs);
+    }
     let t0 = std::time::Instant::now();
     let name = shard.map_or(STORE.to_string(), |s| s.file_name());
     let path = out.file(&name);
@@ -213,6 +218,14 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     opts.budget.check("design.samples", plan.design.samples, runs as f64 * row * 8.0, &format!("{runs} runs"))?;
     if let Some(p) = plan.scene.packing_config() {
         crate::study::packing::check_size(p, rayon::current_num_threads(), opts)?;
+    }
+    if plan.emulator.is_some() && (opts.shard.is_some() || opts.merge) {
+        return Err(crate::error::InvalidParam::new(
+            "emulator",
+            "given",
+            "absent for --shard / merge (the emulator chooses its samples from the runs so far)",
+        )
+        .into());
     }
     if plan.stop.is_some() && (opts.shard.is_some() || opts.merge) {
         return Err(crate::error::InvalidParam::new(

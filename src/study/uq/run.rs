@@ -51,6 +51,8 @@ pub struct Plan {
     pub files_read: Vec<std::path::PathBuf>,
     /// The adaptive stop (`[design.stop]`), if any.
     pub stop: Option<super::stop::StopRule>,
+    /// The emulator (`[emulator]`), if any.
+    pub emulator: Option<super::emulated::EmulatorSettings>,
     names: Vec<String>,
 }
 
@@ -95,6 +97,7 @@ impl Plan {
             fingerprint,
             files_read: vec![],
             stop: None,
+            emulator: None,
             names,
         })
     }
@@ -212,17 +215,29 @@ impl Plan {
         limit: usize,
         obs: &dyn Observer,
     ) -> Result<usize> {
+        self.execute_where(path, preamble, &|s| s < limit && shard.is_none_or(|sh| sh.owns(s)), obs)
+    }
+
+    /// [`execute`](Self::execute) for the design runs `s` with `keep(s)` only (an
+    /// emulator's chosen samples). Returns the number of runs executed.
+    pub fn execute_where(
+        &self,
+        path: &Path,
+        preamble: &str,
+        keep: &(dyn Fn(usize) -> bool + Sync),
+        obs: &dyn Observer,
+    ) -> Result<usize> {
         let header = self.header();
         let n_obs = self.scene.observable_names().len();
         let existing = self.check_rows(store::read(path, &header, self.names.len(), n_obs)?, path)?;
         let done: std::collections::HashSet<u64> = existing.iter().map(|r| r.key).collect();
-        let todo: Vec<PlannedRun> = (0..limit.min(self.design.runs()))
-            .filter(|s| shard.is_none_or(|sh| sh.owns(*s)))
+        let todo: Vec<PlannedRun> = (0..self.design.runs())
+            .filter(|&s| keep(s))
             .flat_map(|s| (0..self.replicas).map(move |r| (s, r)))
             .map(|(s, r)| self.planned(s, r))
             .filter(|p| !done.contains(&p.key))
             .collect();
-        let total = todo.len() + existing.iter().filter(|r| r.sample < limit).count();
+        let total = todo.len() + existing.iter().filter(|r| keep(r.sample)).count();
         let appender = Appender::open(path, preamble, &header)?;
         obs.begin("runs", total as u64);
         obs.advance((total - todo.len()) as u64);

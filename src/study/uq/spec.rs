@@ -57,6 +57,8 @@ pub struct UncertaintyStudy {
     pub design: DesignSpec,
     /// `[report]`: statistics settings.
     pub report: Option<ReportSpec>,
+    /// `[emulator]`: emulate the observables from a few of the design's samples.
+    pub emulator: Option<super::emulated::EmulatorSpec>,
 }
 
 /// `[[parameter]]`: one uncertain parameter.
@@ -508,6 +510,21 @@ impl UncertaintyStudy {
                 .into());
             }
             plan.stop = Some(rule);
+        }
+        if let Some(e) = &self.emulator {
+            if kind == DesignKind::Sobol {
+                return Err(InvalidParam::new(
+                    "design.kind",
+                    "sobol",
+                    "mc or lhs with [emulator] (the design's samples are the pool the emulator predicts)",
+                )
+                .into());
+            }
+            if self.design.stop.is_some() {
+                return Err(InvalidParam::new("design.stop", "given", "absent with [emulator]").into());
+            }
+            plan.emulator =
+                Some(e.settings(plan.parameter_names().len(), self.design.samples, self.design.replicas)?);
         }
         Ok(plan)
     }

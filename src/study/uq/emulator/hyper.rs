@@ -31,7 +31,7 @@ pub const PRIOR_LN_S2: (f64, f64) = (0.0, 3.0);
 
 /// The correlation `c` and `dc/d(r^2)` times `-2` (the factor of `q_j = dx_j^2 / l_j^2` in
 /// `dc/d ln l_j`) at squared distance `r2`.
-fn corr(kind: KernelKind, r2: f64) -> (f64, f64) {
+pub(super) fn corr(kind: KernelKind, r2: f64) -> (f64, f64) {
     match kind {
         KernelKind::SquaredExp => {
             let c = (-0.5 * r2).exp();

@@ -25,6 +25,7 @@
 //! noise is not kept), its other kernels fit the noise by gradient, and its
 //! `likelihood()` penalises with `sum ln K_ii` instead of `ln |K|`.
 
+mod draws;
 mod hetero;
 pub mod hyper;
 mod sensitivity;

@@ -337,3 +337,36 @@ fn friedrich_own_kernel_fit_does_not_keep_the_noise() {
     eprintln!("friedrich fit_kernel: noise 0.1 -> {}", gp.noise);
     assert!((gp.noise / 0.1 - 1.0).abs() > 0.01, "noise kept: {}", gp.noise);
 }
+
+#[test]
+fn joint_draws_have_the_predictive_mean_and_variance() {
+    let mut rng = StdRng::seed_from_u64(5);
+    let sd = 0.1;
+    let x = lhs(30, 6, &LO2, &HI2, &[false, true]);
+    let y: Vec<f64> = x.iter().map(|r| smooth2(r) + sd * rng.sample::<f64, _>(StandardNormal)).collect();
+    let em = Emulator::fit(&x, &y, &vec![sd * sd; 30], &EmulatorOptions::default()).unwrap();
+    // Some points between the data, one far outside (variance near the prior).
+    let mut pts = lhs(20, 7, &LO2, &HI2, &[false, true]);
+    pts.push(vec![2.0, 10.0]);
+    let (m, v) = em.predict(&pts);
+    let k = 4000;
+    let draws = em.draws(&pts, k, 9).unwrap();
+    assert_eq!(draws.len(), k);
+    for j in 0..pts.len() {
+        let col: Vec<f64> = draws.iter().map(|d| d[j]).collect();
+        let mean = col.iter().sum::<f64>() / k as f64;
+        let var = col.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / (k - 1) as f64;
+        // Standard errors: sqrt(v / k) for the mean, v sqrt(2 / k) for the variance.
+        assert!((mean - m[j]).abs() < 5.0 * (v[j] / k as f64).sqrt() + 1e-9, "point {j}: {mean} vs {}", m[j]);
+        assert!((var - v[j]).abs() < 5.0 * v[j] * (2.0 / k as f64).sqrt() + 1e-9, "point {j}: {var} vs {}", v[j]);
+    }
+    // Jointly drawn: two points close together move together.
+    let near = [vec![0.25, 1e-2], vec![0.2501, 1e-2]];
+    let d = em.draws(&near, 500, 3).unwrap();
+    let diff: f64 = d.iter().map(|p| (p[0] - p[1]).abs()).fold(0.0, f64::max);
+    let (_, vn) = em.predict(&near);
+    assert!(diff < 0.05 * vn[0].sqrt(), "{diff}");
+    // Same seed, same draws; a point the emulator cannot take is an error.
+    assert_eq!(em.draws(&pts, 3, 9).unwrap()[..3], draws[..3]);
+    assert!(em.draws(&[vec![f64::NAN, 1e-2]], 3, 1).is_err());
+}

@@ -1,0 +1,328 @@
+//! Emulated uncertainty studies (`[emulator]`): a Gaussian-process emulator
+//! ([`super::emulator`]) of each observable over the sampled parameters stands in for
+//! most of the runs.
+//!
+//! The design's samples are the *pool*: the whole parameter distribution as the study
+//! would sample it (a posterior of thousands of rows, say). Only a few of them run, each
+//! with its replicas:
+//!
+//! 1. `initial` samples, chosen space-filling ([`initial_design`]): for each parameter the
+//!    pool's smallest and largest value (so that no pool point lies outside the training
+//!    box), then greedy maximin in standardised coordinates;
+//! 2. `sequential` more, `batch` at a time, where the primary observable's emulator is
+//!    least certain ([`Emulator::select`], the kriging believer);
+//! 3. the final emulators (one per observable: the replica means as outputs, the seed
+//!    noise as the nugget) are pushed through the whole pool ([`summary`]).
+//!
+//! Every choice depends only on the rows in the store, so an interrupted study resumes
+//! to the result of an uninterrupted one. Output folder: `samples.csv` (the store),
+//! `summary.json`, `predictions.csv` (every pool point), `histogram_<primary>.svg`,
+//! `emulator_loo.svg`.
+
+pub mod summary;
+
+use super::emulator::{Emulator, EmulatorOptions, KernelKind};
+use super::run::Plan;
+use super::store::{self, Row};
+use super::STORE;
+use crate::error::{Error, InvalidParam, Result};
+use crate::io::{OutputDir, Provenance};
+use crate::observe::Observer;
+use crate::study::kind::StudyOutcome;
+use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
+use std::path::Path;
+
+/// `[emulator]` as written in a study file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmulatorSpec {
+    /// Samples of the space-filling start, `>= d + 2` (default `max(2 d + 4, 8)`, `d`
+    /// the number of sampled parameters).
+    pub initial: Option<usize>,
+    /// Samples added where the emulator is least certain (default: `initial`).
+    pub sequential: Option<usize>,
+    /// Samples added per round, >= 1 (default 4).
+    pub batch: Option<usize>,
+    /// `matern52` (default) or `squared_exp`.
+    pub kernel: Option<String>,
+    /// Joint posterior draws of the emulator behind every interval, in [20, 100000]
+    /// (default 400).
+    pub draws: Option<usize>,
+    /// Pool points the draws are taken at, in [10, 2000] (default 300; the whole pool if
+    /// smaller).
+    pub draw_points: Option<usize>,
+    /// Base rows of the Saltelli design of the emulated Sobol' indices, in [64, 1e6]
+    /// (default 4096).
+    pub sobol_samples: Option<usize>,
+}
+
+/// Checked `[emulator]` settings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EmulatorSettings {
+    /// Space-filling start.
+    pub initial: usize,
+    /// Sequential additions.
+    pub sequential: usize,
+    /// Additions per round.
+    pub batch: usize,
+    /// Covariance function.
+    pub kernel: KernelKind,
+    /// Joint posterior draws.
+    pub draws: usize,
+    /// Pool points of the draws.
+    pub draw_points: usize,
+    /// Saltelli base rows.
+    pub sobol_samples: usize,
+}
+
+impl EmulatorSpec {
+    /// Check against a pool of `pool` samples of `d` parameters with `replicas` replicas.
+    pub fn settings(
+        &self,
+        d: usize,
+        pool: usize,
+        replicas: usize,
+    ) -> std::result::Result<EmulatorSettings, InvalidParam> {
+        if replicas < 2 {
+            return Err(InvalidParam::new(
+                "design.replicas",
+                replicas,
+                ">= 2 with [emulator] (the replicas measure the seed noise, the emulator's nugget)",
+            ));
+        }
+        let initial = self.initial.unwrap_or((2 * d + 4).max(8));
+        if initial < d + 2 || initial > pool {
+            return Err(InvalidParam::new(
+                "emulator.initial",
+                initial,
+                format!("in [{}, {pool}] (d + 2 for {d} parameters, at most design.samples)", d + 2),
+            ));
+        }
+        let sequential = self.sequential.unwrap_or(initial).min(pool - initial);
+        if let Some(s) = self.sequential.filter(|&s| s > pool - initial) {
+            return Err(InvalidParam::new(
+                "emulator.sequential",
+                s,
+                format!("in [0, {}] (design.samples - emulator.initial)", pool - initial),
+            ));
+        }
+        let batch = self.batch.unwrap_or(4);
+        if batch == 0 {
+            return Err(InvalidParam::new("emulator.batch", batch, ">= 1"));
+        }
+        let kernel = match self.kernel.as_deref().unwrap_or("matern52") {
+            "matern52" => KernelKind::Matern52,
+            "squared_exp" => KernelKind::SquaredExp,
+            k => return Err(InvalidParam::new("emulator.kernel", k, "matern52 or squared_exp")),
+        };
+        let draws = self.draws.unwrap_or(400);
+        if !(20..=100_000).contains(&draws) {
+            return Err(InvalidParam::new("emulator.draws", draws, "in [20, 100000]"));
+        }
+        let draw_points = self.draw_points.unwrap_or(300);
+        if !(10..=2000).contains(&draw_points) {
+            return Err(InvalidParam::new("emulator.draw_points", draw_points, "in [10, 2000]"));
+        }
+        let sobol_samples = self.sobol_samples.unwrap_or(4096);
+        if !(64..=1_000_000).contains(&sobol_samples) {
+            return Err(InvalidParam::new("emulator.sobol_samples", sobol_samples, "in [64, 1000000]"));
+        }
+        Ok(EmulatorSettings {
+            initial,
+            sequential,
+            batch,
+            kernel,
+            draws,
+            draw_points: draw_points.min(pool),
+            sobol_samples,
+        })
+    }
+}
+
+/// Standardised coordinates of the pool: per dimension `ln` where every value is
+/// positive and they span more than [`super::emulator::LOG_SPAN`], then centred and
+/// divided by the sd (a constant dimension is left at 0).
+fn standardised(pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let d = pool.first().map_or(0, Vec::len);
+    let mut t: Vec<Vec<f64>> = pool.to_vec();
+    for j in 0..d {
+        let (lo, hi) = pool.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[j]), b.max(r[j])));
+        let log = lo > 0.0 && hi > super::emulator::LOG_SPAN * lo;
+        let h: Vec<f64> = pool.iter().map(|r| if log { r[j].ln() } else { r[j] }).collect();
+        let m = super::stats::mean(&h);
+        let s = super::stats::sd(&h);
+        for (row, v) in t.iter_mut().zip(&h) {
+            row[j] = if s > 0.0 { (v - m) / s } else { 0.0 };
+        }
+    }
+    t
+}
+
+/// `k` pool indices, space-filling: the smallest and the largest value of each dimension
+/// first (in dimension order, repeats skipped), then, one at a time, the pool point
+/// farthest (Euclidean, standardised coordinates, see above) from all chosen so far;
+/// ties go to the lower index. Deterministic.
+///
+/// ```
+/// use jkrdem::study::uq::emulated::initial_design;
+/// let pool: Vec<Vec<f64>> = (0..101).map(|i| vec![i as f64]).collect();
+/// assert_eq!(initial_design(&pool, 3), vec![0, 100, 50]);
+/// ```
+pub fn initial_design(pool: &[Vec<f64>], k: usize) -> Vec<usize> {
+    let t = standardised(pool);
+    let d = t.first().map_or(0, Vec::len);
+    let mut chosen: Vec<usize> = vec![];
+    for j in 0..d {
+        let by = |a: &usize, b: &usize| t[*a][j].total_cmp(&t[*b][j]).then(b.cmp(a));
+        let lo = (0..t.len()).min_by(|a, b| by(a, b).then(a.cmp(b)));
+        let hi = (0..t.len()).max_by(by);
+        for i in [lo, hi].into_iter().flatten() {
+            if chosen.len() < k && !chosen.contains(&i) {
+                chosen.push(i);
+            }
+        }
+    }
+    let dist2 = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>();
+    let mut near: Vec<f64> =
+        (0..t.len()).map(|i| chosen.iter().map(|&c| dist2(&t[i], &t[c])).fold(f64::INFINITY, f64::min)).collect();
+    while chosen.len() < k.min(t.len()) {
+        let Some(best) =
+            (0..t.len()).filter(|i| !chosen.contains(i)).max_by(|&a, &b| near[a].total_cmp(&near[b]).then(b.cmp(&a)))
+        else {
+            break;
+        };
+        chosen.push(best);
+        for (i, n) in near.iter_mut().enumerate() {
+            *n = n.min(dist2(&t[i], &t[best]));
+        }
+    }
+    chosen
+}
+
+/// Training data of observable `o` from complete, ordered rows (`r` replicas per
+/// sample): parameter vectors, replica means, and the variances of the replica means
+/// (within variance / `r`).
+pub fn training(rows: &[Row], r: usize, o: usize) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+    let mut x = vec![];
+    let mut y = vec![];
+    let mut nv = vec![];
+    for g in rows.chunks(r) {
+        let v: Vec<f64> = g.iter().map(|row| row.observables[o]).collect();
+        x.push(g[0].params.clone());
+        y.push(super::stats::mean(&v));
+        nv.push(super::stats::sd(&v).powi(2) / r as f64);
+    }
+    (x, y, nv)
+}
+
+/// Fit the emulator of observable `o` to complete, ordered rows.
+pub fn fit(plan: &Plan, set: &EmulatorSettings, rows: &[Row], o: usize) -> Result<Emulator> {
+    let (x, y, nv) = training(rows, plan.replicas, o);
+    let opts = EmulatorOptions { kernel: set.kernel, replicas: plan.replicas, ..EmulatorOptions::default() };
+    Emulator::fit(&x, &y, &nv, &opts)
+}
+
+/// The pool: the parameter vector of every design sample.
+pub fn pool(plan: &Plan) -> Vec<Vec<f64>> {
+    (0..plan.design.runs()).map(|s| plan.dist.transform(&plan.design.point(s))).collect()
+}
+
+/// The rows of the chosen samples, every replica present, ordered by `(sample, replica)`.
+fn chosen_rows(plan: &Plan, path: &Path, keep: &HashSet<usize>) -> Result<(Vec<Row>, Vec<Row>)> {
+    let n_obs = plan.scene.observable_names().len();
+    let stored = plan.check_rows(store::read(path, &plan.header(), plan.parameter_names().len(), n_obs)?, path)?;
+    let rows: Vec<Row> = stored.iter().filter(|r| keep.contains(&r.sample)).cloned().collect();
+    if rows.len() != keep.len() * plan.replicas {
+        return Err(Error::Input(format!(
+            "{}: {} of the {} runs of the chosen samples present",
+            path.display(),
+            rows.len(),
+            keep.len() * plan.replicas
+        )));
+    }
+    Ok((rows, stored))
+}
+
+/// One round of the sequential design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Round {
+    /// Samples run before the round.
+    pub samples: usize,
+    /// Leave-one-out `Q^2` of the primary observable's emulator.
+    pub loo_q2: f64,
+    /// Largest predictive sd (latent) of the primary observable over the pool points not
+    /// yet run.
+    pub max_sd: f64,
+    /// The samples it added.
+    pub added: Vec<usize>,
+}
+
+/// Run an emulated study into `out` (unsharded): the chosen samples, then the results.
+pub fn run_emulated(
+    plan: &Plan,
+    set: &EmulatorSettings,
+    out: &OutputDir,
+    prov: &Provenance,
+    obs: &dyn Observer,
+) -> Result<StudyOutcome> {
+    let t0 = std::time::Instant::now();
+    let path = out.file(STORE);
+    let pool = pool(plan);
+    let p = plan.report.primary;
+    let pname = plan.scene.observable_names()[p].clone();
+    let total = set.initial + set.sequential;
+    let mut chosen = initial_design(&pool, set.initial);
+    let mut rounds = vec![];
+    let mut ran = 0;
+    let (rows, stored) = loop {
+        let keep: HashSet<usize> = chosen.iter().copied().collect();
+        ran += plan.execute_where(&path, &prov.csv_comment(), &|s| keep.contains(&s), obs)?;
+        let (rows, stored) = chosen_rows(plan, &path, &keep)?;
+        if chosen.len() >= total {
+            break (rows, stored);
+        }
+        let em = fit(plan, set, &rows, p)
+            .map_err(|e| Error::Simulation(format!("emulator of {pname} at {} samples: {e}", chosen.len())))?;
+        let rest: Vec<usize> = (0..pool.len()).filter(|s| !keep.contains(s)).collect();
+        let cand: Vec<Vec<f64>> = rest.iter().map(|&s| pool[s].clone()).collect();
+        let (_, var) = em.predict(&cand);
+        let max_sd = var.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::max).sqrt();
+        let added: Vec<usize> =
+            em.select(&cand, set.batch.min(total - chosen.len())).into_iter().map(|i| rest[i]).collect();
+        obs.message(&format!(
+            "{} samples: {pname} emulator LOO Q^2 {:.3}, largest sd off the runs {max_sd:.3e}; adding {}",
+            chosen.len(),
+            em.loo().q2,
+            added.len()
+        ));
+        rounds.push(Round { samples: chosen.len(), loo_q2: em.loo().q2, max_sd, added: added.clone() });
+        if added.is_empty() {
+            let keep: HashSet<usize> = chosen.iter().copied().collect();
+            break chosen_rows(plan, &path, &keep)?;
+        }
+        chosen.extend(added);
+    };
+    let mut sorted = chosen.clone();
+    sorted.sort_unstable();
+    let result = summary::emulate(plan, set, &rows, &pool, obs)?;
+    obs.begin("results (store, summary, predictions, charts)", 1);
+    let text = store::render(&prov.csv_comment(), &plan.header(), &stored);
+    let mut files = vec![out.write(STORE, text.as_bytes())?];
+    files.extend(summary::write(plan, set, &result, &rows, &pool, &chosen, &rounds, out, prov)?);
+    obs.advance(1);
+    obs.finish();
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(StudyOutcome {
+        output: out.path().to_path_buf(),
+        files,
+        summary: format!(
+            "{ran} runs in {wall:.2} s ({} already done); {} samples of {} emulated; {}",
+            rows.len().saturating_sub(ran),
+            chosen.len(),
+            pool.len(),
+            result.headline(plan)
+        ),
+        warnings: result.warnings(plan),
+    })
+}
