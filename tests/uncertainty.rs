@@ -208,6 +208,30 @@ fn sharded_and_merged_equals_unsharded() {
     std::fs::remove_dir_all(&b).unwrap();
 }
 
+/// The packing study of the Slurm test (tests/slurm/packing_study.toml) at a small
+/// size: its shards merge into exactly the single run's results.
+#[test]
+fn packing_shards_merge_into_the_single_run() {
+    let (a, b) = (tmp("pack-single"), tmp("pack-sharded"));
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/slurm/packing_study.toml"))
+        .unwrap()
+        .replace("count = 200", "count = 100")
+        .replace("box_width = 5.0", "box_width = 3.5")
+        .replace("samples = 100", "samples = 3");
+    let single = run(&a, &text, None).unwrap();
+    for k in 0..2 {
+        run(&b, &text, Some(Shard { k, n: 2 })).unwrap();
+    }
+    merge(&b).unwrap();
+    let read = |p: &Path, f: &str| unstamped(&std::fs::read_to_string(p.join(f)).unwrap());
+    assert_eq!(read(&single, "summary.json"), read(&b.join("out"), "summary.json"));
+    assert_eq!(read(&single, "samples.csv"), read(&b.join("out"), "samples.csv"));
+    let s = summary(&single);
+    assert_eq!(s["observables"]["packing_fraction"]["runs"], 6);
+    std::fs::remove_dir_all(&a).unwrap();
+    std::fs::remove_dir_all(&b).unwrap();
+}
+
 #[test]
 fn sticking_reduction_leaves_the_sticking_velocity_unchanged() {
     // Against an elastic wall (reduced with the particle) and with the wall modulus sampled.

@@ -3,15 +3,20 @@
 # on a private single-node Slurm (/work/shared/slurm/local-slurm.sh), then check that
 # the merged samples.csv and summary.json are byte-identical to an unsharded run.
 # Needs root and apt (slurm packages). Not part of `cargo test`.
-# Usage: cargo build --release && tests/slurm/run_local.sh
+# Usage: cargo build --release && tests/slurm/run_local.sh [STUDY.toml [SHARDS]]
+#   (default tests/slurm/study.toml, 4 shards; tests/slurm/packing_study.toml is the
+#   200-deposition packing study of issue 15)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 SLURM=${LOCAL_SLURM:-/work/shared/slurm/local-slurm.sh}
 JKRDEM=$ROOT/target/release/jkrdem
-N=4
+STUDY_FILE=${1:-$ROOT/tests/slurm/study.toml}
+N=${2:-4}
 [[ -x $JKRDEM ]] || { echo "build first: cargo build --release" >&2; exit 1; }
 WD=$(mktemp -d /tmp/jkrdem-slurm.XXXXXX)
-cp "$ROOT/tests/slurm/study.toml" "$WD/study.toml"
+cp "$STUDY_FILE" "$WD/study.toml"
+# A study that reads a data file relative to itself: copy the folder it names.
+grep -q '^file = "data/' "$WD/study.toml" && cp -r "$(dirname "$STUDY_FILE")/data" "$WD/"
 log() { printf '[run_local %s] %s\n' "$(date +%T)" "$*" >&2; }
 
 "$SLURM" up
@@ -27,11 +32,12 @@ merge=$(sbatch --parsable --dependency=afterok:"$array" --chdir="$WD" -o "$WD/sl
     --export=ALL "$ROOT/docs/slurm/uq_merge.sbatch")
 merge=${merge%%;*}
 log "submitted array $array (tasks 0-$((N - 1))) and merge $merge"
-for ((i = 0; i < 1500; i++)); do
+WAIT=${RUN_LOCAL_WAIT:-1800} # [s]
+for ((i = 0; i < WAIT * 5; i++)); do
     [[ -z $(squeue -h -j "$array,$merge" -o %i 2>/dev/null) ]] && break
     sleep 0.2
 done
-((i < 1500)) || { scancel "$array" "$merge" || true; log "timeout"; exit 1; }
+((i < WAIT * 5)) || { scancel "$array" "$merge" || true; log "timeout"; exit 1; }
 log "jobs finished after $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
 states() { # one line per job (array task): id, state, exit code
     scontrol -o show job "$1" | awk '{ t = s = e = "?"
@@ -45,7 +51,9 @@ echo "$st"
 [[ $(grep -c 'JobState=COMPLETED ExitCode=0:0' <<<"$st") == $((N + 1)) ]] || { log "FAILED: not every job completed"; exit 1; }
 cat "$WD"/slurm-*-merge.out
 
+t1=$(date +%s.%N)
 "$JKRDEM" run "$WD/study.toml" --output "$WD/single" --quiet
+log "unsharded run took $(awk -v a="$t1" -v b="$(date +%s.%N)" 'BEGIN{printf "%.1f", b-a}') s"
 ls "$WD/sharded"
 cmp "$WD/single/summary.json" "$WD/sharded/summary.json"
 cmp "$WD/single/samples.csv" "$WD/sharded/samples.csv"
