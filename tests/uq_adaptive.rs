@@ -36,7 +36,7 @@ fn adaptive_stop_ends_when_the_share_is_resolved_and_resumes_identically() {
     let stop = &s["stop"];
     assert_eq!(stop["reason"], "converged", "{stop}");
     let n = stop["samples"].as_u64().unwrap() as usize;
-    assert!(n < 2000 && n % 25 == 0, "stopped at {n}");
+    assert!(n < 2000 && n.is_multiple_of(25), "stopped at {n}");
     let iv = &s["observables"]["f"]["split_ci95"];
     let share = f64s(&iv["parameter_fraction_ci95"]);
     assert!(share[1] - share[0] <= 0.1, "{share:?}");
@@ -144,6 +144,16 @@ fn adaptive_and_emulated_studies_refuse_what_they_cannot_do() {
         assert!(e.to_string().starts_with(want), "{e}\nwanted {want}");
         assert!(!dir.join("out").exists());
     }
+    // A budget below what the first check must cost, with the estimate.
+    let pack = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/slurm/packing_study.toml"))
+        .unwrap()
+        .replace("[report]", "[design.stop]\nshare_width = 0.2\nbudget_particle_steps = 1e6\n[report]");
+    let e = run(&dir, &pack, None).unwrap_err().to_string();
+    assert!(
+        e.starts_with("invalid design.stop.budget_particle_steps = 1e6: allowed >= 6.400e7: the first check needs 16 depositions of at least 4.000e6"),
+        "{e}"
+    );
+    assert!(!dir.join("out").exists());
     // Shards cannot choose samples from the runs so far.
     let p = dir.join("s.toml");
     std::fs::write(&p, with("[emulator]")).unwrap();

@@ -196,19 +196,19 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let points = ads
         .iter()
         .map(|&ad| {
-            let mut contact = p.contact.clone();
+            let mut contact = p.contact;
             contact.surface_energy = Some(ad * rho * u0 * u0 * r);
             let study = PackingStudy {
                 kind: p.kind.clone(),
                 name: p.name.clone(),
                 output: p.output.clone(),
-                particle: p.particle.clone(),
-                partner: p.partner.clone(),
+                particle: p.particle,
+                partner: p.partner,
                 contact,
                 deposition: p.deposition,
                 run: p.run,
                 structure: p.structure,
-                reduction: p.reduction.clone(),
+                reduction: p.reduction,
             };
             Ok(Point { ad, cfg: study.config()? })
         })

@@ -509,6 +509,27 @@ impl UncertaintyStudy {
                 )
                 .into());
             }
+            if let (Some(b), Some(cfg)) = (rule.budget_particle_steps, plan.scene.packing_config()) {
+                // No deposition ends before it has been at rest for rest_time collision
+                // times, dt = time_step_factor t_c: at least count * rest_time /
+                // time_step_factor particle-steps each.
+                let each = cfg.deposition.count as f64 * cfg.run.rest_time / cfg.run.time_step_factor;
+                let first = each * (rule.min_samples * self.design.replicas) as f64;
+                if b < first {
+                    return Err(InvalidParam::new(
+                        "design.stop.budget_particle_steps",
+                        format!("{b:e}"),
+                        format!(
+                            ">= {first:.3e}: the first check needs {} depositions of at least {each:.3e} particle-steps each ({} spheres at rest for {} t_c at dt = {} t_c; typically 10-100x more)",
+                            rule.min_samples * self.design.replicas,
+                            cfg.deposition.count,
+                            cfg.run.rest_time,
+                            cfg.run.time_step_factor
+                        ),
+                    )
+                    .into());
+                }
+            }
             plan.stop = Some(rule);
         }
         if let Some(e) = &self.emulator {

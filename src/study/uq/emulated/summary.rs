@@ -103,10 +103,13 @@ pub struct EmulatedStats {
     pub resolvable_bed: Option<Value>,
 }
 
+/// One observable's emulator and statistics, or why it could not be fitted.
+pub type Fitted = std::result::Result<(Emulator, EmulatedStats), String>;
+
 /// Every observable's emulator and statistics, or why it could not be fitted.
 pub struct Emulated {
     /// Per observable (in scene order).
-    pub observables: Vec<(String, std::result::Result<(Emulator, EmulatedStats), String>)>,
+    pub observables: Vec<(String, Fitted)>,
     /// Runs behind them.
     pub runs: usize,
 }
@@ -275,7 +278,7 @@ pub fn emulate(
 }
 
 impl Emulated {
-    fn primary<'a>(&'a self, plan: &Plan) -> &'a (String, std::result::Result<(Emulator, EmulatedStats), String>) {
+    fn primary<'a>(&'a self, plan: &Plan) -> &'a (String, Fitted) {
         &self.observables[plan.report.primary]
     }
 
