@@ -97,6 +97,14 @@ fn the_same_shared_sections_load_into_every_kind() {
     }
     let fit = fit.replace("[fit]", &format!("{RESISTANCE}\n[fit]"));
     plan(&d, &fit).unwrap();
+    // The adhesion sweep reads the same sections; it sets the surface energy itself, so
+    // it refuses one given, by name.
+    let sweep = format!(
+        "kind = \"adhesion_sweep\"\nname = \"a\"\n{SHARED}\n{RESISTANCE}\n{DEPOSITION}[sweep]\nadhesion_numbers = [0.1, 10.0]\n"
+    );
+    let e = plan(&d, &sweep).unwrap_err().to_string();
+    assert!(e.contains("contact.surface_energy") && e.contains("adhesion_numbers"), "{e}");
+    plan(&d, &sweep.replace("surface_energy = 0.05\n", "")).unwrap();
     std::fs::remove_dir_all(&d).unwrap();
 }
 

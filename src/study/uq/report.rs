@@ -118,22 +118,42 @@ pub fn resolvable_bed(plan: &Plan, rows: &[Row], o: usize) -> Option<Value> {
     }))
 }
 
-/// Warnings for a packing study whose bed is too small to resolve the parameter share
-/// of the primary observable: the share's 95% interval reaches 0.
+/// A warning when some runs of a scene with a `settled` observable did not settle
+/// (they reached `run.max_time`): their structure numbers are those of a bed still
+/// moving, and they are in the statistics.
+pub fn unsettled_warning(plan: &Plan, rows: &[Row]) -> Option<String> {
+    let k = plan.scene.observable_names().iter().position(|o| o == "settled")?;
+    let bad: Vec<String> =
+        rows.iter().filter(|r| r.observables[k] == 0.0).map(|r| format!("{}/{}", r.sample, r.replica)).collect();
+    (!bad.is_empty()).then(|| {
+        format!(
+            "{} of {} runs did not settle by run.max_time (sample/replica {}): their structure numbers are of a bed still moving and are in the statistics; raise run.max_time or bound the parameters",
+            bad.len(),
+            rows.len(),
+            bad.iter().take(8).cloned().collect::<Vec<_>>().join(", ") + if bad.len() > 8 { ", ..." } else { "" }
+        )
+    })
+}
+
+/// Warnings for a packing study: runs that did not settle ([`unsettled_warning`]), and a
+/// bed too small to resolve the parameter share of the primary observable (the share's
+/// 95% interval reaches 0).
 pub fn resolution_warnings(plan: &Plan, rows: &[Row]) -> Vec<String> {
+    let unsettled: Vec<String> = unsettled_warning(plan, rows).into_iter().collect();
     let p = plan.report.primary;
-    let Some(r) = resolvable_bed(plan, rows, p) else { return vec![] };
+    let Some(r) = resolvable_bed(plan, rows, p) else { return unsettled };
     if r["resolved"].as_bool() == Some(true) {
-        return vec![];
+        return unsettled;
     }
     let name = &plan.scene.observable_names()[p];
     let at_least = r["count_needed_at_least"].as_f64().unwrap_or(f64::INFINITY);
-    vec![format!(
-        "the parameter share of the {name} variance is not resolved (its 95% interval reaches 0): seed sd {:.3e} at {} spheres, parameter sd below {:.3e}; a bed of at least {at_least:.0} spheres would resolve it (summary.json, resolvable_bed)",
+    unsettled.into_iter().chain([format!(
+        "the parameter share of the {name} variance is not resolved (its 95% interval reaches 0): seed sd {:.3e} at {:.0} spheres, parameter sd below {:.3e}; a bed of at least {at_least:.0} spheres would resolve it (summary.json, resolvable_bed)",
         r["seed_sd"].as_f64().unwrap_or(f64::NAN),
-        r["count"],
+        r["count"].as_f64().unwrap_or(f64::NAN),
         r["parameter_sd_ci95"][1].as_f64().unwrap_or(f64::NAN),
-    )]
+    )])
+    .collect()
 }
 
 /// The summary JSON of a complete, ordered set of rows (a pure function of them and of

@@ -323,6 +323,6 @@ pub fn run_emulated(
             pool.len(),
             result.headline(plan)
         ),
-        warnings: result.warnings(plan),
+        warnings: result.warnings(plan, &rows),
     })
 }

@@ -89,6 +89,9 @@ pub struct EmulatedStats {
     pub extrapolated: usize,
     /// Leave-one-out validation.
     pub loo: Loo,
+    /// The largest `Q^2` the seed noise allows: `1 - mean(noise variance) / var(replica
+    /// means)` (the share of the replica means' variance that is not noise).
+    pub loo_q2_ceiling: f64,
     /// Bartlett's test of equal seed variances.
     pub heteroscedasticity: Option<Heteroscedasticity>,
     /// Fitted length scales (standardised units) per parameter.
@@ -152,7 +155,7 @@ fn stats_of(
 ) -> Result<(Emulator, EmulatedStats)> {
     let em = fit(plan, set, rows, o)?;
     let r = plan.replicas;
-    let (_, _, nv) = training(rows, r, o);
+    let (_, y, nv) = training(rows, r, o);
     let n = nv.len();
     let nu = (n * (r - 1)) as f64;
     let sw2 = mean(&nv) * r as f64;
@@ -243,6 +246,7 @@ fn stats_of(
         pool_mean: mean(&pm),
         extrapolated: em.count_outside(pool),
         loo: em.loo().clone(),
+        loo_q2_ceiling: 1.0 - mean(&nv) / sd(&y).powi(2),
         heteroscedasticity: em.heteroscedasticity().copied(),
         length_scales: em.length_scales().to_vec(),
         log_scaled: em.log_scaled().to_vec(),
@@ -268,7 +272,11 @@ pub fn emulate(
         .par_iter()
         .enumerate()
         .map(|(o, name)| {
-            let r = stats_of(plan, set, rows, pool, o).map_err(|e| e.to_string());
+            let r = if matches!(name.as_str(), "settled" | "particle_steps") {
+                Err("not emulated: a bookkeeping observable (each run's value is in samples.csv)".to_string())
+            } else {
+                stats_of(plan, set, rows, pool, o).map_err(|e| e.to_string())
+            };
             obs.advance(1);
             (name.clone(), r)
         })
@@ -297,16 +305,19 @@ impl Emulated {
 
     /// What the user must see: a failed primary fit, extrapolations, a poor
     /// out-of-sample fit, unequal seed noise, a bed too small to resolve the effect.
-    pub fn warnings(&self, plan: &Plan) -> Vec<String> {
-        let mut w = vec![];
+    pub fn warnings(&self, plan: &Plan, rows: &[Row]) -> Vec<String> {
+        let mut w: Vec<String> = crate::study::uq::report::unsettled_warning(plan, rows).into_iter().collect();
         let (name, r) = self.primary(plan);
         match r {
             Err(e) => w.push(format!("the emulator of {name} failed: {e}; no emulated statistics for it")),
             Ok((_, s)) => {
-                if s.loo.q2 < 0.5 || s.loo.coverage95 < 0.8 {
+                // Seed noise alone caps Q^2 (at `loo_q2_ceiling`): a low Q^2 under a low
+                // ceiling is a weak effect, not a poor fit; residuals beyond their predicted
+                // spread, or no better than the mean, are.
+                if s.loo.coverage95 < 0.8 || s.loo.q2 < 0.0 {
                     w.push(format!(
-                        "the emulator of {name} predicts poorly out of sample (leave-one-out Q^2 {:.3}, 95% coverage {:.2}): its statistics are doubtful; raise emulator.sequential",
-                        s.loo.q2, s.loo.coverage95
+                        "the emulator of {name} predicts poorly out of sample (leave-one-out Q^2 {:.3} of at most {:.3} under the seed noise, 95% coverage {:.2}): its statistics are doubtful; raise emulator.sequential",
+                        s.loo.q2, s.loo_q2_ceiling, s.loo.coverage95
                     ));
                 }
                 if let Some(h) = s.heteroscedasticity.filter(|h| h.heteroscedastic) {
@@ -317,8 +328,8 @@ impl Emulated {
                 }
                 if let Some(b) = s.resolvable_bed.as_ref().filter(|b| b["resolved"] == json!(false)) {
                     w.push(format!(
-                        "the bed is too small to resolve the parameter effect on {name}: seed sd {:.3e} above the parameter sd {:.3e} at {} spheres; a bed of about {} spheres would resolve it (at least {}; summary.json, resolvable_bed)",
-                        s.seed_sd.value, s.parameter_sd.value, b["count"], b["count_needed"], b["count_needed_at_least"]
+                        "the bed is too small to resolve the parameter effect on {name}: seed sd {:.3e} above the parameter sd {:.3e} at {:.0} spheres; a bed of about {:.0} spheres would resolve it (at least {:.0}; summary.json, resolvable_bed)",
+                        s.seed_sd.value, s.parameter_sd.value, b["count"].as_f64().unwrap_or(f64::NAN), b["count_needed"].as_f64().unwrap_or(f64::INFINITY), b["count_needed_at_least"].as_f64().unwrap_or(f64::INFINITY)
                     ));
                 }
             }
@@ -366,6 +377,10 @@ pub fn write(
         "emulator": set,
         "samples_run": chosen,
         "runs": res.runs,
+        "particle_steps": plan.scene.observable_names().iter().position(|o| o == "particle_steps")
+            .map(|k| rows.iter().map(|r| r.observables[k]).sum::<f64>()),
+        "unsettled_runs": plan.scene.observable_names().iter().position(|o| o == "settled")
+            .map(|k| rows.iter().filter(|r| r.observables[k] == 0.0).count()),
         "rounds": rounds,
         "parameters": plan.parameter_names(),
         "observables": obs,
