@@ -71,14 +71,17 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
     }
     let e = &dep.engine;
     let in_bed = dep.bed.iter().filter(|&&b| b).count();
-    if 2 * in_bed < e.len() {
+    let (pp, pw) = e.contact_numbers();
+    // Particles still on their way in (no contact, falling): not a bed that failed to
+    // form, only one not yet complete (a run cut short by run.max_time).
+    let incoming = (0..e.len()).filter(|&i| !dep.bed[i] && pp[i] == 0 && pw[i] == 0 && e.velocity(i).z < 0.0).count();
+    if 2 * in_bed < e.len() - incoming {
         return Err(crate::Error::Simulation(format!(
-            "no bed formed: only {in_bed} of {} particles are joined to the wall through contacts ({} escaped upward), so no packing fraction is reported; add gravity (deposition.gravity), raise deposition.stream_fraction or the damping",
+            "no bed formed: only {in_bed} of {} particles are joined to the wall through contacts ({} escaped upward, {incoming} still falling), so no packing fraction is reported; add gravity (deposition.gravity), raise deposition.stream_fraction or the damping",
             e.len(),
             dep.escaped
         )));
     }
-    let (pp, pw) = e.contact_numbers();
     let s = &spec.structure;
     let width = e.config().width;
     let bed = Some(dep.bed.as_slice());
