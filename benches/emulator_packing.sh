@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The emulator on packings, against the direct Monte Carlo of the same study:
-# studies/uncertainty_silica_packing_wide.toml as shipped (12 of 2000 prior draws run,
+# studies/uncertainty_silica_packing_wide.toml as shipped (28 of 2000 prior draws run,
 # 2 seeds each, emulated) and the same study without [emulator] and with the first
 # SAMPLES draws of the same pool run directly (default 40, 2 seeds each). Prints both
 # answers side by side: mean, sd of one deposition, parameter sd, parameter share, the
