@@ -107,7 +107,7 @@ pub fn resolvable_bed(plan: &Plan, rows: &[Row], o: usize) -> Option<Value> {
     let need = |sp: f64| if sp > 0.0 { (n * (iv.seed_sd / sp).powi(2)).ceil() } else { f64::INFINITY };
     let resolved = iv.parameter_fraction_ci95[0] > 0.0;
     Some(json!({
-        "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd",
+        "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured to hold for Z, optimistic for the slab packing fraction of beds widened at a fixed height (docs/performance.md, Beds big enough)",
         "count": n,
         "seed_sd": iv.seed_sd,
         "parameter_sd": iv.parameter_sd,

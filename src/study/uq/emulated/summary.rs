@@ -230,7 +230,7 @@ fn stats_of(
         let count = p.deposition.count as f64;
         let need = |s: f64| if s > 0.0 { (count * sw2 / (s * s)).ceil() } else { f64::INFINITY };
         json!({
-            "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd",
+            "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured to hold for Z, optimistic for the slab packing fraction of beds widened at a fixed height (docs/performance.md, Beds big enough)",
             "count": count, "seed_sd": seed_sd.value, "parameter_sd": sp_e.value, "parameter_sd_ci95": sp_e.ci95,
             "resolved": sp_e.value >= seed_sd.value,
             "count_needed": need(sp_e.value), "count_needed_at_least": need(sp_e.ci95[1]),
