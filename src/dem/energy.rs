@@ -34,16 +34,23 @@ impl Energy {
 impl Engine {
     /// Kinetic energy (translation + rotation) \[J\].
     pub fn kinetic_energy(&self) -> f64 {
-        let st = &self.state;
-        (0..self.len())
-            .map(|i| 0.5 * (st.mass[i] * st.v[i].norm_squared() + st.inertia[i] * st.w[i].norm_squared()))
-            .sum()
+        (0..self.len()).map(|i| self.particle_kinetic_energy(i, true)).sum()
     }
 
     /// Translational kinetic energy \[J\].
     pub fn translational_energy(&self) -> f64 {
+        (0..self.len()).map(|i| self.particle_kinetic_energy(i, false)).sum()
+    }
+
+    /// Kinetic energy of particle `i` \[J\]: `m v^2 / 2`, plus `I w^2 / 2` when
+    /// `rotation`.
+    pub fn particle_kinetic_energy(&self, i: usize, rotation: bool) -> f64 {
         let st = &self.state;
-        (0..self.len()).map(|i| 0.5 * st.mass[i] * st.v[i].norm_squared()).sum()
+        if rotation {
+            0.5 * (st.mass[i] * st.v[i].norm_squared() + st.inertia[i] * st.w[i].norm_squared())
+        } else {
+            0.5 * st.mass[i] * st.v[i].norm_squared()
+        }
     }
 
     /// The energy budget \[J\].

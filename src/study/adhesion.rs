@@ -66,6 +66,8 @@ struct AdhesionSweepFile {
 #[derive(Debug, Clone)]
 struct Point {
     ad: f64,
+    /// `gamma = Ad rho U0^2 r` of the real set \[J/m^2\].
+    gamma: f64,
     cfg: PackingConfig,
 }
 
@@ -196,8 +198,9 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let points = ads
         .iter()
         .map(|&ad| {
+            let gamma = ad * rho * u0 * u0 * r;
             let mut contact = p.contact;
-            contact.surface_energy = Some(ad * rho * u0 * u0 * r);
+            contact.surface_energy = Some(gamma);
             let study = PackingStudy {
                 kind: p.kind.clone(),
                 name: p.name.clone(),
@@ -210,7 +213,7 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
                 structure: p.structure,
                 reduction: p.reduction,
             };
-            Ok(Point { ad, cfg: study.config()? })
+            Ok(Point { ad, gamma, cfg: study.config()? })
         })
         .collect::<Result<Vec<_>>>()?;
     let threads = rayon::current_num_threads();
@@ -226,11 +229,10 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 fn run_one(point: &Point, seed: u64) -> Result<SweepRun> {
     let mut cfg = point.cfg.clone();
     cfg.deposition.seed = seed;
-    let real_gamma = point.ad * cfg.particle.density * cfg.deposition.velocity.powi(2) * cfg.particle.radius;
     let dep = deposit(&cfg, &Silent)?;
     let mut row = SweepRun {
         adhesion_number: point.ad,
-        surface_energy: real_gamma,
+        surface_energy: point.gamma,
         seed,
         packing_fraction: f64::NAN,
         coordination_number: f64::NAN,

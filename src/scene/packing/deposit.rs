@@ -190,7 +190,7 @@ fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<
             }
             let rot = spec.run.rest_includes_rotation;
             let ke = if rot { eng.kinetic_energy() } else { eng.translational_energy() };
-            let gone: f64 = census.escaped.iter().map(|&i| particle_energy(&eng, i, rot)).sum();
+            let gone: f64 = census.escaped.iter().map(|&i| eng.particle_kinetic_energy(i, rot)).sum();
             let present = (eng.len() - census.escaped.len()).max(1);
             ke_ratio = (ke - gone).max(0.0) / (present as f64 * e_ref);
             if eng.len() == d.count {
@@ -270,17 +270,5 @@ impl Census {
             escaped = (0..n).filter(|&i| free[i] && eng.velocity(i).z > 0.0 && z[i] - eng.radius(i) > clear).collect();
         }
         Self { bed, top, escaped }
-    }
-}
-
-/// Kinetic energy \[J\] of particle `i`: `m v^2 / 2`, plus `I w^2 / 2` with
-/// `I = 2 m r^2 / 5` when `rotation`.
-fn particle_energy(eng: &Engine, i: usize, rotation: bool) -> f64 {
-    let m = eng.mass(i);
-    let t = 0.5 * m * eng.velocity(i).norm_squared();
-    if rotation {
-        t + 0.2 * m * eng.radius(i).powi(2) * eng.spin(i).norm_squared()
-    } else {
-        t
     }
 }

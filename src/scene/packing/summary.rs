@@ -111,7 +111,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         rebuilds: e.rebuilds(),
         breaks: e.breaks(),
         frozen: dep.frozen,
-        bed_particles: dep.bed.iter().filter(|&&b| b).count(),
+        bed_particles: in_bed,
         escaped: dep.escaped,
     })
 }

@@ -97,25 +97,45 @@ pub struct StopRecord {
 
 /// The smallest bed that resolves the parameter effect on observable `o`, from the
 /// measured split: the seed-to-seed sd falls as `N^(-1/2)` with the bed's sphere count
-/// (docs/performance.md, "Seed spread against bed size"), so the seed sd equals the
+/// (docs/performance.md, "Beds big enough"), so the seed sd equals the
 /// parameter sd at `N* = N (s_w / s_p)^2`. `s_p` at the upper end of its 95% interval
 /// gives the smallest bed that could: `N*` is then "at least". `None` unless the scene
 /// is a packing and the study has replicas.
 pub fn resolvable_bed(plan: &Plan, rows: &[Row], o: usize) -> Option<Value> {
     let n = plan.scene.packing_config()?.deposition.count as f64;
     let iv = super::stats::split_intervals(&plan.groups(rows, o))?;
-    let need = |sp: f64| if sp > 0.0 { (n * (iv.seed_sd / sp).powi(2)).ceil() } else { f64::INFINITY };
     let resolved = iv.parameter_fraction_ci95[0] > 0.0;
-    Some(json!({
+    Some(resolvable_bed_record(n, iv.seed_sd, iv.parameter_sd, iv.parameter_sd_ci95, resolved))
+}
+
+/// The `resolvable_bed` record of a bed of `count` spheres with seed sd `seed_sd` and
+/// parameter sd `parameter_sd` (95% interval `parameter_sd_ci95`): `N* = N (s_w /
+/// s_p)^2` at the estimate (`count_needed`, null where `s_p` is 0) and at the upper end
+/// of the interval (`count_needed_at_least`); `resolved` as the caller judges it.
+pub fn resolvable_bed_record(
+    count: f64,
+    seed_sd: f64,
+    parameter_sd: f64,
+    parameter_sd_ci95: [f64; 2],
+    resolved: bool,
+) -> Value {
+    let need = |sp: f64| if sp > 0.0 { (count * (seed_sd / sp).powi(2)).ceil() } else { f64::INFINITY };
+    json!({
         "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured to hold for Z, optimistic for the slab packing fraction of beds widened at a fixed height (docs/performance.md, Beds big enough)",
-        "count": n,
-        "seed_sd": iv.seed_sd,
-        "parameter_sd": iv.parameter_sd,
-        "parameter_sd_ci95": iv.parameter_sd_ci95,
+        "count": count,
+        "seed_sd": seed_sd,
+        "parameter_sd": parameter_sd,
+        "parameter_sd_ci95": parameter_sd_ci95,
         "resolved": resolved,
-        "count_needed": if iv.parameter_sd > 0.0 { json!(need(iv.parameter_sd)) } else { Value::Null },
-        "count_needed_at_least": json!(need(iv.parameter_sd_ci95[1])),
-    }))
+        "count_needed": if parameter_sd > 0.0 { json!(need(parameter_sd)) } else { Value::Null },
+        "count_needed_at_least": json!(need(parameter_sd_ci95[1])),
+    })
+}
+
+/// Whether observable `name` is bookkeeping (`settled`, `particle_steps`), not a
+/// property of the bed: no resolvable bed, no emulator.
+pub fn bookkeeping(name: &str) -> bool {
+    matches!(name, "settled" | "particle_steps")
 }
 
 /// A warning when some runs of a scene with a `settled` observable did not settle
@@ -185,8 +205,7 @@ pub fn summary(plan: &Plan, rows: &[Row], stop: Option<&StopRecord>, prov: &Prov
                 "rank_correlation": r.iter().map(|(n, x)| (n.clone(), json!(x))).collect::<serde_json::Map<_, _>>()})
             }
         };
-        let structural = !matches!(name.as_str(), "settled" | "particle_steps");
-        if let Some(r) = resolvable_bed(plan, rows, o).filter(|_| structural) {
+        if let Some(r) = resolvable_bed(plan, rows, o).filter(|_| !bookkeeping(name)) {
             v["resolvable_bed"] = r;
         }
         obs.insert(name.clone(), v);

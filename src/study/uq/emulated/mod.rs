@@ -140,15 +140,15 @@ impl EmulatorSpec {
     }
 }
 
-/// Standardised coordinates of the pool: per dimension `ln` where every value is
-/// positive and they span more than [`super::emulator::LOG_SPAN`], then centred and
+/// Standardised coordinates of the pool: per dimension `ln` where the emulator would
+/// log-scale it ([`super::emulator::log_scaled_range`]), then centred and
 /// divided by the sd (a constant dimension is left at 0).
 fn standardised(pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let d = pool.first().map_or(0, Vec::len);
     let mut t: Vec<Vec<f64>> = pool.to_vec();
     for j in 0..d {
         let (lo, hi) = pool.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[j]), b.max(r[j])));
-        let log = lo > 0.0 && hi > super::emulator::LOG_SPAN * lo;
+        let log = super::emulator::log_scaled_range(lo, hi);
         let h: Vec<f64> = pool.iter().map(|r| if log { r[j].ln() } else { r[j] }).collect();
         let m = super::stats::mean(&h);
         let s = super::stats::sd(&h);

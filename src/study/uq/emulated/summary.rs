@@ -24,6 +24,7 @@ use crate::report::bars::histogram_svg;
 use crate::report::chart::{Chart, Series, Style};
 use crate::study::uq::emulator::{sobol_from_emulator, Emulator, Heteroscedasticity, Loo};
 use crate::study::uq::key::derive;
+use crate::study::uq::report::{bookkeeping, resolvable_bed_record};
 use crate::study::uq::run::Plan;
 use crate::study::uq::stats::{mean, quantile_sorted, sd};
 use crate::study::uq::store::Row;
@@ -225,16 +226,9 @@ fn stats_of(
         json!({"method": null, "reason": "not computed: the parameters come from a posterior or are correlated (Sobol' indices need independent factors)"})
     };
     let name = &plan.scene.observable_names()[o];
-    let structural = !matches!(name.as_str(), "settled" | "particle_steps");
-    let resolvable_bed = plan.scene.packing_config().filter(|_| structural).map(|p| {
+    let resolvable_bed = plan.scene.packing_config().filter(|_| !bookkeeping(name)).map(|p| {
         let count = p.deposition.count as f64;
-        let need = |s: f64| if s > 0.0 { (count * sw2 / (s * s)).ceil() } else { f64::INFINITY };
-        json!({
-            "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured to hold for Z, optimistic for the slab packing fraction of beds widened at a fixed height (docs/performance.md, Beds big enough)",
-            "count": count, "seed_sd": seed_sd.value, "parameter_sd": sp_e.value, "parameter_sd_ci95": sp_e.ci95,
-            "resolved": sp_e.value >= seed_sd.value,
-            "count_needed": need(sp_e.value), "count_needed_at_least": need(sp_e.ci95[1]),
-        })
+        resolvable_bed_record(count, seed_sd.value, sp_e.value, sp_e.ci95, sp_e.value >= seed_sd.value)
     });
     let stats = EmulatedStats {
         mean: mean_e,
@@ -272,7 +266,7 @@ pub fn emulate(
         .par_iter()
         .enumerate()
         .map(|(o, name)| {
-            let r = if matches!(name.as_str(), "settled" | "particle_steps") {
+            let r = if bookkeeping(name) {
                 Err("not emulated: a bookkeeping observable (each run's value is in samples.csv)".to_string())
             } else {
                 stats_of(plan, set, rows, pool, o).map_err(|e| e.to_string())

@@ -43,6 +43,17 @@ use serde::Serialize;
 /// `max / min > LOG_SPAN`.
 pub const LOG_SPAN: f64 = 10.0;
 
+/// Whether a dimension whose values span `[lo, hi]` is log-scaled: all positive and
+/// `hi / lo > LOG_SPAN`.
+///
+/// ```
+/// use jkrdem::study::uq::emulator::log_scaled_range;
+/// assert!(log_scaled_range(1e-4, 1e-1) && !log_scaled_range(0.1, 0.4) && !log_scaled_range(-1.0, 100.0));
+/// ```
+pub fn log_scaled_range(lo: f64, hi: f64) -> bool {
+    lo > 0.0 && hi > LOG_SPAN * lo
+}
+
 /// The smallest nugget, as a fraction of the output variance (keeps `K` well conditioned
 /// for a deterministic or nearly noise-free observable).
 pub const NUGGET_FLOOR: f64 = 1e-8;
@@ -233,7 +244,7 @@ impl Emulator {
         let col = |j: usize| x.iter().map(move |r| r[j]);
         let lo: Vec<f64> = (0..d).map(|j| col(j).fold(f64::INFINITY, f64::min)).collect();
         let hi: Vec<f64> = (0..d).map(|j| col(j).fold(f64::NEG_INFINITY, f64::max)).collect();
-        let log: Vec<bool> = (0..d).map(|j| lo[j] > 0.0 && hi[j] > LOG_SPAN * lo[j]).collect();
+        let log: Vec<bool> = (0..d).map(|j| log_scaled_range(lo[j], hi[j])).collect();
         let mut centre = vec![0.0; d];
         let mut scale = vec![0.0; d];
         for j in 0..d {
