@@ -22,7 +22,7 @@ use crate::io::{OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::bars::histogram_svg;
 use crate::report::chart::{Chart, Series, Style};
-use crate::study::uq::emulator::{sobol_from_emulator, Emulator, Heteroscedasticity, Loo};
+use crate::study::uq::emulator::{sobol_from_emulator, Emulator, Heteroscedasticity, Loo, NoiseModel};
 use crate::study::uq::key::derive;
 use crate::study::uq::report::{bookkeeping, resolvable_bed_record};
 use crate::study::uq::run::Plan;
@@ -95,6 +95,9 @@ pub struct EmulatedStats {
     pub loo_q2_ceiling: f64,
     /// Bartlett's test of equal seed variances.
     pub heteroscedasticity: Option<Heteroscedasticity>,
+    /// How the nuggets were set: pooled, or a fitted noise model where the test rejects
+    /// equal variances.
+    pub noise_model: NoiseModel,
     /// Fitted length scales (standardised units) per parameter.
     pub length_scales: Vec<f64>,
     /// Log-scaled parameters.
@@ -159,7 +162,10 @@ fn stats_of(
     let (_, y, nv) = training(rows, r, o);
     let n = nv.len();
     let nu = (n * (r - 1)) as f64;
-    let sw2 = mean(&nv) * r as f64;
+    // The seed variance of one run over the pool: the pooled one, or with a fitted noise
+    // model (heteroscedastic seed noise) its mean over the pool, where the design's runs
+    // may sit where the noise is larger or smaller than over the distribution.
+    let sw2 = em.seed_variance(pool).map_or(mean(&nv) * r as f64, |v| mean(&v));
     let bad = |e: String| crate::error::Error::Simulation(format!("chi-square({nu}): {e}"));
     let chi = ChiSquared::new(nu).map_err(|e| bad(e.to_string()))?;
     let cdf = ChiSquaredCdf::new(nu).map_err(|e| bad(e.to_string()))?;
@@ -242,6 +248,7 @@ fn stats_of(
         loo: em.loo().clone(),
         loo_q2_ceiling: 1.0 - mean(&nv) / sd(&y).powi(2),
         heteroscedasticity: em.heteroscedasticity().copied(),
+        noise_model: em.noise_model().clone(),
         length_scales: em.length_scales().to_vec(),
         log_scaled: em.log_scaled().to_vec(),
         packings_saved: Saved { runs: rows.len(), direct_runs: direct, saved: direct - rows.len() as f64 },
@@ -315,8 +322,16 @@ impl Emulated {
                     ));
                 }
                 if let Some(h) = s.heteroscedasticity.filter(|h| h.heteroscedastic) {
+                    let what = if s.noise_model.kind == "fitted" {
+                        format!(
+                            "the emulator's nugget follows a fitted noise model ({:.2e} to {:.2e}); the seed sd reported is the mean over the runs",
+                            s.noise_model.range[0], s.noise_model.range[1]
+                        )
+                    } else {
+                        format!("the pooled nugget misstates it at some points ({})", s.noise_model.note)
+                    };
                     w.push(format!(
-                        "the seed noise of {name} differs between samples more than sampling explains (Bartlett p = {:.2e}, largest/smallest variance {:.1}): the pooled nugget misstates it at some points",
+                        "the seed noise of {name} differs between samples more than sampling explains (Bartlett p = {:.2e}, largest/smallest variance {:.1}): {what}",
                         h.p_value, h.ratio
                     ));
                 }

@@ -2,7 +2,7 @@
 //! statistic over many points (the mean, the spread over the parameters), which the
 //! marginal variances of [`Emulator::predict`] cannot tell.
 
-use super::{hyper::corr, Emulator};
+use super::Emulator;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 use rand::SeedableRng;
@@ -23,22 +23,11 @@ impl Emulator {
             .iter()
             .map(|r| self.input(r).ok_or_else(|| Error::Input(format!("emulator: cannot predict at {r:?}"))))
             .collect::<Result<_>>()?;
-        let (n, m) = (self.xs.len(), t.len());
-        let c = |a: &[f64], b: &[f64]| {
-            let r2: f64 = a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum();
-            self.s2 * corr(self.kernel, r2).0
-        };
-        let mut kt = DMatrix::from_fn(n, n, |a, b| c(&self.xs[a], &self.xs[b]));
-        for a in 0..n {
-            kt[(a, a)] += self.nugget;
-        }
-        let chol = kt
-            .cholesky()
-            .ok_or_else(|| Error::Simulation("emulator: the training covariance does not factorise".into()))?;
-        let ks = DMatrix::from_fn(n, m, |a, b| c(&self.xs[a], &t[b]));
-        let mean = ks.transpose() * chol.solve(&DVector::from_column_slice(&self.ys));
-        let v = chol.l().solve_lower_triangular(&ks).unwrap_or_else(|| DMatrix::zeros(n, m));
-        let kss = DMatrix::from_fn(m, m, |a, b| c(&t[a], &t[b]));
+        let m = t.len();
+        let ks = self.post.cross(&t);
+        let mean = self.post.mean(&ks);
+        let v = self.post.whiten(&ks);
+        let kss = DMatrix::from_fn(m, m, |a, b| self.post.prior(&t[a], &t[b]));
         let post = kss - v.transpose() * v;
         let mut jitter = 1e-10 * self.s2;
         let l = loop {

@@ -1,9 +1,10 @@
 //! Hyperparameters by maximum penalised marginal likelihood, the nugget held fixed.
 //!
 //! Standardised inputs `x` (n x d), standardised outputs `y`, the covariance
-//! `K = s2 c(r) + g I` with the anisotropic (ARD) distance
+//! `K = s2 c(r) + diag(g)` with the anisotropic (ARD) distance
 //! `r^2 = sum_j (x_aj - x_bj)^2 / l_j^2`, `c` the squared exponential `exp(-r^2/2)` or
-//! the Matérn 5/2 `(1 + sqrt5 r + 5 r^2/3) exp(-sqrt5 r)`, and `g` the fixed nugget.
+//! the Matérn 5/2 `(1 + sqrt5 r + 5 r^2/3) exp(-sqrt5 r)`, and `g_i` the fixed nugget of
+//! point `i` (all equal, or a fitted noise model: `noise.rs`).
 //! Parameters `theta = (ln l_1, .., ln l_d, ln s2)`; the objective (Rasmussen & Williams
 //! 2006, eq. 2.30 and 5.9) is
 //!
@@ -65,8 +66,8 @@ pub(super) struct Problem<'a> {
     pub x: &'a [Vec<f64>],
     /// Standardised outputs.
     pub y: &'a [f64],
-    /// Nugget variance `g` (standardised output units).
-    pub nugget: f64,
+    /// Nugget variance `g_i` of each point (standardised output units).
+    pub nugget: &'a [f64],
     /// Kernel.
     pub kind: KernelKind,
     /// The best `(theta, -L)` evaluated so far (the optimiser's result, whatever it returns).
@@ -76,8 +77,8 @@ pub(super) struct Problem<'a> {
 }
 
 impl<'a> Problem<'a> {
-    /// The fit of `y` at `x` with nugget `nugget`.
-    pub fn new(x: &'a [Vec<f64>], y: &'a [f64], nugget: f64, kind: KernelKind) -> Self {
+    /// The fit of `y` at `x` with the nugget `nugget[i]` at point `i`.
+    pub fn new(x: &'a [Vec<f64>], y: &'a [f64], nugget: &'a [f64], kind: KernelKind) -> Self {
         Problem { x, y, nugget, kind, best: Mutex::new(None), last: Mutex::new(None) }
     }
 
@@ -94,7 +95,7 @@ impl<'a> Problem<'a> {
                 k[(a, b)] = c;
                 k[(b, a)] = c;
             }
-            k[(a, a)] = s2 + self.nugget;
+            k[(a, a)] = s2 + self.nugget[a];
         }
         k
     }

@@ -1,6 +1,6 @@
 //! A Gaussian-process emulator of a study observable (replica means over parameter
-//! vectors), on the `friedrich` crate, for validation, sequential design and Sobol'
-//! indices.
+//! vectors), on nalgebra's Cholesky factorisation, for validation, sequential design and
+//! Sobol' indices.
 //!
 //! Model (standardised units): `y_i = f(t(x_i)) + e_i`, `f ~ GP(0, s2 c(r))`,
 //! `e_i ~ N(0, g)`, with
@@ -11,32 +11,35 @@
 //!   identity otherwise;
 //! * outputs standardised by their mean and sd over the training points;
 //! * `c` isotropic in `r^2 = sum_j (t_j - t'_j)^2 / l_j^2`: one length scale per
-//!   dimension (ARD), applied by dividing the inputs by `l_j` before they reach
-//!   friedrich, whose kernels all have a single length scale;
-//! * the nugget `g` fixed at the pooled variance of the replica means,
-//!   `mean_i(noise_var_i) / sd_y^2` (floored at [`NUGGET_FLOOR`]): friedrich has one
-//!   noise level for all points, so a per-point nugget is not modelled; Bartlett's test
-//!   ([`bartlett`]) says when the within variances differ more than sampling explains.
+//!   dimension (ARD), applied by dividing the inputs by `l_j`;
+//! * the nugget `g_i` of each point fixed from the measured seed noise (floored at
+//!   [`NUGGET_FLOOR`]): the pooled variance of the replica means,
+//!   `mean_i(noise_var_i) / sd_y^2`, at every point, unless Bartlett's test
+//!   ([`bartlett`]) says the within variances differ more than sampling explains; then
+//!   a fitted model of the log variance over the inputs (`noise.rs`): heteroscedastic.
 //!
 //! The hyperparameters `l_j`, `s2` are fitted here ([`hyper`]: penalised marginal
-//! likelihood, L-BFGS, the nugget held fixed); friedrich (`GaussianProcess::new`, with no
-//! fit) then gives the predictions. Its own fit (`fit_kernel`) is not used: for its
-//! rescalable kernels it multiplies the noise by the amplitude's scale at every step (the
-//! noise is not kept), its other kernels fit the noise by gradient, and its
-//! `likelihood()` penalises with `sum ln K_ii` instead of `ln |K|`.
+//! likelihood, L-BFGS, the nuggets held fixed); `posterior.rs` then predicts. The
+//! `friedrich` crate did these jobs in earlier versions and was dropped: its process has
+//! one noise level for all points (no per-point nugget), its own fit (`fit_kernel`)
+//! multiplies the noise by the amplitude's scale at every step for its rescalable kernels,
+//! and its `likelihood()` penalises with `sum ln K_ii` instead of `ln |K|`; a kernel of
+//! ours carrying the nugget could not be plugged in either, since its `Kernel` trait is
+//! on another nalgebra than this crate's (docs/uncertainty.md, "Why no GP crate").
 
 mod draws;
 mod hetero;
 pub mod hyper;
+mod noise;
+mod posterior;
 mod sensitivity;
 
 pub use hetero::{bartlett, Heteroscedasticity};
+pub use noise::{log_variance_law, trigamma, NoiseModel};
 pub use sensitivity::sobol_from_emulator;
 
 use crate::error::{Error, Result};
-use friedrich::gaussian_process::GaussianProcess;
-use friedrich::kernel::{Matern2, SquaredExp};
-use friedrich::prior::{Prior, ZeroPrior};
+use posterior::Posterior;
 use serde::Serialize;
 
 /// A dimension is log-scaled when its training values are all positive and
@@ -65,10 +68,10 @@ pub const OUTSIDE_TOL: f64 = 1e-9;
 /// The covariance function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum KernelKind {
-    /// `exp(-r^2 / 2)` (friedrich `SquaredExp`): infinitely smooth.
+    /// `exp(-r^2 / 2)`: infinitely smooth.
     SquaredExp,
-    /// `(1 + sqrt5 r + 5 r^2 / 3) exp(-sqrt5 r)` (friedrich `Matern2`): twice
-    /// differentiable, less prone to overshoot than the squared exponential.
+    /// `(1 + sqrt5 r + 5 r^2 / 3) exp(-sqrt5 r)`: twice differentiable, less prone to
+    /// overshoot than the squared exponential.
     Matern52,
 }
 
@@ -122,22 +125,6 @@ pub struct Loo {
     pub coverage95: f64,
 }
 
-/// friedrich's process with the kernel chosen at run time.
-enum Gp {
-    Se(GaussianProcess<SquaredExp, ZeroPrior>),
-    M52(GaussianProcess<Matern2, ZeroPrior>),
-}
-
-/// Evaluate `$body` with `$g` the friedrich process inside `$gp`.
-macro_rules! on_gp {
-    ($gp:expr, $g:ident => $body:expr) => {
-        match $gp {
-            Gp::Se($g) => $body,
-            Gp::M52($g) => $body,
-        }
-    };
-}
-
 /// A fitted emulator.
 pub struct Emulator {
     kernel: KernelKind,
@@ -149,35 +136,27 @@ pub struct Emulator {
     /// Training range per dimension, physical units.
     lo: Vec<f64>,
     hi: Vec<f64>,
-    /// Signal variance `s2` and nugget `g`, standardised output units.
+    /// Signal variance `s2` and the nugget `g_i` of each point, standardised output units.
     s2: f64,
-    nugget: f64,
+    nugget: Vec<f64>,
+    noise: NoiseModel,
+    /// The fitted log-variance model (heteroscedastic case) and the replicas behind it.
+    log_variance: Option<Box<noise::LogVariance>>,
+    replicas: usize,
     y_mean: f64,
     y_sd: f64,
-    /// friedrich's inputs `t_j / l_j` and standardised outputs.
+    /// The inputs `t_j / l_j`.
     xs: Vec<Vec<f64>>,
-    ys: Vec<f64>,
-    gp: Gp,
+    post: Posterior,
     loo: Loo,
     hetero: Option<Heteroscedasticity>,
     loglik: f64,
 }
 
-/// Build friedrich's process (no fit) on inputs already divided by the length scales;
-/// its panics (a Cholesky failure) become errors.
-fn build_gp(kind: KernelKind, s2: f64, nugget: f64, xs: &[Vec<f64>], ys: &[f64]) -> Result<Gp> {
-    let d = xs[0].len();
-    let noise = nugget.sqrt();
-    let (x, y) = (xs.to_vec(), ys.to_vec());
-    std::panic::catch_unwind(move || match kind {
-        KernelKind::SquaredExp => {
-            Gp::Se(GaussianProcess::new(<ZeroPrior as Prior>::default(d), SquaredExp::new(1.0, s2), noise, None, x, y))
-        }
-        KernelKind::Matern52 => {
-            Gp::M52(GaussianProcess::new(<ZeroPrior as Prior>::default(d), Matern2::new(1.0, s2), noise, None, x, y))
-        }
-    })
-    .map_err(|_| Error::Simulation("emulator: friedrich could not factorise the covariance matrix".into()))
+/// The posterior at fixed hyperparameters, or an error where `K` does not factorise.
+fn build_gp(kind: KernelKind, s2: f64, nugget: &[f64], xs: &[Vec<f64>], ys: &[f64]) -> Result<Posterior> {
+    Posterior::new(kind, s2, xs, nugget, ys)
+        .ok_or_else(|| Error::Simulation("emulator: the covariance matrix is not positive definite".into()))
 }
 
 /// Check the shapes and values of the training data: the dimension `d`.
@@ -218,7 +197,9 @@ fn mean_sd(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
 impl Emulator {
     /// Fit an emulator to replica means `y` at parameter vectors `x` (physical units, `n`
     /// rows of `d`), `noise_var[i]` the variance of `y[i]` from the seed noise (within
-    /// variance / replicas): their mean is the fixed nugget.
+    /// variance / replicas): they set the fixed nuggets (pooled, or a fitted noise model
+    /// where [`EmulatorOptions::replicas`] >= 2 and Bartlett's test rejects equal
+    /// variances: `noise.rs`).
     ///
     /// Errors ([`Error::Input`]): fewer than `d + 2` points, mismatched lengths, values
     /// not finite, a negative noise variance, a dimension or the outputs constant over the
@@ -265,16 +246,18 @@ impl Emulator {
             .map(|r| (0..d).map(|j| ((if log[j] { r[j].ln() } else { r[j] }) - centre[j]) / scale[j]).collect())
             .collect();
         let ys: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_sd).collect();
-        let nugget = (noise_var.iter().sum::<f64>() / n as f64 / (y_sd * y_sd)).max(NUGGET_FLOOR);
-        let p = hyper::Problem::new(&t, &ys, nugget, opts.kernel);
-        let theta = hyper::optimise(&p, &opts.starts, (1.0 - nugget).max(0.1), opts.max_iters)?;
+        let (g, noise, log_variance) = noise::nuggets(x, noise_var, opts);
+        let nugget: Vec<f64> = g.iter().map(|v| (v / (y_sd * y_sd)).max(NUGGET_FLOOR)).collect();
+        let mean_nugget = nugget.iter().sum::<f64>() / n as f64;
+        let p = hyper::Problem::new(&t, &ys, &nugget, opts.kernel);
+        let theta = hyper::optimise(&p, &opts.starts, (1.0 - mean_nugget).max(0.1), opts.max_iters)?;
         let f = p.factor(&theta).ok_or_else(|| {
             Error::Simulation("emulator: the covariance matrix is not positive definite at the fit".into())
         })?;
         let length: Vec<f64> = theta[..d].iter().map(|v| v.exp()).collect();
         let s2 = theta[d].exp();
         let xs: Vec<Vec<f64>> = t.iter().map(|r| r.iter().zip(&length).map(|(v, l)| v / l).collect()).collect();
-        let gp = build_gp(opts.kernel, s2, nugget, &xs, &ys)?;
+        let post = build_gp(opts.kernel, s2, &nugget, &xs, &ys)?;
         let loo = loo(&f, &ys, y_sd);
         let hetero = bartlett(noise_var, opts.replicas, opts.hetero_alpha);
         Ok(Emulator {
@@ -287,19 +270,21 @@ impl Emulator {
             hi,
             s2,
             nugget,
+            noise,
+            log_variance: log_variance.map(Box::new),
+            replicas: opts.replicas,
             y_mean,
             y_sd,
             xs,
-            ys,
-            gp,
+            post,
             loo,
             hetero,
             loglik: f.loglik,
         })
     }
 
-    /// friedrich's input of the physical point `x`; `None` for a wrong length, a value not
-    /// finite or a non-positive value in a log-scaled dimension.
+    /// The input `t_j / l_j` of the physical point `x`; `None` for a wrong length, a value
+    /// not finite or a non-positive value in a log-scaled dimension.
     fn input(&self, x: &[f64]) -> Option<Vec<f64>> {
         if x.len() != self.log.len() {
             return None;
@@ -324,10 +309,10 @@ impl Emulator {
         if valid.is_empty() {
             return (m, v);
         }
-        // Blocks of rows bound friedrich's n x rows weight matrix.
+        // Blocks of rows bound the n x rows cross-covariance.
         let (mut pm, mut pv) = (Vec::with_capacity(valid.len()), Vec::with_capacity(valid.len()));
         for block in valid.chunks(2048) {
-            let (a, b) = on_gp!(&self.gp, g => g.predict_mean_variance(&block.to_vec()));
+            let (a, b) = self.post.mean_var(block);
             pm.extend(a);
             pv.extend(b);
         }
@@ -359,36 +344,35 @@ impl Emulator {
     }
 
     /// Indices of `k` candidates (physical units) for the next runs, chosen one at a time
-    /// by the largest predictive variance, each chosen point then added to a copy of the
-    /// process as a noisy pseudo-observation at its predicted mean (the kriging believer;
-    /// Ginsbourger et al. 2010), so that the variance near it falls and the next pick goes
-    /// elsewhere. Never the same candidate twice; fewer than `k` where fewer candidates are
-    /// valid (see [`predict`](Self::predict)).
+    /// by the largest predictive variance, each chosen point then added to the training
+    /// set as a noisy pseudo-observation at its predicted mean (the kriging believer;
+    /// Ginsbourger et al. 2010; its nugget the mean of the training nuggets), so that the
+    /// variance near it falls and the next pick goes elsewhere (the pseudo-observation
+    /// leaves the mean unchanged: only the variances are recomputed). Never the same
+    /// candidate twice; fewer than `k` where fewer candidates are valid (see
+    /// [`predict`](Self::predict)).
     pub fn select(&self, candidates: &[Vec<f64>], k: usize) -> Vec<usize> {
         let rows: Vec<(usize, Vec<f64>)> =
             candidates.iter().enumerate().filter_map(|(i, r)| self.input(r).map(|v| (i, v))).collect();
         let k = k.min(rows.len());
-        if k == 0 {
-            return vec![];
-        }
-        let Ok(mut gp) = build_gp(self.kernel, self.s2, self.nugget, &self.xs, &self.ys) else {
-            return vec![];
-        };
         let inputs: Vec<Vec<f64>> = rows.iter().map(|(_, v)| v.clone()).collect();
+        let g_mean = self.nugget.iter().sum::<f64>() / self.nugget.len() as f64;
+        let (mut xs, mut g) = (self.xs.clone(), self.nugget.clone());
         let mut taken = vec![false; rows.len()];
         let mut picks = Vec::with_capacity(k);
-        for _ in 0..k {
-            let var = on_gp!(&gp, g => g.predict_variance(&inputs));
+        while picks.len() < k {
+            // The outputs do not enter the variances: zeros stand in for them.
+            let Ok(post) = build_gp(self.kernel, self.s2, &g, &xs, &vec![0.0; xs.len()]) else {
+                break;
+            };
+            let var = post.mean_var(&inputs).1;
             let Some(best) = (0..rows.len()).filter(|&i| !taken[i]).max_by(|&a, &b| var[a].total_cmp(&var[b])) else {
                 break;
             };
             taken[best] = true;
             picks.push(rows[best].0);
-            let x = vec![inputs[best].clone()];
-            on_gp!(&mut gp, g => {
-                let mean = g.predict(&x);
-                g.add_samples(&x, &mean);
-            });
+            xs.push(inputs[best].clone());
+            g.push(g_mean);
         }
         picks
     }
@@ -404,9 +388,27 @@ impl Emulator {
         self.hetero.as_ref()
     }
 
-    /// The nugget (pooled variance of a replica mean), observable units squared.
+    /// The mean nugget over the training points (with the pooled model, the pooled
+    /// variance of a replica mean), observable units squared.
     pub fn nugget(&self) -> f64 {
-        self.nugget * self.y_sd * self.y_sd
+        self.nugget.iter().sum::<f64>() / self.nugget.len() as f64 * self.y_sd * self.y_sd
+    }
+
+    /// The nugget of each training point, observable units squared.
+    pub fn nuggets(&self) -> Vec<f64> {
+        self.nugget.iter().map(|g| g * self.y_sd * self.y_sd).collect()
+    }
+
+    /// How the nuggets were set (pooled or a fitted noise model).
+    pub fn noise_model(&self) -> &NoiseModel {
+        &self.noise
+    }
+
+    /// The seed variance of one run (replicas times the variance of a replica mean) at
+    /// each point of `x`, from the fitted noise model; `None` with the pooled nugget.
+    pub fn seed_variance(&self, x: &[Vec<f64>]) -> Option<Vec<f64>> {
+        let r = self.replicas as f64;
+        self.log_variance.as_ref().map(|m| m.at(x).iter().map(|v| v * r).collect())
     }
 
     /// The prior (signal) variance `s2` of the latent observable, observable units
@@ -464,6 +466,5 @@ fn loo(f: &hyper::Factor, ys: &[f64], y_sd: f64) -> Loo {
     }
 }
 
-// After `on_gp!`, which the tests use.
 #[cfg(test)]
 mod tests;

@@ -109,18 +109,29 @@ fn variance_is_the_nugget_at_data_and_the_prior_far_away() {
 
 #[test]
 fn loo_formulas_match_a_refit_without_each_point() {
+    // Heteroscedastic: half the points 16 times noisier, so the nuggets come from the
+    // fitted noise model and differ point by point; the posterior refactorised without
+    // point i must give the closed-form LOO of the fit's factorisation.
     let mut rng = StdRng::seed_from_u64(8);
     let x = lhs(25, 4, &LO2, &HI2, &[false, true]);
-    let y: Vec<f64> = x.iter().map(|r| smooth2(r) + 0.05 * rng.sample::<f64, _>(StandardNormal)).collect();
-    let em = Emulator::fit(&x, &y, &[0.0025; 25], &EmulatorOptions::default()).unwrap();
+    let nv: Vec<f64> = (0..25).map(|i| if x[i][0] > 0.5 * (LO2[0] + HI2[0]) { 0.04 } else { 0.0025 }).collect();
+    let y: Vec<f64> =
+        x.iter().zip(&nv).map(|(r, v)| smooth2(r) + v.sqrt() * rng.sample::<f64, _>(StandardNormal)).collect();
+    let em = Emulator::fit(&x, &y, &nv, &EmulatorOptions { replicas: 4, ..Default::default() }).unwrap();
+    assert_eq!(em.noise_model().kind, "fitted");
+    let g = &em.nugget;
+    assert!(g.iter().copied().fold(0.0, f64::max) > 3.0 * g.iter().copied().fold(f64::INFINITY, f64::min), "{g:?}");
     let loo = em.loo();
+    let em_ys: Vec<f64> = y.iter().map(|v| (v - em.y_mean) / em.y_sd).collect();
     for i in [0, 7, 24] {
-        let xs: Vec<Vec<f64>> = em.xs.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, r)| r.clone()).collect();
-        let ys: Vec<f64> = em.ys.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, v)| *v).collect();
-        let gp = build_gp(em.kernel, em.s2, em.nugget, &xs, &ys).unwrap();
-        let (m, v) = on_gp!(&gp, g => g.predict_mean_variance(&vec![em.xs[i].clone()]));
-        let r = (em.ys[i] - m[0]) * em.y_sd;
-        let z = (em.ys[i] - m[0]) / (v[0] + em.nugget).sqrt();
+        let keep = |k: &usize| *k != i;
+        let xs: Vec<Vec<f64>> = em.xs.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, r)| r.clone()).collect();
+        let ys: Vec<f64> = em_ys.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, v)| *v).collect();
+        let gs: Vec<f64> = g.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, v)| *v).collect();
+        let post = build_gp(em.kernel, em.s2, &gs, &xs, &ys).unwrap();
+        let (m, v) = post.mean_var(&[em.xs[i].clone()]);
+        let r = (em_ys[i] - m[0]) * em.y_sd;
+        let z = (em_ys[i] - m[0]) / (v[0] + g[i]).sqrt();
         assert!((r - loo.residuals[i]).abs() < 1e-8 * em.y_sd, "{r} vs {}", loo.residuals[i]);
         assert!((z - loo.standardised[i]).abs() < 1e-7, "{z} vs {}", loo.standardised[i]);
     }
@@ -131,7 +142,8 @@ fn likelihood_gradient_matches_finite_differences() {
     let x = lhs(20, 6, &[0.0; 3], &[1.0; 3], &[false; 3]);
     let y: Vec<f64> = x.iter().map(|r| (3.0 * r[0]).sin() + r[1] * r[2]).collect();
     for kind in [KernelKind::SquaredExp, KernelKind::Matern52] {
-        let p = hyper::Problem::new(&x, &y, 0.01, kind);
+        let g = [0.01; 20];
+        let p = hyper::Problem::new(&x, &y, &g, kind);
         let theta = vec![-0.7, 0.2, 0.5, 0.3];
         let (_, g) = p.evaluate(&theta).unwrap();
         for k in 0..4 {
@@ -328,17 +340,6 @@ fn bad_inputs_are_errors_not_panics() {
 }
 
 #[test]
-fn friedrich_own_kernel_fit_does_not_keep_the_noise() {
-    // The reason the hyperparameters are fitted here: friedrich's `fit_kernel` rescales
-    // the noise with the amplitude at every step.
-    let x: Vec<Vec<f64>> = (0..30).map(|i| vec![i as f64 / 29.0]).collect();
-    let y: Vec<f64> = x.iter().map(|r| (6.0 * r[0]).sin()).collect();
-    let gp = friedrich::gaussian_process::GaussianProcess::builder(x, y).set_noise(0.1).fit_kernel().train();
-    eprintln!("friedrich fit_kernel: noise 0.1 -> {}", gp.noise);
-    assert!((gp.noise / 0.1 - 1.0).abs() > 0.01, "noise kept: {}", gp.noise);
-}
-
-#[test]
 fn joint_draws_have_the_predictive_mean_and_variance() {
     let mut rng = StdRng::seed_from_u64(5);
     let sd = 0.1;
@@ -369,4 +370,60 @@ fn joint_draws_have_the_predictive_mean_and_variance() {
     // Same seed, same draws; a point the emulator cannot take is an error.
     assert_eq!(em.draws(&pts, 3, 9).unwrap()[..3], draws[..3]);
     assert!(em.draws(&[vec![f64::NAN, 1e-2]], 3, 1).is_err());
+}
+
+#[test]
+fn a_fitted_noise_model_follows_a_noisy_corner_and_keeps_the_quiet_signal() {
+    // f = 0.1 sin(20 x) on [0, 1], seed sd 0.02 below x = 0.7 and 0.3 above, two replicas
+    // per point (the packing studies' design: one degree of freedom per within variance).
+    // The pooled nugget (sd of a mean about 0.12) is as large as the signal: it smooths the
+    // quiet part away, as the non-settling corner did to the packing emulator.
+    let mut rng = StdRng::seed_from_u64(21);
+    let n = 40;
+    let f = |x: f64| 0.1 * (20.0 * x).sin();
+    let x: Vec<Vec<f64>> = (0..n).map(|i| vec![(i as f64 + 0.5) / n as f64]).collect();
+    let sd = |x: f64| if x < 0.7 { 0.02 } else { 0.3 };
+    let (mut y, mut nv) = (vec![], vec![]);
+    for r in &x {
+        let reps: Vec<f64> = (0..2).map(|_| f(r[0]) + sd(r[0]) * rng.sample::<f64, _>(StandardNormal)).collect();
+        let m = 0.5 * (reps[0] + reps[1]);
+        y.push(m);
+        nv.push(((reps[0] - m).powi(2) + (reps[1] - m).powi(2)) / 2.0);
+    }
+    let pooled = Emulator::fit(&x, &y, &nv, &EmulatorOptions::default()).unwrap();
+    let fitted = Emulator::fit(&x, &y, &nv, &EmulatorOptions { replicas: 2, ..Default::default() }).unwrap();
+    assert_eq!(pooled.noise_model().kind, "pooled");
+    assert_eq!(fitted.noise_model().kind, "fitted", "{:?}", fitted.heteroscedasticity());
+    // The nuggets follow the truth (variance of a two-replica mean) within a factor 4
+    // away from the step.
+    for (r, g) in x.iter().zip(fitted.nuggets()) {
+        let truth = sd(r[0]).powi(2) / 2.0;
+        let edge = (r[0] - 0.7).abs() < 0.1;
+        assert!(edge || (g / truth > 0.25 && g / truth < 4.0), "x {}: nugget {g:e} vs {truth:e}", r[0]);
+    }
+    // The seed variance of one run from the model: 0.02^2 on the quiet part, 0.3^2 on the
+    // noisy one (within a factor 4); none with the pooled nugget.
+    assert!(pooled.seed_variance(&x).is_none());
+    let sv = fitted.seed_variance(&[vec![0.3], vec![0.9]]).unwrap();
+    assert!(sv[0] / 4e-4 > 0.25 && sv[0] / 4e-4 < 4.0 && sv[1] / 0.09 > 0.25 && sv[1] / 0.09 < 4.0, "{sv:?}");
+    // The quiet part: the fitted model keeps the signal, the pooled one loses it.
+    let quiet: Vec<Vec<f64>> = (0..200).map(|i| vec![0.0125 + 0.5875 * i as f64 / 199.0]).collect();
+    let stats = |em: &Emulator| {
+        let m = em.predict(&quiet).0;
+        let rmse = (quiet.iter().zip(&m).map(|(r, m)| (m - f(r[0])).powi(2)).sum::<f64>() / 200.0).sqrt();
+        let mean = m.iter().sum::<f64>() / 200.0;
+        (rmse, (m.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 200.0).sqrt())
+    };
+    let ((e_pooled, s_pooled), (e_fitted, s_fitted)) = (stats(&pooled), stats(&fitted));
+    let truth_sd = {
+        let v: Vec<f64> = quiet.iter().map(|r| f(r[0])).collect();
+        let m = v.iter().sum::<f64>() / 200.0;
+        (v.iter().map(|a| (a - m).powi(2)).sum::<f64>() / 200.0).sqrt()
+    };
+    eprintln!(
+        "quiet part: rmse pooled {e_pooled:.4} fitted {e_fitted:.4}; sd of the signal {truth_sd:.4}, pooled {s_pooled:.4}, fitted {s_fitted:.4}; {:?}",
+        fitted.noise_model()
+    );
+    assert!(e_fitted < 0.5 * e_pooled, "{e_fitted} vs {e_pooled}");
+    assert!((s_fitted / truth_sd - 1.0).abs() < 0.1, "{s_fitted} vs {truth_sd}");
 }
