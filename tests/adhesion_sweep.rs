@@ -26,7 +26,7 @@ fn small_sweep_spans_dense_and_loose_beds() {
     let dir = tmp("sweep");
     let text = shipped()
         .replace(
-            "adhesion_numbers = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0]",
+            "adhesion_numbers = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0]",
             "adhesion_numbers = [0.01, 10.0]",
         )
         .replace("seeds = 3", "seeds = 2")
@@ -69,5 +69,31 @@ fn a_deposition_that_forms_no_bed_says_so() {
     assert!(!o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
     assert!(err.contains("no bed formed"), "{err}");
     assert!(!dir.join("out/summary.json").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A packing run on a reduced set is labelled by the real set's adhesion number
+/// (model.md §7), its own kept apart: the fast law scales gamma by lambda^(2/5).
+#[test]
+fn a_reduced_packing_is_labelled_by_the_real_adhesion_number() {
+    let dir = tmp("label");
+    let lambda: f64 = 1e-2;
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/pack_small.toml"))
+        .unwrap()
+        .replace("youngs = 1e7 ", "youngs = 1e9 ")
+        .replace("count = 1000", "count = 60")
+        .replace("box_width = 8.0", "box_width = 4.0")
+        .replace("bottom_margin = 3.0", "bottom_margin = 0.5")
+        .replace("top_margin = 3.0", "top_margin = 0.5")
+        + &format!("\n[reduction]\nlaw = \"fast\"\nlambda = {lambda}\n");
+    std::fs::write(dir.join("p.toml"), text).unwrap();
+    let o = jkrdem(&dir, &["run", "p.toml", "--output", "out", "--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    // pack_small: gamma = 3.125e-3 J/m^2, rho 2500, U0 0.5 m/s, r 5 um: Ad = 1.
+    let ad = s["adhesion_number"].as_f64().unwrap();
+    let reduced = s["adhesion_number_reduced"].as_f64().unwrap();
+    assert!((ad - 1.0).abs() < 1e-12, "{ad}");
+    assert!((reduced / lambda.powf(0.4) - 1.0).abs() < 1e-9, "{reduced}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

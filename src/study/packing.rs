@@ -127,6 +127,8 @@ pub fn check_size(cfg: &PackingConfig, copies: usize, opts: &RunOptions) -> Resu
 pub struct PackingPlan {
     name: String,
     cfg: PackingConfig,
+    /// The adhesion number of the real set (the label, model.md §7).
+    real_ad: f64,
     prov: Provenance,
 }
 
@@ -141,7 +143,8 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             serde_json::to_value(&r).map_err(|e| crate::Error::Input(format!("reduction record: {e}")))?;
     }
     let prov = file.provenance(options, vec![cfg.deposition.seed])?;
-    Ok(Box::new(PackingPlan { name: s.name, cfg, prov }))
+    let real_ad = s.real_config()?.adhesion_number();
+    Ok(Box::new(PackingPlan { name: s.name, cfg, real_ad, prov }))
 }
 
 impl Study for PackingPlan {
@@ -152,7 +155,7 @@ impl Study for PackingPlan {
                 "the deposition ended early: {what}; raise run.max_time (or set run.allow_unsettled = true to accept such a bed)"
             )
         };
-        let sum = match summarize(&self.cfg, &dep) {
+        let mut sum = match summarize(&self.cfg, &dep) {
             Ok(s) => s,
             // A bed cut short may be too thin to analyse: say why it is thin.
             Err(e) if dep.engine.len() < self.cfg.deposition.count || !dep.settled => {
@@ -165,6 +168,7 @@ impl Study for PackingPlan {
             }
             Err(e) => return Err(e),
         };
+        sum.label_real(self.real_ad);
         write_outputs(&self.name, &dep, &sum, out, &self.prov)?;
         if let Some(what) = sum.shortfall(self.cfg.max_time()) {
             if !self.cfg.run.allow_unsettled {
@@ -183,9 +187,10 @@ impl Study for PackingPlan {
         files.sort();
         let st = &sum.structure;
         let summary = format!(
-            "{} particles, Ad = {:.4}: packing fraction {:.4}, coordination number {:.3} ({:.3} without rattlers), {} steps ({:.3e} particle-steps) in {:.1} s ({:.3e} particle-steps/s){}",
+            "{} particles, Ad = {:.4}{}: packing fraction {:.4}, coordination number {:.3} ({:.3} without rattlers), {} steps ({:.3e} particle-steps) in {:.1} s ({:.3e} particle-steps/s){}",
             sum.count,
             sum.adhesion_number,
+            sum.adhesion_number_reduced.map(|a| format!(" (reduced set: {a:.4})")).unwrap_or_default(),
             st.packing_fraction,
             st.coordination_number,
             st.coordination_number_no_rattlers,

@@ -15,8 +15,12 @@ pub struct PackingSummary {
     /// Particles the deposition asked for (`deposition.count`); `count` is below it when
     /// the run ended (`run.max_time`) before every particle was injected.
     pub requested: usize,
-    /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] (model.md §7).
+    /// Adhesion number `Ad = gamma / (rho U0^2 r)` \[-\] of the real property set
+    /// (model.md §7: a reduced packing is labelled by the real-property `Ad`).
     pub adhesion_number: f64,
+    /// The adhesion number of the reduced set that ran, where a `[reduction]` changed
+    /// the surface energy (`None`: the set ran unreduced).
+    pub adhesion_number_reduced: Option<f64>,
     /// The structure of the bulk slab: packing fraction, coordination number, rattlers,
     /// wall contacts, distributions.
     pub structure: Structure,
@@ -90,6 +94,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         count: e.len(),
         requested: spec.deposition.count,
         adhesion_number: spec.adhesion_number(),
+        adhesion_number_reduced: None,
         structure: st,
         settled: dep.settled,
         kinetic_energy_ratio: dep.kinetic_energy_ratio,
@@ -117,6 +122,15 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
 }
 
 impl PackingSummary {
+    /// Label the summary by the real set's adhesion number `real_ad` when the run used a
+    /// reduced set (its own `Ad` is kept in `adhesion_number_reduced`).
+    pub fn label_real(&mut self, real_ad: f64) {
+        if real_ad != self.adhesion_number {
+            self.adhesion_number_reduced = Some(self.adhesion_number);
+            self.adhesion_number = real_ad;
+        }
+    }
+
     /// What kept the run from a complete, settled bed, in words (`None`: nothing).
     pub fn shortfall(&self, max_time: f64) -> Option<String> {
         if self.count < self.requested {
