@@ -121,7 +121,7 @@ pub fn resolvable_bed_record(
 ) -> Value {
     let need = |sp: f64| if sp > 0.0 { (count * (seed_sd / sp).powi(2)).ceil() } else { f64::INFINITY };
     json!({
-        "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured to hold for Z, optimistic for the slab packing fraction of beds widened at a fixed height (docs/performance.md, Beds big enough)",
+        "rule": "N* = N (s_w / s_p)^2: the bed at which the seed sd (falling as N^-1/2) equals the parameter sd; measured slopes -0.53 (Z) and -0.41 (slab packing fraction), standard error 0.12, for beds of 500-10000 spheres widened at a fixed height (docs/performance.md, Beds big enough)",
         "count": count,
         "seed_sd": seed_sd,
         "parameter_sd": parameter_sd,
