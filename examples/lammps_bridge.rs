@@ -8,6 +8,7 @@
 //!   contacts = particles with z < r (LAMMPS walls are non-adhesive Hertz).
 use jkrdem::scene::packing::cloud::rsa_cloud;
 use jkrdem::scene::packing::structure::analyze;
+use jkrdem::scene::packing::StructureParams;
 use nalgebra::Vector3;
 
 fn last_snapshot(path: &str) -> (Vec<String>, Vec<Vec<f64>>, Vec<[f64; 2]>) {
@@ -69,8 +70,12 @@ fn main() {
                 pp[idx[&(p[1] as i64)]] += 1;
             }
             let pw: Vec<u32> = pos.iter().zip(&r).map(|(p, ri)| (p.z < *ri) as u32).collect();
-            let s = analyze(&pos, &r, &pp, &pw, width, a[4].parse().unwrap(), a[5].parse().unwrap(), 20, None)
-                .expect("analyze");
+            let params = StructureParams {
+                bottom_margin: a[4].parse().unwrap(),
+                top_margin: a[5].parse().unwrap(),
+                ..StructureParams::default()
+            };
+            let s = analyze(&pos, &r, &pp, &pw, width, &params, None).expect("analyze");
             println!(
                 "{{\"packing_fraction\": {}, \"packing_fraction_voronoi\": {}, \"coordination_number\": {}, \"coordination_number_no_rattlers\": {}, \"slab_count\": {}}}",
                 s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers, s.slab_count
@@ -84,18 +89,12 @@ fn main() {
             let r: Vec<f64> = t.rows.iter().map(|row| row[c("radius")]).collect();
             let pp: Vec<u32> = t.rows.iter().map(|row| row[c("contacts")] as u32).collect();
             let pw: Vec<u32> = t.rows.iter().map(|row| row[c("wall_contacts")] as u32).collect();
-            let s = analyze(
-                &pos,
-                &r,
-                &pp,
-                &pw,
-                a[3].parse().unwrap(),
-                a[4].parse().unwrap(),
-                a[5].parse().unwrap(),
-                20,
-                None,
-            )
-            .expect("analyze");
+            let params = StructureParams {
+                bottom_margin: a[4].parse().unwrap(),
+                top_margin: a[5].parse().unwrap(),
+                ..StructureParams::default()
+            };
+            let s = analyze(&pos, &r, &pp, &pw, a[3].parse().unwrap(), &params, None).expect("analyze");
             println!(
                 "{{\"packing_fraction\": {}, \"packing_fraction_voronoi\": {}, \"coordination_number\": {}, \"coordination_number_no_rattlers\": {}, \"slab_count\": {}}}",
                 s.packing_fraction, s.packing_fraction_voronoi, s.coordination_number, s.coordination_number_no_rattlers, s.slab_count

@@ -49,6 +49,17 @@ fn small_sweep_spans_dense_and_loose_beds() {
     let (phi_weak, phi_strong) = (get(0, "packing_fraction"), get(1, "packing_fraction"));
     assert!(phi_weak > 0.5 && phi_strong < 0.45 && phi_weak - phi_strong > 0.1, "{phi_weak} {phi_strong}");
     assert!(get(0, "coordination_number") > get(1, "coordination_number") + 0.3);
+    // The geometric count (neighbours within 0.02 d): a weakly adhesive bed without load
+    // has many near contacts that carry no force (measured at 1000 spheres, Ad = 0.001:
+    // 5.6 against 3.6); in a strongly adhesive bed the two counts agree.
+    let (zg_weak, zg_strong) = (get(0, "coordination_number_gap"), get(1, "coordination_number_gap"));
+    eprintln!(
+        "Z: force {} / {}, geometric {zg_weak} / {zg_strong}",
+        get(0, "coordination_number"),
+        get(1, "coordination_number")
+    );
+    assert!(zg_weak > get(0, "coordination_number") + 0.5, "{zg_weak}");
+    assert!((zg_strong - get(1, "coordination_number")).abs() < 0.3, "{zg_strong}");
     for f in ["runs.csv", "packing_fraction_vs_ad.svg", "coordination_number_vs_ad.svg"] {
         assert!(dir.join("out").join(f).exists(), "{f}");
     }

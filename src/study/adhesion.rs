@@ -86,6 +86,9 @@ pub struct SweepRun {
     pub coordination_number: f64,
     /// Coordination number without rattlers (NaN without a bed).
     pub coordination_number_no_rattlers: f64,
+    /// Geometric coordination number: neighbours within `structure.contact_gap` (NaN
+    /// without a bed).
+    pub coordination_number_gap: f64,
     /// Particles joined to the wall at the end.
     pub bed_particles: usize,
     /// Particles that escaped upward.
@@ -115,6 +118,8 @@ pub struct SweepPoint {
     pub packing_fraction: Moments,
     /// The same for the coordination number.
     pub coordination_number: Moments,
+    /// The same for the geometric coordination number (`structure.contact_gap`).
+    pub coordination_number_gap: Moments,
     /// Mean particle-steps of one deposition.
     pub particle_steps: f64,
     /// Mean wall time of one deposition \[s\].
@@ -237,6 +242,7 @@ fn run_one(point: &Point, seed: u64) -> Result<SweepRun> {
         packing_fraction: f64::NAN,
         coordination_number: f64::NAN,
         coordination_number_no_rattlers: f64::NAN,
+        coordination_number_gap: f64::NAN,
         bed_particles: dep.bed.iter().filter(|&&b| b).count(),
         escaped: dep.escaped,
         settled: dep.settled,
@@ -254,6 +260,7 @@ fn run_one(point: &Point, seed: u64) -> Result<SweepRun> {
                 row.packing_fraction = st.packing_fraction;
                 row.coordination_number = st.coordination_number;
                 row.coordination_number_no_rattlers = st.coordination_number_no_rattlers;
+                row.coordination_number_gap = st.coordination_number_gap;
             }
         }
         Err(Error::Simulation(why)) => row.failure = why,
@@ -273,6 +280,7 @@ pub fn points(rows: &[SweepRun]) -> Vec<SweepPoint> {
             let ok: Vec<&&SweepRun> = at.iter().filter(|r| r.failure.is_empty()).collect();
             let phi: Vec<f64> = ok.iter().map(|r| r.packing_fraction).collect();
             let z: Vec<f64> = ok.iter().map(|r| r.coordination_number).collect();
+            let zg: Vec<f64> = ok.iter().map(|r| r.coordination_number_gap).collect();
             let n = at.len() as f64;
             SweepPoint {
                 adhesion_number: ad,
@@ -280,6 +288,7 @@ pub fn points(rows: &[SweepRun]) -> Vec<SweepPoint> {
                 runs: at.len(),
                 packing_fraction: Moments::of(&phi),
                 coordination_number: Moments::of(&z),
+                coordination_number_gap: Moments::of(&zg),
                 particle_steps: at.iter().map(|r| r.particle_steps as f64).sum::<f64>() / n,
                 wall_time_s: at.iter().map(|r| r.wall_time_s).sum::<f64>() / n,
             }
@@ -309,6 +318,19 @@ fn chart(rows: &[SweepRun], pts: &[SweepPoint], phi: bool, prov: &Provenance) ->
     ];
     // The literature's limits (model.md §7): random close packing at small Ad, the
     // loosest adhesive packings reported at large Ad.
+    if !phi {
+        let with_gap: Vec<&SweepPoint> = pts.iter().filter(|p| p.coordination_number_gap.ci95[0].is_finite()).collect();
+        series.push(
+            Series::new(
+                "geometric: neighbours within structure.contact_gap (mean, 95% interval)",
+                with_gap.iter().map(|p| (p.adhesion_number, p.coordination_number_gap.mean)).collect(),
+                Style::ErrorBars,
+            )
+            .with_errors(
+                with_gap.iter().map(|p| p.coordination_number_gap.ci95[1] - p.coordination_number_gap.mean).collect(),
+            ),
+        );
+    }
     if phi {
         series.push(Series::hline("random close packing, 0.64", 0.64));
         series.push(Series::hline("loosest reported adhesive packing, 0.135", 0.135));

@@ -153,11 +153,15 @@ pub struct StructureParams {
     pub top_margin: f64,
     /// Bins of the local packing fraction histogram on [0, 1]. Default 20.
     pub bins: usize,
+    /// Surface gap, in mean diameters, below which two particles count as neighbours
+    /// for the geometric coordination number (`coordination_number_gap`), in [0, 0.5].
+    /// Default 0.02.
+    pub contact_gap: f64,
 }
 
 impl Default for StructureParams {
     fn default() -> Self {
-        Self { bottom_margin: 3.0, top_margin: 3.0, bins: 20 }
+        Self { bottom_margin: 3.0, top_margin: 3.0, bins: 20, contact_gap: 0.02 }
     }
 }
 
@@ -315,6 +319,9 @@ impl PackingConfig {
         check::non_negative("top_margin", s.top_margin).map_err(sec)?;
         if s.bins == 0 || s.bins > 10_000 {
             return Err(sec(InvalidParam::new("bins", s.bins, "in [1, 10000]")));
+        }
+        if !(s.contact_gap.is_finite() && (0.0..=0.5).contains(&s.contact_gap)) {
+            return Err(sec(InvalidParam::new("contact_gap", s.contact_gap, "in [0, 0.5]")));
         }
         // Box wide enough for three linked cells (unique minimum image).
         let rmax = self.particle.radius * (1.0 + self.size_spread);

@@ -13,7 +13,12 @@
 //! - contact number of a particle: its attached contacts (JKR necks at negative
 //!   overlap included), particle-particle only; wall contacts are counted apart.
 //! - rattler: a slab particle with fewer than 2 contacts (particle + wall).
+//! - geometric coordination number: the slab mean of the particles within a surface gap
+//!   `contact_gap d` ([`near_neighbours`]), whether or not a contact force acts: the
+//!   count of packing experiments and of much of the literature, which a bed without
+//!   load (no gravity, weak adhesion) can hold well above its force contacts.
 
+use super::config::StructureParams;
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -31,6 +36,11 @@ pub struct Structure {
     pub coordination_number: f64,
     /// Same, over slab particles that are not rattlers \[-\].
     pub coordination_number_no_rattlers: f64,
+    /// Mean number of particles within a surface gap `contact_gap d` of a slab particle
+    /// \[-\].
+    pub coordination_number_gap: f64,
+    /// The gap of `coordination_number_gap`, mean diameters \[-\].
+    pub contact_gap: f64,
     /// Fraction of slab particles that are rattlers \[-\].
     pub rattler_fraction: f64,
     /// Number of particle-wall contacts.
@@ -92,22 +102,77 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
     Ok(vol)
 }
 
+/// Particles within a surface gap `gap` \[m\] of each particle: pairs with
+/// `|x_i - x_j| - r_i - r_j < gap`, periodic in x and y over `[0, width)` (the nearest
+/// image), by a cell grid of side `2 max r + gap`.
+///
+/// ```
+/// use jkrdem::scene::packing::structure::near_neighbours;
+/// use nalgebra::Vector3;
+/// // Three spheres of radius 0.5 in a row, 1.01 apart, in a periodic box of width 10.
+/// let x: Vec<_> = (0..3).map(|i| Vector3::new(1.0 + 1.01 * i as f64, 5.0, 5.0)).collect();
+/// let r = [0.5; 3];
+/// assert_eq!(near_neighbours(&x, &r, 10.0, 0.02), vec![1, 2, 1]);
+/// assert_eq!(near_neighbours(&x, &r, 10.0, 0.005), vec![0, 0, 0]);
+/// ```
+pub fn near_neighbours(x: &[Vector3<f64>], r: &[f64], width: f64, gap: f64) -> Vec<u32> {
+    use std::collections::HashMap;
+    let rmax = r.iter().copied().fold(0.0, f64::max);
+    let side = 2.0 * rmax + gap;
+    let nc = ((width / side).floor() as i64).max(1);
+    let cell_of = |p: &Vector3<f64>| {
+        let w = |v: f64| crate::dem::wrap(v, width);
+        let c = |v: f64| ((v / width * nc as f64).floor() as i64).clamp(0, nc - 1);
+        (c(w(p.x)), c(w(p.y)), (p.z / side).floor() as i64)
+    };
+    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in x.iter().enumerate() {
+        grid.entry(cell_of(p)).or_default().push(i);
+    }
+    let mut count = vec![0u32; x.len()];
+    let span = if nc < 3 { 0..nc } else { -1..2 };
+    for (i, p) in x.iter().enumerate() {
+        let (cx, cy, cz) = cell_of(p);
+        let mut seen = std::collections::HashSet::new();
+        for dx in span.clone() {
+            for dy in span.clone() {
+                let key = if nc < 3 { (dx, dy) } else { ((cx + dx).rem_euclid(nc), (cy + dy).rem_euclid(nc)) };
+                if !seen.insert(key) {
+                    continue;
+                }
+                for dz in -1..=1 {
+                    for &j in grid.get(&(key.0, key.1, cz + dz)).map_or(&[][..], |v| v.as_slice()) {
+                        if j == i {
+                            continue;
+                        }
+                        let mut d = x[j] - p;
+                        d.x -= width * (d.x / width).round();
+                        d.y -= width * (d.y / width).round();
+                        if d.norm() - r[i] - r[j] < gap {
+                            count[i] += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    count
+}
+
 /// Analyse a packing: positions `x` \[m\], radii `r` \[m\], particle-particle contact
-/// numbers `pp` and wall contacts `pw` per particle, box width \[m\], slab margins in
-/// mean diameters and histogram bins; `bed`: which particles are joined to the wall
-/// (`None`: every particle with a contact counts for the bed's top).
-#[allow(clippy::too_many_arguments)]
+/// numbers `pp` and wall contacts `pw` per particle, box width \[m\], the slab margins,
+/// histogram bins and neighbour gap of `params`; `bed`: which particles are joined to
+/// the wall (`None`: every particle with a contact counts for the bed's top).
 pub fn analyze(
     x: &[Vector3<f64>],
     r: &[f64],
     pp: &[u32],
     pw: &[u32],
     width: f64,
-    bottom_margin: f64,
-    top_margin: f64,
-    bins: usize,
+    params: &StructureParams,
     bed: Option<&[bool]>,
 ) -> Result<Structure> {
+    let StructureParams { bottom_margin, top_margin, bins, contact_gap } = *params;
     let n = x.len();
     if n == 0 {
         return Err(Error::Simulation("no particles to analyse".into()));
@@ -135,6 +200,8 @@ pub fn analyze(
     let z_all = idx.iter().map(|&i| pp[i] as f64).sum::<f64>() / ns as f64;
     let non_rattlers: Vec<usize> = idx.iter().copied().filter(|&i| pp[i] + pw[i] >= 2).collect();
     let z_nr = non_rattlers.iter().map(|&i| pp[i] as f64).sum::<f64>() / non_rattlers.len().max(1) as f64;
+    let near = near_neighbours(x, r, width, contact_gap * d);
+    let z_gap = idx.iter().map(|&i| near[i] as f64).sum::<f64>() / ns as f64;
     let kmax = idx.iter().map(|&i| pp[i] as usize).max().unwrap_or(0);
     let mut counts = vec![0usize; kmax + 1];
     for &i in &idx {
@@ -152,6 +219,8 @@ pub fn analyze(
         packing_fraction_voronoi: sum_vp / sum_vc,
         coordination_number: z_all,
         coordination_number_no_rattlers: z_nr,
+        coordination_number_gap: z_gap,
+        contact_gap,
         rattler_fraction: 1.0 - non_rattlers.len() as f64 / ns as f64,
         wall_contacts: pw.iter().map(|&k| k as usize).sum(),
         slab: [lo, hi],
@@ -187,12 +256,21 @@ mod tests {
         assert!(vol.iter().all(|v| (v - 1.0).abs() < 1e-9), "{:?}", &vol[..5]);
         let pp = vec![6u32; n];
         let pw = vec![0u32; n];
-        let s = analyze(&x, &r, &pp, &pw, m as f64, 3.0, 3.0, 20, None).unwrap();
+        let s = analyze(&x, &r, &pp, &pw, m as f64, &StructureParams::default(), None).unwrap();
         assert!((s.packing_fraction_voronoi - PI / 6.0).abs() < 1e-9);
         // Slab (3, 9.5 - 3): layers at 3.5, 4.5, 5.5 -> 3 layers in a height 3.5.
         assert_eq!(s.slab_count, 3 * m * m);
         assert!((s.packing_fraction - 3.0 * PI / 6.0 / 3.5).abs() < 1e-9);
         assert_eq!(s.coordination_number, 6.0);
         assert_eq!(s.contact_distribution[6], 1.0);
+        // Touching faces (gap 0 < 0.02 d): 6 neighbours; the edge diagonals are sqrt 2 - 1
+        // = 0.41 d apart.
+        assert_eq!(s.coordination_number_gap, 6.0);
+        // Radius 0.495: face gaps 0.01 / 0.99 = 0.0101 d, inside 0.02 d, outside 0.005 d.
+        let r2 = vec![0.495; n];
+        let wide = analyze(&x, &r2, &pp, &pw, m as f64, &StructureParams::default(), None).unwrap();
+        assert_eq!(wide.coordination_number_gap, 6.0);
+        let tight = StructureParams { contact_gap: 0.005, ..StructureParams::default() };
+        assert_eq!(analyze(&x, &r2, &pp, &pw, m as f64, &tight, None).unwrap().coordination_number_gap, 0.0);
     }
 }

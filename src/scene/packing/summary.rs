@@ -89,7 +89,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
     let s = &spec.structure;
     let width = e.config().width;
     let bed = Some(dep.bed.as_slice());
-    let st = analyze(e.positions(), e.radii(), &pp, &pw, width, s.bottom_margin, s.top_margin, s.bins, bed)?;
+    let st = analyze(e.positions(), e.radii(), &pp, &pw, width, s, bed)?;
     Ok(PackingSummary {
         count: e.len(),
         requested: spec.deposition.count,
