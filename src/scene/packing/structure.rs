@@ -130,16 +130,13 @@ pub fn near_neighbours(x: &[Vector3<f64>], r: &[f64], width: f64, gap: f64) -> V
         grid.entry(cell_of(p)).or_default().push(i);
     }
     let mut count = vec![0u32; x.len()];
+    // Fewer than three cells across: every column (the offsets would repeat cells).
     let span = if nc < 3 { 0..nc } else { -1..2 };
     for (i, p) in x.iter().enumerate() {
         let (cx, cy, cz) = cell_of(p);
-        let mut seen = std::collections::HashSet::new();
         for dx in span.clone() {
             for dy in span.clone() {
                 let key = if nc < 3 { (dx, dy) } else { ((cx + dx).rem_euclid(nc), (cy + dy).rem_euclid(nc)) };
-                if !seen.insert(key) {
-                    continue;
-                }
                 for dz in -1..=1 {
                     for &j in grid.get(&(key.0, key.1, cz + dz)).map_or(&[][..], |v| v.as_slice()) {
                         if j == i {
@@ -237,6 +234,15 @@ pub fn analyze(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn near_neighbours_see_the_periodic_image_in_a_narrow_box() {
+        // Width 2.5, radius 0.5: two cells across. Centres 1.5 apart directly, 1.0
+        // through the boundary: touching through the image only.
+        let x = vec![Vector3::new(0.5, 1.0, 1.0), Vector3::new(2.0, 1.0, 1.0)];
+        assert_eq!(near_neighbours(&x, &[0.5, 0.5], 2.5, 0.01), vec![1, 1]);
+        assert_eq!(near_neighbours(&x, &[0.45, 0.45], 2.5, 0.01), vec![0, 0]);
+    }
 
     #[test]
     fn simple_cubic_lattice_has_the_closed_form_fraction() {
