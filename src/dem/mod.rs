@@ -30,6 +30,7 @@ mod wall;
 
 pub use energy::Energy;
 pub use error::{Counterpart, DemError};
+pub(crate) use neighbours::pair_candidates;
 pub use parts::PARTITIONS;
 pub use periodic::{min_image, wrap};
 pub use team::Team;

@@ -151,9 +151,9 @@ impl Engine {
 }
 
 /// Candidate pairs `(i, j)`, `i < j`, sorted, whose centre distance (minimum image in
-/// x, y) is below `r_i + r_j + extra`. Cells are at least `2 r_max + extra` wide; the
-/// box must hold three cells across (checked by the spec).
-pub(super) fn pair_candidates(x: &[Vector3<f64>], r: &[f64], width: f64, extra: f64) -> Vec<(u32, u32)> {
+/// x, y; positions wrapped into `[0, width)`) is below `r_i + r_j + extra`. Cells are at
+/// least `2 r_max + extra` wide; fewer than three across, every column is searched.
+pub(crate) fn pair_candidates(x: &[Vector3<f64>], r: &[f64], width: f64, extra: f64) -> Vec<(u32, u32)> {
     let n = x.len();
     if n < 2 {
         return Vec::new();

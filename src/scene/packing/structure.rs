@@ -103,8 +103,8 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
 }
 
 /// Particles within a surface gap `gap` \[m\] of each particle: pairs with
-/// `|x_i - x_j| - r_i - r_j < gap`, periodic in x and y over `[0, width)` (the nearest
-/// image), by a cell grid of side `2 max r + gap`.
+/// `|x_i - x_j| < r_i + r_j + gap`, periodic in x and y over `[0, width)` (the nearest
+/// image; positions wrapped into it), from the engine's cell-grid pair search.
 ///
 /// ```
 /// use jkrdem::scene::packing::structure::near_neighbours;
@@ -116,42 +116,10 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
 /// assert_eq!(near_neighbours(&x, &r, 10.0, 0.005), vec![0, 0, 0]);
 /// ```
 pub fn near_neighbours(x: &[Vector3<f64>], r: &[f64], width: f64, gap: f64) -> Vec<u32> {
-    use std::collections::HashMap;
-    let rmax = r.iter().copied().fold(0.0, f64::max);
-    let side = 2.0 * rmax + gap;
-    let nc = ((width / side).floor() as i64).max(1);
-    let cell_of = |p: &Vector3<f64>| {
-        let w = |v: f64| crate::dem::wrap(v, width);
-        let c = |v: f64| ((v / width * nc as f64).floor() as i64).clamp(0, nc - 1);
-        (c(w(p.x)), c(w(p.y)), (p.z / side).floor() as i64)
-    };
-    let mut grid: HashMap<(i64, i64, i64), Vec<usize>> = HashMap::new();
-    for (i, p) in x.iter().enumerate() {
-        grid.entry(cell_of(p)).or_default().push(i);
-    }
     let mut count = vec![0u32; x.len()];
-    // Fewer than three cells across: every column (the offsets would repeat cells).
-    let span = if nc < 3 { 0..nc } else { -1..2 };
-    for (i, p) in x.iter().enumerate() {
-        let (cx, cy, cz) = cell_of(p);
-        for dx in span.clone() {
-            for dy in span.clone() {
-                let key = if nc < 3 { (dx, dy) } else { ((cx + dx).rem_euclid(nc), (cy + dy).rem_euclid(nc)) };
-                for dz in -1..=1 {
-                    for &j in grid.get(&(key.0, key.1, cz + dz)).map_or(&[][..], |v| v.as_slice()) {
-                        if j == i {
-                            continue;
-                        }
-                        let mut d = x[j] - p;
-                        d.x -= width * (d.x / width).round();
-                        d.y -= width * (d.y / width).round();
-                        if d.norm() - r[i] - r[j] < gap {
-                            count[i] += 1;
-                        }
-                    }
-                }
-            }
-        }
+    for (i, j) in crate::dem::pair_candidates(x, r, width, gap) {
+        count[i as usize] += 1;
+        count[j as usize] += 1;
     }
     count
 }

@@ -324,7 +324,7 @@ impl Emulated {
                 if let Some(h) = s.heteroscedasticity.filter(|h| h.heteroscedastic) {
                     let what = if s.noise_model.kind == "fitted" {
                         format!(
-                            "the emulator's nugget follows a fitted noise model ({:.2e} to {:.2e}); the seed sd reported is the mean over the runs",
+                            "the emulator's nugget follows a fitted noise model ({:.2e} to {:.2e}); the seed sd reported is the model's mean over the pool",
                             s.noise_model.range[0], s.noise_model.range[1]
                         )
                     } else {

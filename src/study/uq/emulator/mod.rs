@@ -25,7 +25,7 @@
 //! multiplies the noise by the amplitude's scale at every step for its rescalable kernels,
 //! and its `likelihood()` penalises with `sum ln K_ii` instead of `ln |K|`; a kernel of
 //! ours carrying the nugget could not be plugged in either, since its `Kernel` trait is
-//! on another nalgebra than this crate's (docs/uncertainty.md, "Why no GP crate").
+//! on another nalgebra than this crate's (docs/uncertainty.md, "Why no Gaussian-process crate").
 
 mod draws;
 mod hetero;
@@ -145,8 +145,7 @@ pub struct Emulator {
     replicas: usize,
     y_mean: f64,
     y_sd: f64,
-    /// The inputs `t_j / l_j`.
-    xs: Vec<Vec<f64>>,
+    /// The factorised posterior on the inputs `t_j / l_j`.
     post: Posterior,
     loo: Loo,
     hetero: Option<Heteroscedasticity>,
@@ -246,7 +245,8 @@ impl Emulator {
             .map(|r| (0..d).map(|j| ((if log[j] { r[j].ln() } else { r[j] }) - centre[j]) / scale[j]).collect())
             .collect();
         let ys: Vec<f64> = y.iter().map(|v| (v - y_mean) / y_sd).collect();
-        let (g, noise, log_variance) = noise::nuggets(x, noise_var, opts);
+        let hetero = bartlett(noise_var, opts.replicas, opts.hetero_alpha);
+        let (g, noise, log_variance) = noise::nuggets(x, noise_var, opts, hetero.as_ref());
         let nugget: Vec<f64> = g.iter().map(|v| (v / (y_sd * y_sd)).max(NUGGET_FLOOR)).collect();
         let mean_nugget = nugget.iter().sum::<f64>() / n as f64;
         let p = hyper::Problem::new(&t, &ys, &nugget, opts.kernel);
@@ -259,7 +259,6 @@ impl Emulator {
         let xs: Vec<Vec<f64>> = t.iter().map(|r| r.iter().zip(&length).map(|(v, l)| v / l).collect()).collect();
         let post = build_gp(opts.kernel, s2, &nugget, &xs, &ys)?;
         let loo = loo(&f, &ys, y_sd);
-        let hetero = bartlett(noise_var, opts.replicas, opts.hetero_alpha);
         Ok(Emulator {
             kernel: opts.kernel,
             log,
@@ -275,7 +274,6 @@ impl Emulator {
             replicas: opts.replicas,
             y_mean,
             y_sd,
-            xs,
             post,
             loo,
             hetero,
@@ -357,7 +355,7 @@ impl Emulator {
         let k = k.min(rows.len());
         let inputs: Vec<Vec<f64>> = rows.iter().map(|(_, v)| v.clone()).collect();
         let g_mean = self.nugget.iter().sum::<f64>() / self.nugget.len() as f64;
-        let (mut xs, mut g) = (self.xs.clone(), self.nugget.clone());
+        let (mut xs, mut g) = (self.post.inputs().to_vec(), self.nugget.clone());
         let mut taken = vec![false; rows.len()];
         let mut picks = Vec::with_capacity(k);
         while picks.len() < k {

@@ -15,7 +15,7 @@
 //! (a factor 9): the model pools neighbours and resolves only broad trends, a corner ten
 //! times noisier than the rest but not a single noisy point.
 
-use super::{bartlett, Emulator, EmulatorOptions};
+use super::{Emulator, EmulatorOptions, Heteroscedasticity};
 use serde::Serialize;
 use statrs::function::gamma::digamma;
 
@@ -82,20 +82,20 @@ impl LogVariance {
 
 /// The nugget of each point (observable units squared) from the noise variances
 /// `noise_var` of the replica means at `x`, how it was set, and the fitted model where
-/// there is one: pooled unless `opts.replicas >= 2`, Bartlett's test at
-/// `opts.hetero_alpha` rejects equal variances and every variance is positive; then the
+/// there is one: pooled unless Bartlett's test of those variances (`hetero`, `None`
+/// below two replicas) rejects equal variances and every variance is positive; then the
 /// fitted model.
 pub(super) fn nuggets(
     x: &[Vec<f64>],
     noise_var: &[f64],
     opts: &EmulatorOptions,
+    hetero: Option<&Heteroscedasticity>,
 ) -> (Vec<f64>, NoiseModel, Option<LogVariance>) {
     let n = noise_var.len();
     let pooled = noise_var.iter().sum::<f64>() / n as f64;
     let keep =
         |note: String| (vec![pooled; n], NoiseModel { kind: "pooled".into(), range: [pooled, pooled], note }, None);
-    let rejected = bartlett(noise_var, opts.replicas, opts.hetero_alpha).is_some_and(|h| h.heteroscedastic);
-    if !rejected {
+    if !hetero.is_some_and(|h| h.heteroscedastic) {
         return keep(String::new());
     }
     if noise_var.iter().any(|v| *v <= 0.0) {

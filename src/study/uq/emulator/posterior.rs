@@ -35,6 +35,11 @@ impl Posterior {
         Some(Posterior { kind, s2, xs: xs.to_vec(), chol, alpha })
     }
 
+    /// The training inputs `X`.
+    pub fn inputs(&self) -> &[Vec<f64>] {
+        &self.xs
+    }
+
     /// The cross-covariance `k(X, X*)` (`n x m`) to the points `t`.
     pub fn cross(&self, t: &[Vec<f64>]) -> DMatrix<f64> {
         DMatrix::from_fn(self.xs.len(), t.len(), |a, b| cov(self.kind, self.s2, &self.xs[a], &t[b]))

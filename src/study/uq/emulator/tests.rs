@@ -125,11 +125,12 @@ fn loo_formulas_match_a_refit_without_each_point() {
     let em_ys: Vec<f64> = y.iter().map(|v| (v - em.y_mean) / em.y_sd).collect();
     for i in [0, 7, 24] {
         let keep = |k: &usize| *k != i;
-        let xs: Vec<Vec<f64>> = em.xs.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, r)| r.clone()).collect();
+        let xs: Vec<Vec<f64>> =
+            em.post.inputs().iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, r)| r.clone()).collect();
         let ys: Vec<f64> = em_ys.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, v)| *v).collect();
         let gs: Vec<f64> = g.iter().enumerate().filter(|(k, _)| keep(k)).map(|(_, v)| *v).collect();
         let post = build_gp(em.kernel, em.s2, &gs, &xs, &ys).unwrap();
-        let (m, v) = post.mean_var(&[em.xs[i].clone()]);
+        let (m, v) = post.mean_var(&[em.post.inputs()[i].clone()]);
         let r = (em_ys[i] - m[0]) * em.y_sd;
         let z = (em_ys[i] - m[0]) / (v[0] + g[i]).sqrt();
         assert!((r - loo.residuals[i]).abs() < 1e-8 * em.y_sd, "{r} vs {}", loo.residuals[i]);
