@@ -16,8 +16,17 @@ pub struct InvalidParam {
 
 impl InvalidParam {
     /// A new error for `field` with `value` outside `allowed`.
+    ///
+    /// A value that is one number is written short: `1e300`, not 301 digits.
+    ///
+    /// ```
+    /// use jkrdem::error::InvalidParam;
+    /// assert_eq!(InvalidParam::new("spin", 1e300, "finite").value, "1e300");
+    /// assert_eq!(InvalidParam::new("x", 2.5e-9, "> 0").value, "2.5e-9");
+    /// assert_eq!(InvalidParam::new("x", 0.25, "> 0").value, "0.25");
+    /// ```
     pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
-        Self { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+        Self { field: field.into(), value: short_number(value.to_string()), allowed: allowed.into() }
     }
 
     /// Rename the field to its command-line flag: `surface_energy` becomes `--surface-energy`.
@@ -32,6 +41,23 @@ impl InvalidParam {
     pub fn in_section(mut self, section: &str) -> Self {
         self.field = format!("{section}.{}", self.field);
         self
+    }
+}
+
+/// `text` in short scientific form when it is one number of more than 8 characters
+/// that Rust wrote out in full (`1000000000` -> `1e9`, `0.0000001` -> `1e-7`); any
+/// other text unchanged.
+fn short_number(text: String) -> String {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && text.len() > 8 && !text.contains(['e', 'E']) => {
+            let sci = format!("{v:e}");
+            if sci.len() < text.len() {
+                sci
+            } else {
+                text
+            }
+        }
+        _ => text,
     }
 }
 
@@ -129,6 +155,35 @@ pub mod check {
             Ok(v)
         } else {
             Err(InvalidParam::new(field, v, "in (0, 1]"))
+        }
+    }
+
+    /// A sweep list without repeated values: the first repeat is named (`field[k]`, its
+    /// value, and the index it repeats).
+    ///
+    /// ```
+    /// use jkrdem::error::check::distinct;
+    /// assert!(distinct("sweep.velocities", &[1.0, 2.0]).is_ok());
+    /// let e = distinct("sweep.velocities", &[1.0, 2.0, 1.0]).unwrap_err();
+    /// assert_eq!(e.field, "sweep.velocities[2]");
+    /// ```
+    pub fn distinct(field: &str, values: &[f64]) -> Result<(), InvalidParam> {
+        // Sorted by value then index (n log n, for long generated lists): a repeat is
+        // next to its first occurrence; the earliest repeat in the list is reported.
+        let mut order: Vec<usize> = (0..values.len()).collect();
+        order.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+        let repeat =
+            order.windows(2).filter(|w| values[w[0]] == values[w[1]]).map(|w| (w[1], w[0])).min_by_key(|&(k, _)| k);
+        match repeat {
+            None => Ok(()),
+            Some((k, _)) => {
+                let j = values[..k].iter().position(|w| *w == values[k]).unwrap_or(0);
+                Err(InvalidParam::new(
+                    format!("{field}[{k}]"),
+                    values[k],
+                    format!("values that differ (a repeat of {field}[{j}])"),
+                ))
+            }
         }
     }
 

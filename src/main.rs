@@ -7,6 +7,7 @@ use cli::args::{impact_csv, oblique_csv, quick_fit_csv, sticking_csv, ImpactArgs
 use cli::progress::{install_interrupt, Bars};
 use jkrdem::scene::impact::sticking::DEFAULT_REL_TOL;
 use jkrdem::study::budget::{Budget, GIB};
+use jkrdem::study::overrides::Override;
 use jkrdem::study::uq::shard::Shard;
 use jkrdem::study::{run_study, RunOptions, StudyOutcome};
 use std::path::PathBuf;
@@ -14,10 +15,30 @@ use std::process::ExitCode;
 
 /// Fast adhesive (JKR) DEM for fine, sticky powders. SI units throughout.
 #[derive(Parser)]
-#[command(name = "jkrdem", version, about)]
+#[command(name = "jkrdem", version, about, arg_required_else_help = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Threads to run on, 1 to 1024 (default: this machine's cores, or
+    /// RAYON_NUM_THREADS). Results do not depend on it; the outputs record it.
+    #[arg(long, global = true, value_name = "N", allow_hyphen_values = true)]
+    threads: Option<usize>,
+}
+
+/// The most threads `--threads` takes.
+const MAX_THREADS: usize = 1024;
+
+/// Size rayon's global pool (and thus a packing's team) to `--threads N`, checked to be
+/// in 1..=MAX_THREADS; without the flag, rayon's default (the cores).
+fn set_threads(threads: Option<usize>) -> jkrdem::Result<()> {
+    let Some(n) = threads else { return Ok(()) };
+    if !(1..=MAX_THREADS).contains(&n) {
+        return Err(jkrdem::error::InvalidParam::new("--threads", n, format!("an integer in 1..={MAX_THREADS}")).into());
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| jkrdem::Error::io(format!("--threads {n}: cannot start the thread pool"), std::io::Error::other(e)))
 }
 
 #[derive(Subcommand)]
@@ -26,8 +47,15 @@ enum Command {
     Impact {
         #[command(flatten)]
         args: ImpactArgs,
-        /// Incident speeds [m/s], comma separated.
-        #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
+        /// Incident speeds [m/s], comma separated (old spelling: --velocity).
+        #[arg(
+            long = "speed",
+            visible_alias = "velocity",
+            alias = "speeds",
+            value_delimiter = ',',
+            required = true,
+            allow_hyphen_values = true
+        )]
         velocity: Vec<f64>,
     },
     /// Oblique particle-wall and particle-particle impacts (normal and tangential
@@ -102,6 +130,22 @@ enum Command {
         #[command(flatten)]
         out: OutArgs,
     },
+    /// Check a study file without running it: parse, validate and plan it, print its
+    /// work, the expected wall time on this machine, memory and the output folder.
+    /// Creates and writes nothing; exit 0, or 2 with the error (docs/study-files.md).
+    Check {
+        /// The study file (TOML).
+        study: PathBuf,
+        #[command(flatten)]
+        out: OutArgs,
+    },
+}
+
+/// `jkrdem check`: the report on stdout; a folder `run` would refuse is the error.
+fn check_file(study: &std::path::Path, opts: &RunOptions) -> jkrdem::Result<()> {
+    let report = jkrdem::study::check::check_study(study, opts)?;
+    emit(&report.text)?;
+    report.refusal.map_or(Ok(()), Err)
 }
 
 /// The peers `export` writes for.
@@ -136,6 +180,10 @@ struct OutArgs {
     /// (default: 3/4 of this machine's memory).
     #[arg(long, value_name = "GIB", allow_hyphen_values = true)]
     max_memory: Option<f64>,
+    /// Replace a value of the study file by its dotted key (repeatable):
+    /// `--set deposition.count=500 --set contact.resistance.mu=0.2`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 impl OutArgs {
@@ -144,11 +192,13 @@ impl OutArgs {
             None => Budget::default(),
             Some(g) => Budget { max_memory: jkrdem::error::check::positive("--max-memory", g)? * GIB },
         };
+        let overrides = self.set.iter().map(|s| Override::parse(s)).collect::<jkrdem::Result<Vec<_>>>()?;
         Ok(RunOptions {
             output: self.output.clone(),
             expect_kind,
             overwrite: self.overwrite,
             budget,
+            overrides,
             ..RunOptions::default()
         })
     }
@@ -169,12 +219,27 @@ fn print_outcome(o: StudyOutcome) -> jkrdem::Result<()> {
 /// results went.
 fn run_file(study: &std::path::Path, opts: RunOptions, quiet: bool) -> jkrdem::Result<()> {
     install_interrupt();
-    run_study(study, &opts, &Bars::new(quiet)).and_then(print_outcome)
+    run_study(study, &opts, &Bars::new(quiet)?).and_then(print_outcome)
+}
+
+/// The help command of the subcommand the arguments name (`jkrdem impact --help`,
+/// `jkrdem export lammps --help`; `jkrdem --help` when they name none).
+fn help_of(args: &[std::ffi::OsString]) -> String {
+    use clap::CommandFactory;
+    let mut cmd = Cli::command();
+    let mut path = vec!["jkrdem".to_string()];
+    for a in args.iter().skip(1) {
+        let Some(sub) = a.to_str().and_then(|a| cmd.find_subcommand(a)).cloned() else { break };
+        path.push(sub.get_name().to_string());
+        cmd = sub;
+    }
+    format!("{} --help", path.join(" "))
 }
 
 /// clap's whole error message in one line: the error, then every item it lists (the
-/// missing arguments, the allowed values), without the usage and the help hint.
-fn one_line(text: &str) -> String {
+/// missing arguments, the allowed values), without the usage and the help hint, then
+/// where to look (`help`: the subcommand's help command).
+fn one_line(text: &str, help: &str) -> String {
     let mut lines = text
         .lines()
         .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
@@ -183,9 +248,9 @@ fn one_line(text: &str) -> String {
     let head = lines.next().unwrap_or("error: invalid arguments").to_string();
     let rest: Vec<&str> = lines.collect();
     if rest.is_empty() {
-        format!("{head} (see jkrdem --help)")
+        format!("{head} (see {help})")
     } else {
-        format!("{head} {} (see jkrdem --help)", rest.join(", "))
+        format!("{head} {} (see {help})", rest.join(", "))
     }
 }
 
@@ -208,6 +273,7 @@ fn main() -> ExitCode {
     if args.get(1).is_some_and(|a| a == "help") {
         args.retain(|a| a != "--help" && a != "-h");
     }
+    let help = help_of(&args);
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) if !e.use_stderr() => {
@@ -215,20 +281,35 @@ fn main() -> ExitCode {
             let _ = e.print();
             return ExitCode::SUCCESS;
         }
+        Err(e) if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `jkrdem` (or `jkrdem export`) alone: the usage, on stderr, exit 2.
+            eprint!("{}", e.render());
+            return ExitCode::from(2);
+        }
         Err(e) => {
-            eprintln!("{}", one_line(&e.render().to_string()));
+            eprintln!("{}", one_line(&e.render().to_string(), &help));
             return ExitCode::from(2);
         }
     };
+    if let Err(e) = set_threads(cli.threads) {
+        eprintln!("error: {e}");
+        return ExitCode::from(e.exit_code() as u8);
+    }
     let result = match cli.command {
         Command::Impact { args, velocity } => impact_csv(&args, &velocity).and_then(|s| emit(&s)),
         Command::Oblique { args, oblique } => oblique_csv(&args, &oblique).and_then(|s| emit(&s)),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).and_then(|s| emit(&s)),
-        Command::Fit { study: Some(study), out, .. } => {
-            out.options(Some("fit")).and_then(|o| run_file(&study, o, out.quiet))
-        }
-        Command::Fit { study: None, data: Some(data), known, .. } => {
-            quick_fit_csv(&data, &known).and_then(|s| emit(&s))
+        Command::Fit { study: Some(study), out, known, .. } => match known.given() {
+            Some(flag) => Err(jkrdem::error::InvalidParam::new(
+                flag,
+                "given with a study file",
+                "only with --data (a fit study names its particle and partner itself)",
+            )
+            .into()),
+            None => out.options(Some("fit")).and_then(|o| run_file(&study, o, out.quiet)),
+        },
+        Command::Fit { study: None, data: Some(data), known, out } => {
+            quick_fit_csv(&data, &known, out.output.as_deref(), out.overwrite).and_then(|s| emit(&s))
         }
         Command::Fit { study: None, data: None, .. } => {
             Err(jkrdem::Error::Input("fit: give a study file or --data FILE.csv".into()))
@@ -247,11 +328,16 @@ fn main() -> ExitCode {
         Command::Merge { study, out } => {
             out.options(None).and_then(|o| run_file(&study, RunOptions { merge: true, ..o }, out.quiet))
         }
+        Command::Check { study, out } => out.options(None).and_then(|o| check_file(&study, &o)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            match &e {
+                // A flag out of range: where its range is described.
+                jkrdem::Error::Param(p) if p.field.starts_with("--") => eprintln!("error: {e} (see {help})"),
+                _ => eprintln!("error: {e}"),
+            }
             ExitCode::from(e.exit_code() as u8)
         }
     }

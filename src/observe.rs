@@ -18,6 +18,12 @@ pub trait Observer: Sync {
     fn begin(&self, _label: &str, _total: u64) {}
     /// `n` more units of the current phase are done.
     fn advance(&self, _n: u64) {}
+    /// `n` units of the current phase were found done (a resumed study's stored
+    /// results): counted as done but not as work, so a rate or time left is that of
+    /// the work this run does. Default: [`advance`](Self::advance).
+    fn resumed(&self, n: u64) {
+        self.advance(n)
+    }
     /// A short status line for the current phase (e.g. the running mean).
     fn message(&self, _text: &str) {}
     /// The current phase ended.
@@ -33,3 +39,15 @@ pub trait Observer: Sync {
 pub struct Silent;
 
 impl Observer for Silent {}
+
+/// An observer that passes on only the cancellation request of another: for the inner
+/// work (one deposition of many) whose own phases the outer observer does not show,
+/// but which must stop when the user asks.
+#[derive(Clone, Copy)]
+pub struct CancelOnly<'a>(pub &'a dyn Observer);
+
+impl Observer for CancelOnly<'_> {
+    fn cancelled(&self) -> bool {
+        self.0.cancelled()
+    }
+}

@@ -9,6 +9,10 @@ fn jkrdem(args: &[&str]) -> Output {
 
 mod common;
 
+/// Columns of `oblique.csv` (and of `jkrdem oblique`, the same columns).
+const E_T: usize = 7;
+const MAX_OVERLAP: usize = 19;
+
 /// The alumina sphere on a glass plate of the oblique-impact literature (d = 5 mm), e_n = 0.98.
 fn alumina() -> Vec<&'static str> {
     let mut a = common::ALUMINA.to_vec();
@@ -40,7 +44,10 @@ fn num(row: &std::collections::HashMap<String, String>, col: &str) -> f64 {
 fn the_table_has_one_row_per_angle_and_normal_incidence_is_the_normal_impact() {
     let o = run(&["--friction", "0.092", "--speed", "3.9", "--angle", "0,30,60"]);
     let text = String::from_utf8(o.stdout.clone()).unwrap();
-    assert!(text.starts_with("angle,v_n,v_t,spin_in,partner_spin_in,e_n,e_t"), "{text}");
+    assert!(text.starts_with("speed,angle,v_n,v_t,spin_in,partner_spin_in,e_n,e_t"), "{text}");
+    let head = text.lines().next().unwrap();
+    assert_eq!(head.split(',').position(|c| c == "e_t"), Some(E_T));
+    assert_eq!(head.split(',').position(|c| c == "max_overlap"), Some(MAX_OVERLAP));
     let rows = table(&o);
     assert_eq!(rows.len(), 3);
     let mut a = vec!["impact"];
@@ -157,14 +164,17 @@ fn the_oblique_study_writes_its_table_and_charts_and_refuses_bad_angles() {
     // lever r - delta of the tangential force: e_t(angle) at 3.9 and 1.0 m/s agrees to
     // the relative overlap delta_max / r of the faster impacts.
     let (fast, slow) = rows.split_at(41);
-    let worst = fast.iter().zip(slow).skip(1).map(|(a, b)| (a[5] - b[5]).abs()).fold(0.0, f64::max);
-    let lever = fast.iter().map(|r| r[14]).fold(0.0, f64::max) / 2.5e-3;
+    let worst = fast.iter().zip(slow).skip(1).map(|(a, b)| (a[E_T] - b[E_T]).abs()).fold(0.0, f64::max);
+    let lever = fast.iter().map(|r| r[MAX_OVERLAP]).fold(0.0, f64::max) / 2.5e-3;
     assert!(worst < lever, "e_t differs by {worst} between the speeds (delta_max / r = {lever})");
     // The classic shape: a minimum between 10 and 30 degrees, back towards 1 at grazing.
     let (imin, _) =
-        fast.iter().enumerate().skip(1).fold((0, f64::INFINITY), |b, (k, r)| if r[5] < b.1 { (k, r[5]) } else { b });
+        fast.iter()
+            .enumerate()
+            .skip(1)
+            .fold((0, f64::INFINITY), |b, (k, r)| if r[E_T] < b.1 { (k, r[E_T]) } else { b });
     assert!((10.0..30.0).contains(&fast[imin][1]), "minimum of e_t at {} deg", fast[imin][1]);
-    assert!(fast[40][5] > 0.95);
+    assert!(fast[40][E_T] > 0.95);
     // A bad angle is refused before anything is written.
     let bad = d.join("bad.toml");
     std::fs::write(&bad, std::fs::read_to_string(study).unwrap().replace("to = 80.0", "to = 95.0")).unwrap();
@@ -172,7 +182,7 @@ fn the_oblique_study_writes_its_table_and_charts_and_refuses_bad_angles() {
     let o = jkrdem(&["run", bad.to_str().unwrap(), "--output", out2.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("oblique.angle") && err.contains("[0, 90)"), "{err}");
+    assert!(err.contains("oblique.to = 95") && err.contains("[0, 90)"), "{err}");
     assert!(!out2.join("oblique.csv").exists());
 }
 
@@ -198,6 +208,8 @@ fn the_oblique_study_sweeps_a_grid_of_resistances_and_names_a_bad_one() {
     let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let cli = String::from_utf8(run(&["--speed", "3.9", "--angle", "10"]).stdout).unwrap();
+    assert_eq!(cli.lines().next().unwrap(), head.join(","), "jkrdem oblique writes the study's columns");
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect()).collect();
     assert_eq!(rows.len(), 4 * 41, "2 x 2 points x 41 angles");
     let points: std::collections::BTreeSet<(u64, u64)> =

@@ -8,6 +8,7 @@ use jkrdem::io::table;
 use jkrdem::scene::impact::batch::sweep;
 use jkrdem::scene::impact::sticking::sticking_velocity;
 use jkrdem::scene::impact::{ImpactModel, Integrator};
+use jkrdem::study::oblique::{oblique_line, OBLIQUE_HEADER};
 use jkrdem::study::sweep::{impact_row, IMPACT_HEADER};
 
 /// Which partner `--partner` names.
@@ -151,10 +152,18 @@ pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
     for &v in velocities {
-        model.check_speed("--velocity", v)?;
+        model.check_speed("--speed", v)?;
     }
     let impacts = sweep(&model, velocities, &integ)?;
     let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
+    for r in &rows {
+        if let Some((col, v)) = IMPACT_HEADER.iter().zip(r).find(|(_, v)| !v.is_finite()) {
+            return Err(jkrdem::Error::Simulation(format!(
+                "{col} = {v} at --speed {:e} m/s: these inputs are outside what the model resolves in double precision",
+                r[0]
+            )));
+        }
+    }
     Ok(table::render(None, &IMPACT_HEADER, &rows))
 }
 
@@ -189,9 +198,37 @@ pub struct KnownArgs {
     pub contact: PartnerArgs,
 }
 
-/// `jkrdem fit --data FILE`: CSV rows `name,value,sd`.
-pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
-    use jkrdem::study::fit::{quick_fit, FitData, KnownProperties};
+impl KnownArgs {
+    /// The first of these flags given, if any: they belong to `--data` (a study file
+    /// names its own particle and partner), so a study file with one is refused.
+    pub fn given(&self) -> Option<&'static str> {
+        let c = &self.contact;
+        [
+            ("--radius", self.radius.is_some()),
+            ("--density", self.density.is_some()),
+            ("--youngs", self.youngs.is_some()),
+            ("--poisson", self.poisson.is_some()),
+            ("--wall-youngs", c.wall_youngs.is_some()),
+            ("--wall-poisson", c.wall_poisson.is_some()),
+            ("--partner", c.partner.is_some()),
+        ]
+        .into_iter()
+        .find(|(_, on)| *on)
+        .map(|(f, _)| f)
+    }
+}
+
+/// `jkrdem fit --data FILE`: CSV rows `name,value,sd`. With `output` the fit is also
+/// written there as a fit study writes it (`fit.json`, `fit_curve.csv`, `fit.svg`,
+/// named after the data file), so `jkrdem export lammps FOLDER` reads it; the folder
+/// is checked (jkrdem's `--overwrite` rules) before the fit runs.
+pub fn quick_fit_csv(
+    data: &std::path::Path,
+    k: &KnownArgs,
+    output: Option<&std::path::Path>,
+    overwrite: bool,
+) -> Result<String> {
+    use jkrdem::study::fit::{quick_fit, quick_fit_into, FitData, KnownProperties};
     let need = |v: Option<f64>, flag: &str| v.ok_or_else(|| InvalidParam::new(flag, "missing", "required with --data"));
     let particle = Particle::new(
         need(k.radius, "--radius")?,
@@ -202,7 +239,26 @@ pub fn quick_fit_csv(data: &std::path::Path, k: &KnownArgs) -> Result<String> {
     .map_err(InvalidParam::as_flag)?;
     let partner = k.contact.partner()?;
     let d = FitData::read(data)?;
-    let fit = quick_fit(&d, &KnownProperties::new(particle, partner, k.contact.rule()))?;
+    let known = KnownProperties::new(particle, partner, k.contact.rule());
+    let fit = match output {
+        None => quick_fit(&d, &known)?,
+        Some(dir) => {
+            let name = data.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "fit".into());
+            let out = jkrdem::io::OutputDir::prepare_for(dir, "fit", &name, overwrite)?;
+            let mut prov = jkrdem::io::Provenance::new(
+                "fit",
+                serde_json::json!({"name": name, "command": "fit --data", "data": data.display().to_string(),
+                    "known": {"particle": particle, "partner": partner, "break": k.contact.rule().name()}}),
+                serde_json::json!({"break_rule": k.contact.rule().name(), "damping": "eta_N = alpha sqrt(m* (4/3) E a)",
+                    "model": "e = Phi(alpha, v / v_c0) of the impact engine (docs/fit.md)"}),
+                vec![],
+            );
+            prov.read_file(data)?;
+            let fit = quick_fit_into(&d, &known, &name, &out, &prov)?;
+            eprintln!("fit written to {}/ (fit.json, fit_curve.csv, fit.svg)", out.path().display());
+            fit
+        }
+    };
     for line in fit.notices() {
         eprintln!("{line}");
     }
@@ -252,14 +308,15 @@ pub struct ObliqueArgs {
     /// A constant rolling spring k_roll [N/m] (default: the seed's 4 F_C ah^(3/2)).
     #[arg(long, allow_hyphen_values = true)]
     pub rolling_stiffness: Option<f64>,
-    /// Multiplier of the seed's rolling spring [-] (default 1).
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0)]
+    /// Multiplier of the seed's rolling spring [-] (default 1; not with --rolling-stiffness,
+    /// which replaces the seed's spring).
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1.0, conflicts_with = "rolling_stiffness")]
     pub rolling_stiffness_factor: f64,
     /// Rolling friction mu_r [-]: the rolling limit mu_r F_L |F_ne/F_C + 2| R instead of the seed's.
     #[arg(long, allow_hyphen_values = true)]
     pub rolling_friction: Option<f64>,
-    /// No rolling resistance.
-    #[arg(long)]
+    /// No rolling resistance (refused with the rolling flags it would silence).
+    #[arg(long, conflicts_with_all = ["rolling_stiffness", "rolling_stiffness_factor", "rolling_friction", "rolling_damping"])]
     pub no_rolling: bool,
     /// How a spring at its limit is reset: total (default; spring and dashpot together
     /// carry the limit, as LAMMPS) or spring (the spring alone).
@@ -339,29 +396,6 @@ pub enum SlipArg {
     Total,
 }
 
-/// The header of `jkrdem oblique`'s CSV.
-pub const OBLIQUE_HEADER: [&str; 19] = [
-    "angle",
-    "v_n",
-    "v_t",
-    "spin_in",
-    "partner_spin_in",
-    "e_n",
-    "e_t",
-    "beta",
-    "rebound_angle",
-    "spin_out",
-    "partner_spin_out",
-    "v_t_out",
-    "regime",
-    "slip_fraction",
-    "stuck",
-    "contact_time",
-    "max_overlap",
-    "turn",
-    "steps",
-];
-
 /// `jkrdem oblique`: the CSV table of oblique impacts at the given angles.
 pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
     use jkrdem::contact::Resistance;
@@ -392,9 +426,29 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         InvalidParam { field: flag, ..e }
     })?;
     let impacts = o.impacts()?;
+    // A surface (or tangential) speed beyond the bar wave speed sqrt(E/rho) is no
+    // impact: the centrifugal stress rho (omega r)^2 would exceed the modulus.
+    let c = (base.particle.youngs / base.particle.density).sqrt();
+    let r = base.particle.radius;
     for (field, v) in [("--spin", o.spin), ("--partner-spin", o.partner_spin)] {
-        if !v.is_finite() {
-            return Err(InvalidParam::new(field, v, "a finite number [rad/s]").into());
+        if !(v.is_finite() && v.abs() * r <= c) {
+            return Err(InvalidParam::new(
+                field,
+                v,
+                format!("|spin| r up to the bar wave speed sqrt(E/rho) = {c:.3e} m/s: |spin| <= {:.3e} rad/s", c / r),
+            )
+            .into());
+        }
+    }
+    for &(_, _, vt) in &impacts {
+        if vt.abs() > c {
+            let field = if o.speed.is_some() { "--speed" } else { "--tangential-speed" };
+            return Err(InvalidParam::new(
+                field,
+                vt,
+                format!("tangential speeds up to the bar wave speed sqrt(E/rho) = {c:.3e} m/s"),
+            )
+            .into());
         }
     }
     if o.partner_spin != 0.0 && base.partner != jkrdem::contact::Partner::Particle {
@@ -416,28 +470,26 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
     let results = model.batch(&speeds, (o.spin, o.partner_spin), &integ)?;
     let mut s = OBLIQUE_HEADER.join(",");
     s.push('\n');
-    for ((a, ..), i) in impacts.iter().zip(&results) {
-        let regime = serde_json::to_value(i.regime).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
-        s.push_str(&format!(
-            "{a},{},{},{},{},{},{},{},{},{},{},{},{regime},{},{},{},{},{},{}\n",
-            i.v_n,
-            i.v_t,
-            i.spin_in,
-            i.partner_spin_in,
-            i.normal.e,
-            i.e_t,
-            i.beta,
-            i.rebound_angle,
-            i.spin_out,
-            i.partner_spin_out,
-            i.v_t_out,
-            i.slip_fraction,
-            u8::from(i.normal.stuck),
-            i.normal.contact_time,
-            i.normal.max_overlap,
-            i.turn,
-            i.normal.steps
-        ));
+    for ((a, vn, vt), i) in impacts.iter().zip(&results) {
+        let defined = [
+            ("v_t_out", i.v_t_out),
+            ("spin_out", i.spin_out),
+            ("partner_spin_out", i.partner_spin_out),
+            ("e_n", i.normal.e),
+            ("e_t", if *vt == 0.0 { 0.0 } else { i.e_t }),
+            ("rebound_angle", if i.normal.stuck { 0.0 } else { i.rebound_angle }),
+            ("slip_fraction", i.slip_fraction),
+            ("contact_time", i.normal.contact_time),
+            ("max_overlap", i.normal.max_overlap),
+            ("turn", i.turn),
+        ];
+        if let Some((col, v)) = defined.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(jkrdem::Error::Simulation(format!(
+                "{col} = {v} at angle {a} deg, v_n = {vn:e} m/s, v_t = {vt:e} m/s, --spin {:e} rad/s: these inputs are outside what the model resolves in double precision",
+                o.spin
+            )));
+        }
+        s.push_str(&oblique_line(o.speed.unwrap_or(vn.hypot(*vt)), *a, i, r, 0, &res, model.law.alpha_t));
     }
     Ok(s)
 }

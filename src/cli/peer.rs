@@ -43,9 +43,13 @@ pub struct ExportArgs {
     /// Top impact speed [m/s] for the time step and the check (default: the source's).
     #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<f64>,
-    /// Time step [s] to write instead of the recommended one.
+    /// Time step [s] to write instead of the recommended one (refused above the
+    /// stable step, 0.2 of the Hertz contact time at the top speed, unless --force).
     #[arg(long, allow_hyphen_values = true)]
     pub timestep: Option<f64>,
+    /// Write a --timestep above the stable step.
+    #[arg(long, requires = "timestep")]
+    pub force: bool,
     /// Surface energy [J/m^2] of the particle-particle law when the source describes
     /// particle-wall contacts only.
     #[arg(long, allow_hyphen_values = true)]
@@ -67,7 +71,7 @@ pub struct ImportArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub density: f64,
     /// What the line is a contact of.
-    #[arg(long, value_enum, default_value = "particles")]
+    #[arg(long, visible_alias = "partner", value_enum, default_value = "particles")]
     pub bodies: BodiesArg,
     /// The `pair_coeff` to read, by its two type fields ("1 2"); default the first.
     #[arg(long)]
@@ -79,7 +83,7 @@ pub struct ImportArgs {
     #[arg(long = "var", value_name = "NAME=VALUE")]
     pub vars: Vec<String>,
     /// Speeds [m/s] for e(v), comma separated (default: 12 from 1.05 to 20 v_s).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    #[arg(long = "speed", visible_alias = "speeds", value_delimiter = ',', allow_hyphen_values = true)]
     pub speeds: Vec<f64>,
     /// Real Young's modulus [Pa]: compare with the sticking and fast reductions of it.
     #[arg(long, allow_hyphen_values = true)]
@@ -91,7 +95,12 @@ pub struct ImportArgs {
     #[arg(long, allow_hyphen_values = true, requires = "real_youngs")]
     pub real_friction: Option<f64>,
     /// Real critical rolling angle [rad] (with --real-youngs).
-    #[arg(long, allow_hyphen_values = true, requires = "real_youngs")]
+    #[arg(
+        long = "real-theta-crit",
+        visible_alias = "real-rolling-angle",
+        allow_hyphen_values = true,
+        requires = "real_youngs"
+    )]
     pub real_rolling_angle: Option<f64>,
     /// Print JSON instead of the text report.
     #[arg(long)]
@@ -102,6 +111,7 @@ pub struct ImportArgs {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BodiesArg {
     /// Two identical particles.
+    #[value(alias = "particle")]
     Particles,
     /// A particle and a frozen wall body.
     Wall,
@@ -127,6 +137,7 @@ pub fn export_lammps(a: &ExportArgs) -> Result<String> {
         matching: if a.matching.is_some() { Match::StickingVelocity } else { Match::Refuse },
         speed: a.speed,
         timestep: a.timestep,
+        force: a.force,
     };
     let mut prov = Provenance::new(
         "export lammps",

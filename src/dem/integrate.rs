@@ -26,8 +26,9 @@ impl Engine {
     /// second particle owned by a later part goes into the part's overflow list; the
     /// lists are added, in part order and each in pair-list order, in the final pass.
     /// The arithmetic and its order depend on the state and the part count only, never
-    /// on the number of threads; with a team of as many threads as parts, each thread
-    /// works on the particles it owns in every pass.
+    /// on the number of threads or on which thread runs which part; with a team of as
+    /// many threads as parts, the leader claims part 0 first in every pass and a helper
+    /// that keeps up claims the same later part each pass (see [`super::Team`]).
     pub(super) fn forces(&mut self, kick: bool, init: bool, fuse: bool, team: Option<&Team>) -> Result<f64, DemError> {
         let n = self.len();
         let k = self.parts.count.max(1);

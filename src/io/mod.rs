@@ -39,15 +39,19 @@ impl OutputDir {
         Ok(out)
     }
 
-    /// [`prepare`](Self::prepare) the folder for the study `kind`/`name`, refusing one
-    /// that holds another study's results (named by the folder's `.jkrdem-study`
-    /// marker, or by the provenance of its JSON reports) unless `overwrite`, which
-    /// first removes that study's files (`*.csv`, `*.json`, `*.svg`, `*.xyz`). The same
-    /// study's folder is reused (a rerun, or a resumed uncertainty study).
+    /// [`prepare`](Self::prepare) the folder for the study `kind`/`name`. A new or
+    /// empty folder is taken, and the same study's folder is reused (a rerun, or a
+    /// resumed study). Without `overwrite` it refuses a folder that holds another
+    /// study's results (named by the folder's `.jkrdem-study` marker, or by the
+    /// provenance of its JSON reports), and a non-empty folder that jkrdem did not
+    /// write (the user's own files). With `overwrite`, another study's result files
+    /// (`*.csv`, `*.json`, `*.svg`, `*.xyz`) are removed first; in a folder jkrdem did
+    /// not write nothing is removed: only the files the study writes are replaced.
     pub fn prepare_for(path: impl AsRef<Path>, kind: &str, name: &str, overwrite: bool) -> Result<Self> {
         let path = path.as_ref();
-        if let Some((k, n)) = owner_of(path) {
-            if (k.as_str(), n.as_str()) != (kind, name) {
+        match owner_of(path) {
+            Some((k, n)) if (k.as_str(), n.as_str()) == (kind, name) => {}
+            Some((k, n)) => {
                 if !overwrite {
                     return Err(Error::Input(format!(
                         "output folder {} holds the results of the {k} study '{n}': choose another --output, or pass --overwrite to replace them",
@@ -55,6 +59,14 @@ impl OutputDir {
                     )));
                 }
                 clear_results(path)?;
+            }
+            None => {
+                if let (Some(first), false) = (foreign_entry(path), overwrite) {
+                    return Err(Error::Input(format!(
+                        "output folder {} was not written by jkrdem and is not empty (it holds {first}): choose a new or empty --output, or pass --overwrite to write into it (only the files the study writes are replaced; nothing else is removed)",
+                        path.display()
+                    )));
+                }
             }
         }
         let out = Self::prepare(path)?;
@@ -88,6 +100,39 @@ impl OutputDir {
     }
 }
 
+/// What [`OutputDir::prepare_for`] would do with the folder `path` for the study
+/// `kind`/`name`, found without creating or writing anything (`jkrdem check`): a line
+/// saying whether it is new, empty, this study's (reused) or another's (replaced with
+/// `overwrite`); the refusal `prepare_for` would give as the error.
+pub fn output_status(path: &Path, kind: &str, name: &str, overwrite: bool) -> Result<String> {
+    if !path.exists() {
+        return Ok("does not exist: it will be created".into());
+    }
+    if !path.is_dir() {
+        return Err(Error::Input(format!("output folder {} is a file, not a folder", path.display())));
+    }
+    match owner_of(path) {
+        Some((k, n)) if (k.as_str(), n.as_str()) == (kind, name) => {
+            Ok("exists and holds this study's results: it will be reused (a rerun replaces them)".into())
+        }
+        Some((k, n)) if overwrite => Ok(format!("holds the results of the {k} study '{n}': --overwrite replaces them")),
+        Some((k, n)) => Err(Error::Input(format!(
+            "output folder {} holds the results of the {k} study '{n}': choose another --output, or pass --overwrite to replace them",
+            path.display()
+        ))),
+        None => match foreign_entry(path) {
+            None => Ok("exists and is empty: it will be used".into()),
+            Some(first) if overwrite => {
+                Ok(format!("was not written by jkrdem (it holds {first}): --overwrite writes into it"))
+            }
+            Some(first) => Err(Error::Input(format!(
+                "output folder {} was not written by jkrdem and is not empty (it holds {first}): choose a new or empty --output, or pass --overwrite to write into it (only the files the study writes are replaced; nothing else is removed)",
+                path.display()
+            ))),
+        },
+    }
+}
+
 /// The marker naming the study whose results a folder holds.
 const MARKER: &str = ".jkrdem-study";
 
@@ -107,6 +152,20 @@ fn owner_of(dir: &Path) -> Option<(String, String)> {
         }
     }
     None
+}
+
+/// The first entry (by name) of the existing folder `dir` that jkrdem did not leave
+/// there itself (its probe and temporary files are not counted); `None` for a new or
+/// empty folder.
+fn foreign_entry(dir: &Path) -> Option<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .ok()?
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !(n.starts_with(".jkrdem-probe") || (n.starts_with('.') && n.contains(".tmp"))))
+        .collect();
+    names.sort();
+    names.into_iter().next()
 }
 
 /// Remove the result files of a previous study from `dir` (not its folders, nor

@@ -62,6 +62,14 @@ pub struct Provenance {
     pub contact_options: serde_json::Value,
     /// Random seeds used (empty for deterministic jobs).
     pub seeds: Vec<u64>,
+    /// The study file's values replaced on the command line (`--set KEY=VALUE`), in
+    /// order; `inputs` already holds them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<String>,
+    /// Threads of the run (rayon's pool, `--threads`; a packing's team takes at most
+    /// its part count of them). Recorded only: results do not depend on it, and it
+    /// enters no store key.
+    pub threads: usize,
 }
 
 impl Provenance {
@@ -83,12 +91,20 @@ impl Provenance {
             inputs,
             contact_options,
             seeds,
+            overrides: vec![],
+            threads: rayon::current_num_threads(),
         }
     }
 
     /// The same record, naming the study file it came from.
     pub fn with_study_file(mut self, f: FileRecord) -> Self {
         self.study_file = Some(f);
+        self
+    }
+
+    /// Record the `--set` overrides of the study file.
+    pub fn with_overrides(mut self, overrides: Vec<String>) -> Self {
+        self.overrides = overrides;
         self
     }
 

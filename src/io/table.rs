@@ -47,6 +47,12 @@ pub fn render_records<T: Serialize>(prov: Option<&Provenance>, rows: &[T]) -> Re
     Ok(s)
 }
 
+/// Serialise a flag as `0` or `1` (`#[serde(serialize_with = "...")]`): `stuck` and
+/// the other yes/no columns of a CSV are numbers, as in every jkrdem table.
+pub fn zero_one<S: serde::Serializer>(v: &bool, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.serialize_u8(u8::from(*v))
+}
+
 /// A numeric table read from CSV: the header and the rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {

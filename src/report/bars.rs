@@ -10,7 +10,10 @@ use plotters::prelude::*;
 const GRID: RGBColor = RGBColor(225, 225, 225);
 
 /// A histogram drawn as bars: bin edges `edges` (n + 1, increasing) and the fraction
-/// in each bin `fractions` (n). Axis labels name their units.
+/// in each bin `fractions` (n). Axis labels name their units. The x axis reaches 3 % of
+/// the bins' spread past the first and last edge, so that both end bars lie inside the
+/// frame; with no bins or no non-zero fraction the plot carries the note
+/// [`super::chart::NO_DATA`] instead of bars.
 ///
 /// ```
 /// let svg = jkrdem::report::bars::histogram_svg(
@@ -30,13 +33,20 @@ pub fn histogram_svg(
     {
         let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        let mut x0 = edges.first().copied().unwrap_or(0.0);
-        let mut x1 = edges.last().copied().unwrap_or(1.0);
+        let usable = edges.len() >= 2
+            && edges.iter().all(|e| e.is_finite())
+            && fractions.iter().any(|f| f.is_finite() && *f > 0.0);
+        let mut x0 = edges.first().copied().filter(|_| usable).unwrap_or(0.0);
+        let mut x1 = edges.last().copied().filter(|_| usable).unwrap_or(1.0);
         let narrow = (x1 - x0).partial_cmp(&(1e-9 * x0.abs().max(x1.abs()))) != Some(std::cmp::Ordering::Greater);
         if narrow {
             (x0, x1) = ticks::around(x0);
         }
-        let ymax = fractions.iter().copied().fold(0.0, f64::max).max(1e-12) * 1.1;
+        // Room past the end bars, so that the last bar is not cut by the frame.
+        let room = 0.03 * (x1 - x0);
+        (x0, x1) = (x0 - room, x1 + room);
+        let ymax = fractions.iter().copied().filter(|f| f.is_finite()).fold(0.0, f64::max);
+        let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1.0 };
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(15)
@@ -59,15 +69,17 @@ pub fn histogram_svg(
             .axis_desc_style(("sans-serif", 15))
             .draw()
             .map_err(draw_err)?;
-        chart
-            .draw_series(
-                fractions
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| i + 1 < edges.len())
-                    .map(|(i, &c)| Rectangle::new([(edges[i], 0.0), (edges[i + 1], c)], PALETTE[0].mix(0.7).filled())),
-            )
-            .map_err(draw_err)?;
+        if usable {
+            chart
+                .draw_series(
+                    fractions.iter().enumerate().filter(|(i, c)| i + 1 < edges.len() && c.is_finite()).map(
+                        |(i, &c)| Rectangle::new([(edges[i], 0.0), (edges[i + 1], c)], PALETTE[0].mix(0.7).filled()),
+                    ),
+                )
+                .map_err(draw_err)?;
+        } else {
+            super::chart::no_data_note(&root)?;
+        }
         root.present().map_err(draw_err)?;
     }
     Ok(with_comment(svg, prov))

@@ -148,6 +148,30 @@ impl Series {
         self
     }
 
+    /// Whether the series has something to draw on axes of the given kinds: two
+    /// usable points for a line or band, one for markers, a finite value for a
+    /// reference line.
+    fn drawable(&self, log_x: bool, log_y: bool) -> bool {
+        let okx = |x: f64| x.is_finite() && (!log_x || x > 0.0);
+        let oky = |y: f64| y.is_finite() && (!log_y || y > 0.0);
+        let usable = self.points.iter().filter(|p| okx(p.0) && oky(p.1)).count();
+        match self.style {
+            Style::Line | Style::Dashed => usable >= 2,
+            Style::Points | Style::LinePoints | Style::ErrorBars => usable >= 1,
+            Style::Band => {
+                self.points.iter().zip(&self.upper).filter(|(p, u)| okx(p.0) && oky(p.1) && oky(**u)).count() >= 2
+            }
+            Style::HLine => self.points.first().is_some_and(|p| oky(p.1)),
+            Style::VLine => self.points.first().is_some_and(|p| okx(p.0)),
+            Style::XMarks => self.points.iter().zip(&self.point_labels).any(|(p, _)| okx(p.0)),
+        }
+    }
+
+    /// A reference drawn across the plot (it does not set the axes on its own).
+    fn is_reference(&self) -> bool {
+        matches!(self.style, Style::HLine | Style::VLine | Style::XMarks)
+    }
+
     fn has_marker(&self) -> bool {
         matches!(self.style, Style::Points | Style::LinePoints | Style::ErrorBars)
     }
@@ -199,19 +223,27 @@ const FLAG: RGBColor = RGBColor(30, 30, 30);
 /// Grid colour (major lines only).
 const GRID: RGBColor = RGBColor(225, 225, 225);
 
-/// The axis range over `vals` with a margin; positive values only on a log axis.
-fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+/// The smallest and largest of `vals` that an axis can show (finite; positive on a
+/// log axis), or `None`.
+fn data_range(vals: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
         lo = lo.min(v);
         hi = hi.max(v);
     }
-    if !lo.is_finite() {
+    lo.is_finite().then_some((lo, hi))
+}
+
+/// The axis range over the data range `d` with a margin (5 % of the spread each side;
+/// on a log axis 5 % of the decades, at most a factor 1.2).
+fn pad(d: Option<(f64, f64)>, log: bool) -> (f64, f64) {
+    let Some((lo, hi)) = d else {
         return if log { (0.1, 10.0) } else { (0.0, 1.0) };
-    }
+    };
     if log {
         if hi > lo {
-            (lo / 1.2, hi * 1.2)
+            let f = (hi / lo).powf(0.05).min(1.2);
+            (lo / f, hi * f)
         } else {
             (lo / 2.0, hi * 2.0)
         }
@@ -221,6 +253,58 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     } else {
         ticks::around(lo)
     }
+}
+
+/// A reference off the scale: its series index and whether it lies above the range.
+type OffScale = (usize, bool);
+
+/// The data range `d` widened to reference values `refs` that lie within reach: a
+/// reference is taken in when it at most doubles the spread (in decades on a log
+/// axis), so that the data keep at least half of the axis. The others are returned as
+/// off the scale (series index, `true` for those above the range).
+fn reach(d: Option<(f64, f64)>, refs: &[(usize, f64)], log: bool) -> (Option<(f64, f64)>, Vec<OffScale>) {
+    let Some((lo, hi)) = d else {
+        // No data: the references alone set nothing; they are all off the (empty) scale.
+        return (None, refs.iter().map(|r| (r.0, true)).collect());
+    };
+    let t = |v: f64| if log { v.ln() } else { v };
+    let spread = if hi > lo {
+        t(hi) - t(lo)
+    } else {
+        let w = pad(Some((lo, hi)), log);
+        t(w.1) - t(w.0)
+    };
+    let (mut a, mut b) = (lo, hi);
+    let mut off = vec![];
+    for &(i, v) in refs {
+        if !(v.is_finite() && (!log || v > 0.0)) {
+            continue;
+        }
+        let out = (t(lo) - t(v)).max(t(v) - t(hi)).max(0.0);
+        if out <= spread * (1.0 + 1e-9) {
+            a = a.min(v);
+            b = b.max(v);
+        } else {
+            off.push((i, v > hi));
+        }
+    }
+    (Some((a, b)), off)
+}
+
+/// How a series came out on the plot, for its legend entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Shown {
+    /// Drawn: a legend entry in its style.
+    Drawn,
+    /// Nothing visible (no drawable points, or a band narrower than a pixel): no entry.
+    Hidden,
+    /// A reference line outside the fitted axis: an entry that says so, without a sample.
+    OffScale {
+        /// Above (or right of) the plot, else below (or left).
+        above: bool,
+        /// A horizontal line (else vertical).
+        horizontal: bool,
+    },
 }
 
 /// An error of the drawing backend, as a simulation error (exit 1).
@@ -336,24 +420,58 @@ impl Chart {
             let root = root.titled(&self.title, ("sans-serif", 20)).map_err(draw_err)?;
             let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_W);
             let looks = self.looks();
-            self.draw_plot(&plot, &looks)?;
-            self.draw_legend(&legend, &looks)?;
+            let shown = self.draw_plot(&plot, &looks)?;
+            self.draw_legend(&legend, &looks, &shown)?;
             root.present().map_err(draw_err)?;
         }
         Ok(with_comment(svg, prov))
     }
 
-    fn draw_plot(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look]) -> Result<()> {
-        let all: Vec<(f64, f64)> = self.series.iter().flat_map(|s| s.extent()).collect();
-        let xr = range(all.iter().map(|p| p.0), self.log_x);
-        let mut yr = range(all.iter().map(|p| p.1), self.log_y);
-        if self.series.iter().any(|s| s.style == Style::XMarks) {
+    /// Draw the plot: axes fitted to the data series (reference lines join them when
+    /// within reach, [`reach`]); returns how each series came out.
+    fn draw_plot(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look]) -> Result<Vec<Shown>> {
+        let (log_x, log_y) = (self.log_x, self.log_y);
+        let mut shown: Vec<Shown> =
+            self.series.iter().map(|s| if s.drawable(log_x, log_y) { Shown::Drawn } else { Shown::Hidden }).collect();
+        let data: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .zip(&shown)
+            .filter(|(s, sh)| **sh == Shown::Drawn && !s.is_reference())
+            .flat_map(|(s, _)| s.extent())
+            .filter(|p| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0) && (!log_y || p.1 > 0.0))
+            .collect();
+        let no_data = data.is_empty();
+        let dx = data_range(data.iter().map(|p| p.0), log_x);
+        let dy = data_range(data.iter().map(|p| p.1), log_y);
+        let refs = |st: Style, y: bool| -> Vec<(usize, f64)> {
+            let on = self.series.iter().enumerate().filter(|(i, s)| s.style == st && shown[*i] == Shown::Drawn);
+            on.filter_map(|(i, s)| s.points.first().map(|p| (i, if y { p.1 } else { p.0 }))).collect()
+        };
+        let (fit_y, off_h) = reach(dy, &refs(Style::HLine, true), log_y);
+        let (fit_x, off_v) = reach(dx, &refs(Style::VLine, false), log_x);
+        for (i, above) in off_h {
+            shown[i] = Shown::OffScale { above, horizontal: true };
+        }
+        for (i, above) in off_v {
+            shown[i] = Shown::OffScale { above, horizontal: false };
+        }
+        if no_data {
+            // Nothing to read: no legend entry at all, a note on the plot instead.
+            shown.iter_mut().for_each(|s| *s = Shown::Hidden);
+        }
+        let xr = pad(fit_x, log_x);
+        let mut yr = pad(fit_y, log_y);
+        if self.series.iter().zip(&shown).any(|(s, sh)| s.style == Style::XMarks && *sh == Shown::Drawn) {
             // Headroom for the marks along the top.
             yr.1 = if self.log_y { yr.1 * (yr.1 / yr.0).powf(0.08) } else { yr.1 + 0.08 * (yr.1 - yr.0) };
         }
-        let (log_x, log_y) = (self.log_x, self.log_y);
-        let xf = move |v: &f64| if log_x { ticks::log(*v) } else { ticks::linear(*v, xr.1 - xr.0) };
-        let yf = move |v: &f64| if log_y { ticks::log(*v) } else { ticks::linear(*v, yr.1 - yr.0) };
+        // Log ticks: at least two labelled inside the data, with the digits that tell them apart.
+        let xpts = dx.map_or_else(|| ticks::log_points(xr.0, xr.1), |d| ticks::log_axis_points(xr.0, xr.1, d.0, d.1));
+        let ypts = dy.map_or_else(|| ticks::log_points(yr.0, yr.1), |d| ticks::log_axis_points(yr.0, yr.1, d.0, d.1));
+        let (xd, yd) = (ticks::log_digits(&xpts), ticks::log_digits(&ypts));
+        let xf = move |v: &f64| if log_x { ticks::log_sig(*v, xd) } else { ticks::linear(*v, xr.1 - xr.0) };
+        let yf = move |v: &f64| if log_y { ticks::log_sig(*v, yd) } else { ticks::linear(*v, yr.1 - yr.0) };
         let ok = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0) && (!log_y || p.1 > 0.0);
         let clamp_y = |y: f64| if log_y { y.max(yr.0) } else { y };
         macro_rules! body {
@@ -372,9 +490,20 @@ impl Chart {
                     .axis_desc_style(("sans-serif", 15))
                     .draw()
                     .map_err(draw_err)?;
+                let plot_h = chart.plotting_area().dim_in_pixel().1.max(1) as f64;
+                let frac = |lo: f64, hi: f64| {
+                    if log_y {
+                        (hi / lo).ln().abs() / (yr.1 / yr.0).ln()
+                    } else {
+                        (hi - lo).abs() / (yr.1 - yr.0)
+                    }
+                };
                 // Bands and reference lines first, lines next, markers on top.
                 for pass in 0..3 {
-                    for (s, look) in self.series.iter().zip(looks) {
+                    for (i, (s, look)) in self.series.iter().zip(looks).enumerate() {
+                        if shown[i] != Shown::Drawn {
+                            continue;
+                        }
                         let layer = match s.style {
                             Style::Band | Style::HLine | Style::VLine | Style::XMarks => 0,
                             Style::Line | Style::Dashed | Style::LinePoints => 1,
@@ -394,6 +523,12 @@ impl Chart {
                                     .filter(|(p, u)| ok(p) && ok(&(p.0, **u)))
                                     .map(|(p, u)| (p.0, p.1, *u))
                                     .collect();
+                                // A band no wider than a pixel anywhere is not seen: no entry either.
+                                let widest = kept.iter().map(|p| frac(p.1, p.2) * plot_h).fold(0.0, f64::max);
+                                if widest < 1.0 {
+                                    shown[i] = Shown::Hidden;
+                                    continue;
+                                }
                                 let mut poly: Vec<(f64, f64)> = kept.iter().map(|p| (p.0, p.1)).collect();
                                 poly.extend(kept.iter().rev().map(|p| (p.0, p.2)));
                                 chart
@@ -465,21 +600,47 @@ impl Chart {
         }
         let mut b = ChartBuilder::on(area);
         b.margin(15).margin_top(25).x_label_area_size(50).y_label_area_size(75);
-        let lx = || (xr.0..xr.1).log_scale().with_key_points(ticks::log_points(xr.0, xr.1));
-        let ly = || (yr.0..yr.1).log_scale().with_key_points(ticks::log_points(yr.0, yr.1));
+        let lx = || (xr.0..xr.1).log_scale().with_key_points(xpts.clone());
+        let ly = || (yr.0..yr.1).log_scale().with_key_points(ypts.clone());
         match (self.log_x, self.log_y) {
             (false, false) => body!(b.build_cartesian_2d(xr.0..xr.1, yr.0..yr.1).map_err(draw_err)?),
             (true, false) => body!(b.build_cartesian_2d(lx(), yr.0..yr.1).map_err(draw_err)?),
             (false, true) => body!(b.build_cartesian_2d(xr.0..xr.1, ly()).map_err(draw_err)?),
             (true, true) => body!(b.build_cartesian_2d(lx(), ly()).map_err(draw_err)?),
         }
-        Ok(())
+        if no_data {
+            no_data_note(area)?;
+        }
+        Ok(shown)
     }
 
-    /// One entry per series, each sample drawn in the series' own style.
-    fn draw_legend(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look]) -> Result<()> {
+    /// One entry per series drawn, each sample in the series' own style; a reference
+    /// line off the scale gets a text entry that says where it lies; a series not seen
+    /// gets none.
+    fn draw_legend(&self, area: &DrawingArea<SVGBackend<'_>, Shift>, looks: &[Look], shown: &[Shown]) -> Result<()> {
         let mut y = 40i32;
-        for (s, look) in self.series.iter().zip(looks) {
+        for ((s, look), sh) in self.series.iter().zip(looks).zip(shown) {
+            match *sh {
+                Shown::Hidden => continue,
+                Shown::OffScale { above, horizontal } => {
+                    let (side, arrow) = match (horizontal, above) {
+                        (true, true) => ("above", "\u{2191}"),
+                        (true, false) => ("below", "\u{2193}"),
+                        (false, true) => ("right of", "\u{2192}"),
+                        (false, false) => ("left of", "\u{2190}"),
+                    };
+                    let font = ("sans-serif", 15).into_font().color(&look.color);
+                    area.draw(&Text::new(arrow, (18, y - 9), font)).map_err(draw_err)?;
+                    let lines = wrap(&format!("{} (off the scale, {side} the plot)", s.label), 30);
+                    for (k, l) in lines.iter().enumerate() {
+                        area.draw(&Text::new(l.clone(), (48, y - 7 + 16 * k as i32), ("sans-serif", 13)))
+                            .map_err(draw_err)?;
+                    }
+                    y += 16 * lines.len() as i32 + 10;
+                    continue;
+                }
+                Shown::Drawn => {}
+            }
             let c = look.color;
             let (x0, x1, xm) = (8i32, 40i32, 24i32);
             match s.style {
@@ -520,6 +681,15 @@ impl Chart {
         Ok(())
     }
 }
+
+/// The text "no data to plot" across the middle of `area`.
+pub(crate) fn no_data_note(area: &DrawingArea<SVGBackend<'_>, Shift>) -> Result<()> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(NO_DATA, (w as i32 / 2 - 70, h as i32 / 2 - 10), ("sans-serif", 20))).map_err(draw_err)
+}
+
+/// The note a chart with nothing to plot carries instead of data and legend.
+pub const NO_DATA: &str = "no data to plot";
 
 /// `svg` with `prov` as an XML comment after the declaration.
 pub(crate) fn with_comment(svg: String, prov: Option<&Provenance>) -> String {

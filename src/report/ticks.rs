@@ -47,11 +47,24 @@ pub fn linear(v: f64, span: f64) -> String {
 /// assert_eq!(log(2.5e6), "2.5e6");
 /// ```
 pub fn log(v: f64) -> String {
+    log_sig(v, 3)
+}
+
+/// The label of the tick at `v` on a logarithmic axis with `sig` (>= 1) significant
+/// digits, trailing zeros dropped; [`log`] is `log_sig(v, 3)`.
+///
+/// ```
+/// use jkrdem::report::ticks::log_sig;
+/// assert_eq!(log_sig(1.065, 4), "1.065");
+/// assert_eq!(log_sig(2.5e6, 2), "2.5e6");
+/// ```
+pub fn log_sig(v: f64, sig: usize) -> String {
+    let sig = sig.max(1) as i32;
     let a = v.abs();
     if v == 0.0 {
         "0".into()
     } else if (1e-3..1e4).contains(&a) {
-        let d = (2 - a.log10().floor() as i32).max(0) as usize;
+        let d = (sig - 1 - a.log10().floor() as i32).max(0) as usize;
         let s = format!("{v:.d$}");
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -59,12 +72,25 @@ pub fn log(v: f64) -> String {
             s
         }
     } else {
-        let s = format!("{v:.2e}");
+        let d = (sig - 1) as usize;
+        let s = format!("{v:.d$e}");
         match s.split_once('e') {
-            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
-            None => s,
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
         }
     }
+}
+
+/// The fewest significant digits (3 to 12) at which the log-axis labels of `points`
+/// all differ from their neighbours.
+///
+/// ```
+/// use jkrdem::report::ticks::log_digits;
+/// assert_eq!(log_digits(&[1.0, 2.0, 5.0]), 3);
+/// assert_eq!(log_digits(&[1.06, 1.065, 1.07]), 4);
+/// ```
+pub fn log_digits(points: &[f64]) -> usize {
+    (3..=12).find(|&d| points.windows(2).all(|w| log_sig(w[0], d) != log_sig(w[1], d))).unwrap_or(12)
 }
 
 /// An axis window around a single value `v` (an axis whose data do not spread): +-10 %
@@ -125,6 +151,39 @@ pub fn log_points(lo: f64, hi: f64) -> Vec<f64> {
     out
 }
 
+/// Tick positions for a logarithmic axis from `lo` to `hi` that label the data
+/// `dlo..=dhi` (inside the axis): [`log_points`], or, where fewer than two of those lie
+/// within the data, nice linear steps (1, 2 or 5 times a power of ten, at most half the
+/// data's spread) so that at least two labelled ticks fall inside the data.
+///
+/// ```
+/// use jkrdem::report::ticks::log_axis_points;
+/// // Data from 110 to 190: decade ticks would label only 150.
+/// let p = log_axis_points(105.0, 200.0, 110.0, 190.0);
+/// assert!(p.iter().filter(|v| (110.0..=190.0).contains(*v)).count() >= 2, "{p:?}");
+/// ```
+pub fn log_axis_points(lo: f64, hi: f64, dlo: f64, dhi: f64) -> Vec<f64> {
+    let out = log_points(lo, hi);
+    let within = |v: &&f64| **v >= dlo * (1.0 - 1e-12) && **v <= dhi * (1.0 + 1e-12);
+    let usable = dlo > 0.0 && dhi > dlo && dhi.is_finite() && lo > 0.0 && hi > lo;
+    if !usable || out.iter().filter(within).count() >= 2 {
+        return out;
+    }
+    let half = (dhi - dlo) / 2.0;
+    let p = 10f64.powf(half.log10().floor());
+    let step = [5.0, 2.0, 1.0].iter().map(|m| m * p).find(|s| *s <= half * (1.0 + 1e-12)).unwrap_or(p);
+    let first = (lo / step).ceil() as i64;
+    let lin: Vec<f64> =
+        (first..).map(|k| k as f64 * step).take_while(|v| *v <= hi).filter(|v| *v > 0.0).take(40).collect();
+    // Thin an axis much wider than its data, keeping the ticks inside the data.
+    let n = lin.len();
+    if n <= 12 {
+        return lin;
+    }
+    let stride = n.div_ceil(10);
+    lin.into_iter().enumerate().filter(|(i, v)| i % stride == 0 || (*v >= dlo && *v <= dhi)).map(|(_, v)| v).collect()
+}
+
 /// `1.50e-6` stays, `1e0` becomes `1`.
 fn short_exp(s: &str) -> String {
     match s.strip_suffix("e0") {
@@ -166,6 +225,31 @@ mod tests {
             assert!(p.len() >= 2 && p.len() <= 12, "{lo}..{hi}: {p:?}");
             assert!(p.iter().all(|v| *v >= lo && *v <= hi) && p.windows(2).all(|w| w[0] < w[1]));
             let labels: Vec<String> = p.iter().map(|v| log(*v)).collect();
+            assert!(labels.windows(2).all(|w| w[0] != w[1]), "{labels:?}");
+        }
+    }
+
+    /// Over any positive data range, a log axis labels at least two ticks inside the
+    /// data, and the labels (at the digits the chart uses) all differ.
+    #[test]
+    fn log_axes_label_at_least_two_ticks_inside_the_data() {
+        let cases: [(f64, f64); 8] = [
+            (1.05, 1.08),
+            (110.0, 190.0),
+            (0.3, 0.9),
+            (100.0, 1000.0),
+            (1e-6, 1e-2),
+            (0.0503, 0.0507),
+            (2e3, 2e9),
+            (1.5, 50.0),
+        ];
+        for (dlo, dhi) in cases {
+            let f = (dhi / dlo).powf(0.05).min(1.2);
+            let p = log_axis_points(dlo / f, dhi * f, dlo, dhi);
+            let inside = p.iter().filter(|v| **v >= dlo && **v <= dhi).count();
+            assert!(inside >= 2 && p.len() <= 14, "{dlo}..{dhi}: {p:?}");
+            let d = log_digits(&p);
+            let labels: Vec<String> = p.iter().map(|v| log_sig(*v, d)).collect();
             assert!(labels.windows(2).all(|w| w[0] != w[1]), "{labels:?}");
         }
     }

@@ -16,18 +16,22 @@
 //! A deposition that forms no bed, or does not settle, is kept as a row with its
 //! reason and no structure; the study fails (after writing everything) when an
 //! adhesion number has no bed at all.
+//!
+//! Each finished deposition is kept in `depositions.csv` the moment it finishes
+//! ([`super::resume`]): a rerun after Ctrl-C or a kill runs only the missing ones and
+//! writes the results of an uninterrupted run.
 
 use super::file::StudyFile;
 use super::kind::{RunOptions, Study, StudyOutcome};
 use super::packing::{check_size, contact_options, PackingStudy};
+use super::resume::{self, count, Depositions, Job, Record};
+use super::uq::store;
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
-use crate::observe::{Observer, Silent};
+use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::packing::{deposit, summarize, PackingConfig};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// `[sweep]` of an adhesion sweep.
 #[derive(Debug, Clone, Deserialize)]
@@ -77,6 +81,8 @@ struct Point {
     /// Injection speed `U0` \[m/s\].
     velocity: f64,
     cfg: PackingConfig,
+    /// Every input that sets the point's results (the store key's fingerprint).
+    fingerprint: String,
 }
 
 /// One deposition of the sweep.
@@ -260,7 +266,12 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
                 structure: p.structure,
                 reduction: p.reduction,
             };
-            Ok(Point { ad, gamma, velocity: u0, cfg: study.config()? })
+            let cfg = study.config()?;
+            // The geometric count's gap is left out of the deposition's JSON, but it
+            // sets a stored number here.
+            let fingerprint =
+                format!("{};contact_gap={}", resume::fingerprint("adhesion_sweep", &cfg)?, cfg.structure.contact_gap);
+            Ok(Point { ad, gamma, velocity: u0, cfg, fingerprint })
         })
         .collect::<Result<Vec<_>>>()?;
     let threads = rayon::current_num_threads();
@@ -272,11 +283,81 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     Ok(Box::new(AdhesionPlan { points, seeds, prov }))
 }
 
-/// Run one deposition of the sweep; a run without a settled bed is a row with its reason.
-fn run_one(point: &Point, seed: u64) -> Result<SweepRun> {
+/// The parameter columns of a sweep's rows in `depositions.csv`.
+const PARAMS: [&str; 3] = ["adhesion_number", "surface_energy", "velocity"];
+
+impl Record for SweepRun {
+    fn observable_names() -> &'static [&'static str] {
+        &[
+            "packing_fraction",
+            "coordination_number",
+            "coordination_number_no_rattlers",
+            "coordination_number_gap",
+            "bed_particles",
+            "escaped",
+            "settled",
+            "steps",
+            "particle_steps",
+            "wall_time_s",
+        ]
+    }
+
+    fn tail_names() -> &'static [&'static str] {
+        &["failure"]
+    }
+
+    fn observables(&self) -> Vec<f64> {
+        vec![
+            self.packing_fraction,
+            self.coordination_number,
+            self.coordination_number_no_rattlers,
+            self.coordination_number_gap,
+            self.bed_particles as f64,
+            self.escaped as f64,
+            self.settled as u8 as f64,
+            self.steps as f64,
+            self.particle_steps as f64,
+            self.wall_time_s,
+        ]
+    }
+
+    fn tail(&self) -> String {
+        // A JSON string: quoted, its newlines escaped.
+        serde_json::Value::String(self.failure.clone()).to_string()
+    }
+
+    fn from_stored(row: &store::Row, tail: &str) -> Option<Self> {
+        let (p, o) = (&row.params, &row.observables);
+        Some(Self {
+            adhesion_number: p[0],
+            surface_energy: p[1],
+            velocity: p[2],
+            seed: row.seed,
+            packing_fraction: o[0],
+            coordination_number: o[1],
+            coordination_number_no_rattlers: o[2],
+            coordination_number_gap: o[3],
+            bed_particles: count(o[4])? as usize,
+            escaped: count(o[5])? as usize,
+            settled: match count(o[6])? {
+                0 => false,
+                1 => true,
+                _ => return None,
+            },
+            steps: count(o[7])?,
+            particle_steps: count(o[8])?,
+            wall_time_s: o[9],
+            failure: serde_json::from_str(tail).ok()?,
+        })
+    }
+}
+
+/// Run one deposition of the sweep (stopping when `obs` is cancelled); a run without
+/// a settled bed is a row with its reason.
+fn run_one(point: &Point, seed: u64, obs: &dyn Observer) -> Result<SweepRun> {
     let mut cfg = point.cfg.clone();
     cfg.deposition.seed = seed;
-    let dep = deposit(&cfg, &Silent)?;
+    let dep = deposit(&cfg, obs)?;
     let mut row = SweepRun {
         adhesion_number: point.ad,
         surface_energy: point.gamma,
@@ -393,30 +474,44 @@ fn chart(rows: &[SweepRun], pts: &[SweepPoint], phi: bool, prov: &Provenance) ->
 }
 
 impl Study for AdhesionPlan {
+    fn work(&self) -> super::work::Work {
+        let n = self.points.len() * self.seeds.len();
+        let mut w = super::work::Work::named(format!(
+            "{} adhesion numbers x {} seeds = {n} depositions of {} spheres",
+            self.points.len(),
+            self.seeds.len(),
+            self.points[0].cfg.deposition.count
+        ));
+        for p in &self.points {
+            w.add_depositions(&p.cfg, self.seeds.len() as u64);
+        }
+        let copies = rayon::current_num_threads().min(n) as f64;
+        w.memory = copies * self.points[0].cfg.deposition.count as f64 * super::budget::BYTES_PER_PARTICLE;
+        w
+    }
+
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
-        let jobs: Vec<(usize, u64)> =
-            (0..self.points.len()).flat_map(|p| self.seeds.iter().map(move |&s| (p, s))).collect();
-        obs.begin("depositions", jobs.len() as u64);
-        let done = AtomicUsize::new(0);
-        let rows: Vec<SweepRun> = jobs
-            .par_iter()
-            .map(|&(p, seed)| {
-                if obs.cancelled() {
-                    return Err(Error::Cancelled);
-                }
-                let r = run_one(&self.points[p], seed)?;
-                done.fetch_add(1, Ordering::Relaxed);
-                let what = if r.failure.is_empty() {
-                    format!("phi {:.4}, Z {:.3}", r.packing_fraction, r.coordination_number)
-                } else {
-                    "no settled bed".to_string()
-                };
-                obs.message(&format!("Ad = {:.3e}, seed {seed}: {what}", r.adhesion_number));
-                obs.advance(1);
-                Ok(r)
+        let jobs: Vec<Job> = (self.points.iter().enumerate())
+            .flat_map(|(i, p)| {
+                self.seeds.iter().enumerate().map(move |(k, &seed)| {
+                    Job::new(&p.fingerprint, &PARAMS, vec![p.ad, p.gamma, p.velocity], i, k, seed)
+                })
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect();
+        let store = Depositions::<SweepRun>::open(out.path(), &self.prov.csv_comment(), &PARAMS)?;
+        obs.begin("depositions", jobs.len() as u64);
+        let describe = |j: &Job, r: &SweepRun| {
+            let what = if r.failure.is_empty() {
+                format!("phi {:.4}, Z {:.3}", r.packing_fraction, r.coordination_number)
+            } else {
+                "no settled bed".to_string()
+            };
+            format!("Ad = {:.3e}, seed {}: {what}", r.adhesion_number, j.seed)
+        };
+        let rows = store.run(&jobs, obs, &|j, inner| run_one(&self.points[j.sample], j.seed, inner), &describe);
         obs.finish();
+        let rows = store.conclude(rows)?;
+        let (reused, ran) = store.counts();
         let pts = points(&rows);
         let mut files = vec![out.write("runs.csv", table::render_records(Some(&self.prov), &rows)?.as_bytes())?];
         files.push(out.write_json(
@@ -428,6 +523,7 @@ impl Study for AdhesionPlan {
                 "points": pts,
                 "particle_steps": rows.iter().map(|r| r.particle_steps).sum::<u64>(),
                 "wall_time_s": rows.iter().map(|r| r.wall_time_s).sum::<f64>(),
+                "resumed": {"store": resume::STORE, "depositions_run": ran, "depositions_reused": reused},
             }),
         )?);
         files.push(out.write("packing_fraction_vs_ad.svg", chart(&rows, &pts, true, &self.prov)?.as_bytes())?);
@@ -459,7 +555,13 @@ impl Study for AdhesionPlan {
         Ok(StudyOutcome {
             output: out.path().to_path_buf(),
             files,
-            summary: format!("{} depositions, {:.3e} particle-steps; {}", rows.len(), ps as f64, line.join("; ")),
+            summary: format!(
+                "{} depositions ({}), {:.3e} particle-steps; {}",
+                rows.len(),
+                store.account(),
+                ps as f64,
+                line.join("; ")
+            ),
             warnings,
         })
     }

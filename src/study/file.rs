@@ -21,16 +21,43 @@ pub struct StudyFile {
     pub output: Option<PathBuf>,
     /// The whole file as a TOML table.
     pub table: toml::Table,
+    /// The `--set KEY=VALUE` overrides in force (already in `table` and `text`).
+    pub overrides: Vec<String>,
+    /// The file as read from disk, with its checksum (before any override).
+    pub record: FileRecord,
 }
 
-/// Turn a TOML error into one line: file, line, message.
+/// Turn a TOML error into one line: file, line, the key the user wrote there
+/// (`section.key`, when the line is `key = value`), message.
 fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> Error {
-    let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+    let start = e.span().map(|s| s.start.min(text.len()));
+    let line = start.map(|s| text.get(..s).map_or(1, |t| t.lines().count().max(1)));
     let msg = e.message().replace('\n', " ");
+    let key = line.and_then(|l| key_at(text, l)).map(|k| format!("invalid {k}: ")).unwrap_or_default();
     match line {
-        Some(l) => Error::Input(format!("{}:{l}: {msg}", path.display())),
+        Some(l) => Error::Input(format!("{}:{l}: {key}{msg}", path.display())),
         None => Error::Input(format!("{}: {msg}", path.display())),
     }
+}
+
+/// The dotted key set on line `line` (1-based) of `text`, if that line is `key = value`:
+/// the key prefixed with the last `[section]` header above it.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?;
+    let (k, _) = here.split_once('=')?;
+    let k = k.trim();
+    if k.is_empty() || k.starts_with('#') || k.starts_with('[') || k.contains(char::is_whitespace) {
+        return None;
+    }
+    let section = lines[..line - 1].iter().rev().find_map(|l| {
+        let t = l.trim();
+        (t.starts_with('[') && !t.starts_with("[[")).then(|| t.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+    });
+    Some(match section {
+        Some(s) if !s.is_empty() => format!("{s}.{k}"),
+        _ => k.to_string(),
+    })
 }
 
 /// Read a study file, check its header keys and refuse old spellings.
@@ -67,10 +94,28 @@ pub fn parse(path: &Path, text: String) -> Result<StudyFile> {
         }
     };
     super::legacy::check(&table, &path.display().to_string())?;
-    Ok(StudyFile { path: path.to_path_buf(), text, kind, name, output, table })
+    let record = FileRecord::of_bytes(path, text.as_bytes());
+    Ok(StudyFile { path: path.to_path_buf(), text, kind, name, output, table, overrides: vec![], record })
 }
 
 impl StudyFile {
+    /// The file with `overrides` put in (`--set`): the table and the text the kind parses
+    /// both carry them, and the provenance records them. No overrides: the file as it is.
+    pub fn with_overrides(mut self, overrides: &[super::overrides::Override]) -> Result<Self> {
+        if overrides.is_empty() {
+            return Ok(self);
+        }
+        for o in overrides {
+            o.apply(&mut self.table)?;
+        }
+        let text = toml::to_string(&self.table)
+            .map_err(|e| Error::Input(format!("{}: cannot apply --set: {e}", self.path.display())))?;
+        let mut out = parse(&self.path, text)?;
+        out.overrides = overrides.iter().map(super::overrides::Override::text).collect();
+        out.record = self.record;
+        Ok(out)
+    }
+
     /// Deserialize the whole file as `T` (errors as one line with the line number).
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T> {
         toml::from_str(&self.text).map_err(|e| toml_error(&self.path, &self.text, &e))
@@ -89,8 +134,9 @@ impl StudyFile {
 
     /// The provenance record of a study of this file.
     pub fn provenance(&self, contact_options: serde_json::Value, seeds: Vec<u64>) -> Result<Provenance> {
-        let record = FileRecord::of_bytes(&self.path, self.text.as_bytes());
-        Ok(Provenance::new(self.kind.clone(), self.inputs_json()?, contact_options, seeds).with_study_file(record))
+        Ok(Provenance::new(self.kind.clone(), self.inputs_json()?, contact_options, seeds)
+            .with_study_file(self.record.clone())
+            .with_overrides(self.overrides.clone()))
     }
 
     /// The output folder: `override_dir`, else the `output` key, else `out/<name>`.

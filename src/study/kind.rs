@@ -46,6 +46,8 @@ pub struct RunOptions {
     pub overwrite: bool,
     /// The memory limit studies are checked against at plan time.
     pub budget: super::budget::Budget,
+    /// Values of the study file replaced by dotted key before planning (`--set`).
+    pub overrides: Vec<super::overrides::Override>,
 }
 
 impl RunOptions {
@@ -59,6 +61,12 @@ impl RunOptions {
 pub trait Study {
     /// Run it, telling `obs` of the progress, and write the results into `out`.
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome>;
+
+    /// What the run will compute and need, estimated without running (`jkrdem check`).
+    /// Default: the work is not estimated for this kind.
+    fn work(&self) -> super::work::Work {
+        super::work::Work::named("not estimated for this kind")
+    }
 }
 
 /// One kind of study: its `kind` key, a line of help, and its planner.
@@ -104,7 +112,15 @@ pub struct Planned {
 /// Read and check the study file at `path`, then prepare its output folder: every
 /// input error is found here, before any computation.
 pub fn plan_study(path: &Path, opts: &RunOptions) -> Result<Planned> {
-    let file = load(path)?;
+    let (file, study) = plan_only(path, opts)?;
+    let out = OutputDir::prepare_for(file.output_dir(opts.output.as_deref()), &file.kind, &file.name, opts.overwrite)?;
+    Ok(Planned { file, study, out })
+}
+
+/// Read and check the study file at `path` and plan it, creating and writing nothing
+/// (the output folder is neither created nor checked): what `jkrdem check` runs.
+pub fn plan_only(path: &Path, opts: &RunOptions) -> Result<(StudyFile, Box<dyn Study>)> {
+    let file = load(path)?.with_overrides(&opts.overrides)?;
     if let Some(k) = opts.expect_kind {
         if file.kind != k {
             return Err(Error::Input(format!(
@@ -127,8 +143,7 @@ pub fn plan_study(path: &Path, opts: &RunOptions) -> Result<Planned> {
         .into());
     }
     let study = (kind.plan)(&file, opts)?;
-    let out = OutputDir::prepare_for(file.output_dir(opts.output.as_deref()), &file.kind, &file.name, opts.overwrite)?;
-    Ok(Planned { file, study, out })
+    Ok((file, study))
 }
 
 /// Plan and run the study file at `path`. All inputs and the output folder are checked

@@ -11,16 +11,20 @@
 
 pub mod adhesion;
 pub mod budget;
+pub mod check;
 pub mod file;
 pub mod fit;
 pub mod kind;
 pub mod legacy;
 pub mod oblique;
+pub mod overrides;
 pub mod packing;
 pub mod reduce;
+pub mod resume;
 pub mod sections;
 pub mod sweep;
 pub mod uq;
+pub mod work;
 
 pub use file::{load, StudyFile};
-pub use kind::{plan_study, run_study, Kind, Planned, RunOptions, Study, StudyOutcome, KINDS};
+pub use kind::{plan_only, plan_study, run_study, Kind, Planned, RunOptions, Study, StudyOutcome, KINDS};

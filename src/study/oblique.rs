@@ -11,7 +11,7 @@ use super::sections::{
 };
 use crate::contact::Resistance;
 use crate::error::{InvalidParam, Result};
-use crate::io::{table, OutputDir, Provenance};
+use crate::io::{OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::Integrator;
@@ -128,33 +128,93 @@ pub fn plan(file: &StudyFile, _opts: &RunOptions) -> Result<Box<dyn Study>> {
     Ok(Box::new(ObliquePlan { models, integ, speeds, angles, spin, prov }))
 }
 
-/// The CSV columns.
-const HEADER: [&str; 22] = [
+/// The CSV columns of oblique impacts: the oblique study's `oblique.csv` and the
+/// output of `jkrdem oblique` alike (docs/oblique.md). `regime` is a word (`sliding`,
+/// `sticking`, `partial`); `sliding` and `stuck` are 0 or 1.
+pub const OBLIQUE_HEADER: [&str; 27] = [
     "speed",
     "angle",
     "v_n",
     "v_t",
+    "spin_in",
+    "partner_spin_in",
     "e_n",
     "e_t",
     "beta",
     "rebound_angle",
     "spin_out",
     "spin_normalised",
-    "slip_fraction",
+    "partner_spin_out",
+    "v_t_out",
+    "regime",
     "sliding",
+    "slip_fraction",
     "stuck",
     "contact_time",
     "max_overlap",
+    "turn",
+    "steps",
     "point",
     "mu",
     "damping",
     "theta_crit",
     "rolling_stiffness_factor",
-    "partner_spin_out",
-    "turn",
 ];
 
+/// One oblique impact `i` at `speed` \[m/s\] and `angle` \[deg\] as a CSV line (with its
+/// newline) in the columns of [`OBLIQUE_HEADER`]: `radius` \[m\] normalises the spin
+/// (`spin_out r / speed`), `point` is the grid point of the resistance `res`, whose
+/// tangential damping in force is `alpha_t`.
+pub fn oblique_line(
+    speed: f64,
+    angle: f64,
+    i: &ObliqueImpact,
+    radius: f64,
+    point: usize,
+    res: &Resistance,
+    alpha_t: f64,
+) -> String {
+    let regime = match i.regime {
+        crate::scene::oblique::Regime::Sliding => "sliding",
+        crate::scene::oblique::Regime::Sticking => "sticking",
+        crate::scene::oblique::Regime::Partial => "partial",
+    };
+    let head = [speed, angle, i.v_n, i.v_t, i.spin_in, i.partner_spin_in, i.normal.e, i.e_t, i.beta];
+    let mid = [i.rebound_angle, i.spin_out, i.spin_out * radius / speed, i.partner_spin_out, i.v_t_out];
+    let tail = [
+        f64::from(u8::from(i.regime == crate::scene::oblique::Regime::Sliding)),
+        i.slip_fraction,
+        f64::from(u8::from(i.normal.stuck)),
+        i.normal.contact_time,
+        i.normal.max_overlap,
+        i.turn,
+        i.normal.steps as f64,
+        point as f64,
+        res.mu,
+        alpha_t,
+        res.theta_crit,
+        res.rolling_stiffness_factor,
+    ];
+    let join = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(",");
+    format!("{},{},{regime},{}\n", join(&head), join(&mid), join(&tail))
+}
+
 impl Study for ObliquePlan {
+    fn work(&self) -> super::work::Work {
+        let n = self.models.len() * self.speeds.len() * self.angles.len();
+        super::work::Work {
+            what: format!(
+                "{} grid point(s) x {} speeds x {} angles = {n} oblique impacts",
+                self.models.len(),
+                self.speeds.len(),
+                self.angles.len()
+            ),
+            impacts: n as u64,
+            memory: n as f64 * super::budget::BYTES_PER_IMPACT,
+            ..Default::default()
+        }
+    }
+
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         obs.begin("oblique impacts (grid points x speeds)", (self.models.len() * self.speeds.len()) as u64);
         // (point, speed, impacts)
@@ -171,37 +231,16 @@ impl Study for ObliquePlan {
         obs.finish();
         let normal = &self.models[0].1.normal;
         let r = normal.particle.radius;
-        let mut rows = vec![];
+        let mut csv = self.prov.csv_comment();
+        csv.push_str(&OBLIQUE_HEADER.join(","));
+        csv.push('\n');
         for (k, v, imps) in &all {
-            let res = &self.models[*k].0;
+            let (res, model) = &self.models[*k];
             for (a, i) in self.angles.iter().zip(imps) {
-                rows.push(vec![
-                    *v,
-                    *a,
-                    i.v_n,
-                    i.v_t,
-                    i.normal.e,
-                    i.e_t,
-                    i.beta,
-                    i.rebound_angle,
-                    i.spin_out,
-                    i.spin_out * r / v,
-                    i.slip_fraction,
-                    f64::from(u8::from(i.regime == crate::scene::oblique::Regime::Sliding)),
-                    f64::from(u8::from(i.normal.stuck)),
-                    i.normal.contact_time,
-                    i.normal.max_overlap,
-                    *k as f64,
-                    res.mu,
-                    self.models[*k].1.law.alpha_t,
-                    res.theta_crit,
-                    res.rolling_stiffness_factor,
-                    i.partner_spin_out,
-                    i.turn,
-                ]);
+                csv.push_str(&oblique_line(*v, *a, i, r, *k, res, model.law.alpha_t));
             }
         }
-        let mut files = vec![out.write("oblique.csv", table::render(Some(&self.prov), &HEADER, &rows).as_bytes())?];
+        let mut files = vec![out.write("oblique.csv", csv.as_bytes())?];
         let several = self.models.len() > 1;
         let series = |f: &dyn Fn(&ObliqueImpact, f64) -> f64| -> Vec<Series> {
             all.iter()
@@ -251,7 +290,7 @@ impl Study for ObliquePlan {
             .to_svg(Some(&self.prov))?;
             files.push(out.write(name, svg.as_bytes())?);
         }
-        let n = rows.len();
+        let n: usize = all.iter().map(|(_, _, imps)| imps.len()).sum();
         files.push(out.write_json(
             "summary.json",
             &json!({"provenance": self.prov, "impacts": n, "speeds": self.speeds, "angles": self.angles, "spin": self.spin,

@@ -148,6 +148,13 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for PackingPlan {
+    fn work(&self) -> super::work::Work {
+        let mut w = super::work::Work::named(format!("1 deposition of {} spheres", self.cfg.deposition.count));
+        w.add_depositions(&self.cfg, 1);
+        w.memory = self.cfg.deposition.count as f64 * super::budget::BYTES_PER_PARTICLE;
+        w
+    }
+
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         let dep = deposit(&self.cfg, obs)?;
         let short = |what: &str| {

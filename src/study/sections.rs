@@ -285,13 +285,28 @@ impl ObliqueSection {
     /// `normal`'s valid range (its overlap), at least one of each, a finite spin. Errors
     /// name the field (`oblique.angle`, `oblique.speeds`, ...) and its allowed range.
     pub fn grid(&self, normal: &ImpactModel) -> Result<ObliqueGrid, InvalidParam> {
+        // Errors name the key the user wrote: `oblique.from`/`to`/`count`, or `oblique.angles`.
+        let angle_in = |key: &str, a: f64| {
+            crate::scene::oblique::check_angle(a).map_err(|e| InvalidParam { field: format!("oblique.{key}"), ..e })
+        };
         let angles = match (&self.angles, self.from, self.to, self.count) {
-            (Some(a), None, None, None) => a.clone(),
-            (None, Some(from), Some(to), Some(n)) => {
-                if n < 1 {
-                    return Err(InvalidParam::new("oblique.count", n, ">= 1"));
+            (Some(a), None, None, None) => {
+                for &x in a {
+                    angle_in("angles", x)?;
                 }
-                (0..n).map(|k| if n == 1 { from } else { from + (to - from) * k as f64 / (n - 1) as f64 }).collect()
+                a.clone()
+            }
+            (None, Some(from), Some(to), Some(n)) => {
+                angle_in("from", from)?;
+                angle_in("to", to)?;
+                if n < 2 {
+                    return Err(InvalidParam::new(
+                        "oblique.count",
+                        n,
+                        ">= 2 (the charts are against the angle; one angle: jkrdem oblique --angle A)",
+                    ));
+                }
+                (0..n).map(|k| from + (to - from) * k as f64 / (n - 1) as f64).collect()
             }
             _ => {
                 return Err(InvalidParam::new(
@@ -304,9 +319,15 @@ impl ObliqueSection {
         if angles.is_empty() || self.speeds.is_empty() {
             return Err(InvalidParam::new("oblique.speeds/angles", "empty", "at least one speed and one angle"));
         }
-        for &a in &angles {
-            crate::scene::oblique::check_angle(a).map_err(|e| e.in_section("oblique"))?;
+        if angles.len() < 2 {
+            return Err(InvalidParam::new(
+                "oblique.angles",
+                format!("{angles:?}"),
+                "at least two angles (the charts are against the angle; one angle: jkrdem oblique --angle A)",
+            ));
         }
+        crate::error::check::distinct("oblique.angles", &angles)?;
+        crate::error::check::distinct("oblique.speeds", &self.speeds)?;
         for &v in &self.speeds {
             normal.check_speed("oblique.speeds", v)?;
         }

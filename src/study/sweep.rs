@@ -193,6 +193,7 @@ impl SweepStudy {
                 for &x in v {
                     check::positive("velocities", x).map_err(sec)?;
                 }
+                check::distinct("sweep.velocities", v)?;
                 v.clone()
             }
             (None, Some(from), Some(to)) => {
@@ -274,6 +275,20 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for SweepPlan {
+    fn work(&self) -> super::work::Work {
+        let n = self.impacts();
+        super::work::Work {
+            what: format!(
+                "{} parameter set(s) x {} speeds = {n} impacts, and a sticking-velocity search per set",
+                self.sets.len(),
+                self.speeds.len()
+            ),
+            impacts: n as u64,
+            memory: n as f64 * super::budget::BYTES_PER_IMPACT,
+            ..Default::default()
+        }
+    }
+
     /// Run the sweep and write `impacts.csv`, `summary.json`, `restitution.svg` into `out`.
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         use rayon::prelude::*;

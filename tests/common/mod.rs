@@ -2,6 +2,7 @@
 // Each test binary uses a part of this module.
 #![allow(dead_code)]
 
+pub mod shipped;
 pub mod uq;
 
 /// The flags of a 5 um silica-like sphere for `jkrdem impact` and `sticking`.

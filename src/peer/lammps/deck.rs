@@ -78,6 +78,17 @@ pub fn check_speeds(v_s: f64, top: f64) -> Vec<f64> {
     v
 }
 
+/// The largest time step \[s\] an export writes without being forced: `STABLE_FRACTION
+/// t_H(top)` over the laws. A velocity-Verlet step on an undamped Hertz contact is
+/// unstable above about `t_H / 2` (`2 / omega` at the largest overlap), less with
+/// damping; this keeps a margin of about two below that.
+pub const STABLE_FRACTION: f64 = 0.2;
+
+/// The stable time step \[s\] of the laws: the smallest `STABLE_FRACTION t_H(top)`.
+pub fn stable_step(laws: &[LawExport]) -> f64 {
+    laws.iter().map(|l| STABLE_FRACTION * l.hertz_time).fold(f64::INFINITY, f64::min)
+}
+
 /// Recommended time step \[s\] of the laws: the smallest of
 /// `HERTZ_FRACTION t_H(top)` and `NECK_FRACTION delta_C / v_s` over the laws.
 pub fn recommended_step(laws: &[LawExport]) -> f64 {
@@ -493,10 +504,10 @@ pub fn check_deck(laws: &[LawExport], radius: f64, density: f64, dt: f64) -> Vec
     let mut csv = String::from("scene,k,v_in,e_jkrdem,stuck,contact_time\n");
     for l in laws {
         for (k, c) in l.checks.iter().enumerate().filter(|_| checks_run(l, radius)) {
-            let _ = writeln!(csv, "{},{},{},{},{},{}", l.source.label, k + 1, c.0, c.1, c.2, c.3);
+            let _ = writeln!(csv, "{},{},{},{},{},{}", l.source.label, k + 1, c.0, c.1, u8::from(c.2), c.3);
         }
         for (k, c) in l.flat_checks.iter().enumerate() {
-            let _ = writeln!(csv, "particle-floor,{},{},{},{},{}", k + 1, c.0, c.1, c.2, c.3);
+            let _ = writeln!(csv, "particle-floor,{},{},{},{},{}", k + 1, c.0, c.1, u8::from(c.2), c.3);
         }
     }
     files.push(("check_expected.csv".to_string(), csv));

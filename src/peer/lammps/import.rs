@@ -150,7 +150,7 @@ pub fn import(input: &Input, opts: &ImportOptions) -> Result<Imported> {
     let speeds = if opts.speeds.is_empty() {
         (0..12).map(|k| 1.05 * v_s * (20.0f64 / 1.05).powf(k as f64 / 11.0)).collect()
     } else {
-        opts.speeds.iter().map(|&v| check::positive("--speeds", v)).collect::<Result<Vec<_>, _>>()?
+        opts.speeds.iter().map(|&v| check::positive("--speed", v)).collect::<Result<Vec<_>, _>>()?
     };
     let curve =
         speeds.iter().map(|&v| law_impact(&law, v).map(|(e, s, t)| (v, e, s, t))).collect::<Result<Vec<_>>>()?;
@@ -284,7 +284,7 @@ impl Imported {
         }
         s.push_str("v_in,e,stuck,contact_time\n");
         for (v, e, st, t) in &self.curve {
-            s.push_str(&format!("{v},{e},{st},{t}\n"));
+            s.push_str(&format!("{v},{e},{},{t}\n", u8::from(*st)));
         }
         s
     }

@@ -71,8 +71,11 @@ pub struct ExportOptions {
     /// The top impact speed \[m/s\] for the time step and the check (default: the
     /// source's, else 20 times the largest sticking velocity).
     pub speed: Option<f64>,
-    /// A time step \[s\] to write instead of the recommended one.
+    /// A time step \[s\] to write instead of the recommended one (refused above the
+    /// stable step, [`deck::stable_step`], unless `force`).
     pub timestep: Option<f64>,
+    /// Write a `timestep` above the stable step.
+    pub force: bool,
 }
 
 /// A finished export, not yet written.
@@ -146,8 +149,23 @@ pub fn export(src: &ExportSource, opts: &ExportOptions, prov: &Provenance) -> Re
         .map(|(t, m, mapped, v_s, _)| law_export(t, m, mapped, v_s, top))
         .collect::<Result<Vec<_>>>()?;
     let recommended = recommended_step(&laws);
+    let stable = deck::stable_step(&laws);
     let dt = match opts.timestep {
-        Some(t) => crate::error::check::positive("--timestep", t)?,
+        Some(t) => {
+            let t = crate::error::check::positive("--timestep", t)?;
+            if t > stable && !opts.force {
+                return Err(crate::error::InvalidParam::new(
+                    "--timestep",
+                    t,
+                    format!(
+                        "up to the stable step {stable:.3e} s ({STABLE_FRACTION} of the Hertz contact time at {top:.3e} m/s; recommended {recommended:.3e} s), or pass --force to write it anyway",
+                        STABLE_FRACTION = deck::STABLE_FRACTION
+                    ),
+                )
+                .into());
+            }
+            t
+        }
         None => recommended,
     };
     let mut header = vec![

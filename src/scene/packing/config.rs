@@ -331,6 +331,30 @@ impl PackingConfig {
         let rmax = self.particle.radius * (1.0 + self.size_spread);
         let cell = 2.0 * rmax + self.run.skin * self.particle.radius + self.contact_range_bound();
         let width = d.box_width * 2.0 * self.particle.radius;
+        let range = self.contact_range_bound();
+        if !(cell.is_finite() && range.is_finite()) {
+            // Not the box: the inputs that set the neighbour cell are out of reach.
+            return Err(InvalidParam::new(
+                "particle.radius, contact.surface_energy, particle.youngs",
+                format!("{:e} m, {:e} J/m^2, {:e} Pa", self.particle.radius, self.surface_energy, self.particle.youngs),
+                "values whose contact range (the neighbour cell) is finite in double precision",
+            ));
+        }
+        if range > self.particle.radius {
+            // A neck longer than a radius: the surface energy and modulus, not the box.
+            return Err(InvalidParam::new(
+                "contact.surface_energy, particle.youngs",
+                format!(
+                    "{:e} J/m^2, {:e} Pa",
+                    self.surface_energy.max(self.wall_surface_energy.unwrap_or(0.0)),
+                    self.particle.youngs
+                ),
+                format!(
+                    "values whose contact range (the break overlap) stays below one particle radius (these reach {:.3e} radii)",
+                    range / self.particle.radius
+                ),
+            ));
+        }
         if !(d.box_width.is_finite() && width >= 3.0 * cell) {
             return Err(InvalidParam::new(
                 "deposition.box_width",

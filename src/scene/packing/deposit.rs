@@ -11,7 +11,9 @@
 //!
 //! Rest criterion: after the last injection, the kinetic energy per particle
 //! (translation and rotation, or translation only) stays below `rest_energy * 0.5 m U0^2` for
-//! `rest_time * t_c` (checked every 20 steps). `max_time` ends the run with
+//! `rest_time * t_c` (checked every 20 steps), and, under gravity, every particle is
+//! joined to the wall through contacts (a cluster in flight, such as a bed that
+//! bounced off a non-adhesive floor, is not at rest however slowly it moves). `max_time` ends the run with
 //! `settled = false` instead. Without gravity, the particles that have escaped (free,
 //! above the bed and moving away from it, [`super::bed`]) are left out of that energy:
 //! they never come back. A rebounding particle does not raise the injection height
@@ -193,8 +195,11 @@ fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<
             let gone: f64 = census.escaped.iter().map(|&i| eng.particle_kinetic_energy(i, rot)).sum();
             let present = (eng.len() - census.escaped.len()).max(1);
             ke_ratio = (ke - gone).max(0.0) / (present as f64 * e_ref);
+            // Under gravity nothing is at rest in the air: a bed that bounced off a
+            // non-adhesive floor and rises slowly has a small kinetic energy too.
+            let supported = cfg.gravity == 0.0 || census.bed.iter().all(|&b| b);
             if eng.len() == d.count {
-                if ke_ratio < spec.run.rest_energy {
+                if ke_ratio < spec.run.rest_energy && supported {
                     let since = *rest_since.get_or_insert(eng.time());
                     if eng.time() - since >= rest_time {
                         settled = true;

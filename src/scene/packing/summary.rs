@@ -64,6 +64,37 @@ pub struct PackingSummary {
     pub escaped: usize,
 }
 
+/// Why `dep` holds no bed to summarise, if it does not: fewer than half of the
+/// particles that arrived are joined to the wall through contacts. The message
+/// accounts for every particle (in the bed, escaped upward, still falling, and the
+/// rest: not joined to the wall) and its advice fits the scene (a run cut short, a
+/// box without gravity, or a bed in flight).
+fn no_bed(spec: &PackingConfig, dep: &Deposit, pp: &[u32], pw: &[u32]) -> Option<String> {
+    let e = &dep.engine;
+    let n = e.len();
+    let in_bed = dep.bed.iter().filter(|&&b| b).count();
+    // Particles still on their way in (no contact, falling): not a bed that failed to
+    // form, only one not yet complete (a run cut short by run.max_time).
+    let incoming = (0..n).filter(|&i| !dep.bed[i] && pp[i] == 0 && pw[i] == 0 && e.velocity(i).z < 0.0).count();
+    if 2 * in_bed >= n - incoming {
+        return None;
+    }
+    // The three groups are disjoint: escaped particles move up, incoming ones down,
+    // and neither touches anything.
+    let loose = n.saturating_sub(in_bed + dep.escaped + incoming);
+    let advice = if !dep.settled {
+        format!("the run reached run.max_time = {:.3e} s first: raise run.max_time", spec.max_time())
+    } else if spec.deposition.gravity == 0.0 {
+        "add gravity (deposition.gravity), raise deposition.stream_fraction or the damping".to_string()
+    } else {
+        "raise the damping or the floor's surface energy (partner.surface_energy)".to_string()
+    };
+    Some(format!(
+        "no bed formed: of {n} particles, {in_bed} are joined to the wall through contacts, {} escaped upward, {incoming} are still falling and {loose} are off the wall in clusters or rebounds, so no packing fraction is reported; {advice}",
+        dep.escaped
+    ))
+}
+
 /// Summarise a finished deposition.
 pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> {
     if dep.engine.is_empty() {
@@ -74,17 +105,10 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
         )));
     }
     let e = &dep.engine;
-    let in_bed = dep.bed.iter().filter(|&&b| b).count();
     let (pp, pw) = e.contact_numbers();
-    // Particles still on their way in (no contact, falling): not a bed that failed to
-    // form, only one not yet complete (a run cut short by run.max_time).
-    let incoming = (0..e.len()).filter(|&i| !dep.bed[i] && pp[i] == 0 && pw[i] == 0 && e.velocity(i).z < 0.0).count();
-    if 2 * in_bed < e.len() - incoming {
-        return Err(crate::Error::Simulation(format!(
-            "no bed formed: only {in_bed} of {} particles are joined to the wall through contacts ({} escaped upward, {incoming} still falling), so no packing fraction is reported; add gravity (deposition.gravity), raise deposition.stream_fraction or the damping",
-            e.len(),
-            dep.escaped
-        )));
+    let in_bed = dep.bed.iter().filter(|&&b| b).count();
+    if let Some(why) = no_bed(spec, dep, &pp, &pw) {
+        return Err(crate::Error::Simulation(why));
     }
     let s = &spec.structure;
     let width = e.config().width;

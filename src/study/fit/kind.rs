@@ -39,6 +39,19 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for FitStudy {
+    fn work(&self) -> crate::study::work::Work {
+        let n = self.spec.fit.samples;
+        crate::study::work::Work {
+            what: format!(
+                "a fit ({}) of {} data points: master table, staged and least-squares fits, up to {n} posterior samples",
+                self.spec.fit.method,
+                self.data.v_in.len()
+            ),
+            memory: n as f64 * crate::study::budget::BYTES_PER_SAMPLE,
+            ..Default::default()
+        }
+    }
+
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         obs.begin("fit", 1);
         let mut o = fit_data(&self.data, &self.known, &self.run)?;

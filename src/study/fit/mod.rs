@@ -44,5 +44,5 @@ pub use data::{FitData, Measured};
 pub use kind::plan;
 pub use known::KnownProperties;
 pub use output::summary_text;
-pub use report::{quick_fit, run_fit_study, FitReport};
+pub use report::{quick_fit, quick_fit_into, run_fit_study, FitReport};
 pub use spec::FitSpec;

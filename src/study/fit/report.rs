@@ -526,8 +526,34 @@ pub fn notices(misfit: &[String], warnings: &[String]) -> Vec<String> {
 
 /// The quick fit of `jkrdem fit --data`: staged inversion then least squares.
 pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<QuickFit> {
+    Ok(quick_rows(&quick_outcome(data, known)?))
+}
+
+/// [`quick_fit`], its outcome also written into `out` as a fit study writes it
+/// (`fit.json`, `fit_curve.csv`, `fit.svg`), under the name `name` and with the
+/// provenance `prov`: `jkrdem export lammps` reads the folder as a fit study's.
+pub fn quick_fit_into(
+    data: &FitData,
+    known: &KnownProperties,
+    name: &str,
+    out: &OutputDir,
+    prov: &Provenance,
+) -> Result<QuickFit> {
+    let mut o = quick_outcome(data, known)?;
+    o.report.name = name.to_string();
+    o.report.provenance = Some(prov.clone());
+    super::output::write_outputs(&o, out, prov)?;
+    Ok(quick_rows(&o))
+}
+
+/// The fit of `jkrdem fit --data`: staged inversion then least squares, no profiles.
+fn quick_outcome(data: &FitData, known: &KnownProperties) -> Result<FitOutcome> {
     let run = FitRun { lsq: LsqSettings { profiles: false, ..LsqSettings::default() }, ..FitRun::default() };
-    let o = fit_data(data, known, &run)?;
+    fit_data(data, known, &run)
+}
+
+/// The rows, flags and warnings of a quick fit's outcome.
+fn quick_rows(o: &FitOutcome) -> QuickFit {
     let r = &o.report;
     let b = &r.best;
     let d = &r.derived;
@@ -541,5 +567,5 @@ pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<QuickFit> {
         ("reduced_chi2".into(), r.misfit.reduced_chi2, 0.0),
         ("misfit_flags".into(), r.misfit.flags.len() as f64, 0.0),
     ];
-    Ok(QuickFit { rows, misfit: r.misfit.flags.clone(), warnings: r.warnings.clone() })
+    QuickFit { rows, misfit: r.misfit.flags.clone(), warnings: r.warnings.clone() }
 }

@@ -2,13 +2,16 @@
 //! for each law and `lambda`, depositions over the study's seeds, compared with the
 //! real-property depositions in units of their seed-to-seed spread, with two-sample
 //! Kolmogorov-Smirnov distances for the contact-number and local-packing-fraction
-//! distributions, and the cost (steps, wall time).
+//! distributions, and the cost (steps, wall time). Each finished deposition is kept in
+//! the output folder's `depositions.csv` ([`crate::study::resume`]): a rerun runs only
+//! the missing ones.
 
 use crate::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
 use crate::error::{InvalidParam, Result};
-use crate::observe::Silent;
+use crate::observe::{Observer, Silent};
 use crate::scene::packing::{deposit, summarize, PackingConfig};
-use rayon::prelude::*;
+use crate::study::resume::{self, count, join_numbers, split_numbers, Depositions, Job, Record};
+use crate::study::uq::store::Row;
 use serde::Serialize;
 
 /// The packing scene: a base deposition with real properties, and the seeds.
@@ -75,11 +78,85 @@ pub struct PackingRun {
     pub local_fractions: Vec<f64>,
 }
 
+/// The parameter columns of the reduction study's rows in `depositions.csv`: the factor
+/// (1 for the real set) and the time-step factor of the deposition.
+pub const PARAMS: [&str; 2] = ["lambda", "time_step_factor"];
+
+impl Record for PackingRun {
+    fn observable_names() -> &'static [&'static str] {
+        &[
+            "packing_fraction",
+            "coordination_number",
+            "max_relative_overlap",
+            "steps",
+            "particle_steps",
+            "wall_time_s",
+            "settled",
+        ]
+    }
+
+    fn tail_names() -> &'static [&'static str] {
+        &["contact_numbers", "local_fractions"]
+    }
+
+    fn observables(&self) -> Vec<f64> {
+        vec![
+            self.packing_fraction,
+            self.coordination_number,
+            self.max_relative_overlap,
+            self.steps as f64,
+            self.particle_steps as f64,
+            self.wall_time_s,
+            self.settled as u8 as f64,
+        ]
+    }
+
+    fn tail(&self) -> String {
+        format!("{},{}", join_numbers(&self.contact_numbers), join_numbers(&self.local_fractions))
+    }
+
+    fn from_stored(row: &Row, tail: &str) -> Option<Self> {
+        let o = &row.observables;
+        let (cn, lf) = tail.split_once(',')?;
+        Some(Self {
+            seed: row.seed,
+            packing_fraction: o[0],
+            coordination_number: o[1],
+            max_relative_overlap: o[2],
+            steps: count(o[3])?,
+            particle_steps: count(o[4])?,
+            wall_time_s: o[5],
+            settled: match count(o[6])? {
+                0 => false,
+                1 => true,
+                _ => return None,
+            },
+            contact_numbers: split_numbers(cn)?,
+            local_fractions: split_numbers(lf)?,
+        })
+    }
+}
+
+impl PackingScene {
+    /// The store job of the deposition of `set` (`lambda`: its factor, 1 for the real
+    /// set) with seed number `k`; `sample` numbers the set in the study.
+    pub fn job(&self, set: &MaterialSet, lambda: f64, sample: usize, k: usize) -> Result<Job> {
+        let seed = self.seeds[k];
+        let fp = resume::fingerprint("reduce.packing", &self.spec(set, seed))?;
+        Ok(Job::new(&fp, &PARAMS, vec![lambda, self.base.run.time_step_factor], sample, k, seed))
+    }
+}
+
 /// Run one deposition.
 pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<PackingRun> {
+    run_observed(scene, set, seed, &Silent)
+}
+
+/// [`run_one`], stopping when `obs` is cancelled.
+pub fn run_observed(scene: &PackingScene, set: &MaterialSet, seed: u64, obs: &dyn Observer) -> Result<PackingRun> {
     let s = scene.spec(set, seed);
     s.validate()?;
-    let dep = deposit(&s, &Silent)?;
+    let dep = deposit(&s, obs)?;
     let sum = summarize(&s, &dep)?;
     let e = &dep.engine;
     let (pp, _) = e.contact_numbers();
@@ -192,19 +269,42 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
-/// Run every law and factor (the real runs first) and compare.
+/// Run every law and factor (the real runs too) over the seeds, every deposition in
+/// parallel, each kept in `store` as it finishes (those it holds are not run again),
+/// and compare.
 pub fn compare(
     scene: &PackingScene,
     laws: &[ReductionLaw],
     lambdas: &[f64],
-    obs: &dyn crate::observe::Observer,
+    store: &Depositions<PackingRun>,
+    obs: &dyn Observer,
 ) -> Result<Vec<PackingComparison>> {
     let real_set = scene.real();
-    let runs_of = |set: &MaterialSet| -> Result<Vec<PackingRun>> {
-        scene.seeds.par_iter().map(|&s| run_one(scene, set, s)).collect()
+    // The sets: the real one first, then each law's reduced ones.
+    let mut sets = vec![(1.0, real_set)];
+    for &law in laws {
+        for &lambda in lambdas.iter().filter(|&&l| l != 1.0) {
+            sets.push((lambda, Reduction::new(law, lambda)?.apply(&real_set).set));
+        }
+    }
+    let n = scene.seeds.len();
+    let mut jobs = Vec::with_capacity(sets.len() * n);
+    for (i, (lambda, set)) in sets.iter().enumerate() {
+        for k in 0..n {
+            jobs.push(scene.job(set, *lambda, i, k)?);
+        }
+    }
+    obs.begin("depositions (every law and factor over the seeds)", jobs.len() as u64);
+    let describe = |j: &Job, r: &PackingRun| {
+        format!(
+            "lambda {:e}, seed {}: phi {:.4}, Z {:.3}",
+            j.params[0], j.seed, r.packing_fraction, r.coordination_number
+        )
     };
-    obs.begin("law and factor sets (each over the seeds)", (laws.len() * lambdas.len()) as u64);
-    let real = runs_of(&real_set)?;
+    let all = store.run(&jobs, obs, &|j, inner| run_observed(scene, &sets[j.sample].1, j.seed, inner), &describe)?;
+    obs.finish();
+    let mut by_set = all.chunks(n).map(<[PackingRun]>::to_vec);
+    let real = by_set.next().unwrap_or_default();
     let pool = |rs: &[PackingRun], f: fn(&PackingRun) -> &Vec<f64>| {
         rs.iter().flat_map(|r| f(r).iter().copied()).collect::<Vec<f64>>()
     };
@@ -213,11 +313,12 @@ pub fn compare(
     let (phi0, sphi0) = mean_sd(&real.iter().map(|r| r.packing_fraction).collect::<Vec<_>>());
     let (z0, sz0) = mean_sd(&real.iter().map(|r| r.coordination_number).collect::<Vec<_>>());
     let steps0 = real.iter().map(|r| r.steps as f64).sum::<f64>() / real.len() as f64;
+    let reduced: Vec<Vec<PackingRun>> = by_set.collect();
+    let mut reduced = reduced.into_iter();
     let mut rows = Vec::new();
     for &law in laws {
         for &lambda in lambdas {
-            let runs =
-                if lambda == 1.0 { real.clone() } else { runs_of(&Reduction::new(law, lambda)?.apply(&real_set).set)? };
+            let runs = if lambda == 1.0 { real.clone() } else { reduced.next().unwrap_or_default() };
             let (phi, sphi) = mean_sd(&runs.iter().map(|r| r.packing_fraction).collect::<Vec<_>>());
             let (z, sz) = mean_sd(&runs.iter().map(|r| r.coordination_number).collect::<Vec<_>>());
             let cn = pool(&runs, |r| &r.contact_numbers);
@@ -246,12 +347,7 @@ pub fn compare(
                 },
                 runs,
             });
-            obs.advance(1);
-            if obs.cancelled() {
-                return Err(crate::Error::Cancelled);
-            }
         }
     }
-    obs.finish();
     Ok(rows)
 }

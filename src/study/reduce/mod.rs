@@ -192,6 +192,59 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for ReducePlan {
+    fn work(&self) -> super::work::Work {
+        use super::work::Work;
+        let c = &self.common;
+        let reduced: Vec<(ReductionLaw, f64)> =
+            c.laws.iter().flat_map(|&l| c.lambdas.iter().filter(|&&x| x != 1.0).map(move |&x| (l, x))).collect();
+        let sets = 1 + reduced.len();
+        let mut w = Work::default();
+        if let Some(p) = &self.impacts {
+            let n = sets * p.speeds_rel.len();
+            w.add(Work {
+                what: format!("impacts: {sets} sets x {} speeds = {n} impacts and a step sweep", p.speeds_rel.len()),
+                impacts: n as u64,
+                memory: n as f64 * super::budget::BYTES_PER_IMPACT,
+                ..Work::default()
+            });
+        }
+        if let Some(p) = &self.oblique {
+            let n = sets * p.grid.speeds.len() * p.grid.angles.len();
+            w.add(Work {
+                what: format!("oblique: {n} impacts"),
+                impacts: n as u64,
+                memory: n as f64 * super::budget::BYTES_PER_IMPACT,
+                ..Work::default()
+            });
+        }
+        if let Some(p) = &self.packing {
+            let seeds = p.seeds.len() as u64;
+            let mut d = Work::named(format!(
+                "packing: {sets} sets x {seeds} seeds + {} time-step factors = {} depositions of {} spheres",
+                self.time_step_factors.len(),
+                sets as u64 * seeds + self.time_step_factors.len() as u64,
+                p.base.deposition.count
+            ));
+            let real = p.real();
+            d.add_depositions(&p.base, seeds);
+            for &(law, lambda) in &reduced {
+                if let Ok(r) = Reduction::new(law, lambda) {
+                    d.add_depositions(&p.spec(&r.apply(&real).set, p.seeds[0]), seeds);
+                }
+            }
+            for &f in &self.time_step_factors {
+                let mut cfg = p.base.clone();
+                cfg.run.time_step_factor = f;
+                d.add_depositions(&cfg, 1);
+            }
+            d.memory = seeds.min(rayon::current_num_threads() as u64) as f64
+                * p.base.deposition.count as f64
+                * super::budget::BYTES_PER_PARTICLE;
+            w.add(d);
+        }
+        w
+    }
+
     /// Every scene is computed first, then every file is written atomically.
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         let prov = &self.prov;
@@ -203,7 +256,7 @@ impl Study for ReducePlan {
             parts.push(("oblique", oblique::oblique_part(p, prov, obs)?));
         }
         if let Some(p) = &self.packing {
-            parts.push(("packing", packing_part(p, &self.common, &self.time_step_factors, prov, obs)?));
+            parts.push(("packing", packing_part(p, &self.common, &self.time_step_factors, out.path(), prov, obs)?));
         }
         let mut files = Vec::new();
         let mut summary = serde_json::Map::new();

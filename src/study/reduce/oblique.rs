@@ -115,7 +115,8 @@ pub struct ObliquePoint {
     pub regime: Regime,
     /// Fraction of the contact time at the sliding limit \[-\].
     pub slip_fraction: f64,
-    /// Whether the particle stuck (adhesion).
+    /// Whether the particle stuck (adhesion), written 0 or 1 as in every CSV.
+    #[serde(serialize_with = "crate::io::table::zero_one")]
     pub stuck: bool,
 }
 

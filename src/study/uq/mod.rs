@@ -240,6 +240,35 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for UncertaintyPlan {
+    fn work(&self) -> crate::study::work::Work {
+        let p = &self.plan;
+        let runs = p.emulator.as_ref().map_or(p.design.runs(), |e| e.initial + e.sequential) * p.replicas;
+        let row = (p.parameter_names().len() + p.scene.observable_names().len() + 4) as f64 * 8.0;
+        let up_to = if p.stop.is_some() { "up to " } else { "" };
+        let mut w = crate::study::work::Work::named(format!(
+            "{up_to}{runs} runs ({} replica(s) each{}) of {} observables",
+            p.replicas,
+            if p.emulator.is_some() { ", emulated" } else { "" },
+            p.scene.observable_names().len()
+        ));
+        w.memory = runs as f64 * row * 8.0;
+        if let Some(base) = p.scene.packing_config() {
+            // The deposition that runs: the base values through the reduction.
+            let mut q = p.scene.defaults();
+            let mut cfg = base.clone();
+            if p.reduction.apply(&mut q).is_ok() {
+                if let Some(e) = q.get("youngs") {
+                    cfg.particle.youngs = e;
+                }
+            }
+            w.add_depositions(&cfg, runs as u64);
+            w.memory += rayon::current_num_threads().min(runs) as f64
+                * cfg.deposition.count as f64
+                * crate::study::budget::BYTES_PER_PARTICLE;
+        }
+        w
+    }
+
     /// Run the missing runs (of the shard, if one is given) and, unsharded, write the
     /// results; or merge the shards in `out`.
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {

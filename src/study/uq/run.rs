@@ -240,7 +240,7 @@ impl Plan {
         let total = todo.len() + existing.iter().filter(|r| keep(r.sample)).count();
         let appender = Appender::open(path, preamble, &header)?;
         obs.begin("runs", total as u64);
-        obs.advance((total - todo.len()) as u64);
+        obs.resumed((total - todo.len()) as u64);
         let primary = self.report.primary;
         let pname = self.scene.observable_names()[primary].clone();
         // Welford running mean and variance of the primary observable, over the runs

@@ -6,6 +6,11 @@
 //! key as 16 hex digits, integers, and numbers in Rust's shortest round-trip form (so
 //! values read back are bit-identical). Only lines ending in a newline count: a line cut
 //! by a kill is ignored on reading and cut off before the next append.
+//!
+//! A store may carry text columns after the observables (a *tail*, named in the
+//! header): the deposition stores of the adhesion sweep and the reduction study
+//! ([`crate::study::resume`]) keep a failure reason or a distribution there. The tail is
+//! the rest of the line, so it may hold commas but no newline.
 
 use crate::error::{Error, Result};
 use rayon::prelude::*;
@@ -45,38 +50,81 @@ pub fn format_row(r: &Row) -> String {
     s
 }
 
+/// One row and its text `tail` (the columns after the observables, without newline)
+/// as a CSV line, with its newline.
+pub fn format_row_with_tail(r: &Row, tail: &str) -> String {
+    let mut s = String::new();
+    push_row_tail(&mut s, r, Some(tail));
+    s
+}
+
 /// Append one row as a CSV line, with its newline, to `s`.
 fn push_row(s: &mut String, r: &Row) {
+    push_row_tail(s, r, None)
+}
+
+/// Append one row, then `,tail` if given, and the newline, to `s`.
+fn push_row_tail(s: &mut String, r: &Row, tail: Option<&str>) {
     use std::fmt::Write as _;
     // Writing to a String cannot fail.
     let _ = write!(s, "{:016x},{},{},{}", r.key, r.sample, r.replica, r.seed);
     for v in r.params.iter().chain(&r.observables) {
         let _ = write!(s, ",{v}");
     }
+    if let Some(t) = tail {
+        s.push(',');
+        s.push_str(t);
+    }
     s.push('\n');
 }
 
 fn parse_row(line: &str, n_params: usize, n_obs: usize) -> Option<Row> {
-    let mut f = line.split(',');
+    match parse_row_tail(line, n_params, n_obs)? {
+        (r, None) => Some(r),
+        (_, Some(_)) => None,
+    }
+}
+
+/// A row and the rest of its line after the observables (`None`: nothing follows).
+fn parse_row_tail(line: &str, n_params: usize, n_obs: usize) -> Option<(Row, Option<&str>)> {
+    let mut f = line.splitn(5 + n_params + n_obs, ',');
     let (key, sample, replica, seed) = (f.next()?, f.next()?, f.next()?, f.next()?);
     let mut nums = |k: usize| (0..k).map(|_| f.next()?.parse::<f64>().ok()).collect::<Option<Vec<f64>>>();
     let (params, observables) = (nums(n_params)?, nums(n_obs)?);
-    if f.next().is_some() {
-        return None;
-    }
-    Some(Row {
+    let tail = f.next();
+    let row = Row {
         key: u64::from_str_radix(key, 16).ok()?,
         sample: sample.parse().ok()?,
         replica: replica.parse().ok()?,
         seed: seed.parse().ok()?,
         params,
         observables,
-    })
+    };
+    Some((row, tail))
 }
 
 /// Read the complete rows of a store with the expected `header`; a missing or empty
 /// file has none. Errors: another header, or a malformed complete line.
 pub fn read(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<Vec<Row>> {
+    let rows = read_lines(path, header, &|l| parse_row(l, n_params, n_obs).map(|r| (r, String::new())))?;
+    Ok(rows.into_iter().map(|(r, _)| r).collect())
+}
+
+/// [`read`] for a store with a text tail: every complete row with the rest of its line
+/// after the observables (a row without a tail is malformed).
+pub fn read_with_tail(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<Vec<(Row, String)>> {
+    read_lines(path, header, &|l| match parse_row_tail(l, n_params, n_obs)? {
+        (r, Some(t)) => Some((r, t.to_string())),
+        (_, None) => None,
+    })
+}
+
+/// The complete lines of a store with the expected `header`, each parsed by `parse`.
+fn read_lines(
+    path: &Path,
+    header: &str,
+    parse: &(dyn Fn(&str) -> Option<(Row, String)> + Sync),
+) -> Result<Vec<(Row, String)>> {
     let text = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
@@ -97,7 +145,7 @@ pub fn read(path: &Path, header: &str, n_params: usize, n_obs: usize) -> Result<
     }
     // Parsed in parallel; the first malformed line (in file order) is the error.
     let lines: Vec<(usize, &str)> = lines.collect();
-    let rows: Vec<Option<Row>> = lines.par_iter().map(|(_, l)| parse_row(l, n_params, n_obs)).collect();
+    let rows: Vec<Option<(Row, String)>> = lines.par_iter().map(|(_, l)| parse(l)).collect();
     if let Some(k) = rows.iter().position(Option::is_none) {
         let (i, line) = lines[k];
         return Err(Error::Input(format!("{}:{}: malformed result row '{line}'", path.display(), i + 1)));
@@ -146,7 +194,15 @@ impl Appender {
 
     /// Append one row (a single write of the whole line).
     pub fn append(&self, r: &Row) -> Result<()> {
-        let line = format_row(r);
+        self.append_line(&format_row(r))
+    }
+
+    /// Append one row with its text `tail` (a single write of the whole line).
+    pub fn append_with_tail(&self, r: &Row, tail: &str) -> Result<()> {
+        self.append_line(&format_row_with_tail(r, tail))
+    }
+
+    fn append_line(&self, line: &str) -> Result<()> {
         let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
         f.write_all(line.as_bytes()).map_err(|e| Error::io(format!("cannot append to {}", self.path.display()), e))
     }

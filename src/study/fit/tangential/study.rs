@@ -222,6 +222,21 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
 }
 
 impl Study for FitObliquePlan {
+    fn work(&self) -> crate::study::work::Work {
+        let n = self.settings.mcmc.as_ref().map_or(0, |m| m.samples);
+        crate::study::work::Work {
+            what: format!(
+                "a fit of {} free parameter(s) to {} oblique data rows ({} starts{})",
+                self.free.len(),
+                self.data.angle.len(),
+                self.settings.starts,
+                if n > 0 { format!(", {n} posterior samples") } else { String::new() }
+            ),
+            memory: n as f64 * crate::study::budget::BYTES_PER_SAMPLE,
+            ..Default::default()
+        }
+    }
+
     fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome> {
         obs.begin("tangential fit", 1);
         let t0 = std::time::Instant::now();
