@@ -274,6 +274,11 @@ fn main() -> ExitCode {
         args.retain(|a| a != "--help" && a != "-h");
     }
     let help = help_of(&args);
+    // The spelling of `impact --speed` the user wrote (old: --velocity), for its errors.
+    let speed_flag = ["--velocity", "--speeds"]
+        .into_iter()
+        .find(|f| args.iter().any(|a| a.to_str().is_some_and(|a| a == *f || a.starts_with(&format!("{f}=")))))
+        .unwrap_or("--speed");
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) if !e.use_stderr() => {
@@ -296,7 +301,7 @@ fn main() -> ExitCode {
         return ExitCode::from(e.exit_code() as u8);
     }
     let result = match cli.command {
-        Command::Impact { args, velocity } => impact_csv(&args, &velocity).and_then(|s| emit(&s)),
+        Command::Impact { args, velocity } => impact_csv(&args, &velocity, speed_flag).and_then(|s| emit(&s)),
         Command::Oblique { args, oblique } => oblique_csv(&args, &oblique).and_then(|s| emit(&s)),
         Command::Sticking { args, rel_tol } => sticking_csv(&args, rel_tol).and_then(|s| emit(&s)),
         Command::Fit { study: Some(study), out, known, .. } => match known.given() {

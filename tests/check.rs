@@ -89,6 +89,9 @@ fn check_refuses_a_broken_study_naming_the_field() {
         ("count = 1000", "count = 0", "deposition.count"),
         ("radius = 5e-6", "radius = -5e-6", "particle.radius"),
         ("time_step_factor = 0.1", "time_step_factor = nan", "run.time_step_factor"),
+        // Found by tests/check_props.rs: accepted, and a run of 1e305 steps.
+        ("time_step_factor = 0.1", "time_step_factor = 1e-300", "run.time_step_factor"),
+        ("max_time = 2e-2", "max_time = 1e300", "run.max_time"),
         ("density = 2500.0", "density = \"heavy\"", "density"),
     ] {
         assert!(text.contains(from), "{from}");

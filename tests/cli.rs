@@ -104,7 +104,7 @@ fn bad_parameters_are_refused_with_their_name() {
     let refs: Vec<&str> = a.iter().map(String::as_str).collect();
     assert_bad(&jkrdem(&refs), "--damping");
     // Speeds must be > 0 (--speed, old spelling --velocity).
-    assert_bad(&run_impact(&[], &["--velocity", "1,0"]), "--speed");
+    assert_bad(&run_impact(&[], &["--velocity", "1,0"]), "--velocity");
     assert_bad(&run_impact(&[], &["--speed", "-2"]), "--speed");
     // Unparseable numbers, unknown rules, and damping twice, through clap.
     assert_bad(&run_impact(&[("--radius", "abc")], &v), "--radius");

@@ -147,19 +147,20 @@ impl ImpactArgs {
     }
 }
 
-/// `jkrdem impact`: the CSV table of impacts at the given speeds.
-pub fn impact_csv(args: &ImpactArgs, velocities: &[f64]) -> Result<String> {
+/// `jkrdem impact`: the CSV table of impacts at the given speeds; errors name them
+/// `flag` (the spelling the user wrote: `--speed`, or the old `--velocity`).
+pub fn impact_csv(args: &ImpactArgs, velocities: &[f64], flag: &str) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
     for &v in velocities {
-        model.check_speed("--speed", v)?;
+        model.check_speed(flag, v)?;
     }
     let impacts = sweep(&model, velocities, &integ)?;
     let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
     for r in &rows {
         if let Some((col, v)) = IMPACT_HEADER.iter().zip(r).find(|(_, v)| !v.is_finite()) {
             return Err(jkrdem::Error::Simulation(format!(
-                "{col} = {v} at --speed {:e} m/s: these inputs are outside what the model resolves in double precision",
+                "{col} = {v} at {flag} {:e} m/s: these inputs are outside what the model resolves in double precision",
                 r[0]
             )));
         }

@@ -100,6 +100,9 @@ impl Override {
         }
         let value = match here.get(*last) {
             None => self.value.clone(),
+            Some(toml::Value::Table(_)) => {
+                return Err(fail(format!("{} is a section: name one of its keys ({}.KEY)", self.key, self.key)))
+            }
             Some(old) => same_type(old, &self.value).ok_or_else(|| {
                 let t = type_name(old);
                 fail(format!("{} is {t} in the study file ({old}); allowed {t}", self.key))

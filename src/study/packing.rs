@@ -110,11 +110,29 @@ pub fn contact_options(cfg: &PackingConfig) -> serde_json::Value {
     })
 }
 
-/// Refuse a deposition whose `copies` runs at once would not fit in memory; the error
-/// gives the estimate and the work (particle-steps up to `run.max_time`).
+/// The most time steps a deposition may be allowed up to `run.max_time` (about 1e4 times
+/// the longest shipped deposition).
+pub const MAX_STEPS: f64 = 1e10;
+
+/// Refuse a deposition whose `copies` runs at once would not fit in memory, or whose
+/// steps up to `run.max_time` exceed [`MAX_STEPS`]; the error gives the estimate and the
+/// work (particle-steps up to `run.max_time`).
 pub fn check_size(cfg: &PackingConfig, copies: usize, opts: &RunOptions) -> Result<()> {
     let n = cfg.deposition.count;
     let steps = (cfg.max_time() / cfg.time_step()).ceil();
+    // A run that could take more steps than any machine will do is a typo (a time step
+    // factor of 1e-300, a max_time of 1e300 s), not a study: refuse it before it hangs.
+    if !(steps.is_finite() && steps <= MAX_STEPS) {
+        return Err(crate::error::InvalidParam::new(
+            "run.time_step_factor / run.max_time",
+            format!("{:.3e} / {:.3e} s", cfg.run.time_step_factor, cfg.max_time()),
+            format!(
+                "at most {MAX_STEPS:.0e} steps of dt = {:.3e} s up to run.max_time (this gives {steps:.3e})",
+                cfg.time_step()
+            ),
+        )
+        .into());
+    }
     opts.budget.check(
         "deposition.count",
         n,

@@ -227,7 +227,8 @@ impl<T: Record> Depositions<T> {
     /// removed; on Ctrl-C it says "interrupted", on another error "failed", both with
     /// how to resume. Returns `r`.
     pub fn conclude<R>(&self, r: Result<R>) -> Result<R> {
-        let state = match &r {
+        // The run's own error is the one to report: a failed write of the state is not.
+        let _ = match &r {
             Ok(_) => {
                 let p = self.dir.join(STATE);
                 return match std::fs::remove_file(&p) {
@@ -239,8 +240,6 @@ impl<T: Record> Depositions<T> {
             Err(Error::Cancelled) => self.write_state("interrupted", None),
             Err(e) => self.write_state("failed", Some(&e.to_string())),
         };
-        // The run's own error is the one to report.
-        let _ = state;
         r
     }
 
