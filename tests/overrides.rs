@@ -55,3 +55,21 @@ fn a_wrong_key_or_type_is_refused_naming_it() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn repeats_in_the_sweep_lists_of_sweeps_and_reductions_are_named() {
+    let dir = sandbox("set-repeats");
+    for (study, set, field) in [
+        ("adhesion_sweep.toml", "sweep.adhesion_numbers=[1.0, 10.0, 1.0]", "sweep.adhesion_numbers[2]"),
+        ("reduce_impacts.toml", "reduce.lambdas=[0.1, 0.1]", "reduce.lambdas[1]"),
+        ("reduce_packing_quick.toml", "packing.seeds=[1, 2, 1]", "packing.seeds[2]"),
+        ("reduce_packing_quick.toml", "stability.time_step_factors=[0.1, 0.1]", "stability.time_step_factors[1]"),
+    ] {
+        let o = jkrdem(&dir, &["run", &format!("studies/{study}"), "--output", "out/rep", "--set", set]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{study} --set {set}: {err}");
+        assert!(err.contains(field) && err.contains("a repeat of"), "{study} --set {set}: {err}");
+        assert!(!dir.join("out/rep").exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -238,6 +238,7 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     if let Some(a) = ads.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
         return Err(InvalidParam::new("sweep.adhesion_numbers", a, "> 0").into());
     }
+    crate::error::check::distinct("sweep.adhesion_numbers", ads)?;
     if !(1..=1000).contains(&f.sweep.seeds) {
         return Err(InvalidParam::new("sweep.seeds", f.sweep.seeds, "in [1, 1000]").into());
     }

@@ -188,6 +188,11 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             return Err(InvalidParam::new("stability.time_step_factors", f, "in (0, 0.5]").into());
         }
     }
+    crate::error::check::distinct("stability.time_step_factors", &time_step_factors)?;
+    if let Some(p) = &study.packing {
+        let seeds: Vec<f64> = p.seeds.iter().map(|&s| s as f64).collect();
+        crate::error::check::distinct("packing.seeds", &seeds)?;
+    }
     Ok(Box::new(ReducePlan { impacts, oblique, packing, common, time_step_factors, prov }))
 }
 
@@ -322,6 +327,7 @@ impl ReduceStudy {
         if r.lambdas.is_empty() {
             return Err(InvalidParam::new("reduce.lambdas", "[]", "at least one factor in (0, 1]").into());
         }
+        crate::error::check::distinct("reduce.lambdas", &r.lambdas)?;
         for &l in &r.lambdas {
             Reduction::new(ReductionLaw::None, l).map_err(|e| e.in_section("reduce"))?;
             if !lambdas.contains(&l) {
