@@ -9,6 +9,16 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+/// The cases are the same on every run (a CI run must not fail by chance): a fixed
+/// seed, unless `PROPTEST_RNG_SEED` asks for another (`PROPTEST_RNG_SEED=$RANDOM
+/// PROPTEST_CASES=3000 cargo test --release --test check_props` explores further).
+fn seed() -> proptest::test_runner::RngSeed {
+    match std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()) {
+        Some(s) => proptest::test_runner::RngSeed::Fixed(s),
+        None => proptest::test_runner::RngSeed::Fixed(0x6a6b_7264_656d),
+    }
+}
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -174,7 +184,7 @@ fn check_exit(path: &Path, out: &Path) -> i32 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 3000, failure_persistence: None, rng_seed: seed(), ..ProptestConfig::default() })]
 
     /// Mutated study files, planned by the library: a plan or a one-line input error.
     #[test]
@@ -221,7 +231,7 @@ fn corrupt(text: &str, how: usize, at: usize, junk: &str) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 40, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 40, failure_persistence: None, rng_seed: seed(), ..ProptestConfig::default() })]
 
     /// Mutated data files (and a few mutated study files) through `jkrdem check`:
     /// exit 0 or 2, never 101, never a hang.

@@ -87,7 +87,9 @@ fn bad_parameters_are_refused_with_their_name() {
         (&[("--youngs", "inf")], "--youngs"),
         (&[("--poisson", "0.5")], "--poisson"),
         (&[("--poisson", "-1")], "--poisson"),
-        (&[("--surface-energy", "0")], "--surface-energy"),
+        // (0 is the Hertz limit, accepted: tests/hertz_limit.rs)
+        (&[("--surface-energy", "-1e-3")], "--surface-energy"),
+        (&[("--surface-energy", "nan")], "--surface-energy"),
         (&[("--restitution", "0")], "--restitution"),
         (&[("--restitution", "1.5")], "--restitution"),
         (&[("--wall-youngs", "-1"), ("--wall-poisson", "0.3")], "--wall-youngs"),

@@ -385,7 +385,7 @@ fn bad_input_is_one_line_naming_field_value_and_range() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         String::from_utf8_lossy(&o.stderr).trim(),
-        "error: invalid --shard = 3/3: allowed K/N with integers 0 <= K < N"
+        "error: invalid --shard = 3/3: allowed K/N with integers 0 <= K < N (see jkrdem run --help)"
     );
     assert!(!dir.join("o").exists());
     std::fs::remove_dir_all(&dir).unwrap();

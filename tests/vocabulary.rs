@@ -141,7 +141,7 @@ fn oblique_study(tag: &str, edit: impl Fn(String) -> String) -> (Output, bool) {
 #[test]
 fn degenerate_and_repeated_sweeps_are_named_with_the_key_the_user_wrote() {
     let (o, wrote) = oblique_study("count1", |t| t.replace("count = 41", "count = 1"));
-    refused(&o, &["oblique.count", ">= 2"]);
+    refused(&o, &["oblique.count", "in [2, "]);
     assert!(!wrote);
     let (o, _) = oblique_study("to", |t| t.replace("to = 80.0", "to = 90.25"));
     refused(&o, &["oblique.to", "90.25", "[0, 90)"]);

@@ -173,6 +173,9 @@ pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
     let model = args.model()?;
     let integ = args.integrator()?;
     let rel_tol = jkrdem::error::check::open_range("--rel-tol", rel_tol, 0.0, 0.1)?;
+    if model.is_hertz() {
+        return Err(jkrdem::scene::impact::sticking::no_sticking_without_adhesion().as_flag().into());
+    }
     let v = sticking_velocity(&model, &integ, rel_tol)?;
     Ok(format!("v_crit\n{v}\n"))
 }

@@ -103,7 +103,9 @@ pub struct Pair {
 }
 
 impl Pair {
-    /// The pair of two particles `i`, `j` with surface energy `gamma` [J/m^2].
+    /// The pair of two particles `i`, `j` with surface energy `gamma >= 0` [J/m^2]
+    /// (`gamma = 0`: no adhesion, the Hertz limit, where `F_C = a0 = 0`; the laws that
+    /// need adhesion refuse it themselves).
     ///
     /// ```
     /// use jkrdem::contact::{Pair, Particle};
@@ -113,7 +115,7 @@ impl Pair {
     /// assert!((pair.youngs - 7e10 / (2.0 * (1.0 - 0.17f64.powi(2)))).abs() < 1.0);
     /// ```
     pub fn particles(i: &Particle, j: &Particle, gamma: f64) -> Result<Self, InvalidParam> {
-        let gamma = check::positive("surface_energy", gamma)?;
+        let gamma = check::non_negative("surface_energy", gamma)?;
         Ok(Self {
             radius: 1.0 / (1.0 / i.radius + 1.0 / j.radius),
             mass: 1.0 / (1.0 / i.mass() + 1.0 / j.mass()),
@@ -124,9 +126,9 @@ impl Pair {
     }
 
     /// The pair of particle `p` and a flat wall (`Partner::RigidWall` or `Partner::Wall`),
-    /// or of two identical particles (`Partner::Particle`).
+    /// or of two identical particles (`Partner::Particle`); `gamma >= 0` as in [`Pair::particles`].
     pub fn new(p: &Particle, partner: &Partner, gamma: f64) -> Result<Self, InvalidParam> {
-        let gamma = check::positive("surface_energy", gamma)?;
+        let gamma = check::non_negative("surface_energy", gamma)?;
         let (c_wall, g_wall) = match *partner {
             Partner::Particle => return Self::particles(p, p, gamma),
             Partner::RigidWall => (0.0, 0.0),

@@ -211,7 +211,12 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             .into())
         }
         (true, Some(g)) if !(g.is_finite() && g > 0.0) => {
-            return Err(InvalidParam::new("contact.surface_energy", g, "> 0 with sweep.set_by = \"velocity\"").into())
+            return Err(InvalidParam::new(
+                "contact.surface_energy",
+                g,
+                "> 0 with sweep.set_by = \"velocity\": it needs adhesion (each Ad sets U0 = sqrt(gamma / (Ad rho r)), and Ad = 0 has no packing law)",
+            )
+            .into())
         }
         (true, Some(_)) if velocity_given => {
             return Err(InvalidParam::new(

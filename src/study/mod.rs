@@ -11,6 +11,7 @@
 
 pub mod adhesion;
 pub mod budget;
+pub mod calibrate;
 pub mod check;
 pub mod file;
 pub mod fit;

@@ -149,11 +149,28 @@ pub struct ContactSection {
 }
 
 impl ContactSection {
-    /// The surface energy, required and > 0.
+    /// The surface energy, required and > 0: for the studies whose model needs
+    /// adhesion (JKR scales, sticking velocities, adhesion numbers).
     pub fn surface_energy(&self) -> Result<f64, InvalidParam> {
         let g =
             self.surface_energy.ok_or_else(|| InvalidParam::new("contact.surface_energy", "missing", "> 0 [J/m^2]"))?;
+        if g == 0.0 {
+            return Err(InvalidParam::new(
+                "contact.surface_energy",
+                g,
+                "> 0 [J/m^2] in this study: it needs adhesion (its contact law is scaled by the JKR pull-off force and contact radius, which vanish at 0); 0, the Hertz limit, is accepted by impact_sweep studies and `jkrdem impact` (for \"no adhesion\" elsewhere use a tiny value such as 1e-9)",
+            ));
+        }
         check::positive("contact.surface_energy", g)
+    }
+
+    /// The surface energy, required and >= 0: 0 is the non-adhesive (Hertz) limit,
+    /// for the head-on impact studies, whose model has a Hertz branch.
+    pub fn surface_energy_or_zero(&self) -> Result<f64, InvalidParam> {
+        let g = self
+            .surface_energy
+            .ok_or_else(|| InvalidParam::new("contact.surface_energy", "missing", ">= 0 [J/m^2]"))?;
+        check::non_negative("contact.surface_energy", g)
     }
 
     /// The damping, required and checked.
@@ -243,7 +260,8 @@ pub fn impact_model(p: &ParticleSection, w: &PartnerSection, c: &ContactSection,
     p.monodisperse(kind)?;
     let partner = w.build()?;
     w.impact_only(kind)?;
-    let gamma = c.surface_energy()?;
+    // Head-on impact sweeps take gamma = 0 (the Hertz limit); the others need adhesion.
+    let gamma = if kind == "impact_sweep" { c.surface_energy_or_zero()? } else { c.surface_energy()? };
     let damping = c.damping()?;
     Ok(ImpactModel::new(particle, partner, gamma, damping, c.break_rule).map_err(|e| e.in_section("contact"))?)
 }
@@ -285,6 +303,8 @@ impl ObliqueSection {
     /// `normal`'s valid range (its overlap), at least one of each, a finite spin. Errors
     /// name the field (`oblique.angle`, `oblique.speeds`, ...) and its allowed range.
     pub fn grid(&self, normal: &ImpactModel) -> Result<ObliqueGrid, InvalidParam> {
+        /// The most angles a grid takes (`oblique.count`): a degree in a thousand steps.
+        const MAX_ANGLES: usize = 90_001;
         // Errors name the key the user wrote: `oblique.from`/`to`/`count`, or `oblique.angles`.
         let angle_in = |key: &str, a: f64| {
             crate::scene::oblique::check_angle(a).map_err(|e| InvalidParam { field: format!("oblique.{key}"), ..e })
@@ -299,11 +319,13 @@ impl ObliqueSection {
             (None, Some(from), Some(to), Some(n)) => {
                 angle_in("from", from)?;
                 angle_in("to", to)?;
-                if n < 2 {
+                if !(2..=MAX_ANGLES).contains(&n) {
                     return Err(InvalidParam::new(
                         "oblique.count",
                         n,
-                        ">= 2 (the charts are against the angle; one angle: jkrdem oblique --angle A)",
+                        format!(
+                            "in [2, {MAX_ANGLES}] (the charts are against the angle; one angle: jkrdem oblique --angle A)"
+                        ),
                     ));
                 }
                 (0..n).map(|k| from + (to - from) * k as f64 / (n - 1) as f64).collect()

@@ -222,6 +222,17 @@ impl SweepStudy {
                 .into())
             }
         };
+        if s.relative {
+            if let Some(set) = sets.iter().find(|set| set.model.is_hertz()) {
+                let at = if set.params.is_empty() { String::new() } else { format!(" (set {:?})", set.params) };
+                return Err(InvalidParam::new(
+                    "sweep.relative",
+                    true,
+                    format!("false with contact.surface_energy = 0{at}: relative speeds are in units of the sticking velocity, and without adhesion there is none (every impact rebounds); give the speeds in m/s"),
+                )
+                .into());
+            }
+        }
         if !s.relative {
             let top = speeds.iter().copied().fold(0.0, f64::max);
             for set in &sets {
@@ -240,7 +251,11 @@ struct SetSummary {
     params: serde_json::Map<String, serde_json::Value>,
     sticking_velocity: f64,
     undamped_sticking_velocity: f64,
-    damping_factor: f64,
+    /// `v_s / v_c0`; absent without adhesion (no sticking velocity).
+    damping_factor: Option<f64>,
+    /// A note where the set has no adhesion (surface energy 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    note: Option<&'static str>,
     alpha: f64,
     hertz_restitution: f64,
     stuck: usize,
@@ -299,7 +314,12 @@ impl Study for SweepPlan {
             .sets
             .par_iter()
             .map(|s| {
-                let v = sticking_velocity(&s.model, &self.integ, DEFAULT_REL_TOL);
+                // Without adhesion every impact rebounds: the sticking velocity is 0.
+                let v = if s.model.is_hertz() {
+                    Ok(0.0)
+                } else {
+                    sticking_velocity(&s.model, &self.integ, DEFAULT_REL_TOL)
+                };
                 obs.advance(1);
                 v
             })
@@ -356,7 +376,8 @@ impl Study for SweepPlan {
                     params: s.params.iter().map(|(a, b)| (a.to_string(), json!(b))).collect(),
                     sticking_velocity: v_crit[k],
                     undamped_sticking_velocity: v_c0,
-                    damping_factor: v_crit[k] / v_c0,
+                    damping_factor: (!s.model.is_hertz()).then(|| v_crit[k] / v_c0),
+                    note: s.model.is_hertz().then_some(HERTZ_NOTE),
                     alpha: s.model.alpha,
                     hertz_restitution: restitution_from_alpha(s.model.alpha),
                     stuck: chunk.iter().filter(|i| i.stuck).count(),
@@ -434,7 +455,9 @@ impl SweepPlan {
             if sums[0].alpha > 0.0 {
                 series.push(Series::hline(format!("Hertz limit e = {e_h:.4}"), e_h));
             }
-            series.push(Series::vline(format!("sticking velocity {vs:.4e} m/s"), vs));
+            if vs > 0.0 {
+                series.push(Series::vline(format!("sticking velocity {vs:.4e} m/s"), vs));
+            }
         }
         let title = if self.sets.len() > MAX_SETS {
             format!("Normal restitution against impact speed (first {MAX_SETS} of {} sets)", self.sets.len())
@@ -452,6 +475,10 @@ impl SweepPlan {
         .to_svg(Some(prov))
     }
 }
+
+/// The note of a set without adhesion, in `summary.json`.
+const HERTZ_NOTE: &str =
+    "surface energy 0: the damped Hertz limit, no sticking velocity (reported as 0: every impact rebounds)";
 
 /// Columns of an impact table.
 pub const IMPACT_HEADER: [&str; 7] = ["v_in", "v_out", "e", "stuck", "max_overlap", "contact_time", "steps"];
@@ -477,6 +504,15 @@ pub fn undamped_restitution(v: f64, v_c0: f64) -> f64 {
 
 /// The contact-law options of an impact model, for provenance records.
 pub fn contact_options(model: &ImpactModel, integ: &Integrator) -> serde_json::Value {
+    if model.is_hertz() {
+        return json!({
+            "normal": "Hertz (surface energy 0: the JKR law's non-adhesive limit), model.md §2",
+            "damping": "eta_N = alpha sqrt(m* (4/3) E a); alpha(e) = -sqrt(5) ln e / sqrt(pi^2 + ln^2 e)",
+            "alpha": model.alpha,
+            "partner": model.partner,
+            "integrator": {"method": "RK4 in x = (delta / delta_s)^(1/4), Sundman time dt/ds = 4 x^3", "order": 4, "step": integ.step},
+        });
+    }
     json!({
         "normal": "JKR (Marshall 2009 form), model.md §2",
         "break_rule": model.rule.name(),

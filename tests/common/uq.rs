@@ -23,7 +23,9 @@ pub fn run(dir: &Path, text: &str, shard: Option<Shard>) -> jkrdem::Result<PathB
     std::fs::write(&p, text).unwrap();
     let study = load(&p)?;
     let plan = plan_of(&study)?;
-    let out = OutputDir::create(dir.join("out"))?;
+    // As `jkrdem run --shard` prepares it: the folder's marker names the study, so a
+    // later shard or the merge reuses it (a folder without one is not jkrdem's).
+    let out = OutputDir::prepare_for(dir.join("out"), "uncertainty", &study.name, false)?;
     run_plan(&plan, &out, &provenance(&study, &plan)?, shard, &Silent)?;
     Ok(dir.join("out"))
 }

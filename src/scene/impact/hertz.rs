@@ -14,9 +14,15 @@
 //! `y'' = -y^(3/2) - alpha y^(1/4) y'`, `y(0) = 0`, `y'(0) = 1`,
 //!
 //! which depends on `alpha` only: the restitution of a damped Hertz impact does not
-//! depend on the speed. Classical RK4 with a fixed step `h / 100` (`h` the
-//! [`Integrator`] step parameter: about 1600 steps per impact at the default 0.2; the
-//! scaled contact time is about 3.2). The maximum overlap (`y' = 0`) and the separation
+//! depend on the speed. As in the JKR integration the state is `x = y^(1/4)`
+//! (`x^2` is the scaled contact radius) with the Sundman variable `s`, `dt/ds = 4 x^3`:
+//!
+//! `dx/ds = v`, `dv/ds = 4 x^3 (-x^6 - alpha x v)`, `dt/ds = 4 x^3`,
+//!
+//! polynomial, so free of the `y^(1/4)` singularity at first touch and separation that
+//! would cost RK4 its order in `t`. Classical RK4 with the step
+//! `h_s = (h/4) / (1 + (12 + 8 alpha) x^4)` (`h` the [`Integrator`] step parameter); the
+//! undamped scaled contact time is 3.218. The maximum overlap (`y' = 0`) and the separation
 //! (`y = 0`, moving apart) are located inside their steps by an Illinois search on the
 //! RK4 step length; beyond `y = 0` the force is zero (free flight). No contact sticks:
 //! without adhesion nothing holds the particle. A contact so heavily damped that it
@@ -27,9 +33,16 @@
 use super::{Integrator, ENERGY_GROWTH_LIMIT};
 use crate::error::{Error, Result};
 
-/// The scaled time (units `delta_s / v`, the undamped contact time being about 3.22)
+/// The scaled time (units `delta_s / v`, the undamped contact time being 3.218)
 /// within which a damped Hertz contact must separate.
 pub const MAX_SCALED_TIME: f64 = 1000.0;
+
+/// The largest damping coefficient accepted at surface energy 0. Measured (bisection
+/// with this integrator): the restitution falls from 0.0019 at `alpha = 2` to 6.8e-5 at
+/// 2.125 and 5.6e-7 at 2.1847, and above about 2.1848 the contact never separates (the
+/// overlap creeps back to zero); near that edge an impact costs 10^5-10^6 steps. 2.15
+/// (restitution about 2e-5) keeps every impact cheap.
+pub const ALPHA_MAX: f64 = 2.15;
 
 /// Result of one Hertz impact in its scaled units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,67 +58,49 @@ pub struct ScaledHertz {
 }
 
 #[inline(always)]
-fn rhs(alpha: f64, y: f64, v: f64) -> (f64, f64) {
-    let p = y.max(0.0);
-    let s = p.sqrt();
-    (v, -p * s - alpha * s.sqrt() * v)
+fn rhs(alpha: f64, x: f64, v: f64) -> (f64, f64, f64) {
+    let x3 = x * x * x;
+    let gp = 4.0 * x3;
+    (v, gp * (-x3 * x3 - alpha * x * v), gp)
 }
 
 #[inline(always)]
-fn rk4(alpha: f64, y: f64, v: f64, h: f64) -> (f64, f64) {
-    let (k1y, k1v) = rhs(alpha, y, v);
-    let (k2y, k2v) = rhs(alpha, y + 0.5 * h * k1y, v + 0.5 * h * k1v);
-    let (k3y, k3v) = rhs(alpha, y + 0.5 * h * k2y, v + 0.5 * h * k2v);
-    let (k4y, k4v) = rhs(alpha, y + h * k3y, v + h * k3v);
+fn rk4(alpha: f64, (x, v, t): (f64, f64, f64), h: f64) -> (f64, f64, f64) {
+    let (k1x, k1v, k1t) = rhs(alpha, x, v);
+    let (k2x, k2v, k2t) = rhs(alpha, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    let (k3x, k3v, k3t) = rhs(alpha, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    let (k4x, k4v, k4t) = rhs(alpha, x + h * k3x, v + h * k3v);
     let w = h / 6.0;
-    (y + w * (k1y + 2.0 * (k2y + k3y) + k4y), v + w * (k1v + 2.0 * (k2v + k3v) + k4v))
+    (
+        x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
+        v + w * (k1v + 2.0 * (k2v + k3v) + k4v),
+        t + w * (k1t + 2.0 * (k2t + k3t) + k4t),
+    )
 }
 
-/// Scaled energy `v^2/2 + (2/5) y^(5/2)` (units `m* v_in^2`).
+/// Scaled energy `v^2/2 + (2/5) y^(5/2)` (units `m* v_in^2`), `y = x^4`.
 #[inline(always)]
-fn energy(y: f64, v: f64) -> f64 {
-    let p = y.max(0.0);
-    0.5 * v * v + 0.4 * p * p * p.sqrt()
+fn energy(x: f64, v: f64) -> f64 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    0.5 * v * v + 0.4 * x4 * x4 * x2
 }
 
 /// Zero of `z(rk4(y0, s))` for `s` in `(0, h]`, `z` going from `z0` to `z1`: Illinois
-/// on the step length. Returns `(s, state)`.
-fn locate(alpha: f64, y0: (f64, f64), h: f64, z0: f64, z1: f64, z: impl Fn((f64, f64)) -> f64) -> (f64, (f64, f64)) {
-    let (mut lo, mut flo) = (0.0, z0);
-    let (mut hi, mut fhi) = (h, z1);
-    let mut side = 0i8;
-    let mut best = (h, rk4(alpha, y0.0, y0.1, h));
-    for _ in 0..80 {
-        if flo == fhi {
-            break;
-        }
-        let s = (lo * fhi - hi * flo) / (fhi - flo);
-        let y = rk4(alpha, y0.0, y0.1, s);
-        best = (s, y);
-        let fs = z(y);
-        if fs == 0.0 || (hi - lo) <= 1e-15 * h {
-            break;
-        }
-        if (fs > 0.0) == (flo > 0.0) {
-            lo = s;
-            flo = fs;
-            if side == 1 {
-                fhi *= 0.5;
-            }
-            side = 1;
-        } else {
-            hi = s;
-            fhi = fs;
-            if side == -1 {
-                flo *= 0.5;
-            }
-            side = -1;
-        }
-        if fs.abs() <= 1e-16 {
-            break;
-        }
-    }
-    best
+/// on the step length. Returns the state there.
+fn locate(
+    alpha: f64,
+    y0: (f64, f64, f64),
+    h: f64,
+    z0: f64,
+    z1: f64,
+    z: impl Fn((f64, f64, f64)) -> f64,
+) -> (f64, f64, f64) {
+    let at = |s: f64| {
+        let y = rk4(alpha, y0, s);
+        (y, z(y))
+    };
+    super::root::illinois(h, z0, z1, 80, 1e-15, at, |_, fs| fs.abs() <= 1e-16).1
 }
 
 /// One damped Hertz impact in scaled form (see the module docs): damping `alpha >= 0`.
@@ -117,38 +112,39 @@ fn locate(alpha: f64, y0: (f64, f64), h: f64, z0: f64, z1: f64, z: impl Fn((f64,
 /// assert!((r.y_max - 1.25f64.powf(0.4)).abs() < 1e-6);     // (2/5) y^(5/2) = 1/2
 /// ```
 pub fn scaled_hertz(alpha: f64, integ: &Integrator) -> Result<ScaledHertz> {
-    let h = integ.step / 100.0;
-    let (mut y, mut v, mut t) = (0.0f64, 1.0f64, 0.0f64);
-    let mut y_max = 0.0f64;
+    let omega = 12.0 + 8.0 * alpha;
+    let mut y = (0.0f64, 1.0f64, 0.0f64);
+    let mut x_max = 0.0f64;
     let mut steps = 0u64;
     let e_limit = 0.5 * (1.0 + ENERGY_GROWTH_LIMIT);
     loop {
-        if steps >= integ.max_steps || t > MAX_SCALED_TIME {
+        if steps >= integ.max_steps || y.2 > MAX_SCALED_TIME {
             return Err(Error::Simulation(format!(
                 "a Hertz (surface energy 0) impact with damping alpha = {alpha} did not separate within {MAX_SCALED_TIME} contact-time units ({steps} steps): the contact is overdamped, the overlap creeps back without releasing the particle; use a smaller damping"
             )));
         }
-        let (yn, vn) = rk4(alpha, y, v, h);
+        let x2 = y.0 * y.0;
+        let h = 0.25 * integ.step / (1.0 + omega * x2 * x2);
+        let yn = rk4(alpha, y, h);
         steps += 1;
-        if v > 0.0 && vn <= 0.0 {
-            let (_, ym) = locate(alpha, (y, v), h, v, vn, |s| s.1);
-            y_max = y_max.max(ym.0).max(y).max(yn);
+        if y.1 > 0.0 && yn.1 <= 0.0 {
+            let ym = locate(alpha, y, h, y.1, yn.1, |s| s.1);
+            x_max = x_max.max(ym.0).max(y.0).max(yn.0);
         }
-        if vn < 0.0 && yn <= 0.0 && t > 0.0 {
-            let (s, ys) = locate(alpha, (y, v), h, y, yn, |s| s.0);
-            return Ok(ScaledHertz { e: (-ys.1).max(0.0), y_max, time: t + s, steps });
+        if yn.1 < 0.0 && yn.0 <= 0.0 && steps > 1 {
+            let ys = locate(alpha, y, h, y.0, yn.0, |s| s.0);
+            let y_max = (x_max * x_max) * (x_max * x_max);
+            return Ok(ScaledHertz { e: (-ys.1).max(0.0), y_max, time: ys.2, steps });
         }
-        (y, v, t) = (yn, vn, t + h);
-        let en = energy(y, v);
+        y = yn;
+        let en = energy(y.0, y.1);
         if !en.is_finite() || en > e_limit {
             return Err(Error::Simulation(format!(
                 "energy grew without a source in a Hertz impact (alpha = {alpha}): the step h = {} is too large",
                 integ.step
             )));
         }
-        if v > 0.0 || y > 0.0 {
-            y_max = y_max.max(y);
-        }
+        x_max = x_max.max(y.0);
     }
 }
 
@@ -160,9 +156,9 @@ mod tests {
     fn undamped_hertz_is_elastic_with_the_closed_form_contact_time() {
         let r = scaled_hertz(0.0, &Integrator::default()).unwrap();
         assert!((r.e - 1.0).abs() < 1e-6, "e = {}", r.e);
-        // t_c = 2.94367 (m/k)^(2/5) v^(-1/5) = 2.94367 (5/4)^(... ) in these units:
-        // t_c v / delta_s with delta_s = (m v^2/k)^(2/5) is 2.943 67 exactly.
-        assert!((r.time / 2.943_67 - 1.0).abs() < 1e-4, "t = {}", r.time);
+        // t_c v / delta_s = 2 int_0^y_max dy / (1 - (4/5) y^(5/2))^(1/2) = 3.218 07
+        // (quadrature), i.e. 2.8683 (m*^2 / (R* E*^2 v))^(1/5).
+        assert!((r.time / 3.218_07 - 1.0).abs() < 1e-5, "t = {}", r.time);
     }
 
     #[test]
@@ -170,6 +166,15 @@ mod tests {
         let integ = Integrator::default();
         let e: Vec<f64> = [0.1, 0.3, 0.6].iter().map(|&a| scaled_hertz(a, &integ).unwrap().e).collect();
         assert!(e[0] < 1.0 && e[1] < e[0] && e[2] < e[1], "{e:?}");
+    }
+
+    #[test]
+    fn the_most_damped_accepted_contact_still_rebounds_cheaply() {
+        let r = scaled_hertz(ALPHA_MAX, &Integrator::default()).unwrap();
+        assert!(r.e > 0.0 && r.e < 1e-4, "e = {}", r.e);
+        assert!(r.steps < 200_000, "{} steps", r.steps);
+        let capped = Integrator { max_steps: 2_000_000, ..Integrator::default() };
+        assert!(scaled_hertz(2.19, &capped).is_err());
     }
 
     #[test]

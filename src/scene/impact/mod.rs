@@ -37,9 +37,12 @@
 //! reported as numbers.
 
 //!
-//! Batches of impacts in parallel: [`batch`]; the sticking-velocity search: [`sticking`].
+//! Batches of impacts in parallel: [`batch`]; the sticking-velocity search: [`sticking`];
+//! the non-adhesive limit (surface energy 0, damped Hertz): [`hertz`].
 
 pub mod batch;
+pub mod hertz;
+pub mod root;
 pub mod sticking;
 
 use crate::contact::jkr::{self, BreakRule};
@@ -261,41 +264,11 @@ fn locate(
     z: impl Fn((f64, f64, f64)) -> f64,
 ) -> (f64, (f64, f64, f64)) {
     let (x0, v0, t0) = y0;
-    let (mut lo, mut flo) = (0.0, z0);
-    let (mut hi, mut fhi) = (h, z1);
-    let mut side = 0i8;
-    let mut best = (h, rk4(a2, c, x0, v0, t0, h));
-    for _ in 0..60 {
-        if flo == fhi {
-            break;
-        }
-        let s = (lo * fhi - hi * flo) / (fhi - flo);
+    let at = |s: f64| {
         let y = rk4(a2, c, x0, v0, t0, s);
-        best = (s, y);
-        let fs = z(y);
-        if fs == 0.0 || (hi - lo) <= 1e-14 * h {
-            break;
-        }
-        if (fs > 0.0) == (flo > 0.0) {
-            lo = s;
-            flo = fs;
-            if side == 1 {
-                fhi *= 0.5;
-            }
-            side = 1;
-        } else {
-            hi = s;
-            fhi = fs;
-            if side == -1 {
-                flo *= 0.5;
-            }
-            side = -1;
-        }
-        if fs.abs() <= 1e-15 * (1.0 + y.0.abs() + y.1.abs()) {
-            break;
-        }
-    }
-    best
+        (y, z(y))
+    };
+    root::illinois(h, z0, z1, 60, 1e-14, at, |y, fs| fs.abs() <= 1e-15 * (1.0 + y.0.abs() + y.1.abs()))
 }
 
 /// The largest overlap / particle radius \[-\] an impact may reach and stay inside the
@@ -317,7 +290,8 @@ pub struct ImpactModel {
     pub alpha: f64,
     /// Break rule.
     pub rule: BreakRule,
-    /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` \[m/s\].
+    /// Velocity scale `V = sqrt(F_C a0^2 / (R m*))` \[m/s\] (0 in the Hertz limit, as the
+    /// two scales below).
     pub velocity_scale: f64,
     /// Time scale `a0^2 / (R V)` \[s\].
     pub time_scale: f64,
@@ -365,6 +339,37 @@ impl ImpactModel {
     ) -> Result<Self, InvalidParam> {
         let pair = Pair::new(&particle, &partner, surface_energy)?;
         let alpha = damping.alpha()?;
+        if pair.surface_energy == 0.0 {
+            // The Hertz limit: no JKR scales (they are all 0); see [`hertz`].
+            let k = 4.0 / 3.0 * pair.youngs * pair.radius.sqrt();
+            if !(k.is_finite() && k > 0.0 && pair.mass.is_finite() && pair.mass > 0.0) {
+                return Err(InvalidParam::new(
+                    "radius, density, youngs",
+                    format!("{:e} m, {:e} kg/m^3, {:e} Pa", particle.radius, particle.density, particle.youngs),
+                    "values whose Hertz stiffness and mass are finite and > 0 in double precision",
+                ));
+            }
+            if alpha > hertz::ALPHA_MAX {
+                return Err(InvalidParam::new(
+                    "damping",
+                    alpha,
+                    format!(
+                        "alpha in [0, {}] at surface energy 0 (restitution down to about 2e-5; a more damped Hertz contact creeps apart and above about 2.185 never releases the particle)",
+                        hertz::ALPHA_MAX
+                    ),
+                ));
+            }
+            return Ok(Self {
+                particle,
+                partner,
+                pair,
+                alpha,
+                rule,
+                velocity_scale: 0.0,
+                time_scale: 0.0,
+                overlap_scale: 0.0,
+            });
+        }
         let overlap_scale = pair.a0().powi(2) / pair.radius;
         let velocity_scale = (pair.pull_off_force() * overlap_scale / pair.mass).sqrt();
         let time_scale = overlap_scale / velocity_scale;
@@ -381,9 +386,18 @@ impl ImpactModel {
         Ok(Self { particle, partner, pair, alpha, rule, velocity_scale, time_scale, overlap_scale })
     }
 
+    /// Whether this is the non-adhesive (Hertz) limit, surface energy exactly 0: impacts
+    /// are then integrated by [`hertz`] (in the overlap: the JKR variable `x = (a/a0)^(1/2)`
+    /// is undefined at `a0 = 0`), never stick, and the JKR scales
+    /// (`velocity_scale`, `time_scale`, `overlap_scale`) are 0. A tiny `gamma > 0` takes
+    /// the JKR path, whose scales are checked in [`ImpactModel::new`].
+    pub fn is_hertz(&self) -> bool {
+        self.pair.surface_energy == 0.0
+    }
+
     /// The undamped sticking velocity `v_c0 = sqrt(2 W / m*)` \[m/s\] of this rule
     /// (model.md §6; `3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3)` for `marshall`
-    /// and a wall).
+    /// and a wall); 0 in the Hertz limit.
     pub fn undamped_sticking_velocity(&self) -> f64 {
         (2.0 * self.rule.scaled_pull_off_work()).sqrt() * self.velocity_scale
     }
@@ -429,9 +443,25 @@ impl ImpactModel {
         (d.powf(2.5) * 16.0 * p.youngs * p.radius.sqrt() / (15.0 * p.mass)).sqrt()
     }
 
-    /// Solve one impact at incident speed `v_in` \[m/s\] (field `velocity`, > 0).
+    /// Solve one impact at incident speed `v_in` \[m/s\] (field `velocity`, > 0): the JKR
+    /// integration, or the damped Hertz one ([`hertz`]) at surface energy 0.
     pub fn impact(&self, v_in: f64, integ: &Integrator) -> Result<Impact> {
         let v_in = check::positive("velocity", v_in)?;
+        if self.is_hertz() {
+            let p = &self.pair;
+            let k = 4.0 / 3.0 * p.youngs * p.radius.sqrt();
+            let delta_s = (p.mass * v_in * v_in / k).powf(0.4);
+            let r = hertz::scaled_hertz(self.alpha, integ)?;
+            return Ok(Impact {
+                v_in,
+                v_out: r.e * v_in,
+                e: r.e,
+                stuck: false,
+                max_overlap: r.y_max * delta_s,
+                contact_time: r.time * delta_s / v_in,
+                steps: r.steps,
+            });
+        }
         let r = scaled_impact(self.alpha, self.rule, v_in / self.velocity_scale, integ)?;
         let v_out = r.e * v_in;
         Ok(Impact {

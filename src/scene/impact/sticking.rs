@@ -1,7 +1,7 @@
 //! The sticking velocity: the incident speed above which the particle rebounds.
 
 use crate::contact::BreakRule;
-use crate::error::{Error, Result};
+use crate::error::{Error, InvalidParam, Result};
 use crate::scene::impact::{scaled_impact, ImpactModel, Integrator};
 
 /// Default relative tolerance of the sticking-velocity search.
@@ -48,8 +48,23 @@ pub fn scaled_sticking_velocity(alpha: f64, rule: BreakRule, integ: &Integrator,
     Ok(0.5 * (lo + hi))
 }
 
-/// Sticking velocity \[m/s\] of an impact model.
+/// The answer to a sticking-velocity question at surface energy 0: there is none.
+/// The field is `surface_energy` (callers rename it to their flag or key).
+pub fn no_sticking_without_adhesion() -> InvalidParam {
+    InvalidParam::new(
+        "surface_energy",
+        0,
+        "> 0 [J/m^2] for a sticking velocity: without adhesion (the Hertz limit) every impact rebounds, so there is none",
+    )
+}
+
+/// Sticking velocity \[m/s\] of an impact model. In the Hertz limit (surface energy
+/// 0, [`ImpactModel::is_hertz`]) there is none: an error from
+/// [`no_sticking_without_adhesion`] (exit code 2).
 pub fn sticking_velocity(model: &ImpactModel, integ: &Integrator, rel_tol: f64) -> Result<f64> {
+    if model.is_hertz() {
+        return Err(no_sticking_without_adhesion().into());
+    }
     Ok(scaled_sticking_velocity(model.alpha, model.rule, integ, rel_tol)? * model.velocity_scale)
 }
 

@@ -118,8 +118,8 @@ pub struct ObliqueImpact {
 
 impl ObliqueModel {
     /// The model of `particle` on `partner` (a rigid or elastic wall, or an identical
-    /// particle) with surface energy `gamma` [J/m^2], damping, break rule and
-    /// resistances.
+    /// particle) with surface energy `gamma` > 0 [J/m^2] (0 is refused: the normal loop
+    /// runs in JKR scales), damping, break rule and resistances.
     ///
     /// ```
     /// use jkrdem::contact::{BreakRule, Damping, Particle, Partner, Resistance};
@@ -140,6 +140,14 @@ impl ObliqueModel {
         res: &Resistance,
     ) -> Result<Self, InvalidParam> {
         res.validate()?;
+        if gamma == 0.0 {
+            // The normal loop runs in the scaled JKR variable (a/a0)^(1/2), undefined at a0 = 0.
+            return Err(InvalidParam::new(
+                "surface_energy",
+                gamma,
+                "> 0 [J/m^2] for oblique impacts: they need adhesion (the normal and tangential integration is scaled by the JKR contact radius a0, which vanishes at 0); for no adhesion use a tiny value such as 1e-9, as studies/oblique_alumina.toml does",
+            ));
+        }
         let normal = ImpactModel::new(particle, partner, gamma, damping, rule)?;
         let inertia = 0.4 * particle.mass() * particle.radius * particle.radius;
         let partner_inertia = if partner == Partner::Particle { inertia } else { 0.0 };

@@ -262,7 +262,7 @@ impl PackingConfig {
             return Err(InvalidParam::new("particle.size_spread", self.size_spread, "in [0, 0.5)"));
         }
         let sec = |e: InvalidParam| e.in_section("contact");
-        check::positive("surface_energy", self.surface_energy).map_err(sec)?;
+        adhesive("surface_energy", self.surface_energy).map_err(sec)?;
         self.damping.alpha().map_err(sec)?;
         self.resistance.validate().map_err(|e| e.in_section("contact.resistance"))?;
         match self.wall {
@@ -282,7 +282,7 @@ impl PackingConfig {
             r.validate().map_err(|e| e.in_section("partner.resistance"))?;
         }
         if let Some(g) = self.wall_surface_energy {
-            check::positive("surface_energy", g).map_err(|e| e.in_section("partner"))?;
+            adhesive("surface_energy", g).map_err(|e| e.in_section("partner"))?;
         }
         let d = &self.deposition;
         let sec = |e: InvalidParam| e.in_section("deposition");
@@ -380,4 +380,17 @@ impl PackingConfig {
         }
         range
     }
+}
+
+/// A packing's surface energy: finite and > 0. 0 is refused saying why: the 3D contact
+/// law is written in the JKR scales `F_C`, `a0`, which vanish there.
+fn adhesive(field: &str, g: f64) -> Result<f64, InvalidParam> {
+    if g == 0.0 {
+        return Err(InvalidParam::new(
+            field,
+            g,
+            "> 0 [J/m^2] in a packing: its contact law needs adhesion (it is scaled by the JKR pull-off force and contact radius, which vanish at 0); for a non-adhesive pair use a tiny value such as 1e-9",
+        ));
+    }
+    check::positive(field, g)
 }

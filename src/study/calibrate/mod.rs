@@ -12,5 +12,23 @@
 
 pub mod observables;
 pub mod posterior;
+pub mod run;
 pub mod spec;
 pub mod targets;
+
+use crate::error::Result;
+use crate::study::file::StudyFile;
+use crate::study::kind::{RunOptions, Study};
+
+/// Plan a calibration study file: [`spec::check`] (every input, the scene planned at
+/// the bounds of every parameter in every variant), the memory check of the scene at the
+/// box's midpoint, and the provenance. Nothing runs.
+pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
+    let spec = spec::check(file)?;
+    let mid: Vec<f64> = spec.parameters.iter().map(|p| p.physical(0.5)).collect();
+    let cfg = spec.scene_config(0, &mid)?;
+    crate::study::packing::check_size(&cfg, rayon::current_num_threads().max(1), opts)?;
+    let seeds: Vec<u64> = (0..spec.seeds as u64).map(|s| cfg.deposition.seed + s).collect();
+    let prov = file.provenance(crate::study::packing::contact_options(&cfg), seeds)?;
+    Ok(Box::new(run::CalibratePlan { spec, prov }))
+}

@@ -211,7 +211,9 @@ impl Spec {
     /// checked by the packing kind's own code (reduction included).
     pub fn scene_config(&self, variant: usize, x: &[f64]) -> Result<PackingConfig> {
         let mut o = self.variants[variant].1.clone();
-        o.extend(self.parameters.iter().zip(x).map(|(p, v)| Override { key: p.name.clone(), value: toml::Value::Float(*v) }));
+        o.extend(
+            self.parameters.iter().zip(x).map(|(p, v)| Override { key: p.name.clone(), value: toml::Value::Float(*v) }),
+        );
         let s: PackingStudy = self.scene.clone().with_overrides(&o)?.parse()?;
         s.config()
     }
@@ -254,7 +256,9 @@ pub fn check(file: &StudyFile) -> Result<Spec> {
         let scale = match p.scale.as_deref() {
             None | Some("linear") => Scale::Linear,
             Some("log") => Scale::Log,
-            Some(o) => return Err(InvalidParam::new(field("scale"), format!("\"{o}\""), "\"linear\" or \"log\"").into()),
+            Some(o) => {
+                return Err(InvalidParam::new(field("scale"), format!("\"{o}\""), "\"linear\" or \"log\"").into())
+            }
         };
         if scale == Scale::Log && p.low <= 0.0 {
             return Err(InvalidParam::new(field("low"), p.low, "> 0 for scale = \"log\"").into());
@@ -298,7 +302,9 @@ pub fn check(file: &StudyFile) -> Result<Spec> {
     }
     let initial = f.design.initial.unwrap_or(3 * d + 2);
     if initial < d + 2 {
-        return Err(InvalidParam::new("design.initial", initial, format!(">= {} (d + 2, d = {d} parameters)", d + 2)).into());
+        return Err(
+            InvalidParam::new("design.initial", initial, format!(">= {} (d + 2, d = {d} parameters)", d + 2)).into()
+        );
     }
     let sequential = f.design.sequential.unwrap_or(4);
     let batch = f.design.batch.unwrap_or(2);
@@ -341,7 +347,11 @@ pub fn check(file: &StudyFile) -> Result<Spec> {
                 let mut x = mid.clone();
                 x[j] = b;
                 spec.scene_config(v, &x).map_err(|e| {
-                    let field = if spec.variants[v].1.is_empty() { format!("parameter.{j}.name") } else { format!("parameter.{j}.name / variant {}", spec.variants[v].0) };
+                    let field = if spec.variants[v].1.is_empty() {
+                        format!("parameter.{j}.name")
+                    } else {
+                        format!("parameter.{j}.name / variant {}", spec.variants[v].0)
+                    };
                     Error::Input(format!(
                         "invalid {field} = \"{}\" at {b}: the scene {} does not take it: {e}",
                         p.name,
@@ -424,13 +434,13 @@ mod tests {
     fn variants_are_checked_and_named_by_the_targets() {
         let v = "[[variant]]\nname = \"fast\"\nset = [\"deposition.velocity=1.0\"]\n";
         let two = "observable,value,sd,variant\npacking_fraction,0.45,0.01,base\npacking_fraction,0.40,0.01,fast\n";
-        let s = check(&folder("var", &format!("{v}{}", study(GAMMA, "packings = 12")), two)).unwrap();
+        let s = check(&folder("var", &format!("{}{v}", study(GAMMA, "packings = 12")), two)).unwrap();
         assert_eq!(s.per_point(), 2);
         assert!((s.scene_config(1, &[1e-3]).unwrap().deposition.velocity - 1.0).abs() < 1e-15);
-        let e = err("var-budget", &format!("{v}{}", study(GAMMA, "packings = 8")), two);
+        let e = err("var-budget", &format!("{}{v}", study(GAMMA, "packings = 8")), two);
         assert!(e.contains(">= 10"), "{e}");
         let bad = "[[variant]]\nname = \"fast\"\nset = [\"deposition.velocityy=1.0\"]\n";
-        let e = err("var-key", &format!("{bad}{}", study(GAMMA, "packings = 12")), two);
+        let e = err("var-key", &format!("{}{bad}", study(GAMMA, "packings = 12")), two);
         assert!(e.contains("variant fast") && e.contains("velocityy"), "{e}");
     }
 

@@ -38,7 +38,9 @@ pub fn parse(path: &Path, text: &str, variants: &[String]) -> Result<Vec<Target>
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |name: &str| cols.iter().position(|c| *c == name);
     let need = |name: &str| {
-        col(name).ok_or_else(|| at(hl + 1, format!("missing column '{name}': allowed columns observable,value,sd[,variant]")))
+        col(name).ok_or_else(|| {
+            at(hl + 1, format!("missing column '{name}': allowed columns observable,value,sd[,variant]"))
+        })
     };
     let (co, cv, cs) = (need("observable")?, need("value")?, need("sd")?);
     let cvar = col("variant");
@@ -58,7 +60,13 @@ pub fn parse(path: &Path, text: &str, variants: &[String]) -> Result<Vec<Target>
         })?;
         let vname = cvar.map(|c| f[c]).filter(|s| !s.is_empty()).unwrap_or("base");
         let variant = variants.iter().position(|v| v == vname).ok_or_else(|| {
-            at(n, format!("invalid variant = \"{vname}\": allowed {} (the study's [[variant]] names)", variants.join(", ")))
+            at(
+                n,
+                format!(
+                    "invalid variant = \"{vname}\": allowed {} (the study's [[variant]] names)",
+                    variants.join(", ")
+                ),
+            )
         })?;
         let num = |field: &str, s: &str| -> Result<f64> {
             s.parse::<f64>()
@@ -77,7 +85,10 @@ pub fn parse(path: &Path, text: &str, variants: &[String]) -> Result<Vec<Target>
         out.push(Target { observable, variant, value, sd });
     }
     if out.is_empty() {
-        return Err(Error::Input(format!("{}: no target rows: allowed at least one observable,value,sd", path.display())));
+        return Err(Error::Input(format!(
+            "{}: no target rows: allowed at least one observable,value,sd",
+            path.display()
+        )));
     }
     Ok(out)
 }
