@@ -3,6 +3,8 @@
 //! none, and a study stopped after its first deposition resumes to the rows of an
 //! uninterrupted run, bit for bit on every observable.
 
+mod common;
+
 use jkrdem::observe::{Observer, Silent};
 use jkrdem::study::{run_study, RunOptions};
 use std::path::{Path, PathBuf};
@@ -223,4 +225,53 @@ fn packing_reduction_resumes_to_the_same_comparison() {
     };
     assert_eq!(packing(&part), packing(&clean));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An uncertainty study stopped part way leaves `run_state.json` saying so (its runs
+/// are kept in `samples.csv`), and the rerun resumes from them and removes it.
+#[test]
+fn an_interrupted_uncertainty_study_says_so_and_resumes() {
+    let dir = std::env::temp_dir().join(format!("jkrdem-resume-uq-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(&study, common::uq::NOISY).unwrap();
+    let opts = RunOptions::into_dir(dir.join("out"));
+    let stop = Counting::new(100);
+    let e = run_study(&study, &opts, &stop).err().expect("cancelled");
+    assert!(matches!(e, jkrdem::Error::Cancelled), "{e}");
+    let st: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/run_state.json")).unwrap()).unwrap();
+    assert_eq!(st["state"], "interrupted", "{st}");
+    assert!(st["message"].as_str().unwrap().contains("rerun the same command to resume"), "{st}");
+    let kept = st["runs_stored"].as_u64().unwrap();
+    assert!(kept >= 100 && kept < 8000, "{st}");
+    let again = RunsPhase::default();
+    run_study(&study, &opts, &again).unwrap();
+    assert_eq!(again.resumed.load(Ordering::SeqCst), kept, "the kept runs are reused");
+    assert_eq!(again.runs.load(Ordering::SeqCst), 8000 - kept, "only the rest is run");
+    assert!(!dir.join("out/run_state.json").exists(), "a finished run leaves no state file");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Counts the units of the "runs" phase only (the report phases advance too).
+#[derive(Default)]
+struct RunsPhase {
+    in_runs: std::sync::atomic::AtomicBool,
+    runs: AtomicU64,
+    resumed: AtomicU64,
+}
+
+impl Observer for RunsPhase {
+    fn begin(&self, label: &str, _total: u64) {
+        self.in_runs.store(label == "runs", Ordering::SeqCst);
+    }
+    fn advance(&self, n: u64) {
+        if self.in_runs.load(Ordering::SeqCst) {
+            self.runs.fetch_add(n, Ordering::SeqCst);
+        }
+    }
+    fn resumed(&self, n: u64) {
+        self.resumed.fetch_add(n, Ordering::SeqCst);
+    }
 }

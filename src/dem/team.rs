@@ -33,8 +33,11 @@ use std::time::{Duration, Instant};
 
 /// How long a helper spins without work before it parks.
 const PARK_AFTER: Duration = Duration::from_micros(200);
-/// How long a leader spins for the last claimed calls before it parks.
-const LEADER_SPIN: Duration = Duration::from_micros(30);
+/// How long a leader spins for the last claimed calls before it parks. 30 us cost an
+/// unloaded 2-thread team 15 % of its rate (the wake-up after a park is slower than
+/// the imbalance of the parts at 2,000 spheres); 500 us keeps the unloaded rate and the
+/// gain under load (docs/performance.md, "The deposition team under load").
+const LEADER_SPIN: Duration = Duration::from_micros(500);
 /// Spins between two looks at the clock (and, for a helper, a `yield_now`).
 const SPINS_PER_CHECK: u32 = 256;
 /// A wait for the helpers shorter than this never counts as slow.

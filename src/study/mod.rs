@@ -6,7 +6,8 @@
 //! [`KINDS`] ([`kind`]), and runs with an [`Observer`](crate::observe::Observer).
 //! Kinds: [`sweep`] (impact sweeps), [`fit`] (inversion of restitution data),
 //! [`packing`] (one deposition), [`adhesion`] (packings against the adhesion number), [`reduce`] (stiffness-reduction studies, with
-//! [`reduce::depositions`]), [`uq`] (uncertainty propagation). Old spellings of keys are
+//! [`reduce::depositions`]), [`uq`] (uncertainty propagation), [`calibrate`] (parameters
+//! calibrated to bulk packing measurements). Old spellings of keys are
 //! refused by [`legacy`].
 
 pub mod adhesion;

@@ -227,32 +227,50 @@ impl<T: Record> Depositions<T> {
     /// removed; on Ctrl-C it says "interrupted", on another error "failed", both with
     /// how to resume. Returns `r`.
     pub fn conclude<R>(&self, r: Result<R>) -> Result<R> {
-        // The run's own error is the one to report: a failed write of the state is not.
-        let _ = match &r {
-            Ok(_) => {
-                let p = self.dir.join(STATE);
-                return match std::fs::remove_file(&p) {
-                    Ok(()) => r,
-                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => r,
-                    Err(e) => Err(Error::io(format!("cannot remove {}", p.display()), e)),
-                };
-            }
-            Err(Error::Cancelled) => self.write_state("interrupted", None),
-            Err(e) => self.write_state("failed", Some(&e.to_string())),
-        };
-        r
+        self.state().conclude(r, self.stored.load(Ordering::Relaxed))
+    }
+
+    fn state(&self) -> RunState<'_> {
+        RunState { dir: &self.dir, store: STORE, what: "depositions", file: STATE.to_string() }
     }
 
     fn write_state(&self, state: &str, error: Option<&str>) -> Result<()> {
-        let n = self.stored.load(Ordering::Relaxed);
+        self.state().write(state, error, self.stored.load(Ordering::Relaxed))
+    }
+}
+
+/// `run_state.json` of a study whose runs are kept in a store as they finish (the
+/// depositions of a sweep or a reduction, the runs of an uncertainty study): while they
+/// run it says so, with the process id and the count stored, so that a run that was
+/// killed leaves "if process N is no longer running, this run was interrupted: rerun
+/// the same command to resume"; Ctrl-C turns it into "interrupted", a failure into
+/// "failed"; it is removed when every run is done. A rerun overwrites it: it never
+/// blocks a resume (the store's lock refuses two runs at once).
+pub struct RunState<'a> {
+    /// The output folder.
+    pub dir: &'a Path,
+    /// The store's file name in it.
+    pub store: &'a str,
+    /// What the store holds, plural ("depositions", "runs").
+    pub what: &'a str,
+    /// The state file's name in `dir` ([`STATE`]; one per shard of a sharded study, so
+    /// shards running side by side in one folder keep their own).
+    pub file: String,
+}
+
+impl RunState<'_> {
+    /// Write the state `state` ("running", "interrupted" or "failed", with `error`),
+    /// `stored` runs being in the store.
+    pub fn write(&self, state: &str, error: Option<&str>, stored: usize) -> Result<()> {
+        let (n, store, what) = (stored, self.store, self.what);
         let pid = std::process::id();
         let message = match state {
             "running" => format!(
-                "running in process {pid}; if that process is no longer running, this run was interrupted: rerun the same command to resume ({n} depositions stored in {STORE})"
+                "running in process {pid}; if that process is no longer running, this run was interrupted: rerun the same command to resume ({n} {what} stored in {store})"
             ),
-            "interrupted" => format!("interrupted: rerun the same command to resume ({n} depositions stored in {STORE})"),
+            "interrupted" => format!("interrupted: rerun the same command to resume ({n} {what} stored in {store})"),
             _ => format!(
-                "failed: {}; the {n} finished depositions are kept in {STORE}: rerun the same command to resume",
+                "failed: {}; the {n} finished {what} are kept in {store}: rerun the same command to resume",
                 error.unwrap_or("")
             ),
         };
@@ -260,12 +278,31 @@ impl<T: Record> Depositions<T> {
             "state": state,
             "message": message,
             "process": pid,
-            "depositions_stored": n,
-            "store": STORE,
+            format!("{what}_stored"): n,
+            "store": store,
             "tool": "jkrdem",
             "version": crate::VERSION,
         });
-        crate::io::write_atomic(&self.dir.join(STATE), format!("{v:#}\n").as_bytes())
+        crate::io::write_atomic(&self.dir.join(&self.file), format!("{v:#}\n").as_bytes())
+    }
+
+    /// End the phase with its result `r` (`stored` runs in the store): on success the
+    /// state file is removed; on Ctrl-C it says "interrupted", on another error
+    /// "failed". Returns `r` (a failed write of the state is not the error to report).
+    pub fn conclude<R>(&self, r: Result<R>, stored: usize) -> Result<R> {
+        let _ = match &r {
+            Ok(_) => {
+                let p = self.dir.join(&self.file);
+                return match std::fs::remove_file(&p) {
+                    Ok(()) => r,
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound => r,
+                    Err(e) => Err(Error::io(format!("cannot remove {}", p.display()), e)),
+                };
+            }
+            Err(Error::Cancelled) => self.write("interrupted", None, stored),
+            Err(e) => self.write("failed", Some(&e.to_string()), stored),
+        };
+        r
     }
 }
 

@@ -239,6 +239,13 @@ impl Plan {
             .collect();
         let total = todo.len() + existing.iter().filter(|r| keep(r.sample)).count();
         let appender = Appender::open(path, preamble, &header)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let store_name = path.file_name().and_then(|f| f.to_str()).unwrap_or("samples.csv");
+        // samples.csv: run_state.json; samples.shard-K-of-N.csv: run_state.shard-K-of-N.json.
+        let shard = store_name.strip_prefix("samples").and_then(|r| r.strip_suffix(".csv")).unwrap_or("");
+        let file = format!("run_state{shard}.json");
+        let state = crate::study::resume::RunState { dir, store: store_name, what: "runs", file };
+        state.write("running", None, existing.len())?;
         obs.begin("runs", total as u64);
         obs.resumed((total - todo.len()) as u64);
         let primary = self.report.primary;
@@ -281,8 +288,9 @@ impl Plan {
             Ok(())
         });
         obs.finish();
-        result?;
-        Ok(done_now.into_inner())
+        let ran = done_now.into_inner();
+        state.conclude(result, existing.len() + ran)?;
+        Ok(ran)
     }
 
     /// The rows of a complete study: all planned runs present, else an input error
