@@ -35,10 +35,9 @@ fn set_threads(threads: Option<usize>) -> jkrdem::Result<()> {
     if !(1..=MAX_THREADS).contains(&n) {
         return Err(jkrdem::error::InvalidParam::new("--threads", n, format!("an integer in 1..={MAX_THREADS}")).into());
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build_global()
-        .map_err(|e| jkrdem::Error::io(format!("--threads {n}: cannot start the thread pool"), std::io::Error::other(e)))
+    rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| {
+        jkrdem::Error::io(format!("--threads {n}: cannot start the thread pool"), std::io::Error::other(e))
+    })
 }
 
 #[derive(Subcommand)]

@@ -238,14 +238,14 @@ fn an_interrupted_uncertainty_study_says_so_and_resumes() {
     std::fs::write(&study, common::uq::NOISY).unwrap();
     let opts = RunOptions::into_dir(dir.join("out"));
     let stop = Counting::new(100);
-    let e = run_study(&study, &opts, &stop).err().expect("cancelled");
+    let e = run_study(&study, &opts, &stop).expect_err("cancelled");
     assert!(matches!(e, jkrdem::Error::Cancelled), "{e}");
     let st: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/run_state.json")).unwrap()).unwrap();
     assert_eq!(st["state"], "interrupted", "{st}");
     assert!(st["message"].as_str().unwrap().contains("rerun the same command to resume"), "{st}");
     let kept = st["runs_stored"].as_u64().unwrap();
-    assert!(kept >= 100 && kept < 8000, "{st}");
+    assert!((100..8000).contains(&kept), "{st}");
     let again = RunsPhase::default();
     run_study(&study, &opts, &again).unwrap();
     assert_eq!(again.resumed.load(Ordering::SeqCst), kept, "the kept runs are reused");

@@ -52,7 +52,8 @@ fn key_at(text: &str, line: usize) -> Option<String> {
     }
     let section = lines[..line - 1].iter().rev().find_map(|l| {
         let t = l.trim();
-        (t.starts_with('[') && !t.starts_with("[[")).then(|| t.trim_matches(|c| c == '[' || c == ']').trim().to_string())
+        (t.starts_with('[') && !t.starts_with("[["))
+            .then(|| t.trim_matches(|c| c == '[' || c == ']').trim().to_string())
     });
     Some(match section {
         Some(s) if !s.is_empty() => format!("{s}.{k}"),

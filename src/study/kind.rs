@@ -97,7 +97,11 @@ pub const KINDS: &[Kind] = &[
         plan: super::adhesion::plan,
     },
     Kind { name: "uncertainty", about: "parameter uncertainty propagated to observables", plan: super::uq::plan },
-    Kind { name: "calibrate", about: "DEM parameters calibrated to bulk packing measurements", plan: super::calibrate::plan },
+    Kind {
+        name: "calibrate",
+        about: "DEM parameters calibrated to bulk packing measurements",
+        plan: super::calibrate::plan,
+    },
 ];
 
 /// A planned study and its output folder (created and checked writable).

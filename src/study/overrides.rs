@@ -34,7 +34,8 @@ impl Override {
         let bad = |why: &str| Error::Input(format!("invalid --set {text}: {why}"));
         let (key, value) = text.split_once('=').ok_or_else(|| bad("allowed KEY=VALUE"))?;
         let key = key.trim();
-        let segment_ok = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let segment_ok =
+            |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if !key.split('.').all(segment_ok) {
             return Err(bad("allowed a dotted key of letters, digits, '_' and '-' (deposition.count)"));
         }
