@@ -64,18 +64,10 @@ fn rhs(alpha: f64, x: f64, v: f64) -> (f64, f64, f64) {
     (v, gp * (-x3 * x3 - alpha * x * v), gp)
 }
 
+/// One RK4 step of the scaled Hertz impact.
 #[inline(always)]
-fn rk4(alpha: f64, (x, v, t): (f64, f64, f64), h: f64) -> (f64, f64, f64) {
-    let (k1x, k1v, k1t) = rhs(alpha, x, v);
-    let (k2x, k2v, k2t) = rhs(alpha, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
-    let (k3x, k3v, k3t) = rhs(alpha, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
-    let (k4x, k4v, k4t) = rhs(alpha, x + h * k3x, v + h * k3v);
-    let w = h / 6.0;
-    (
-        x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
-        v + w * (k1v + 2.0 * (k2v + k3v) + k4v),
-        t + w * (k1t + 2.0 * (k2t + k3t) + k4t),
-    )
+fn rk4(alpha: f64, y: (f64, f64, f64), h: f64) -> (f64, f64, f64) {
+    super::root::rk4_step(|x, v| rhs(alpha, x, v), y, h)
 }
 
 /// Scaled energy `v^2/2 + (2/5) y^(5/2)` (units `m* v_in^2`), `y = x^4`.

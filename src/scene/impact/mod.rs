@@ -108,16 +108,7 @@ fn rhs(a2: f64, c: f64, x: f64, v: f64) -> (f64, f64, f64) {
 /// scaled load `c` resisting the approach (0 in the normal impact).
 #[inline(always)]
 fn rk4(a2: f64, c: f64, x: f64, v: f64, t: f64, h: f64) -> (f64, f64, f64) {
-    let (k1x, k1v, k1t) = rhs(a2, c, x, v);
-    let (k2x, k2v, k2t) = rhs(a2, c, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
-    let (k3x, k3v, k3t) = rhs(a2, c, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
-    let (k4x, k4v, k4t) = rhs(a2, c, x + h * k3x, v + h * k3v);
-    let w = h / 6.0;
-    (
-        x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
-        v + w * (k1v + 2.0 * (k2v + k3v) + k4v),
-        t + w * (k1t + 2.0 * (k2t + k3t) + k4t),
-    )
+    root::rk4_step(|x, v| rhs(a2, c, x, v), (x, v, t), h)
 }
 
 /// Scaled mechanical energy `v^2/2 + u(x)`.

@@ -1,6 +1,35 @@
-//! The event search of the impact integrators: where a quantity of the state changes
-//! sign inside one RK4 step (the maximum overlap, the separation), found on the step
-//! length so the located state is the integrator's own fourth-order solution.
+//! What the impact integrators (JKR and Hertz) share: the classical RK4 step of the
+//! state `(x, v, t)` in the scaled time, and the event search: where a quantity of the
+//! state changes sign inside one step (the maximum overlap, the separation), found on
+//! the step length so the located state is the integrator's own fourth-order solution.
+
+/// One classical RK4 step of length `h` from `(x, v, t)`, where `rhs(x, v)` returns
+/// `(dx/ds, dv/ds, dt/ds)` (the right-hand side does not depend on `t`).
+///
+/// ```
+/// use jkrdem::scene::impact::root::rk4_step;
+/// // x' = v, v' = -x, t' = 1: a quarter period of the harmonic oscillator.
+/// let n = 1000;
+/// let h = std::f64::consts::FRAC_PI_2 / n as f64;
+/// let mut y = (1.0, 0.0, 0.0);
+/// for _ in 0..n {
+///     y = rk4_step(|x, v| (v, -x, 1.0), y, h);
+/// }
+/// assert!(y.0.abs() < 1e-12 && (y.1 + 1.0).abs() < 1e-12);
+/// ```
+#[inline(always)]
+pub fn rk4_step(rhs: impl Fn(f64, f64) -> (f64, f64, f64), (x, v, t): (f64, f64, f64), h: f64) -> (f64, f64, f64) {
+    let (k1x, k1v, k1t) = rhs(x, v);
+    let (k2x, k2v, k2t) = rhs(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+    let (k3x, k3v, k3t) = rhs(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+    let (k4x, k4v, k4t) = rhs(x + h * k3x, v + h * k3v);
+    let w = h / 6.0;
+    (
+        x + w * (k1x + 2.0 * (k2x + k3x) + k4x),
+        v + w * (k1v + 2.0 * (k2v + k3v) + k4v),
+        t + w * (k1t + 2.0 * (k2t + k3t) + k4t),
+    )
+}
 
 /// Zero of `z(state(s))` for the step length `s` in `(0, h]`, `z` going from `z0` (at
 /// 0) to `z1` (at `h`) with a sign change: the Illinois method (regula falsi that halves
