@@ -1,4 +1,4 @@
-//! Diagnostic of the peer scene (docs/performance.md (packing section), "the lift-off"):
+//! Diagnostic of the peer scene (docs/history/performance-log.md, "The lift-off with the seed's rolling law"):
 //! integrate the cloud of a `cloud_fraction` study and print, every EVERY steps, the
 //! bed's centre of mass [d], its vertical velocity [U0], the lowest centre [d], the
 //! number of wall contacts and the kinetic energies (translation, translation minus

@@ -20,8 +20,8 @@
 //! docs/figures/uncertainty_silica_packing_wide/direct_samples.csv` (docs/performance.md,
 //! "The emulator on packings").
 
+use jkrdem::numerics::emulator::{Emulator, EmulatorOptions};
 use jkrdem::study::uq;
-use jkrdem::study::uq::emulator::{Emulator, EmulatorOptions};
 use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -90,7 +90,7 @@ fn against_direct(
     pool: &[Vec<f64>],
     path: &Path,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    use uq::stats::{bootstrap_ci, mean, sd, Moment};
+    use jkrdem::numerics::stats::{bootstrap_ci, mean, sd, Moment};
     let names = plan.scene.observable_names();
     let mut direct = uq::store::read(path, &plan.header(), plan.parameter_names().len(), names.len())?;
     direct.sort_by_key(|r| (r.sample, r.replica));

@@ -1,6 +1,13 @@
 //! Error types. Every user-facing failure is an [`Error`]; input errors map to exit code 2.
+//!
+//! The engine's typed failures ([`DemError`], in [`engine`]) live here too, so that
+//! [`Error::Simulation`] carries them typed while this base layer imports nothing.
 
 use std::fmt;
+
+pub mod engine;
+
+pub use engine::{Counterpart, DemError, EngineFailure};
 
 /// A parameter outside its allowed range, reported as one line naming the
 /// field, the value and the range.
@@ -12,6 +19,9 @@ pub struct InvalidParam {
     pub value: String,
     /// The allowed range, in words (`finite and > 0`).
     pub allowed: String,
+    /// The file the value was read from, if the message names it (`study.toml`): the
+    /// line then starts `study.toml: invalid ...`.
+    pub file: Option<String>,
 }
 
 impl InvalidParam {
@@ -26,14 +36,29 @@ impl InvalidParam {
     /// assert_eq!(InvalidParam::new("x", 0.25, "> 0").value, "0.25");
     /// ```
     pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
-        Self { field: field.into(), value: short_number(value.to_string()), allowed: allowed.into() }
+        Self { field: field.into(), value: short_number(value.to_string()), allowed: allowed.into(), file: None }
     }
 
-    /// Rename the field to its command-line flag: `surface_energy` becomes `--surface-energy`.
-    pub fn as_flag(mut self) -> Self {
-        if !self.field.starts_with("--") {
-            self.field = format!("--{}", self.field.replace('_', "-"));
-        }
+    /// A new error with `value` exactly as given (a TOML or JSON value as the file
+    /// holds it), not written short.
+    ///
+    /// ```
+    /// use jkrdem::error::InvalidParam;
+    /// assert_eq!(InvalidParam::as_written("kind", "1000000000", "a string").value, "1000000000");
+    /// ```
+    pub fn as_written(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        Self { field: field.into(), value: value.to_string(), allowed: allowed.into(), file: None }
+    }
+
+    /// Name the file the value was read from, written first in the message.
+    ///
+    /// ```
+    /// use jkrdem::error::InvalidParam;
+    /// let e = InvalidParam::new("name", "\"a b\"", "letters").in_file("s.toml");
+    /// assert_eq!(e.to_string(), "s.toml: invalid name = \"a b\": allowed letters");
+    /// ```
+    pub fn in_file(mut self, file: impl fmt::Display) -> Self {
+        self.file = Some(file.to_string());
         self
     }
 
@@ -63,6 +88,9 @@ fn short_number(text: String) -> String {
 
 impl fmt::Display for InvalidParam {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.file {
+            write!(f, "{file}: ")?;
+        }
         write!(f, "invalid {} = {}: allowed {}", self.field, self.value, self.allowed)
     }
 }
@@ -78,9 +106,22 @@ pub enum Error {
     /// Input that cannot be used: a malformed study or data file (exit code 2).
     #[error("{0}")]
     Input(String),
-    /// The simulation detected a failure (a diagnosis, not numbers).
+    /// The DEM engine detected a failure (a diagnosis, not numbers): its typed
+    /// [`DemError`], with what to change where the caller knew it (exit code 1; boxed
+    /// to keep every `Result` small).
     #[error("simulation failed: {0}")]
-    Simulation(String),
+    Simulation(Box<EngineFailure>),
+    /// A scene's own computation failed outside the DEM engine: the impact model found
+    /// no rebound or no root, a packing has no particles or no Voronoi cell to analyse,
+    /// a run was not what its study needs (exit code 1; the same one-line prefix as
+    /// [`Error::Simulation`]).
+    #[error("simulation failed: {0}")]
+    Scene(String),
+    /// A numerical analysis failed: a fit, an optimiser, an emulator or a posterior
+    /// that gives no answer for these data (exit code 1; the same one-line prefix as
+    /// [`Error::Simulation`]).
+    #[error("simulation failed: {0}")]
+    Analysis(String),
     /// A result could not be serialised or charted (a bug or an unrepresentable value;
     /// exit code 1).
     #[error("cannot write the report: {0}")]
@@ -106,6 +147,24 @@ impl Error {
             Error::Param(_) | Error::Input(_) => 2,
             Error::Cancelled => 130,
             _ => 1,
+        }
+    }
+
+    /// The reason a run failed, without the `simulation failed: ` prefix: for an
+    /// engine failure ([`Error::Simulation`]), a scene's ([`Error::Scene`]) or an
+    /// analysis's ([`Error::Analysis`]); `None` for every other error. The studies that
+    /// keep a failed run as a row with its reason use it.
+    ///
+    /// ```
+    /// use jkrdem::Error;
+    /// assert_eq!(Error::Scene("no rebound found".into()).failure().as_deref(), Some("no rebound found"));
+    /// assert_eq!(Error::Input("bad".into()).failure(), None);
+    /// ```
+    pub fn failure(&self) -> Option<String> {
+        match self {
+            Error::Simulation(f) => Some(f.to_string()),
+            Error::Scene(why) | Error::Analysis(why) => Some(why.clone()),
+            _ => None,
         }
     }
 

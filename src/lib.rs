@@ -19,6 +19,7 @@ pub mod contact;
 pub mod dem;
 pub mod error;
 pub mod io;
+pub mod numerics;
 pub mod observe;
 pub mod peer;
 pub mod report;

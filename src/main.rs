@@ -8,7 +8,7 @@ use cli::progress::{install_interrupt, Bars};
 use jkrdem::scene::impact::sticking::DEFAULT_REL_TOL;
 use jkrdem::study::budget::{Budget, GIB};
 use jkrdem::study::overrides::Override;
-use jkrdem::study::uq::shard::Shard;
+use jkrdem::study::shard::Shard;
 use jkrdem::study::{run_study, RunOptions, StudyOutcome};
 use std::path::PathBuf;
 use std::process::ExitCode;

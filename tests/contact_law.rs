@@ -131,7 +131,7 @@ fn hertz_limit_for_large_overlap() {
     let law = NormalLaw::new(&pair, 0.0, BreakRule::Marshall);
     let mut prev = f64::INFINITY;
     for k in 1..=6 {
-        let delta = law.overlap_scale * 10f64.powi(k);
+        let delta = law.overlap_scale() * 10f64.powi(k);
         let c = law.attached(delta).unwrap();
         let hertz = 4.0 * pair.youngs * c.a.powi(3) / (3.0 * pair.radius);
         let rel = (c.force - hertz).abs() / hertz;

@@ -15,7 +15,7 @@ fn law(res: Resistance) -> ContactLaw {
 
 fn kin(law: &ContactLaw, dv: Vector3<f64>, w_i: Vector3<f64>) -> Kinematics {
     // Overlap of half the equilibrium overlap.
-    let delta = 0.5 * law.normal.overlap_scale / 3.0;
+    let delta = 0.5 * law.normal().overlap_scale() / 3.0;
     Kinematics { n: Vector3::z(), delta, dv, w_i, w_j: Vector3::zeros(), lever_i: 5e-6, lever_j: 5e-6 }
 }
 
@@ -43,12 +43,12 @@ fn drive(
 #[test]
 fn sliding_starts_at_the_critical_force() {
     let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let c = law.normal().attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
     let kt = law.tangential_stiffness(c.a);
     let fcrit = law.sliding_limit(c.ah);
     // Closed form of Eq. 3a.
     let s = c.ah.powf(1.5);
-    assert!((fcrit - 0.3 * law.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs()).abs() < 1e-12 * fcrit);
+    assert!((fcrit - 0.3 * law.normal().pull_off_force() * (4.0 * (s * s - s) + 2.0).abs()).abs() < 1e-12 * fcrit);
     let (u, dt) = (1e-3, 1e-9);
     let n_lim = (fcrit / (kt * u * dt)).ceil() as usize;
     let r = drive(&law, Vector3::x() * u, Vector3::zeros(), n_lim + 20, 5, dt, |l| (l.force.x, l.sliding));
@@ -70,7 +70,7 @@ fn sliding_starts_at_the_critical_force() {
 #[test]
 fn twisting_turns_irreversible_at_the_critical_moment() {
     let law = law(Resistance { mu: 0.3, theta_crit: 0.0, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let c = law.normal().attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
     let ktw = 0.5 * law.tangential_stiffness(c.a) * c.a * c.a;
     let mcrit = law.twisting_limit(c.ah);
     assert!((mcrit - 3.0 * std::f64::consts::PI * c.a * law.sliding_limit(c.ah) / 16.0).abs() < 1e-12 * mcrit);
@@ -92,16 +92,18 @@ fn twisting_turns_irreversible_at_the_critical_moment() {
 fn rolling_turns_irreversible_at_the_critical_moment() {
     let theta = 0.01;
     let law = law(Resistance { mu: 0.0, theta_crit: theta, ..Resistance::default() });
-    let c = law.normal.attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let c = law.normal().attached(kin(&law, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
     let kr = law.rolling_stiffness(c.ah);
     let mcrit = law.rolling_limit(c.ah);
-    assert!((mcrit - 4.0 * law.normal.pull_off_force * c.ah.powf(1.5) * theta * law.radius).abs() < 1e-12 * mcrit);
+    assert!(
+        (mcrit - 4.0 * law.normal().pull_off_force() * c.ah.powf(1.5) * theta * law.radius()).abs() < 1e-12 * mcrit
+    );
     // Spin about y: v_L = -R w x n = -R w (y x z) = -R w x_hat; couple n x (k_R zeta) along -y.
     let (om, dt) = (1e2, 1e-9);
     let n_lim = (theta / (om * dt)).ceil() as usize; // critical rolling angle theta_crit
     let r = drive(&law, Vector3::zeros(), Vector3::y() * om, n_lim + 10, 1, dt, |l| (l.torque_i.y, l.rolling));
     for (k, &(m, rl)) in r.iter().enumerate().take(n_lim - 1) {
-        let want = -kr * law.radius * om * dt * (k + 1) as f64;
+        let want = -kr * law.radius() * om * dt * (k + 1) as f64;
         assert!((m - want).abs() < 1e-9 * mcrit, "step {k}: {m} vs {want}");
         assert!(!rl);
     }
@@ -109,13 +111,13 @@ fn rolling_turns_irreversible_at_the_critical_moment() {
         assert!(rl && (m + mcrit).abs() < 1e-12 * mcrit);
     }
     let (m, rl) = r[n_lim + 10];
-    assert!(!rl && (m - (-mcrit + kr * law.radius * om * dt)).abs() < 1e-9 * mcrit);
+    assert!(!rl && (m - (-mcrit + kr * law.radius() * om * dt)).abs() < 1e-9 * mcrit);
 }
 
 #[test]
 fn limit_pull_off_force_overrides_only_the_limits() {
     let base = law(Resistance { mu: 0.3, theta_crit: 0.01, ..Resistance::default() });
-    let fc = base.normal.pull_off_force;
+    let fc = base.normal().pull_off_force();
     let fast =
         law(Resistance { mu: 0.3, theta_crit: 0.01, limit_pull_off_force: Some(10.0 * fc), ..Resistance::default() });
     let ah = 1.2;
@@ -165,23 +167,24 @@ fn constant_rolling_spring_and_rolling_friction_follow_lammps_sds() {
         rolling_damping: Some(0.8),
         ..Resistance::default()
     });
-    let r = sds.radius;
+    let r = sds.radius();
     for ah in [0.7, 1.0, 1.5] {
         assert_eq!(sds.rolling_stiffness(ah), k_roll * r);
         let s = ah * f64::sqrt(ah);
-        let want = mu_r * sds.normal.pull_off_force * (4.0 * (s * s - s) + 2.0).abs() * r;
+        let want = mu_r * sds.normal().pull_off_force() * (4.0 * (s * s - s) + 2.0).abs() * r;
         assert!((sds.rolling_limit(ah) - want).abs() < 1e-12 * want);
     }
     // The seed law is unchanged by default and differs from the constant spring.
     assert!(
-        (seed.rolling_stiffness(1.0) - 4.0 * seed.normal.pull_off_force).abs() < 1e-12 * seed.rolling_stiffness(1.0)
+        (seed.rolling_stiffness(1.0) - 4.0 * seed.normal().pull_off_force()).abs()
+            < 1e-12 * seed.rolling_stiffness(1.0)
     );
     // Elastic rolling: couple k_roll R (R w dt k) per step, damping alpha_r sqrt(I* k_roll).
     let (om, dt) = (1e2, 1e-9);
     let r_loads = drive(&sds, Vector3::zeros(), Vector3::y() * om, 3, 0, dt, |l| (l.torque_i.y, l.rolling));
-    let c = sds.normal.attached(kin(&sds, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
-    let eta = sds.eta_r_scale;
-    assert!((eta - 0.8 * (sds.inertia * k_roll).sqrt()).abs() < 1e-12 * eta);
+    let c = sds.normal().attached(kin(&sds, Vector3::zeros(), Vector3::zeros()).delta).unwrap();
+    let eta = sds.eta_r_scale();
+    assert!((eta - 0.8 * (sds.inertia() * k_roll).sqrt()).abs() < 1e-12 * eta);
     for (k, &(m, rl)) in r_loads.iter().enumerate() {
         let want = -(k_roll * r * r * om * dt * (k + 1) as f64 + eta * r * om);
         assert!((m - want).abs() < 1e-9 * want.abs(), "step {k}: {m} vs {want}");
@@ -227,7 +230,7 @@ fn rolling_stiffness_factor_scales_the_rolling_spring_and_its_dashpot() {
         assert!((scaled.rolling_stiffness(ah) / base.rolling_stiffness(ah) - c).abs() < 1e-12);
         assert_eq!(scaled.rolling_limit(ah), base.rolling_limit(ah));
     }
-    assert!(base.eta_r_scale > 0.0 && (scaled.eta_r_scale / base.eta_r_scale - c.sqrt()).abs() < 1e-12);
+    assert!(base.eta_r_scale() > 0.0 && (scaled.eta_r_scale() / base.eta_r_scale() - c.sqrt()).abs() < 1e-12);
     // Pure rolling (w_j = -w_i, equal levers: no sliding, no twisting), one step from
     // rest with no rolling dashpot: the couple is k_R v_L dt, so it scales with c.
     let undamped =

@@ -297,7 +297,7 @@ fn posterior_matches_lsq_and_is_seeded() {
     assert!((p.alpha.mean - l.alpha).abs() < 0.3 * l.sd_alpha);
     assert!((p.alpha.sd / l.sd_alpha - 1.0).abs() < 0.2, "{} vs {}", p.alpha.sd, l.sd_alpha);
     let lv: Vec<f64> = o.chain.as_ref().unwrap().samples.iter().map(|s| s[1]).collect();
-    let m = jkrdem::study::fit::mcmc::marginal(&lv);
+    let m = jkrdem::numerics::mcmc::marginal(&lv);
     assert!((m.mean - l.ln_v_c0).abs() < 0.3 * l.sd_ln_v_c0);
     assert!((m.sd / l.sd_ln_v_c0 - 1.0).abs() < 0.2);
     assert!((p.correlation - l.correlation).abs() < 0.15);

@@ -4,7 +4,7 @@
 //! through the binary, and its refusals (exit 2, nothing written).
 
 use jkrdem::contact::Resistance;
-use jkrdem::study::fit::mcmc::McmcSettings;
+use jkrdem::numerics::mcmc::McmcSettings;
 use jkrdem::study::fit::tangential::synth::{alumina, alumina_law, render_shipped, synthetic, ObliqueSynthetic};
 use jkrdem::study::fit::tangential::{fit, FreeParam, ObliqueData, Param, TangentialProblem, TangentialSettings};
 use std::path::{Path, PathBuf};

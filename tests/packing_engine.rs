@@ -182,7 +182,7 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     assert!(h.slide.norm() > 0.0 && h.roll.norm() > 0.0 && h.twist == 0.0);
     // Pull apart to half the critical overlap (a neck), at rest.
     let law = eng.pair_law(R, R).unwrap();
-    let neck = 0.5 * law.normal.break_overlap();
+    let neck = 0.5 * law.normal().break_overlap();
     for i in 0..2 {
         eng.set_velocity(i, Vector3::zeros());
         eng.set_spin(i, Vector3::zeros());
@@ -205,7 +205,7 @@ fn contact_survives_neighbour_rebuilds_at_negative_overlap() {
     assert!(fresh.history(0, 1).is_none());
     assert_eq!(fresh.load(0).0.norm(), 0.0);
     // Beyond the break overlap the neck is lost.
-    eng.set_position(1, eng.position(0) + Vector3::x() * (2.0 * R - 1.01 * law.normal.break_overlap()));
+    eng.set_position(1, eng.position(0) + Vector3::x() * (2.0 * R - 1.01 * law.normal().break_overlap()));
     eng.step().unwrap();
     assert!(eng.history(0, 1).is_none());
 }

@@ -237,7 +237,7 @@ fn wall_resistance_overrides_the_particles_at_the_wall_only() {
     let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
     let e = Engine::new(cfg).unwrap();
     let r = cfg.particle.radius;
-    assert!(e.wall_law(r).unwrap().rolling && e.wall_law(r).unwrap().twisting);
+    assert!(e.wall_law(r).unwrap().rolling() && e.wall_law(r).unwrap().twisting());
     let text = format!("{base}\n[partner.resistance]\nmu = 0.5\nrolling = false\ntwisting = false\n");
     let spec = PackingStudy::from_toml(&text, "pack_small").unwrap();
     let w = spec.wall_resistance.unwrap();
@@ -245,8 +245,8 @@ fn wall_resistance_overrides_the_particles_at_the_wall_only() {
     let cfg = jkrdem::scene::packing::deposit::engine_config(&spec).unwrap();
     let e = Engine::new(cfg).unwrap();
     let (pw, pp) = (e.wall_law(r).unwrap(), e.pair_law(r, r).unwrap());
-    assert!(!pw.rolling && !pw.twisting && pw.mu == 0.5);
-    assert!(pp.rolling && pp.twisting && pp.mu == spec.resistance.mu);
+    assert!(!pw.rolling() && !pw.twisting() && pw.mu() == 0.5);
+    assert!(pp.rolling() && pp.twisting() && pp.mu() == spec.resistance.mu);
     let bad = format!("{base}\n[partner.resistance]\nrolling_stiffness = -1.0\n");
     let err = PackingStudy::from_toml(&bad, "pack_small").unwrap_err().to_string();
     assert!(err.contains("partner.resistance.rolling_stiffness"), "{err}");

@@ -2,8 +2,8 @@
 //! a known answer, Sobol' indices of the Ishigami function, resume after a kill, shards
 //! merged into exactly the single-run result, and bad input.
 
+use jkrdem::study::shard::Shard;
 use jkrdem::study::uq::scene::Ishigami;
-use jkrdem::study::uq::shard::Shard;
 use serde_json::Value;
 use std::path::Path;
 
@@ -467,7 +467,8 @@ fn the_shipped_packing_stores_hold_the_runs_of_their_studies() {
 /// Carlo's samples (draws 0-23 of the same pool), against their replica means; and the
 /// seed sd of a replica mean there.
 fn wide_prior_out_of_sample(unsettled: &str, observable: &str) -> (Vec<usize>, f64, f64) {
-    use jkrdem::study::uq::{self, emulated, stats};
+    use jkrdem::numerics::stats;
+    use jkrdem::study::uq::{self, emulated};
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let path = root.join("studies/uncertainty_silica_packing_wide.toml");
     let text = std::fs::read_to_string(&path)

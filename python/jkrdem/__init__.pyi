@@ -11,6 +11,10 @@ __version__: str
 class SimulationError(RuntimeError):
     """A simulation that failed (a result outside what the model resolves)."""
 
+    # what failed: the engine's "overlap", "step_too_long", "non_finite",
+    # "lost_contact" or "param"; "scene" (a scene's own computation) or "analysis"
+    kind: str
+
 _Partner = Literal["rigid-wall", "wall", "particle"]
 _Break = Literal["marshall", "lammps"]
 _Floats = Union[npt.ArrayLike, Sequence[float]]

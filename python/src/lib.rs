@@ -31,13 +31,35 @@ pyo3::create_exception!(
 /// A library error as the Python exception it is: bad input is a `ValueError` with the
 /// CLI's one-line message, a failed simulation a `SimulationError`, an interrupted run a
 /// `KeyboardInterrupt`, anything else (a file that cannot be written) an `OSError`.
+///
+/// The typed error rides along as attributes: a parameter out of range sets `field`,
+/// `value`, `allowed` (and `file`, or `None`) on the `ValueError`; a `SimulationError`
+/// has `kind`: the engine's failure (`overlap`, `step_too_long`, `non_finite`,
+/// `lost_contact`, `param`), `scene` or `analysis`.
 fn to_py(e: jkrdem::Error) -> PyErr {
-    match &e {
-        jkrdem::Error::Simulation(_) => SimulationError::new_err(e.to_string()),
-        jkrdem::Error::Cancelled => PyKeyboardInterrupt::new_err(e.to_string()),
-        jkrdem::Error::Io { .. } => pyo3::exceptions::PyOSError::new_err(e.to_string()),
+    use jkrdem::Error as E;
+    let err = match &e {
+        E::Simulation(_) | E::Scene(_) | E::Analysis(_) => SimulationError::new_err(e.to_string()),
+        E::Cancelled => PyKeyboardInterrupt::new_err(e.to_string()),
+        E::Io { .. } => pyo3::exceptions::PyOSError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
-    }
+    };
+    Python::attach(|py| {
+        let v = err.value(py);
+        // Best effort: an attribute that cannot be set leaves the message as it is.
+        let _ = match &e {
+            E::Param(p) => v
+                .setattr("field", &p.field)
+                .and_then(|_| v.setattr("value", &p.value))
+                .and_then(|_| v.setattr("allowed", &p.allowed))
+                .and_then(|_| v.setattr("file", p.file.as_deref())),
+            E::Simulation(f) => v.setattr("kind", f.error.kind()),
+            E::Scene(_) => v.setattr("kind", "scene"),
+            E::Analysis(_) => v.setattr("kind", "analysis"),
+            _ => Ok(()),
+        };
+    });
+    err
 }
 
 /// clap's error as one line without the usage and the help hint (the CLI's `one_line`,

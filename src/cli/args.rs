@@ -95,7 +95,7 @@ impl PartnerArgs {
     /// rigid wall.
     pub fn partner(&self) -> Result<Partner, InvalidParam> {
         let wall = match (self.wall_youngs, self.wall_poisson) {
-            (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(InvalidParam::as_flag)?),
+            (Some(e), Some(nu)) => Some(Partner::wall(e, nu).map_err(as_flag)?),
             _ => None,
         };
         match (self.partner, wall) {
@@ -125,7 +125,7 @@ impl PartnerArgs {
 impl ImpactArgs {
     /// The checked particle (errors name the flag).
     pub fn particle(&self) -> Result<Particle, InvalidParam> {
-        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(InvalidParam::as_flag)
+        Particle::new(self.radius, self.density, self.youngs, self.poisson).map_err(as_flag)
     }
 
     /// The checked model.
@@ -137,13 +137,12 @@ impl ImpactArgs {
         };
         let particle = self.particle()?;
         let partner = self.contact.partner()?;
-        Ok(ImpactModel::new(particle, partner, self.surface_energy, damping, self.contact.rule())
-            .map_err(InvalidParam::as_flag)?)
+        Ok(ImpactModel::new(particle, partner, self.surface_energy, damping, self.contact.rule()).map_err(as_flag)?)
     }
 
     /// The checked integrator.
     pub fn integrator(&self) -> Result<Integrator, InvalidParam> {
-        Integrator::with_step(self.step).map_err(InvalidParam::as_flag)
+        Integrator::with_step(self.step).map_err(as_flag)
     }
 }
 
@@ -165,7 +164,7 @@ pub fn impact_rows(args: &ImpactArgs, velocities: &[f64], flag: &str) -> Result<
     let rows: Vec<Vec<f64>> = impacts.iter().map(impact_row).collect();
     for r in &rows {
         if let Some((col, v)) = IMPACT_HEADER.iter().zip(r).find(|(_, v)| !v.is_finite()) {
-            return Err(jkrdem::Error::Simulation(format!(
+            return Err(jkrdem::Error::Scene(format!(
                 "{col} = {v} at {flag} {:e} m/s: these inputs are outside what the model resolves in double precision",
                 r[0]
             )));
@@ -180,7 +179,7 @@ pub fn sticking_csv(args: &ImpactArgs, rel_tol: f64) -> Result<String> {
     let integ = args.integrator()?;
     let rel_tol = jkrdem::error::check::open_range("--rel-tol", rel_tol, 0.0, 0.1)?;
     if model.is_hertz() {
-        return Err(jkrdem::scene::impact::sticking::no_sticking_without_adhesion().as_flag().into());
+        return Err(as_flag(jkrdem::scene::impact::sticking::no_sticking_without_adhesion()).into());
     }
     let v = sticking_velocity(&model, &integ, rel_tol)?;
     Ok(format!("v_crit\n{v}\n"))
@@ -243,7 +242,7 @@ impl KnownArgs {
             need(self.youngs, "--youngs")?,
             need(self.poisson, "--poisson")?,
         )
-        .map_err(InvalidParam::as_flag)?;
+        .map_err(as_flag)?;
         let partner = self.contact.partner()?;
         Ok((particle, partner, jkrdem::study::fit::KnownProperties::new(particle, partner, self.contact.rule())))
     }
@@ -376,7 +375,7 @@ impl ObliqueArgs {
                 self.angle
                     .iter()
                     .map(|&a| {
-                        check_angle(a).map_err(InvalidParam::as_flag)?;
+                        check_angle(a).map_err(as_flag)?;
                         let (s, c) = a.to_radians().sin_cos();
                         Ok((a, v * c, v * s))
                     })
@@ -402,6 +401,15 @@ impl ObliqueArgs {
             }
         }
     }
+}
+
+/// A parameter error with its field renamed to the command-line flag that set it:
+/// `surface_energy` becomes `--surface-energy` (a field already a flag is kept).
+fn as_flag(mut e: InvalidParam) -> InvalidParam {
+    if !e.field.starts_with("--") {
+        e.field = format!("--{}", e.field.replace('_', "-"));
+    }
+    e
 }
 
 /// The error of a flag that needs another.
@@ -484,7 +492,7 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
         base.rule,
         &res,
     )
-    .map_err(InvalidParam::as_flag)?;
+    .map_err(as_flag)?;
     for &(_, vn, _) in &impacts {
         base.check_speed("--speed", vn)?;
     }
@@ -506,12 +514,12 @@ pub fn oblique_csv(args: &ImpactArgs, o: &ObliqueArgs) -> Result<String> {
             ("turn", i.turn),
         ];
         if let Some((col, v)) = defined.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(jkrdem::Error::Simulation(format!(
+            return Err(jkrdem::Error::Scene(format!(
                 "{col} = {v} at angle {a} deg, v_n = {vn:e} m/s, v_t = {vt:e} m/s, --spin {:e} rad/s: these inputs are outside what the model resolves in double precision",
                 o.spin
             )));
         }
-        s.push_str(&oblique_line(o.speed.unwrap_or(vn.hypot(*vt)), *a, i, r, 0, &res, model.law.alpha_t));
+        s.push_str(&oblique_line(o.speed.unwrap_or(vn.hypot(*vt)), *a, i, r, 0, &res, model.law.alpha_t()));
     }
     Ok(s)
 }

@@ -6,7 +6,7 @@ use jkrdem::io::{OutputDir, Provenance};
 use jkrdem::peer::lammps::import::{import, Bodies, ImportOptions, Real};
 use jkrdem::peer::lammps::parse::{read, Vars};
 use jkrdem::peer::lammps::{export, ExportOptions, Match};
-use jkrdem::peer::source::{self, Which};
+use jkrdem::peer::source::Which;
 use std::path::{Path, PathBuf};
 
 /// `--set`.
@@ -133,7 +133,7 @@ pub fn export_lammps(a: &ExportArgs) -> Result<String> {
     let src = if calibration {
         jkrdem::peer::calibrated::read(&a.source, which, a.pp_surface_energy, a.force)?
     } else {
-        source::read(&a.source, which, a.pp_surface_energy)?
+        jkrdem::peer::read(&a.source, which, a.pp_surface_energy)?
     };
     let out_path = match &a.output {
         Some(p) => p.clone(),

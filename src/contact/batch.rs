@@ -10,12 +10,12 @@
 //! its contact-radius solve needs more than two Newton steps or the closed form, when
 //! the contact breaks, or when its law's switches differ from lane 0's.
 
-use super::full::ContactLaw;
 use super::history::ContactHistory;
 pub(crate) use super::lane::LANES;
 use super::lane::{Lane, F4, M4};
 pub(crate) use super::law::Switches;
 use super::law::{self, Kin, LawNumbers, Springs};
+use super::params::ContactLaw;
 use super::vec3::V3;
 use nalgebra::Vector3;
 

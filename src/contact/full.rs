@@ -6,106 +6,15 @@
 //! nalgebra's types.
 
 use super::history::ContactHistory;
-use super::jkr::BreakRule;
 use super::law::{self, Kin, LawNumbers, Springs, Switches};
-use super::normal::NormalLaw;
-use super::pair::Pair;
-use super::resistance::Resistance;
+pub use super::params::ContactLaw;
+#[cfg(doc)]
+use super::params::NormalLaw;
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
-/// Everything needed to evaluate one contact of a pair type: a plain value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ContactLaw {
-    /// Normal JKR law (force, hysteresis, damping).
-    pub normal: NormalLaw,
-    /// Effective radius `R` \[m\].
-    pub radius: f64,
-    /// Effective mass `m*` \[kg\].
-    pub mass: f64,
-    /// Effective moment of inertia `I* = (1/I_i + 1/I_j)^-1` \[kg m^2\] (wall: `I_i`).
-    pub inertia: f64,
-    /// Effective shear modulus `G` \[Pa\].
-    pub shear: f64,
-    /// Damping coefficient `alpha_t` \[-\] of the tangential, twisting and rolling dashpots.
-    pub alpha_t: f64,
-    /// Friction coefficient `mu` \[-\].
-    pub mu: f64,
-    /// Critical rolling angle `theta_crit` \[rad\].
-    pub theta_crit: f64,
-    /// Pull-off force used in the sliding and rolling limits \[N\]; without adhesion
-    /// the force unit `F_u` of [`NormalLaw`] (the limits' adhesive terms are then 0).
-    pub limit_force: f64,
-    /// `alpha_t sqrt(m* 8 G a_u)` [kg/s] (`a_u` = [`NormalLaw::length_unit`], `a0` with
-    /// adhesion): `eta_T = this * ah^(1/2)`.
-    pub eta_t_scale: f64,
-    /// `alpha_r sqrt(I* 4 F_C / R)` [kg m/s] (`alpha_r`: `Resistance::rolling_damping`,
-    /// default `alpha_t`): `eta_R = this * ah^(3/4)`; with a constant rolling spring
-    /// `k_roll`, `alpha_r sqrt(I* k_roll)`, and `eta_R = this`.
-    pub eta_r_scale: f64,
-    /// Scaled overlap `delta / overlap_scale` at which the contact breaks (0 without
-    /// adhesion).
-    pub scaled_break: f64,
-    /// Constant rolling spring `k_roll` \[N/m\] (`Resistance::rolling_stiffness`), or
-    /// `None`: the seed's `k_R = 4 F_C ah^(3/2)`.
-    pub rolling_k: Option<f64>,
-    /// Multiplier `c_R` of the seed's rolling spring (`Resistance::rolling_stiffness_factor`).
-    pub rolling_factor: f64,
-    /// Rolling friction `mu_r` \[-\] (`Resistance::rolling_friction`), or `None`: the
-    /// seed's rolling limit.
-    pub rolling_mu: Option<f64>,
-    /// Whether the rolling resistance acts.
-    pub rolling: bool,
-    /// Whether the twisting resistance acts.
-    pub twisting: bool,
-    /// Whether a slipping spring is reset so that spring and dashpot together carry the
-    /// limit (`Resistance::slip_rule = total`), not the spring alone.
-    pub slip_total: bool,
-}
-
+/// The kernels of the full law on one contact's numbers (the law's numbers and its
+/// constructor: [`ContactLaw::new`]).
 impl ContactLaw {
-    /// The law of `pair` (with moment of inertia `inertia` \[kg m^2\] as above), normal
-    /// damping `alpha`, break rule `rule` and resistances `res`.
-    ///
-    /// Without adhesion (surface energy 0) it is the Hertz-Mindlin law with Coulomb
-    /// limits: Hertz normal force, `k_T = 8 G a`, sliding limit `mu |F_ne|`, twisting
-    /// limit `3 pi a mu |F_ne| / 16`; the seed's rolling resistance (spring
-    /// `4 F_C ah^(3/2)`, its dashpot and limit) vanishes with `F_C`, so only a constant
-    /// rolling spring with rolling friction (`mu_r |F_ne| R`) resists rolling there.
-    /// `res.limit_pull_off_force` scales the adhesive limit terms and has no meaning
-    /// without adhesion: it is not used there (the study layer refuses it,
-    /// [`Resistance::check_surface_energy`]).
-    pub fn new(pair: &Pair, inertia: f64, alpha: f64, rule: BreakRule, res: &Resistance) -> Self {
-        let normal = NormalLaw::new(pair, alpha, rule);
-        let alpha_t = res.damping.unwrap_or(alpha);
-        let limit_force =
-            if normal.adhesive { res.limit_pull_off_force.unwrap_or(normal.pull_off_force) } else { normal.force_unit };
-        Self {
-            eta_t_scale: alpha_t * (pair.mass * 8.0 * pair.shear * normal.length_unit).sqrt(),
-            eta_r_scale: res.rolling_damping.unwrap_or(alpha_t)
-                * match res.rolling_stiffness {
-                    Some(k) => (inertia * k).sqrt(),
-                    None => (inertia * 4.0 * res.rolling_stiffness_factor * normal.pull_off_force / pair.radius).sqrt(),
-                },
-            rolling_factor: res.rolling_stiffness_factor,
-            rolling_k: res.rolling_stiffness,
-            rolling_mu: res.rolling_friction,
-            rolling: res.rolling,
-            twisting: res.twisting,
-            slip_total: res.slip_rule == super::resistance::SlipRule::Total,
-            scaled_break: normal.scaled_break(),
-            normal,
-            radius: pair.radius,
-            mass: pair.mass,
-            inertia,
-            shear: pair.shear,
-            alpha_t,
-            mu: res.mu,
-            theta_crit: res.theta_crit,
-            limit_force,
-        }
-    }
-
     /// Tangential stiffness `k_T = 8 G a` \[N/m\] at contact radius `a` \[m\] (seed Eq. 1b).
     #[inline]
     pub fn tangential_stiffness(&self, a: f64) -> f64 {
@@ -255,7 +164,7 @@ pub fn evaluate(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, dt:
 /// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
 /// let pair = Pair::new(&p, &Partner::RigidWall, 0.05).unwrap();
 /// let law = ContactLaw::new(&pair, 1e-21, 0.1, BreakRule::Marshall, &Resistance::default());
-/// let k = Kinematics { n: -Vector3::z(), delta: 2.0 * law.normal.overlap_scale, dv: Vector3::new(0.1, 0.0, -0.2),
+/// let k = Kinematics { n: -Vector3::z(), delta: 2.0 * law.normal().overlap_scale(), dv: Vector3::new(0.1, 0.0, -0.2),
 ///     w_i: Vector3::zeros(), w_j: Vector3::zeros(), lever_i: 5e-6, lever_j: 0.0 };
 /// let (mut h1, mut h2) = (ContactHistory { x: 1.2, ..Default::default() }, ContactHistory { x: 1.2, ..Default::default() });
 /// let a = evaluate(&law, &mut h1, &k, 1e-9).unwrap();
@@ -323,4 +232,213 @@ pub fn normal_energy(law: &ContactLaw, delta: f64) -> Option<f64> {
     let n = &law.normal;
     let x = n.branch_x(delta / n.overlap_scale)?;
     Some(n.force_unit * n.overlap_scale * n.scaled_energy(x))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::full::{evaluate, normal_energy, solve_x};
+    use crate::contact::jkr::{branch_x, scaled_energy, scaled_force, scaled_overlap, X_END};
+    use crate::contact::{
+        BreakRule, ContactHistory, ContactLaw, ContactLoad, Kinematics, Pair, Particle, Partner, Resistance, SlipRule,
+    };
+    use nalgebra::Vector3;
+    use std::f64::consts::PI;
+
+    const R: f64 = 5e-6;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs()
+    }
+
+    fn wall_law(gamma: f64, alpha: f64, res: &Resistance) -> (Pair, ContactLaw) {
+        let p = Particle::new(R, 2500.0, 7e10, 0.17).unwrap();
+        let pair = Pair::new(&p, &Partner::RigidWall, gamma).unwrap();
+        (pair, ContactLaw::new(&pair, 0.4 * p.mass() * R * R, alpha, BreakRule::Marshall, res))
+    }
+
+    /// A wall contact (`n = -z`) at `x = ah^(1/2)` on the branch, with velocity `dv`
+    /// and spin `w`, evaluated once from a fresh history over `dt`.
+    fn at_wall(law: &ContactLaw, x: f64, dv: Vector3<f64>, w: Vector3<f64>, dt: f64) -> (ContactLoad, ContactHistory) {
+        let n = law.normal();
+        let delta = n.overlap_scale() * if n.adhesive() { scaled_overlap(x) } else { x.powi(4) };
+        let k =
+            Kinematics { n: -Vector3::z(), delta, dv, w_i: w, w_j: Vector3::zeros(), lever_i: R - delta, lever_j: 0.0 };
+        let mut h = ContactHistory::default();
+        let l = evaluate(law, &mut h, &k, dt).unwrap();
+        (l, h)
+    }
+
+    /// Sliding (seed Eqs. 1b, 3a): below the limit a spring `k_T = 8 G a` on `v_t dt`
+    /// plus the dashpot `eta_T = alpha_t (m* k_T)^(1/2)`; above it the force is the
+    /// Coulomb limit `mu F_C |4 (ah^3 - ah^(3/2)) + 2|` (relative 1e-12: a few roundings).
+    #[test]
+    fn sliding_is_a_spring_below_the_coulomb_limit_and_the_limit_above() {
+        let (pair, law) = wall_law(0.05, 0.3, &Resistance::default());
+        let (fc, g, m) = (pair.pull_off_force(), pair.shear, pair.mass);
+        let x = 1.2;
+        let a = x * x * pair.a0();
+        let dt = 1e-10;
+        // Below: a slow tangential velocity.
+        let (l, h) = at_wall(&law, x, Vector3::new(1e-6, 0.0, 0.0), Vector3::zeros(), dt);
+        let (kt, eta_t) = (8.0 * g * a, 0.3 * (m * 8.0 * g * a).sqrt());
+        assert!(!l.sliding && rel(l.force.x, -(kt * 1e-6 * dt + eta_t * 1e-6)) < 1e-12, "{l:?}");
+        assert!(rel(h.slide.x, 1e-6 * dt) < 1e-15 && h.slide.y == 0.0 && h.slide.z == 0.0);
+        assert!(rel(l.force.z, fc * scaled_force(x)) < 1e-12 && rel(l.normal_force, fc * scaled_force(x)) < 1e-12);
+        assert!(rel(l.ah, x * x) < 1e-15);
+        // Above: the limit, along -v_t.
+        let limit = 0.3 * fc * (scaled_force(x) + 2.0).abs();
+        assert!(rel(law.sliding_limit(x * x), limit) < 1e-12);
+        let u = Vector3::new(3.0, -4.0, 0.0);
+        let (l, h) = at_wall(&law, x, u, Vector3::zeros(), dt);
+        let ft = Vector3::new(l.force.x, l.force.y, 0.0);
+        assert!(l.sliding && rel(ft.norm(), limit) < 1e-12, "{} vs {limit}", ft.norm());
+        assert!((ft.normalize() + u.normalize()).norm() < 1e-15);
+        // `total`: spring and dashpot together carry the limit.
+        assert!(rel((kt * h.slide + eta_t * u).norm(), limit) < 1e-12);
+        let spring = Resistance { slip_rule: SlipRule::Spring, ..Resistance::default() };
+        let (_, law_s) = wall_law(0.05, 0.3, &spring);
+        let (l, h) = at_wall(&law_s, x, u, Vector3::zeros(), dt);
+        assert!(l.sliding && rel(kt * h.slide.norm(), limit) < 1e-12);
+        // The limit pull-off force replaces F_C in the limit only.
+        let fl = Resistance { limit_pull_off_force: Some(10.0 * fc), ..Resistance::default() };
+        let (_, law_l) = wall_law(0.05, 0.3, &fl);
+        assert!(rel(law_l.sliding_limit(x * x), 10.0 * limit) < 1e-12 && law_l.limit_force() == 10.0 * fc);
+        assert_eq!(
+            at_wall(&law_l, x, u, Vector3::zeros(), dt).0.normal_force,
+            at_wall(&law, x, u, Vector3::zeros(), dt).0.normal_force
+        );
+    }
+
+    /// Without adhesion the limits are Coulomb's: sliding `mu |F_ne|`, twisting
+    /// `3 pi a mu |F_ne| / 16`, and no rolling resistance from the seed's law.
+    #[test]
+    fn without_adhesion_the_sliding_limit_is_mu_times_the_hertz_force() {
+        let (pair, law) = wall_law(0.0, 0.0, &Resistance::default());
+        let (l, _) = at_wall(&law, 0.9, Vector3::new(2.0, 0.0, 0.0), Vector3::zeros(), 1e-10);
+        let delta = law.normal().overlap_scale() * 0.9f64.powi(4);
+        let hertz = 4.0 / 3.0 * pair.youngs * R.sqrt() * delta.powf(1.5);
+        assert!(rel(l.normal_force, hertz) < 1e-12 && l.sliding);
+        assert!(rel(-l.force.x, 0.3 * hertz) < 1e-12, "{} vs {}", -l.force.x, 0.3 * hertz);
+        let ah = l.ah;
+        let a = (R * delta).sqrt();
+        assert!(rel(law.twisting_limit(ah), 3.0 * PI * a * 0.3 * hertz / 16.0) < 1e-12);
+        assert_eq!((law.rolling_stiffness(ah), law.rolling_limit(ah)), (0.0, 0.0));
+    }
+
+    /// Twisting (Eqs. 1c, 3b): a spin about the normal meets `-(k_T a^2 / 2) Omega dt`
+    /// below the limit and `3 pi a F_S,crit / 16` above, opposing the spin.
+    #[test]
+    fn twisting_torque_is_a_spring_below_its_limit_and_capped_above() {
+        let (pair, law) = wall_law(0.05, 0.0, &Resistance::default());
+        let x = 1.1;
+        let a = x * x * pair.a0();
+        let dt = 1e-10;
+        let n = -Vector3::z();
+        let (l, _) = at_wall(&law, x, Vector3::zeros(), n * 10.0, dt);
+        let kt = 8.0 * pair.shear * a;
+        assert!(!l.twisting && rel(l.torque_i.dot(&n), -0.5 * kt * a * a * 10.0 * dt) < 1e-12, "{l:?}");
+        assert!(l.torque_i.x == 0.0 && l.torque_i.y == 0.0 && !l.sliding && !l.rolling);
+        let (l, _) = at_wall(&law, x, Vector3::zeros(), n * 1e9, dt);
+        let cap = 3.0 * PI * a * law.sliding_limit(x * x) / 16.0;
+        assert!(rel(law.twisting_limit(x * x), cap) < 1e-12);
+        assert!(l.twisting && rel(-l.torque_i.dot(&n), cap) < 1e-12);
+        let off = Resistance { twisting: false, ..Resistance::default() };
+        let (_, law_off) = wall_law(0.05, 0.0, &off);
+        assert_eq!(at_wall(&law_off, x, Vector3::zeros(), n * 1e9, dt).0.torque_i, Vector3::zeros());
+        assert_eq!(law_off.twisting_limit(x * x), 0.0);
+    }
+
+    /// Rolling (Eqs. 1d, 3c) without slip (`dv` cancels the contact-point velocity):
+    /// the couple is `k_R R |w| dt` with `k_R = 4 F_C ah^(3/2)` below the limit and
+    /// `4 F_L ah^(3/2) theta_crit R` above, opposing the spin.
+    #[test]
+    fn rolling_couple_is_a_spring_below_its_limit_and_capped_above() {
+        let (pair, law) = wall_law(0.05, 0.0, &Resistance::default());
+        let fc = pair.pull_off_force();
+        let x = 1.3;
+        let dt = 1e-10;
+        let delta = law.normal().overlap_scale() * scaled_overlap(x);
+        for (w, capped) in [(1e2, false), (1e9, true)] {
+            let spin = Vector3::new(w, 0.0, 0.0);
+            // Contact point velocity (R - delta) w x n = (R - delta) w y: cancel it.
+            let dv = Vector3::new(0.0, -(R - delta) * w, 0.0);
+            let (l, _) = at_wall(&law, x, dv, spin, dt);
+            assert!(!l.sliding && l.rolling == capped, "{l:?}");
+            let kr = 4.0 * fc * x.powi(3);
+            assert!(rel(law.rolling_stiffness(x * x), kr) < 1e-12);
+            let want = if capped { 4.0 * fc * x.powi(3) * 0.01 * R } else { kr * R * w * dt };
+            assert!(rel(l.torque_i.norm(), want) < 1e-12, "{} vs {want}", l.torque_i.norm());
+            assert!((l.torque_i.normalize() + spin.normalize()).norm() < 1e-12);
+        }
+        assert!(rel(law.rolling_limit(x * x), 4.0 * fc * x.powi(3) * 0.01 * R) < 1e-12);
+        let off = Resistance { rolling: false, ..Resistance::default() };
+        assert_eq!(wall_law(0.05, 0.0, &off).1.rolling_stiffness(1.0), 0.0);
+    }
+
+    /// The contact conserves angular momentum: with levers `r - delta/2` the torques on
+    /// both particles and the moment of the force pair sum to zero (up to rounding).
+    #[test]
+    fn a_pair_contact_conserves_angular_momentum() {
+        let (pi, pj) =
+            (Particle::new(4e-6, 2500.0, 7e10, 0.17).unwrap(), Particle::new(6e-6, 2500.0, 7e10, 0.17).unwrap());
+        let pair = Pair::particles(&pi, &pj, 0.05).unwrap();
+        let inertia = 1.0 / (1.0 / (0.4 * pi.mass() * 16e-12) + 1.0 / (0.4 * pj.mass() * 36e-12));
+        let law = ContactLaw::new(&pair, inertia, 0.2, BreakRule::Marshall, &Resistance::default());
+        let dir = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let d = dir * (1e-5 - 2.0 * law.normal().overlap_scale());
+        let mut h = ContactHistory::default();
+        for (dv, wi, wj) in [
+            (Vector3::new(0.01, 0.02, -0.03), Vector3::new(1e3, -2e3, 5e2), Vector3::new(-3e2, 1e2, 4e3)),
+            (Vector3::new(2.0, -1.0, 0.5), Vector3::new(1e6, 0.0, 3e5), Vector3::new(0.0, -2e6, 0.0)),
+        ] {
+            let k = Kinematics::of_pair(d, d.norm_squared(), (4e-6, 6e-6), (dv, Vector3::zeros()), (wi, wj));
+            assert!(rel(k.lever_i + k.lever_j, d.norm()) < 1e-15);
+            let l = evaluate(&law, &mut h, &k, 1e-10).unwrap();
+            let sum = l.torque_i + l.torque_j - d.cross(&l.force);
+            let scale = l.torque_i.norm() + l.torque_j.norm() + d.norm() * l.force.norm();
+            assert!(sum.norm() < 1e-14 * scale, "{} of {scale}", sum.norm());
+        }
+    }
+
+    /// The warm-started solve gives the closed-form root (to 1.1e-15 x, as documented),
+    /// from any previous `x`, and nothing below the break overlap.
+    #[test]
+    fn the_warm_started_solve_agrees_with_the_closed_form() {
+        let (_, law) = wall_law(0.05, 0.0, &Resistance::default());
+        for d in [-0.27, -0.2, -0.05, 0.0, 0.3, 2.0, 40.0] {
+            let want = branch_x(d).unwrap();
+            for prev in [0.0, X_END + 0.11, 0.9, want, 1.5, 3.0] {
+                let x = solve_x(&law, d, prev).unwrap();
+                assert!((x - want).abs() <= 1.1e-15 * want, "d = {d}, prev = {prev}: {x} vs {want}");
+            }
+        }
+        assert!(solve_x(&law, law.scaled_break() - 1e-12, 1.0).is_none());
+        let (_, hertz) = wall_law(0.0, 0.0, &Resistance::default());
+        for d in [1e-6f64, 0.5, 3.0] {
+            let x = solve_x(&hertz, d, 0.8).unwrap();
+            assert!((x - d.powf(0.25)).abs() <= 8e-16 * x, "{d}");
+        }
+        assert!(solve_x(&hertz, -1e-300, 0.8).is_none());
+    }
+
+    /// The stored normal energy: `F_C (a0^2 / R) u(x)` with adhesion, its derivative
+    /// in the overlap the elastic force (central differences, O(h^2)); Hertz
+    /// `(8/15) E R^(1/2) delta^(5/2)` without.
+    #[test]
+    fn normal_energy_is_the_work_of_the_normal_force() {
+        let (pair, law) = wall_law(0.05, 0.0, &Resistance::default());
+        let (fc, s) = (pair.pull_off_force(), law.normal().overlap_scale());
+        for x in [0.7, 1.0, 1.4] {
+            let delta = s * scaled_overlap(x);
+            assert!(rel(normal_energy(&law, delta).unwrap(), fc * s * scaled_energy(x)) < 1e-12);
+            let h = 1e-6 * s;
+            let f = (normal_energy(&law, delta + h).unwrap() - normal_energy(&law, delta - h).unwrap()) / (2.0 * h);
+            assert!((f - fc * scaled_force(x)).abs() < 1e-7 * fc, "x = {x}: {f} vs {}", fc * scaled_force(x));
+        }
+        assert!(normal_energy(&law, 1.01 * law.normal().break_overlap()).is_none());
+        let (pair, hertz) = wall_law(0.0, 0.0, &Resistance::default());
+        let delta = 3e-9f64;
+        let want = 8.0 / 15.0 * pair.youngs * R.sqrt() * delta.powf(2.5);
+        assert!(rel(normal_energy(&hertz, delta).unwrap(), want) < 1e-12);
+    }
 }

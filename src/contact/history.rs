@@ -38,3 +38,36 @@ pub struct ContactHistory {
 pub fn to_tangent_plane(s: Vector3<f64>, n: &Vector3<f64>) -> Vector3<f64> {
     V3::from(s).to_tangent_plane(V3::from(*n)).into()
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::history::to_tangent_plane;
+    use crate::contact::ContactHistory;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn a_history_is_one_zeroed_cache_line() {
+        assert_eq!((std::mem::size_of::<ContactHistory>(), std::mem::align_of::<ContactHistory>()), (64, 64));
+        let h = ContactHistory::default();
+        assert_eq!((h.slide, h.twist, h.roll, h.x), (Vector3::zeros(), 0.0, Vector3::zeros(), 0.0));
+    }
+
+    /// The spring ends in the tangent plane with its former length, turned the short
+    /// way (its component along its own projection is positive); zero stays zero and a
+    /// spring along the normal is dropped.
+    #[test]
+    fn springs_are_projected_into_the_tangent_plane_and_rescaled() {
+        let n = Vector3::new(1.0, 2.0, -2.0) / 3.0;
+        for s in [Vector3::new(1e-9, 0.0, 0.0), Vector3::new(-3.0, 5.0, 0.5), Vector3::new(0.0, 0.0, 1e-20)] {
+            let t = to_tangent_plane(s, &n);
+            assert!(t.dot(&n).abs() < 1e-15 * s.norm(), "{t:?}");
+            assert!((t.norm() / s.norm() - 1.0).abs() < 1e-15);
+            assert!(t.dot(&(s - n * s.dot(&n))) > 0.0);
+        }
+        // Already in the plane: unchanged up to rounding.
+        let s = Vector3::new(2.0, -1.0, 0.0);
+        assert!((to_tangent_plane(s, &Vector3::z()) - s).norm() < 1e-15);
+        assert_eq!(to_tangent_plane(Vector3::zeros(), &n), Vector3::zeros());
+        assert_eq!(to_tangent_plane(Vector3::new(0.0, 0.0, 3.0), &Vector3::z()), Vector3::zeros());
+    }
+}

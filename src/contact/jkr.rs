@@ -12,6 +12,7 @@
 //! The inverse, `x(delta)`, is [`branch_x`]: a closed-form quartic solve polished
 //! by Newton steps in a form free of cancellation near the branch end.
 
+use super::lane::Lane;
 use serde::{Deserialize, Serialize};
 
 /// `x` at snap-in (`delta = 0`): `(2/3)^(1/3)`, i.e. `ah = (2/3)^(2/3)`.
@@ -50,7 +51,16 @@ pub fn scaled_overlap_dx(x: f64) -> f64 {
 /// ```
 #[inline]
 pub fn scaled_force(x: f64) -> f64 {
-    super::law::scaled_force(x * x * x, 1.0)
+    scaled_force_of(x * x * x, 1.0)
+}
+
+/// Scaled elastic force `F_ne / F_u = 4 x^3 (x^3 - c)` from `x3 = ah^(3/2)` and the
+/// adhesion number `c` (seed Eq. 1a with `c = 1`, `4 (ah^3 - ah^(3/2))`; Hertz with
+/// `c = 0`), over a lane type: the one form [`scaled_force`] and the crate's contact
+/// kernels (one contact or four) evaluate.
+#[inline(always)]
+pub(crate) fn scaled_force_of<L: Lane>(x3: L, c: L) -> L {
+    L::splat(4.0) * x3 * (x3 - c)
 }
 
 /// Antiderivative `P(x)` with `dP/dx = f(x) g'(x) / 4`.
@@ -179,18 +189,127 @@ pub fn branch_x(d: f64) -> Option<f64> {
     if y.is_nan() || y <= 0.0 || y > y_small {
         y = y_small;
     }
-    for _ in 0..3 {
-        let q = 6.0 * xe * xe + y * (4.0 * xe + y);
-        let h = y * y * q - eps;
-        let dh = 4.0 * y * (3.0 * xe * xe + y * (3.0 * xe + y));
-        if dh <= 0.0 {
-            break;
+    let polish = |mut y: f64| {
+        for _ in 0..3 {
+            let q = 6.0 * xe * xe + y * (4.0 * xe + y);
+            let h = y * y * q - eps;
+            let dh = 4.0 * y * (3.0 * xe * xe + y * (3.0 * xe + y));
+            if dh <= 0.0 {
+                break;
+            }
+            let step = h / dh;
+            y -= step;
+            if step.abs() <= 1e-17 * y.abs() {
+                break;
+            }
         }
-        let step = h / dh;
-        y -= step;
-        if step.abs() <= 1e-17 * y.abs() {
-            break;
-        }
+        y
+    };
+    y = polish(y);
+    // A start far below the root (the closed form rounded onto the branch end, one ulp
+    // of `d` above it) sends the first step far past it, and three steps do not come
+    // back: restart from the upper bound, from where Newton descends onto the root.
+    // Taken only where the result is off by more than the root itself.
+    if y > 2.0 * y_small {
+        y = polish(y_small);
     }
     Some(xe + (X_END_LO + y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The special points of the attached branch (model.md §2), in `x = ah^(1/2)`.
+    #[test]
+    fn branch_points_are_the_roots_of_their_defining_equations() {
+        // Snap-in: g(x) = 0, x^3 = 2/3; end (Marshall): g'(x) = 0, x^3 = 1/6; force
+        // minimum (LAMMPS): f'(x) = 0, x^3 = 1/2. Constants to the last bit or two.
+        assert!((X_SNAP.powi(3) - 2.0 / 3.0).abs() < 4e-16);
+        assert!((X_END.powi(3) - 1.0 / 6.0).abs() < 1e-16);
+        assert!((X_FMIN.powi(3) - 0.5).abs() < 2e-16);
+        assert!(scaled_overlap(X_SNAP).abs() < 4e-16 && scaled_overlap_dx(X_END).abs() < 4e-16);
+        assert!((scaled_overlap(X_END) - G_END).abs() < 1e-16);
+        assert!((G_END + 0.5 * 6f64.powf(-1.0 / 3.0)).abs() < 1e-16);
+        // Forces in units of F_C: -8/9 at snap-in, -1 at the minimum, -5/9 at the
+        // branch end, 0 at ah = 1 (a = a0, the zero-load radius).
+        assert!((scaled_force(X_SNAP) + 8.0 / 9.0).abs() < 1e-15);
+        assert!((scaled_force(X_FMIN) + 1.0).abs() < 1e-15);
+        assert!((scaled_force(X_END) + 5.0 / 9.0).abs() < 1e-15);
+        assert_eq!(scaled_force(1.0), 0.0);
+        // X_FMIN is the minimum: neighbours on both sides pull less.
+        for h in [1e-3, 1e-2] {
+            assert!(scaled_force(X_FMIN - h) > -1.0 && scaled_force(X_FMIN + h) > -1.0);
+        }
+        assert_eq!(BreakRule::Marshall.x_break(), X_END);
+        assert_eq!(BreakRule::Lammps.x_break(), X_FMIN);
+        // delta_C in units of a0^2 / R is 1 / (2 6^(1/3)) = -G_END.
+        assert!((BreakRule::Marshall.scaled_break_overlap() + 1.0 / (2.0 * 6f64.cbrt())).abs() < 1e-16);
+    }
+
+    /// The branch solve inverts `g` on the whole branch, returns the largest root
+    /// (`x >= X_END`), grows with the overlap and refuses overlaps below the end.
+    #[test]
+    fn branch_x_inverts_the_scaled_overlap_on_the_whole_branch() {
+        let mut last = 0.0;
+        let n = 2000;
+        for k in 1..=n {
+            // From just above the branch end to deep overlaps (d up to ~e^5).
+            let d = G_END + (G_END.abs() + 150.0) * (k as f64 / n as f64).powi(4);
+            let x = branch_x(d).unwrap();
+            assert!(x >= X_END && x > last, "d = {d}: x = {x}");
+            // Forward error: |g(x) - d| within a few roundings of the terms of g.
+            let scale = x.powi(4) + 2.0 / 3.0 * x;
+            assert!((scaled_overlap(x) - d).abs() <= 2e-15 * scale, "d = {d}");
+            last = x;
+        }
+        // The end of the branch is G_END + G_END_LO: the double G_END lies just below it,
+        // the next double above it just inside.
+        assert!(branch_x(G_END).is_none() && branch_x(f64::NAN).is_none());
+        // Within a few ulps of the end the root is X_END + (eps / (6 X_END^2))^(1/2),
+        // eps = d - (G_END + G_END_LO) (the quartic near its double root; the next term
+        // is smaller by y / X_END ~ 1e-8). One ulp above the end once gave x = 1.159.
+        for k in 1..=8 {
+            let d = G_END + k as f64 * f64::EPSILON * G_END.abs() / 1.1;
+            let eps = (d - G_END) - 4.925_533_982_452_604e-18;
+            let want = X_END + (eps / (6.0 * X_END * X_END)).sqrt();
+            let x = branch_x(d).unwrap();
+            assert!((x - want).abs() < 1e-15, "d = G_END + {k} ulp: {x} vs {want}");
+        }
+        // d = 0 is snap-in, and the largest root: the other root of x^4 = (2/3) x is 0.
+        assert!((branch_x(0.0).unwrap() - X_SNAP).abs() < 1e-15);
+        // Deep in: Hertz, x^4 ~ d.
+        let d = 1e8;
+        assert!((branch_x(d).unwrap() / d.powf(0.25) - 1.0).abs() < 1e-5);
+    }
+
+    /// `u(x)` is the work of the force along the overlap: `du/dx = f(x) g'(x)`, zero at
+    /// snap-in (checked by central differences: truncation `h^2 u''' / 6` below 1e-10,
+    /// rounding `eps u / h` below 1e-9 relative to the largest term).
+    #[test]
+    fn scaled_energy_is_the_integral_of_the_force_over_the_overlap() {
+        assert_eq!(scaled_energy(X_SNAP), 0.0);
+        let h = 1e-6;
+        for x in [0.6, X_FMIN, 0.9, 1.0, 1.3, 2.0] {
+            let du = (scaled_energy(x + h) - scaled_energy(x - h)) / (2.0 * h);
+            let want = scaled_force(x) * scaled_overlap_dx(x);
+            assert!((du - want).abs() < 1e-8 * (1.0 + want.abs()), "x = {x}: {du} vs {want}");
+        }
+        // In the neck the force is attractive: pulling out costs work, so u > 0.
+        assert!(scaled_energy(X_END) > scaled_energy(X_FMIN) && scaled_energy(X_FMIN) > 0.0);
+        // model.md §6: W = 0.9355 F_C delta_C (0.935 502 783 271 93: the polynomial
+        // evaluated independently, in Python).
+        let w = BreakRule::Marshall.scaled_pull_off_work() / (-G_END);
+        assert!((w - 0.935_502_783_271_93).abs() < 1e-12, "{w}");
+        assert!(BreakRule::Lammps.scaled_pull_off_work() < BreakRule::Marshall.scaled_pull_off_work());
+    }
+
+    #[test]
+    fn break_rules_read_and_write_their_names() {
+        for r in [BreakRule::Marshall, BreakRule::Lammps] {
+            assert_eq!(r.name().parse::<BreakRule>().unwrap(), r);
+        }
+        assert_eq!(BreakRule::default(), BreakRule::Marshall);
+        assert!("hertz".parse::<BreakRule>().unwrap_err().contains("allowed: marshall, lammps"));
+    }
 }

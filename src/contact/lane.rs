@@ -1,4 +1,4 @@
-//! The number types the contact law is written over ([`super::law`]): `f64` for one
+//! The number types the contact law is written over (`law`): `f64` for one
 //! contact, [`F4`] for four at once (in a form the compiler turns into SIMD: four
 //! lanes with AVX, two and two with SSE2).
 //!

@@ -1,18 +1,19 @@
 //! The contact law written once, over a [`Lane`] (`f64`: one contact,
-//! [`F4`](super::lane::F4): four): the scalar [`evaluate`](super::full::evaluate) and
-//! the batch kernel ([`super::batch`]) both call these functions, so every lane
+//! [`F4`](super::lane::F4): four): the scalar `full::evaluate` and
+//! the batch kernel (`batch`) both call these functions, so every lane
 //! performs exactly the floating-point operations of the scalar path, in the same order.
 //!
 //! Formulas: seed Eqs. 1a-1d and limits 3a-3c (model.md §2-3, docs/contact.md), in
 //! `x = ah^(1/2)` (so `ah^(3/2) = x^3`), written in the length and force units of
-//! [`super::normal`] with the adhesion number `c` (1: JKR, `a_u = a0`, `F_u = F_C`;
+//! `normal` with the adhesion number `c` (1: JKR, `a_u = a0`, `F_u = F_C`;
 //! 0: no adhesion, the Hertz limit): every adhesive term carries `c`, so one law
 //! serves both, and with `c = 1` it performs the operations of the JKR forms exactly.
 //! Units SI.
 
-use super::full::ContactLaw;
+pub(crate) use super::jkr::scaled_force_of as scaled_force;
 use super::jkr::X_END;
 use super::lane::{Lane, Mask};
+use super::params::ContactLaw;
 use super::vec3::V3;
 use std::f64::consts::PI;
 
@@ -150,19 +151,11 @@ pub(crate) fn warm_start<L: Lane>(x_prev: L, x_warm: L) -> L::Mask {
 }
 
 /// Whether a converged Newton iterate `x` is accepted: above `x_accept` (`X_END + 0.05`
-/// from the branch end with adhesion, see [`super::full::solve_x`]; 0 without: on
+/// from the branch end with adhesion, see `full::solve_x`; 0 without: on
 /// `x^4 = d` the error left after a step of `1e-8 x` is below `1.5e-16 x` at any `x`).
 #[inline(always)]
 pub(crate) fn accepted<L: Lane>(x: L, x_accept: L) -> L::Mask {
     x.greater(x_accept)
-}
-
-/// Scaled elastic force `F_ne / F_u = 4 x^3 (x^3 - c)` from `x3 = ah^(3/2)` and the
-/// adhesion number `c` (seed Eq. 1a with `c = 1`, `4 (ah^3 - ah^(3/2))`; Hertz with
-/// `c = 0`).
-#[inline(always)]
-pub(crate) fn scaled_force<L: Lane>(x3: L, c: L) -> L {
-    L::splat(4.0) * x3 * (x3 - c)
 }
 
 /// The normal state of an attached contact at `x = ah^(1/2)` (model.md §2).
@@ -267,7 +260,7 @@ fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: 
     (r, over)
 }
 
-/// Relative kinematics of a contact (see [`super::full::Kinematics`]); the vectors
+/// Relative kinematics of a contact (see [`Kinematics`](crate::contact::Kinematics)); the vectors
 /// by reference, so that a batch reads them where they are used.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Kin<'a, L> {
@@ -307,7 +300,7 @@ pub(crate) struct Springs<L> {
     pub(crate) roll: V3<L>,
 }
 
-/// The loads of a contact (see [`super::full::ContactLoad`]).
+/// The loads of a contact (see [`ContactLoad`](crate::contact::ContactLoad)).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Loads<L: Lane> {
     /// Force on `i` \[N\].
@@ -329,7 +322,7 @@ pub(crate) struct Loads<L: Lane> {
 }
 
 /// Advance the springs `s` of an attached contact at `x = ah^(1/2)` by `dt` \[s\] and
-/// return its loads: the body of [`super::full::evaluate`] (whose documentation
+/// return its loads: the body of `full::evaluate` (whose documentation
 /// states the law), lane by lane.
 #[inline(always)]
 pub(crate) fn contact<L: Lane>(
@@ -404,5 +397,82 @@ pub(crate) fn contact<L: Lane>(
         sliding,
         twisting,
         rolling,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::lane::{F4, LANES};
+
+    fn v(x: f64, y: f64, z: f64) -> V3<f64> {
+        V3 { x, y, z }
+    }
+
+    /// The spring-dashpot-slider rule: below the limit the load is `k s + eta v` and
+    /// the spring `s`; above, the load is the limit along the trial load and the spring
+    /// holds `limit / k` (`spring`) or `(limit - eta v) / k` (`total`).
+    #[test]
+    fn the_slider_is_a_spring_dashpot_below_its_limit_and_slips_at_it() {
+        let (s, vel, k, eta) = (v(1e-9, -2e-9, 0.0), v(0.5, 0.1, 0.0), 100.0, 1e-7);
+        let mut spring = V3::zero();
+        let (r, over) = slider(&mut spring, s, vel, k, eta, 1.0, true);
+        assert!(!over && spring == s);
+        assert_eq!(r, s.scale(k).add(vel.scale(eta)));
+        let trial = s.scale(k).add(vel.scale(eta));
+        let limit = 0.25 * trial.dot(trial).sqrt();
+        for total in [false, true] {
+            let mut spring = V3::zero();
+            let (r, over) = slider(&mut spring, s, vel, k, eta, limit, total);
+            assert!(over);
+            assert!((r.dot(r).sqrt() / limit - 1.0).abs() < 1e-15);
+            // Along the trial load.
+            assert!((r.dot(trial) / (r.dot(r).sqrt() * trial.dot(trial).sqrt()) - 1.0).abs() < 1e-15);
+            let carried = if total { spring.scale(k).add(vel.scale(eta)) } else { spring.scale(k) };
+            assert!((carried.sub(r).dot(carried.sub(r))).sqrt() < 1e-15 * limit);
+        }
+    }
+
+    /// Lanes over and under their limits in one batch: each lane the scalar rule.
+    #[test]
+    fn the_slider_on_four_lanes_is_the_scalar_slider_in_each() {
+        let limits = [1e-9, 1.0, 3e-8, 0.0];
+        let s1 = v(1e-9, -2e-9, 5e-10);
+        let v1 = v(0.5, 0.1, -0.2);
+        let f4 = |a: f64| F4([a; LANES]);
+        let s4 = V3 { x: f4(s1.x), y: f4(s1.y), z: f4(s1.z) };
+        let v4 = V3 { x: f4(v1.x), y: f4(v1.y), z: f4(v1.z) };
+        let mut spring4 = V3::<F4>::zero();
+        let (r4, over4) = slider(&mut spring4, s4, v4, f4(100.0), f4(1e-7), F4(limits), true);
+        for (l, &lim) in limits.iter().enumerate() {
+            let mut spring = V3::zero();
+            let (r, over) = slider(&mut spring, s1, v1, 100.0, 1e-7, lim, true);
+            assert_eq!(over4.0[l], over);
+            assert_eq!([r4.x.0[l], r4.y.0[l], r4.z.0[l]].map(f64::to_bits), [r.x, r.y, r.z].map(f64::to_bits));
+            assert_eq!([spring4.x.0[l], spring4.y.0[l]].map(f64::to_bits), [spring.x, spring.y].map(f64::to_bits));
+        }
+    }
+
+    #[test]
+    fn newton_steps_converge_on_the_branch_and_geometry_is_the_overlap() {
+        let (third2, x_warm, x_accept) = solve_constants(true);
+        assert_eq!(third2, 2.0 / 3.0);
+        assert!(x_warm > x_accept && x_accept > X_END);
+        assert_eq!(solve_constants(false), (0.0, 0.0, 0.0));
+        let d = 1.7;
+        let mut x = 1.6;
+        let mut converged = false;
+        for _ in 0..6 {
+            (x, converged) = newton_step(x, d, third2);
+        }
+        assert!(converged && (x * (x * x * x - third2) - d).abs() < 1e-15 * d);
+        let (n, delta, li, lj) = pair_geometry(v(0.0, 3.0, 4.0), 25.0, 2.0, 3.5);
+        // n = d * (1 / |d|): the reciprocal first, as the kernel does.
+        assert_eq!((n, delta, li, lj), (v(0.0, 3.0 * (1.0 / 5.0), 4.0 * (1.0 / 5.0)), 0.5, 1.75, 3.25));
+        // The sliding limit `mu F_L |f + 2c|` and the twisting limit `3 pi a F_S / 16`.
+        assert_eq!(sliding_limit(2.0, -3.0, 2.0), 2.0);
+        assert!((twisting_limit(1.6, 2.0) - 0.6 * PI).abs() < 1e-15);
+        assert_eq!(scaled_force(0.5, 1.0), -1.0);
+        assert!(warm_start(x_warm + 1e-12, x_warm) && !warm_start(x_warm, x_warm));
     }
 }

@@ -14,14 +14,16 @@ mod lane;
 mod law;
 pub mod normal;
 pub mod pair;
+pub mod params;
 pub mod reduction;
 pub mod resistance;
 mod vec3;
 
 pub use damping::Damping;
-pub use full::{ContactLaw, ContactLoad, Kinematics};
+pub use full::{ContactLoad, Kinematics};
 pub use history::ContactHistory;
 pub use jkr::BreakRule;
-pub use normal::{NormalContact, NormalLaw};
+pub use normal::NormalContact;
 pub use pair::{Pair, Particle, Partner};
+pub use params::{ContactLaw, NormalLaw};
 pub use resistance::{Resistance, SlipRule};

@@ -230,3 +230,125 @@ impl std::str::FromStr for ReductionLaw {
             .ok_or_else(|| format!("'{s}' (allowed: none, sticking, fast, fast_limits, linear)"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::reduction::{MaterialSet, Reduction, ReductionLaw};
+    use crate::contact::{Pair, Particle, Partner, Resistance};
+
+    fn real() -> MaterialSet {
+        MaterialSet {
+            youngs: 7e10,
+            wall_youngs: Some(2e11),
+            surface_energy: 0.05,
+            friction: 0.3,
+            rolling_angle: 0.01,
+            rolling_stiffness: 1.0,
+        }
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs()
+    }
+
+    /// The exponents of the module table (model.md §5: gamma by lambda^(2/5); the
+    /// limits of `fast` and `fast_limits` by lambda^(-2/5); `linear` keeps gamma / E).
+    #[test]
+    fn exponents_are_those_of_the_table() {
+        use ReductionLaw::*;
+        assert_eq!(None.exponents(), (0.0, 0.0, 0.0, 0.0));
+        assert_eq!(Sticking.exponents(), (0.4, 0.0, 0.0, 0.0));
+        assert_eq!(Fast.exponents(), (0.4, -0.4, -0.4, -0.4));
+        assert_eq!(FastLimits.exponents(), (0.4, -0.4, -0.4, 0.0));
+        assert_eq!(Linear.exponents(), (1.0, 0.0, 0.0, 0.0));
+        for law in ReductionLaw::ALL {
+            assert_eq!(law.name().parse::<ReductionLaw>().unwrap(), law);
+        }
+        assert!("similar".parse::<ReductionLaw>().is_err());
+    }
+
+    #[test]
+    fn lambda_one_is_the_identity_for_every_law() {
+        for law in ReductionLaw::ALL {
+            let r = Reduction::new(law, 1.0).unwrap().apply(&real());
+            assert_eq!(r.set, real(), "{}", law.name());
+            assert!(r.changes.iter().all(|c| c.real == c.reduced));
+            assert_eq!(r.changes.len(), 6);
+            assert_eq!(r.changes[1].name, "wall_youngs");
+        }
+    }
+
+    #[test]
+    fn lambda_outside_zero_one_is_refused() {
+        for bad in [0.0, -0.1, 1.0 + 1e-15, f64::NAN, f64::INFINITY] {
+            assert_eq!(Reduction::new(ReductionLaw::Fast, bad).unwrap_err().field, "lambda");
+        }
+        assert!(Reduction::new(ReductionLaw::Fast, f64::MIN_POSITIVE).is_ok());
+    }
+
+    /// What each law keeps, at `lambda = 1e-3` (relative 1e-12: a handful of `powf`,
+    /// each correctly rounded to about an ulp).
+    #[test]
+    fn each_law_keeps_what_it_claims() {
+        let l = 1e-3;
+        let set = |law| Reduction::new(law, l).unwrap().apply(&real()).set;
+        let real = real();
+        // The impact invariant gamma^(5/6) E^(-1/3) (model.md §6): kept by every law
+        // with gamma ~ lambda^(2/5), which also reduces F_C and keeps mu F_C, theta F_C
+        // under `fast` and `fast_limits`.
+        let inv = |s: &MaterialSet| s.surface_energy.powf(5.0 / 6.0) * s.youngs.powf(-1.0 / 3.0);
+        for law in [ReductionLaw::Sticking, ReductionLaw::Fast, ReductionLaw::FastLimits] {
+            let s = set(law);
+            assert!(rel(s.youngs, l * real.youngs) < 1e-15 && rel(s.wall_youngs.unwrap(), l * 2e11) < 1e-15);
+            assert!(rel(inv(&s), inv(&real)) < 1e-12, "{}", law.name());
+            assert!(rel(s.surface_energy, real.surface_energy * l.powf(0.4)) < 1e-12);
+        }
+        for law in [ReductionLaw::Fast, ReductionLaw::FastLimits] {
+            let s = set(law);
+            let fc_ratio = s.surface_energy / real.surface_energy;
+            assert!(rel(s.friction * fc_ratio, real.friction) < 1e-12);
+            assert!(rel(s.rolling_angle * fc_ratio, real.rolling_angle) < 1e-12);
+        }
+        assert!(rel(set(ReductionLaw::Fast).rolling_stiffness * l.powf(0.4), 1.0) < 1e-12);
+        assert_eq!(set(ReductionLaw::FastLimits).rolling_stiffness, 1.0);
+        // `linear` keeps gamma / E, hence a0 and delta_C / R; `none` keeps gamma.
+        let s = set(ReductionLaw::Linear);
+        assert!(rel(s.surface_energy / s.youngs, real.surface_energy / real.youngs) < 1e-12);
+        assert_eq!(set(ReductionLaw::None).surface_energy, real.surface_energy);
+        assert_eq!((s.friction, s.rolling_angle), (real.friction, real.rolling_angle));
+    }
+
+    /// The notes' scalings are those of the pair quantities computed from the reduced
+    /// set: a0 by (lambda^(p_gamma) / lambda)^(1/3), F_C by lambda^(p_gamma) (relative
+    /// 1e-12).
+    #[test]
+    fn the_reduced_pair_scales_as_the_notes_say() {
+        let l = 1e-2;
+        let real = real();
+        for law in ReductionLaw::ALL {
+            let r = Reduction::new(law, l).unwrap().apply(&real);
+            let pair = |s: &MaterialSet| {
+                let p = Particle::new(5e-6, 2500.0, s.youngs, 0.2).unwrap();
+                Pair::new(&p, &Partner::RigidWall, s.surface_energy).unwrap()
+            };
+            let (a, b) = (pair(&real), pair(&r.set));
+            let pg = law.exponents().0;
+            assert!(rel(b.a0() / a.a0(), (l.powf(pg) / l).cbrt()) < 1e-12, "{}", law.name());
+            assert!(rel(b.pull_off_force() / a.pull_off_force(), l.powf(pg)) < 1e-12);
+            let note = format!("pull-off force F_C by {:.6}", l.powf(pg));
+            assert!(r.notes.iter().any(|n| n.contains(&note)), "{:?}", r.notes);
+        }
+    }
+
+    #[test]
+    fn scale_like_applies_the_ratios_and_keeps_what_the_real_set_lacks() {
+        let real = MaterialSet { friction: 0.0, ..real() };
+        let set = Reduction::new(ReductionLaw::Fast, 1e-2).unwrap().apply(&real).set;
+        let (mut g, mut r) = (0.02, Resistance { mu: 0.5, theta_crit: 0.02, ..Resistance::default() });
+        set.scale_like(&real, &mut g, &mut r);
+        assert_eq!(r.mu, 0.5); // a real friction of 0 scales nothing
+        assert!(rel(g, 0.02 * set.surface_energy / real.surface_energy) < 1e-15);
+        assert!(rel(r.theta_crit, 0.02 * set.rolling_angle / real.rolling_angle) < 1e-15);
+        assert!(rel(r.rolling_stiffness_factor, set.rolling_stiffness) < 1e-15);
+    }
+}

@@ -208,3 +208,66 @@ impl Resistance {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::{Resistance, SlipRule};
+
+    #[test]
+    fn defaults_are_marshall_2009_and_the_lammps_slip_rule() {
+        let r = Resistance::default();
+        assert_eq!((r.mu, r.theta_crit, r.rolling_stiffness_factor), (0.3, 0.01, 1.0));
+        assert_eq!(r.slip_rule, SlipRule::Total);
+        assert!(r.rolling && r.twisting);
+        assert!(r.limit_pull_off_force.is_none() && r.damping.is_none() && r.rolling_damping.is_none());
+        assert!(r.rolling_stiffness.is_none() && r.rolling_friction.is_none());
+        let none = Resistance::none();
+        assert_eq!((none.mu, none.theta_crit), (0.0, 0.0));
+        assert_eq!(Resistance { mu: 0.3, theta_crit: 0.01, ..none }, r);
+        // An empty study-file table is the default; unknown keys are refused.
+        assert_eq!(toml::from_str::<Resistance>("").unwrap(), r);
+        let t: Resistance = toml::from_str("mu = 0.5\nslip_rule = \"spring\"").unwrap();
+        assert_eq!((t.mu, t.slip_rule, t.theta_crit), (0.5, SlipRule::Spring, 0.01));
+        assert!(toml::from_str::<Resistance>("friction = 0.5").is_err());
+    }
+
+    #[test]
+    fn validate_names_the_first_bad_field() {
+        let d = Resistance::default();
+        for (r, field) in [
+            (Resistance { mu: f64::NAN, ..d }, "mu"),
+            (Resistance { theta_crit: -1e-3, ..d }, "theta_crit"),
+            (Resistance { limit_pull_off_force: Some(0.0), ..d }, "limit_pull_off_force"),
+            (Resistance { damping: Some(-0.1), ..d }, "damping"),
+            (Resistance { rolling_damping: Some(-0.1), ..d }, "rolling_damping"),
+            (Resistance { rolling_stiffness: Some(0.0), ..d }, "rolling_stiffness"),
+            (Resistance { rolling_stiffness_factor: 0.0, ..d }, "rolling_stiffness_factor"),
+            (Resistance { rolling_friction: Some(-1.0), ..d }, "rolling_friction"),
+            (Resistance { rolling: false, rolling_friction: Some(0.1), ..d }, "rolling"),
+            (Resistance { rolling: false, rolling_damping: Some(0.1), ..d }, "rolling"),
+        ] {
+            assert_eq!(r.validate().unwrap_err().field, field);
+        }
+        let ok = Resistance {
+            mu: 0.0,
+            damping: Some(0.0),
+            rolling_stiffness: Some(100.0),
+            rolling_friction: Some(0.0),
+            ..d
+        };
+        assert!(ok.validate().is_ok());
+        assert!(Resistance { rolling: false, twisting: false, ..d }.validate().is_ok());
+    }
+
+    #[test]
+    fn surface_energy_zero_refuses_only_the_options_that_lose_their_meaning() {
+        let d = Resistance::default();
+        let spring = Resistance { rolling_stiffness: Some(100.0), ..d };
+        assert_eq!(spring.check_surface_energy(0.0).unwrap_err().field, "rolling_stiffness");
+        assert!(spring.check_surface_energy(1e-12).is_ok());
+        assert!(Resistance { rolling_friction: Some(0.1), ..spring }.check_surface_energy(0.0).is_ok());
+        assert!(Resistance { rolling: false, ..spring }.check_surface_energy(0.0).is_ok());
+        let fl = Resistance { limit_pull_off_force: Some(1e-7), ..d };
+        assert_eq!(fl.check_surface_energy(0.0).unwrap_err().field, "limit_pull_off_force");
+    }
+}

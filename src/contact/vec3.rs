@@ -91,3 +91,71 @@ impl From<V3<f64>> for Vector3<f64> {
         Vector3::new(v.x, v.y, v.z)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::lane::{F4, LANES};
+
+    fn vecs() -> Vec<Vector3<f64>> {
+        vec![
+            Vector3::new(1.0, -2.0, 0.5),
+            Vector3::new(1e-7, 3e-9, -4e-8),
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(-0.3, 0.1, 2.0f64.sqrt()),
+            Vector3::new(1.0, 2.0, -2.0) / 3.0,
+        ]
+    }
+
+    fn bits(v: Vector3<f64>) -> [u64; 3] {
+        [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+    }
+
+    /// `V3<f64>` gives nalgebra's bits (the claim the law's bit-equality rests on).
+    #[test]
+    fn scalar_vectors_give_the_bits_of_nalgebra() {
+        for a in vecs() {
+            for b in vecs() {
+                let (p, q) = (V3::from(a), V3::from(b));
+                assert_eq!(p.dot(q).to_bits(), a.dot(&b).to_bits());
+                assert_eq!(bits(p.cross(q).into()), bits(a.cross(&b)));
+                assert_eq!(bits(p.add(q).into()), bits(a + b));
+                assert_eq!(bits(p.sub(q).into()), bits(a - b));
+                assert_eq!(bits(p.scale(b.x).into()), bits(a * b.x));
+                assert_eq!(bits(p.neg().into()), bits(-a));
+                if b.y != 0.0 {
+                    assert_eq!(bits(p.unscale(b.y).into()), bits(a / b.y));
+                }
+            }
+        }
+        assert_eq!(Vector3::from(V3::<f64>::zero()), Vector3::zeros());
+    }
+
+    /// `V3<F4>` is `V3<f64>` lane by lane, to the bit, the tangent-plane rotation included.
+    #[test]
+    fn four_lane_vectors_are_the_scalar_vectors_lane_by_lane() {
+        let v = vecs();
+        let pick = |k: usize| -> [Vector3<f64>; LANES] { std::array::from_fn(|l| v[(k + l) % v.len()]) };
+        let pack = |a: [Vector3<f64>; LANES]| V3 {
+            x: F4(std::array::from_fn(|l| a[l].x)),
+            y: F4(std::array::from_fn(|l| a[l].y)),
+            z: F4(std::array::from_fn(|l| a[l].z)),
+        };
+        let lane = |p: V3<F4>, l: usize| Vector3::new(p.x.0[l], p.y.0[l], p.z.0[l]);
+        for k in 0..v.len() {
+            let (a, b) = (pick(k), pick(k + 2));
+            let (p, q) = (pack(a), pack(b));
+            let n = b.map(|x| if x.norm() > 0.0 { x.normalize() } else { Vector3::z() });
+            let nn = pack(n);
+            for l in 0..LANES {
+                let (s, t) = (V3::from(a[l]), V3::from(b[l]));
+                assert_eq!(p.dot(q).0[l].to_bits(), s.dot(t).to_bits());
+                assert_eq!(bits(lane(p.cross(q), l)), bits(s.cross(t).into()));
+                assert_eq!(bits(lane(p.scale(q.z), l)), bits(s.scale(t.z).into()));
+                assert_eq!(bits(lane(p.sub(q).neg(), l)), bits(s.sub(t).neg().into()));
+                let want: Vector3<f64> = s.to_tangent_plane(V3::from(n[l])).into();
+                assert_eq!(bits(lane(p.to_tangent_plane(nn), l)), bits(want));
+            }
+        }
+    }
+}

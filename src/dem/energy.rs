@@ -92,3 +92,61 @@ fn spring_energy(law: &ContactLaw, h: &ContactHistory, delta: f64) -> f64 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::dem::tests::{config, R};
+    use crate::dem::Engine;
+    use nalgebra::Vector3;
+
+    /// The budget of a known state: `m v^2 / 2`, `I w^2 / 2` with `I = (2/5) m r^2`,
+    /// `m g z`, no contact energy (relative 1e-12: sums of a few exact products).
+    #[test]
+    fn the_energy_of_free_particles_is_kinetic_and_gravitational() {
+        let g = 9.81;
+        let mut e = Engine::new(config(0.05, 0.0, g)).unwrap();
+        let s = [
+            (Vector3::new(R, R, 10.0 * R), Vector3::new(0.1, -0.2, 0.3), Vector3::new(1e3, 0.0, 0.0), R),
+            (
+                Vector3::new(5.0 * R, 5.0 * R, 20.0 * R),
+                Vector3::new(0.0, 0.0, -0.5),
+                Vector3::new(0.0, 2e3, -1e3),
+                0.5 * R,
+            ),
+        ];
+        let (mut kin, mut rot, mut pot) = (0.0, 0.0, 0.0);
+        for (k, (x, v, w, r)) in s.iter().enumerate() {
+            e.add(*x, *v, *r).unwrap();
+            e.set_spin(k, *w);
+            let m = e.mass(k);
+            kin += 0.5 * m * v.norm_squared();
+            rot += 0.5 * 0.4 * m * r * r * w.norm_squared();
+            pot += m * g * x.z;
+        }
+        let b = e.energy();
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(rel(b.translational, kin) < 1e-12 && rel(b.rotational, rot) < 1e-12 && rel(b.gravity, pot) < 1e-12);
+        assert_eq!((b.normal_elastic, b.springs), (0.0, 0.0));
+        assert!(rel(b.total(), kin + rot + pot) < 1e-12);
+        assert!(rel(e.kinetic_energy(), kin + rot) < 1e-12 && rel(e.translational_energy(), kin) < 1e-12);
+        assert!(rel(e.particle_kinetic_energy(1, false), 0.5 * e.mass(1) * 0.25) < 1e-12);
+    }
+
+    /// A sphere pressed on the wall without adhesion stores the Hertz energy
+    /// `(8/15) E R^(1/2) delta^(5/2)` at its current overlap, and nothing in its
+    /// tangential springs (it moves along z only).
+    #[test]
+    fn a_sphere_on_the_wall_stores_the_hertz_energy() {
+        let mut e = Engine::new(config(0.0, 0.0, 0.0)).unwrap();
+        e.add(Vector3::new(R, R, R * (1.0 - 1e-3)), Vector3::new(0.0, 0.0, -0.01), R).unwrap();
+        e.advance(3, None).unwrap();
+        assert_eq!(e.contact_count(), (0, 1));
+        let delta = R - e.position(0).z;
+        let p = e.config().particle;
+        let youngs = p.youngs / (1.0 - p.poisson * p.poisson);
+        let want = 8.0 / 15.0 * youngs * R.sqrt() * delta.powf(2.5);
+        let b = e.energy();
+        assert!((b.normal_elastic / want - 1.0).abs() < 1e-12, "{} vs {want}", b.normal_elastic);
+        assert_eq!(b.springs, 0.0);
+    }
+}

@@ -238,3 +238,30 @@ impl Engine {
         best.map_or((0, None), |b| (b.1, b.2))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::dem::tests::{config, R};
+    use crate::dem::Engine;
+    use nalgebra::Vector3;
+
+    /// A small adhesive bed with pair and wall contacts: the four-lane and the scalar
+    /// paths give the same bits (positions, velocities, spins and loads).
+    #[test]
+    fn batched_and_scalar_contacts_give_the_same_bits() {
+        let run = |batched: bool| {
+            let mut e = Engine::new(config(0.05, 0.3, 9.81e3)).unwrap();
+            e.set_batched(batched);
+            for k in 0..12 {
+                let (a, b) = ((k % 4) as f64, (k / 4) as f64);
+                let x = Vector3::new((1.0 + 1.97 * a) * R, (1.0 + 1.97 * b) * R + 0.1 * a * R, (1.0 + 0.3 * b) * R);
+                e.add(x, Vector3::new(0.01 * a, -0.01 * b, -0.02), R).unwrap();
+            }
+            e.advance(200, None).unwrap();
+            assert!(e.contact_count().0 >= 8 && e.contact_count().1 > 0, "{:?}", e.contact_count());
+            let loads: Vec<_> = (0..e.len()).map(|i| e.load(i)).collect();
+            (e.positions().to_vec(), e.velocities().to_vec(), e.spins().to_vec(), loads)
+        };
+        assert_eq!(run(true), run(false));
+    }
+}

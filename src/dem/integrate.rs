@@ -3,13 +3,13 @@
 //! kick; `advance(k)` fuses the end of a step (second half kick) with the start of
 //! the next (first half kick, drift) in one pass over the particles.
 
-use super::error::DemError;
 use super::forces::PartContext;
 use super::parts::{chunks_at, Part, Slices3};
 use super::periodic::wrap;
 use super::team::Team;
 use super::{Engine, EngineConfig};
 use crate::contact::batch::LawLanes;
+use crate::error::DemError;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -247,5 +247,93 @@ impl<'a> Drift<'a> {
             return f64::INFINITY;
         }
         disp.norm_squared()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dem::tests::{config, R};
+    use crate::dem::Engine;
+    use nalgebra::Vector3;
+
+    /// A free particle keeps its velocity and spin; velocity Verlet moves it by `v t`
+    /// (x, y wrapped), to rounding (`n` additions of `v dt`: relative `n eps`).
+    #[test]
+    fn a_free_particle_moves_at_constant_velocity() {
+        let mut e = Engine::new(config(0.0, 0.0, 0.0)).unwrap();
+        let (x0, v) = (Vector3::new(R, 2.0 * R, 20.0 * R), Vector3::new(0.3, -0.2, 0.1));
+        e.add(x0, v, R).unwrap();
+        e.set_spin(0, Vector3::new(1e3, 0.0, -2e3));
+        let n = 1000;
+        e.advance(n, None).unwrap();
+        let t = n as f64 * e.config().dt;
+        assert!((e.time() / t - 1.0).abs() < n as f64 * f64::EPSILON);
+        assert_eq!(e.steps(), n);
+        assert_eq!((e.velocity(0), e.spin(0)), (v, Vector3::new(1e3, 0.0, -2e3)));
+        let w = e.config().width;
+        let want = x0 + v * t;
+        let d = crate::dem::min_image(e.position(0) - want, w);
+        assert!(d.norm() < 1e-12 * want.norm(), "{d:?}");
+        assert!((0.0..w).contains(&e.position(0).y));
+    }
+
+    /// Under gravity alone velocity Verlet is exact for the constant acceleration:
+    /// `z = z0 + v0 t - g t^2 / 2`, `v = v0 - g t` (to the rounding of `n` steps).
+    #[test]
+    fn a_falling_particle_follows_the_parabola() {
+        let g = 9.81e4;
+        let mut e = Engine::new(config(0.0, 0.0, g)).unwrap();
+        let (z0, v0) = (50.0 * R, 0.2);
+        e.add(Vector3::new(R, R, z0), Vector3::new(0.0, 0.0, v0), R).unwrap();
+        let n = 2000;
+        for _ in 0..n / 2 {
+            e.step().unwrap();
+        }
+        e.advance(n / 2, None).unwrap();
+        let t = n as f64 * e.config().dt;
+        let (z, v) = (e.position(0).z, e.velocity(0).z);
+        assert!((z - (z0 + v0 * t - 0.5 * g * t * t)).abs() < 1e-12 * z0, "{z}");
+        assert!((v - (v0 - g * t)).abs() < 1e-12 * v0.abs().max(g * t), "{v}");
+        assert_eq!(e.load(0).0, Vector3::new(0.0, 0.0, -e.mass(0) * g));
+    }
+
+    /// `advance(k)` fuses the steps: the same bits as `k` calls of `step`.
+    #[test]
+    fn advance_is_repeated_step_bit_for_bit() {
+        let run = |fused: bool| {
+            let mut e = Engine::new(config(0.05, 0.3, 9.81e3)).unwrap();
+            for k in 0..6 {
+                let x = Vector3::new((1.0 + 1.98 * k as f64) * R, 2.0 * R, (1.0 - 0.002 * k as f64) * R);
+                e.add(x, Vector3::new(0.01, -0.02, -0.05), R).unwrap();
+            }
+            if fused {
+                e.advance(300, None).unwrap();
+            } else {
+                for _ in 0..300 {
+                    e.step().unwrap();
+                }
+            }
+            assert!(e.contact_count().0 > 0 && e.contact_count().1 > 0);
+            (e.positions().to_vec(), e.velocities().to_vec(), e.spins().to_vec())
+        };
+        assert_eq!(run(true), run(false));
+    }
+
+    #[test]
+    fn a_step_longer_than_half_the_skin_stops_the_run() {
+        let mut e = Engine::new(config(0.0, 0.0, 0.0)).unwrap();
+        e.add(Vector3::new(R, R, 20.0 * R), Vector3::new(0.0, 0.0, 0.16 * R / 1e-9), R).unwrap();
+        let err = e.step().unwrap_err();
+        assert!(matches!(err, crate::dem::DemError::StepTooLong { i: 0, .. }), "{err:?}");
+    }
+
+    #[test]
+    fn a_frozen_particle_does_not_move() {
+        let mut e = Engine::new(config(0.0, 0.0, 9.81)).unwrap();
+        e.add(Vector3::new(R, R, 10.0 * R), Vector3::new(0.1, 0.0, 0.0), R).unwrap();
+        e.freeze(0);
+        let x = e.position(0);
+        e.advance(50, None).unwrap();
+        assert_eq!((e.position(0), e.velocity(0)), (x, Vector3::zeros()));
     }
 }

@@ -17,7 +17,6 @@
 //! (`error.rs`); this file holds the [`Engine`] facade and its [`EngineConfig`].
 
 mod energy;
-mod error;
 mod forces;
 mod integrate;
 mod laws;
@@ -28,8 +27,8 @@ mod state;
 mod team;
 mod wall;
 
+pub use crate::error::{Counterpart, DemError};
 pub use energy::Energy;
-pub use error::{Counterpart, DemError};
 pub(crate) use neighbours::pair_candidates;
 pub use parts::PARTITIONS;
 pub use periodic::{min_image, wrap};
@@ -105,9 +104,10 @@ pub struct Engine {
 impl Engine {
     /// An empty system; fails where the settings give no valid contact law.
     pub fn new(cfg: EngineConfig) -> Result<Self, DemError> {
+        laws::check(&cfg)?;
         let r = cfg.particle.radius;
-        let mono_pp = laws::law_pp(&cfg, r, r)?;
-        let mono_pw = laws::law_pw(&cfg, r)?;
+        let mono_pp = laws::law_pp(&cfg, r, r);
+        let mono_pw = laws::law_pw(&cfg, r);
         Ok(Self {
             cfg,
             mono_pp,
@@ -135,7 +135,7 @@ impl Engine {
         if ri == r0 && rj == r0 {
             Ok(self.mono_pp)
         } else {
-            Ok(laws::law_pp(&self.cfg, ri, rj)?)
+            Ok(laws::law_pp(&self.cfg, ri, rj))
         }
     }
 
@@ -144,7 +144,7 @@ impl Engine {
         if ri == self.cfg.particle.radius {
             Ok(self.mono_pw)
         } else {
-            Ok(laws::law_pw(&self.cfg, ri)?)
+            Ok(laws::law_pw(&self.cfg, ri))
         }
     }
 
@@ -163,7 +163,7 @@ impl Engine {
     /// the next step.
     pub fn add(&mut self, x: Vector3<f64>, v: Vector3<f64>, r: f64) -> Result<usize, DemError> {
         let p = laws::particle(&self.cfg, r);
-        let law = if r == self.cfg.particle.radius { None } else { Some(laws::law_pw(&self.cfg, r)?) };
+        let law = if r == self.cfg.particle.radius { None } else { Some(laws::law_pw(&self.cfg, r)) };
         self.state.push(x, v, &p, &self.cfg);
         self.walls.push(law);
         self.list.need_rebuild = true;
@@ -380,5 +380,96 @@ impl Engine {
     /// state is that of the failing step, possibly with the next drift applied.
     pub fn advance(&mut self, count: u64, team: Option<&Team>) -> Result<(), DemError> {
         self.step_with(count, team)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// Reference radius of the unit tests of `dem` \[m\].
+    pub(crate) const R: f64 = 5e-6;
+
+    /// Settings of the unit tests: spheres of radius `R` (soft, `E = 1e7` Pa), a rigid
+    /// wall, surface energy `gamma` on both, damping `alpha`, gravity `g`, a box of
+    /// `12 R`, a step of `1e-9` s.
+    pub(crate) fn config(gamma: f64, alpha: f64, g: f64) -> EngineConfig {
+        EngineConfig {
+            particle: Particle::new(R, 2500.0, 1e7, 0.2).unwrap(),
+            surface_energy: gamma,
+            wall: Partner::RigidWall,
+            wall_surface_energy: gamma,
+            alpha,
+            rule: BreakRule::Marshall,
+            resistance: Resistance::default(),
+            wall_resistance: None,
+            width: 12.0 * R,
+            dt: 1e-9,
+            gravity: g,
+            skin: 0.3 * R,
+            max_overlap: 0.2,
+            range: 0.05 * R,
+        }
+    }
+
+    #[test]
+    fn particles_are_added_wrapped_and_read_back() {
+        let mut e = Engine::new(config(0.0, 0.0, 9.81)).unwrap();
+        assert!(e.is_empty());
+        let w = e.config().width;
+        let i = e.add(Vector3::new(-0.25 * w, 2.5 * w, 3.0 * R), Vector3::new(1.0, 0.0, 0.0), R).unwrap();
+        let j = e.add(Vector3::new(0.5 * w, 0.5 * w, 8.0 * R), Vector3::zeros(), 0.5 * R).unwrap();
+        assert_eq!((i, j, e.len()), (0, 1, 2));
+        assert!((e.position(0) - Vector3::new(0.75 * w, 0.5 * w, 3.0 * R)).norm() < 1e-15 * w);
+        assert_eq!(e.radii(), &[R, 0.5 * R]);
+        let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+        assert!((e.mass(0) / m - 1.0).abs() < 1e-15 && (e.mass(1) / (m / 8.0) - 1.0).abs() < 1e-15);
+        e.set_spin(1, Vector3::new(0.0, 0.0, 3.0));
+        e.set_velocity(1, Vector3::new(0.0, 2.0, 0.0));
+        e.freeze(1);
+        assert!(e.is_frozen(1) && e.velocity(1) == Vector3::zeros() && e.spin(1) == Vector3::zeros());
+        assert_eq!(e.contact_count(), (0, 0));
+        assert!(!e.touched(0) && e.history(0, 1).is_none());
+        // The laws: effective radius, mass and inertia of two spheres (I* = I / 2 for
+        // equal ones, I = (2/5) m r^2), and of a sphere on the wall (I* = I).
+        let cfg = *e.config();
+        let (p, i) = (cfg.particle, 0.4 * m * R * R);
+        let pp = ContactLaw::new(
+            &crate::contact::Pair::particles(&p, &p, 0.0).unwrap(),
+            i / 2.0,
+            0.0,
+            cfg.rule,
+            &cfg.resistance,
+        );
+        let law = e.pair_law(R, R).unwrap();
+        assert!((law.inertia() / pp.inertia() - 1.0).abs() < 1e-15 && (law.radius() / (R / 2.0) - 1.0).abs() < 1e-15);
+        assert!((law.mass() / (m / 2.0) - 1.0).abs() < 1e-15);
+        let pw = e.wall_law(R).unwrap();
+        assert!((pw.inertia() / i - 1.0).abs() < 1e-15 && pw.radius() == R && (pw.mass() / m - 1.0).abs() < 1e-15);
+        let small = e.pair_law(R, 0.5 * R).unwrap();
+        assert!((small.radius() / (R / 3.0) - 1.0).abs() < 1e-15);
+        assert!((small.inertia() / (1.0 / (1.0 / i + 32.0 / i)) - 1.0).abs() < 1e-14);
+        assert!(Engine::new(config(-1.0, 0.0, 0.0)).is_err());
+    }
+
+    /// Newton's third law, and the count and numbers of contacts, for two spheres
+    /// pressed together (no adhesion, no gravity, no wall contact).
+    #[test]
+    fn a_pair_contact_pushes_both_spheres_apart_equally() {
+        let mut e = Engine::new(config(0.0, 0.0, 0.0)).unwrap();
+        let z = 5.0 * R;
+        e.add(Vector3::new(3.0 * R, 3.0 * R, z), Vector3::new(1e-3, 0.0, 0.0), R).unwrap();
+        e.add(Vector3::new(3.0 * R + 1.99 * R, 3.0 * R, z), Vector3::zeros(), R).unwrap();
+        e.step().unwrap();
+        assert_eq!(e.contact_count(), (1, 0));
+        assert_eq!(e.contact_pairs().collect::<Vec<_>>(), vec![(0, 1)]);
+        assert_eq!(e.contact_numbers(), (vec![1, 1], vec![0, 0]));
+        let c = e.contacts();
+        assert!(c.len() == 1 && (c[0].2 / (0.01 * R) - 1.0).abs() < 1e-3, "{c:?}");
+        let ((f0, t0), (f1, t1)) = (e.load(0), e.load(1));
+        assert_eq!(f0, -f1);
+        assert!(f0.x < 0.0 && f0.y == 0.0 && f0.z == 0.0, "{f0:?}");
+        assert!(t0.norm() == 0.0 && t1.norm() == 0.0);
+        assert!(e.touched(0) && e.touched(1) && e.history(1, 0).is_some());
     }
 }

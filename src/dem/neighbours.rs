@@ -7,11 +7,11 @@
 //! particle moved half the skin since the last rebuild; a single step longer than
 //! half the skin stops the run (a contact could be missed in between).
 
-use super::error::DemError;
 use super::laws::law_pp;
 use super::periodic::min_image;
 use super::Engine;
 use crate::contact::{ContactHistory, ContactLaw};
+use crate::error::DemError;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
@@ -90,7 +90,7 @@ impl Engine {
                 let law = if ri == r0 && rj == r0 {
                     0
                 } else {
-                    self.list.laws.push(law_pp(&self.cfg, ri, rj)?);
+                    self.list.laws.push(law_pp(&self.cfg, ri, rj));
                     (self.list.laws.len() - 1) as u32
                 };
                 slots.push(Slot { i, j, law, active: false });

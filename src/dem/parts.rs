@@ -129,3 +129,57 @@ pub(super) fn chunks_at<'a>(cuts: &[usize], mut rest: Chunk<'a>) -> Vec<(usize, 
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The parts cover every particle once, in order, and each pair-list range holds
+    /// exactly the entries whose first particle its part owns.
+    #[test]
+    fn parts_cover_every_particle_and_entry_once() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        for (n, k) in [(0usize, 2usize), (1, 3), (7, 1), (100, 2), (100, 7), (5, 16)] {
+            let wall: Vec<bool> = (0..n).map(|_| rng.random::<f64>() < 0.3).collect();
+            let mut slots = Vec::new();
+            for i in 0..n {
+                for j in i + 1..n.min(i + 1 + (rng.random::<f64>() * 6.0) as usize) {
+                    slots.push(Slot { i: i as u32, j: j as u32, law: 0, active: rng.random::<f64>() < 0.5 });
+                }
+            }
+            let mut parts = Parts::new(k);
+            parts.plan(&wall, &slots);
+            let c = &parts.cuts;
+            assert_eq!((c.len(), c[0], c[k]), (k + 1, 0, n), "n = {n}, k = {k}");
+            assert!(c.windows(2).all(|w| w[0] <= w[1]));
+            let sc = &parts.slot_cuts;
+            assert_eq!((sc.len(), sc[0], sc[k]), (k + 1, 0, slots.len()));
+            for p in 0..k {
+                assert!(slots[sc[p]..sc[p + 1]].iter().all(|s| (c[p]..c[p + 1]).contains(&(s.i as usize))));
+            }
+            // Work is spread: with many particles no part is empty.
+            if n >= 10 * k {
+                assert!(c.windows(2).all(|w| w[1] > w[0]), "{c:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn chunks_are_cut_at_the_part_boundaries() {
+        let mut a: Vec<Vector3<f64>> = (0..10).map(|i| Vector3::new(i as f64, 0.0, 0.0)).collect();
+        let mut b = a.clone();
+        let cuts = [0, 3, 3, 10];
+        let pieces = chunks_at(&cuts, (&mut a[..], &mut b[..], &mut [][..], &mut [][..]));
+        assert_eq!(pieces.len(), 3);
+        let mut seen = Vec::new();
+        for (start, (x, y, e1, e2)) in pieces {
+            assert!(x.len() == y.len() && e1.is_empty() && e2.is_empty());
+            for (q, v) in x.iter().enumerate() {
+                assert_eq!(v.x as usize, start + q);
+                seen.push(start + q);
+            }
+        }
+        assert_eq!(seen, (0..10).collect::<Vec<_>>());
+    }
+}

@@ -46,3 +46,54 @@ fn shift(c: f64, width: f64) -> f64 {
         c
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn wrap_lands_in_the_box_and_is_rem_euclid() {
+        let w = 6e-5;
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        for _ in 0..2000 {
+            let c = (rng.random::<f64>() - 0.5) * 10.0 * w;
+            let got = wrap(c, w);
+            assert!((0.0..w).contains(&got), "{c}: {got}");
+            let want = c.rem_euclid(w);
+            assert!(got == want || (want == w && got == 0.0), "{c}: {got} vs {want}");
+        }
+        // rem_euclid rounding up to the width (a tiny negative coordinate) wraps to 0.
+        assert_eq!(wrap(-1e-30, w), 0.0);
+        assert_eq!((wrap(0.0, w), wrap(w, w), wrap(2.0 * w, w)), (0.0, 0.0, 0.0));
+    }
+
+    /// The minimum image is the shortest of the periodic copies (brute force over
+    /// shifts of -3..=3 widths), changes x and y by whole widths and leaves z alone.
+    #[test]
+    fn min_image_is_the_nearest_periodic_copy() {
+        let w = 1.0;
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        for _ in 0..2000 {
+            let d = Vector3::new(
+                (rng.random::<f64>() - 0.5) * 5.0 * w,
+                (rng.random::<f64>() - 0.5) * 2.0 * w,
+                rng.random::<f64>() * 7.0,
+            );
+            let m = min_image(d, w);
+            assert_eq!(m.z, d.z);
+            let mut best = f64::INFINITY;
+            for kx in -3..=3 {
+                for ky in -3..=3 {
+                    best = best.min((d + Vector3::new(kx as f64 * w, ky as f64 * w, 0.0)).norm());
+                }
+            }
+            assert!(m.norm() <= best + 1e-12, "{d:?}");
+            assert!(m.x.abs() <= 0.5 * w + 1e-15 && m.y.abs() <= 0.5 * w + 1e-15);
+            for (a, b) in [(m.x, d.x), (m.y, d.y)] {
+                let k = (a - b) / w;
+                assert!((k - k.round()).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -5,7 +5,6 @@
 //! The fields are visible inside [`crate::dem`] only (the integrator and the contact
 //! parts borrow them side by side); outside, the engine's accessors read them.
 
-use super::laws::inertia_of;
 use super::periodic::wrap;
 use super::EngineConfig;
 use crate::contact::Particle;
@@ -59,8 +58,8 @@ impl State {
         self.w.push(Vector3::zeros());
         self.r.push(p.radius);
         self.mass.push(p.mass());
-        self.inertia.push(inertia_of(p));
-        self.kick.push((0.5 * cfg.dt / p.mass(), 0.5 * cfg.dt / inertia_of(p)));
+        self.inertia.push(p.inertia());
+        self.kick.push((0.5 * cfg.dt / p.mass(), 0.5 * cfg.dt / p.inertia()));
         self.f.push(Vector3::new(0.0, 0.0, -p.mass() * cfg.gravity));
         self.t.push(Vector3::zeros());
         self.disp.push(Vector3::zeros());
@@ -79,5 +78,31 @@ impl State {
 pub(super) fn touch(touched: &[AtomicBool], i: usize) {
     if !touched[i].load(Ordering::Relaxed) {
         touched[i].store(true, Ordering::Relaxed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::tests::{config, R};
+
+    #[test]
+    fn a_pushed_particle_is_wrapped_at_rest_and_under_gravity() {
+        let cfg = config(0.0, 0.0, 9.81);
+        let p = Particle { radius: 2.0 * R, ..cfg.particle };
+        let mut st = State::default();
+        st.push(Vector3::new(-R, cfg.width + R, 3.0 * R), Vector3::new(0.1, 0.0, 0.0), &p, &cfg);
+        assert_eq!(st.len(), 1);
+        assert!((st.x[0] - Vector3::new(cfg.width - R, R, 3.0 * R)).norm() < 1e-15 * cfg.width);
+        let (m, i) = (p.mass(), 0.4 * p.mass() * 4.0 * R * R);
+        assert!((st.inertia[0] / i - 1.0).abs() < 1e-15 && (st.mass[0] / m - 1.0).abs() < 1e-15 && st.r[0] == 2.0 * R);
+        assert!((st.kick[0].0 * m / (0.5 * cfg.dt) - 1.0).abs() < 1e-15);
+        assert!((st.kick[0].1 * i / (0.5 * cfg.dt) - 1.0).abs() < 1e-15);
+        assert!((st.f[0].z / (-m * 9.81) - 1.0).abs() < 1e-15 && st.f[0].x == 0.0);
+        assert_eq!((st.w[0], st.t[0], st.disp[0]), (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()));
+        assert!(!st.frozen[0] && !st.touched(0));
+        touch(&st.touched, 0);
+        touch(&st.touched, 0);
+        assert!(st.touched(0));
     }
 }

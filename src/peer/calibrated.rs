@@ -12,7 +12,7 @@
 //! calibration flagged unreachable is refused unless forced.
 
 use super::source::{from_study_file, with_pp_surface_energy, ExportSource, Which};
-use crate::error::{Error, Result};
+use crate::error::{Error, InvalidParam, Result};
 use crate::study::overrides::Override;
 use std::path::{Path, PathBuf};
 
@@ -55,11 +55,9 @@ pub fn parameters(j: &serde_json::Value, file: &Path) -> Result<Vec<Calibrated>>
             let name =
                 p.get("name").and_then(|v| v.as_str()).ok_or_else(|| bad(file, format!("no parameters.{i}.name")))?;
             let mean = p.get("mean").and_then(|v| v.as_f64()).filter(|v| v.is_finite()).ok_or_else(|| {
-                Error::Input(format!(
-                    "{}: invalid parameters.{i}.mean = {}: allowed a finite number",
-                    file.display(),
-                    p.get("mean").map_or("(absent)".into(), |v| v.to_string())
-                ))
+                let value = p.get("mean").map_or("(absent)".into(), |v| v.to_string());
+                InvalidParam::as_written(format!("parameters.{i}.mean"), value, "a finite number")
+                    .in_file(file.display())
             })?;
             let f = |k: &str| p.get(k).and_then(|v| v.as_f64()).filter(|v| v.is_finite());
             let ci95 = f("q025").zip(f("q975"));

@@ -1,8 +1,9 @@
 //! Where an exported parameter set comes from: a study file's `[particle]`,
 //! `[partner]`, `[contact]` and `[reduction]` sections, or a fit's output folder
 //! (its `fit.json`), or a calibration's output folder (its scene with the calibrated
-//! set, [`super::calibrated`]). Each gives the contact laws of the scene, one per pair
-//! of body kinds, as this model runs them.
+//! set, read by `calibrated.rs` on this module). Each gives the contact laws of the
+//! scene, one per pair of body kinds, as this model runs them; [`crate::peer::read`]
+//! picks the source by what a path is.
 
 use super::lammps::coeffs::{inertia, PairLaw};
 use crate::contact::reduction::{MaterialSet, Reduction};
@@ -98,7 +99,7 @@ pub fn from_study(path: &Path, which: Which) -> Result<ExportSource> {
 }
 
 /// [`from_study`] of a study file already read (with any `--set` overrides put in: a
-/// calibration's set, [`super::calibrated`]).
+/// calibration's set, as `calibrated.rs` reads it).
 pub fn from_study_file(f: &crate::study::file::StudyFile, which: Which) -> Result<ExportSource> {
     let path = f.path.as_path();
     let t = &f.table;
@@ -339,36 +340,6 @@ pub fn from_fit(dir: &Path, which: Which, pp_surface_energy: Option<f64>) -> Res
         reduction: lambda.filter(|_| which == Which::Reduced).map(|l| ("fit (sticking scaling)".to_string(), l)),
         notes,
     })
-}
-
-/// A study file (`*.toml`), a fit's output folder or a calibration's output folder
-/// (refused where a target was unreachable: [`super::calibrated::read`] with `force`
-/// exports it anyway), by what `path` is.
-///
-/// ```
-/// use jkrdem::peer::source::{read, Which};
-/// let s = read("studies/pack_peer.toml".as_ref(), Which::Reduced, None).unwrap();
-/// assert_eq!(s.laws.len(), 2); // particle-particle and the floor
-/// assert_eq!(s.max_speed, Some(0.5)); // the deposition's velocity
-/// ```
-pub fn read(path: &Path, which: Which, pp_surface_energy: Option<f64>) -> Result<ExportSource> {
-    if super::calibrated::is_calibration(path) {
-        return super::calibrated::read(path, which, pp_surface_energy, false);
-    }
-    if path.is_dir() {
-        return from_fit(path, which, pp_surface_energy);
-    }
-    if !path.exists() {
-        return Err(InvalidParam::new(
-            "SOURCE",
-            path.display(),
-            "a study file (TOML), a fit's or a calibration's output folder",
-        )
-        .into());
-    }
-    let mut s = from_study(path, which)?;
-    with_pp_surface_energy(&mut s, pp_surface_energy)?;
-    Ok(s)
 }
 
 /// Put `--pp-surface-energy` into the particle-particle law of a study's set, where the

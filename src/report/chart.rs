@@ -247,7 +247,7 @@ enum Shown {
 
 /// An error of the drawing backend, as a simulation error (exit 1).
 pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Simulation(format!("chart drawing failed: {e:?}"))
+    Error::Analysis(format!("chart drawing failed: {e:?}"))
 }
 
 /// Runs `$body` with `$mk` bound to a closure that makes the marker `$m` of radius

@@ -1,5 +1,5 @@
-//! The small pieces of the report page ([`super::page`]): HTML escaping, numbers as
-//! text, an SVG chart made fit to inline, and the first rows of a CSV file.
+//! The small pieces of the report page (`page.rs`, which uses them): HTML escaping,
+//! numbers as text, an SVG chart made fit to inline, and the first rows of a CSV file.
 
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -22,15 +22,17 @@
 //! writes the results of an uninterrupted run.
 
 use super::file::StudyFile;
-use super::kind::{RunOptions, Study, StudyOutcome};
-use super::packing::{check_size, contact_options, PackingStudy};
+use super::interface::{RunOptions, Study, StudyOutcome};
 use super::resume::{self, count, Depositions, Job, Record};
+use super::sections::PackingSections;
+use super::shared::{check_size, packing_contact_options};
 use super::uq::store;
+use crate::contact::reduction::Reduction;
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
-use crate::scene::packing::{deposit, summarize, PackingConfig};
+use crate::scene::packing::{deposit, summarize, CheckedPacking, PackingConfig};
 use serde::{Deserialize, Serialize};
 
 /// `[sweep]` of an adhesion sweep.
@@ -58,8 +60,13 @@ fn d_seeds() -> usize {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct AdhesionSweepFile {
+    // `kind`, `name` and `output` are read by the file layer (`StudyFile`); named
+    // here so that `deny_unknown_fields` takes them.
+    #[allow(dead_code)]
     kind: String,
+    #[allow(dead_code)]
     name: String,
+    #[allow(dead_code)]
     output: Option<String>,
     particle: super::sections::ParticleSection,
     partner: Option<super::sections::PartnerSection>,
@@ -80,9 +87,28 @@ struct Point {
     gamma: f64,
     /// Injection speed `U0` \[m/s\].
     velocity: f64,
-    cfg: PackingConfig,
+    scene: PointScene,
     /// Every input that sets the point's results (the store key's fingerprint).
     fingerprint: String,
+}
+
+/// The deposition a point runs.
+#[derive(Debug, Clone)]
+enum PointScene {
+    /// The real set, checked when planned.
+    Real(CheckedPacking),
+    /// A reduced set, checked when it runs (its contact range is the reduction's).
+    Reduced(PackingConfig),
+}
+
+impl PointScene {
+    /// The deposition's config.
+    fn config(&self) -> &PackingConfig {
+        match self {
+            PointScene::Real(c) => c,
+            PointScene::Reduced(c) => c,
+        }
+    }
 }
 
 /// One deposition of the sweep.
@@ -247,6 +273,17 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     if !(1..=1000).contains(&f.sweep.seeds) {
         return Err(InvalidParam::new("sweep.seeds", f.sweep.seeds, "in [1, 1000]").into());
     }
+    // The scene of the file once; each point sets its surface energy and speed on it
+    // (the file's contact.surface_energy, given with set_by = "velocity", is taken below).
+    let base = PackingSections {
+        particle: &p.particle,
+        partner: p.partner.as_ref(),
+        contact: &p.contact,
+        deposition: &p.deposition,
+        run: p.run.as_ref(),
+        structure: p.structure.as_ref(),
+    }
+    .assemble(Some(0.0))?;
     let (rho, r) = (p.particle.density, p.particle.radius);
     let points = ads
         .iter()
@@ -256,34 +293,29 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
                 Some(g) => (g, (g / (ad * rho * r)).sqrt()),
                 None => (ad * rho * p.deposition.velocity.powi(2) * r, p.deposition.velocity),
             };
-            let mut contact = p.contact;
-            contact.surface_energy = Some(gamma);
-            let mut deposition = p.deposition;
-            deposition.velocity = u0;
-            let study = PackingStudy {
-                kind: p.kind.clone(),
-                name: p.name.clone(),
-                output: p.output.clone(),
-                particle: p.particle,
-                partner: p.partner,
-                contact,
-                deposition,
-                run: p.run,
-                structure: p.structure,
-                reduction: p.reduction,
+            let mut real = base.clone();
+            real.surface_energy = gamma;
+            real.deposition.velocity = u0;
+            let real = real.check()?;
+            let scene = match &p.reduction {
+                None => PointScene::Real(real),
+                Some(red) => {
+                    let law = Reduction::new(red.law()?, red.lambda()?).map_err(|e| e.in_section("reduction"))?;
+                    PointScene::Reduced(real.with_material(&law.apply(&real.material()).set))
+                }
             };
-            let cfg = study.config()?;
+            let cfg = scene.config();
             // The geometric count's gap is left out of the deposition's JSON, but it
             // sets a stored number here.
             let fingerprint =
-                format!("{};contact_gap={}", resume::fingerprint("adhesion_sweep", &cfg)?, cfg.structure.contact_gap);
-            Ok(Point { ad, gamma, velocity: u0, cfg, fingerprint })
+                format!("{};contact_gap={}", resume::fingerprint("adhesion_sweep", cfg)?, cfg.structure.contact_gap);
+            Ok(Point { ad, gamma, velocity: u0, scene, fingerprint })
         })
         .collect::<Result<Vec<_>>>()?;
     let threads = rayon::current_num_threads();
-    check_size(&points[0].cfg, threads, opts)?;
+    check_size(points[0].scene.config(), threads, opts)?;
     let seeds: Vec<u64> = (0..f.sweep.seeds as u64).map(|k| p.deposition.seed.wrapping_add(k)).collect();
-    let mut options = contact_options(&points[0].cfg);
+    let mut options = packing_contact_options(points[0].scene.config());
     options["adhesion_numbers"] = serde_json::json!(ads);
     let prov = file.provenance(options, seeds.clone())?;
     Ok(Box::new(AdhesionPlan { points, seeds, prov }))
@@ -361,8 +393,14 @@ impl Record for SweepRun {
 /// Run one deposition of the sweep (stopping when `obs` is cancelled); a run without
 /// a settled bed is a row with its reason.
 fn run_one(point: &Point, seed: u64, obs: &dyn Observer) -> Result<SweepRun> {
-    let mut cfg = point.cfg.clone();
-    cfg.deposition.seed = seed;
+    let cfg = match &point.scene {
+        PointScene::Real(c) => c.clone().with_seed(seed),
+        PointScene::Reduced(c) => {
+            let mut c = c.clone();
+            c.deposition.seed = seed;
+            c.check()?
+        }
+    };
     let dep = deposit(&cfg, obs)?;
     let mut row = SweepRun {
         adhesion_number: point.ad,
@@ -393,8 +431,7 @@ fn run_one(point: &Point, seed: u64, obs: &dyn Observer) -> Result<SweepRun> {
                 row.coordination_number_gap = st.coordination_number_gap;
             }
         }
-        Err(Error::Simulation(why)) => row.failure = why,
-        Err(e) => return Err(e),
+        Err(e) => row.failure = e.failure().ok_or(e)?,
     }
     Ok(row)
 }
@@ -486,13 +523,13 @@ impl Study for AdhesionPlan {
             "{} adhesion numbers x {} seeds = {n} depositions of {} spheres",
             self.points.len(),
             self.seeds.len(),
-            self.points[0].cfg.deposition.count
+            self.points[0].scene.config().deposition.count
         ));
         for p in &self.points {
-            w.add_depositions(&p.cfg, self.seeds.len() as u64);
+            w.add_depositions(p.scene.config(), self.seeds.len() as u64);
         }
         let copies = rayon::current_num_threads().min(n) as f64;
-        w.memory = copies * self.points[0].cfg.deposition.count as f64 * super::budget::BYTES_PER_PARTICLE;
+        w.memory = copies * self.points[0].scene.config().deposition.count as f64 * super::budget::BYTES_PER_PARTICLE;
         w
     }
 
@@ -540,7 +577,7 @@ impl Study for AdhesionPlan {
             .map(|r| format!("Ad = {:.3e}, seed {}: {}", r.adhesion_number, r.seed, r.failure))
             .collect();
         if let Some(p) = pts.iter().find(|p| p.beds == 0) {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "no settled bed at Ad = {:.3e} in {} deposition(s): {} (results written to {}/)",
                 p.adhesion_number,
                 p.runs,

@@ -2,7 +2,8 @@
 //! with nothing run, created or written; what it will cost ([`Work`]) and where its
 //! results would go.
 
-use super::kind::{plan_only, RunOptions};
+use super::interface::RunOptions;
+use super::kind::plan_only;
 use super::work::{impact_rate, packing_rate, Work};
 use crate::error::{Error, Result};
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! Reading a study file: its header keys (`kind`, `name`, `output`), a check for old
 //! spellings, and typed parsing of the whole file with one-line errors.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, InvalidParam, Result};
 use crate::io::{FileRecord, Provenance};
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
@@ -74,7 +74,7 @@ pub fn parse(path: &Path, text: String) -> Result<StudyFile> {
     let key = |k: &str| -> Result<String> {
         match table.get(k) {
             Some(toml::Value::String(s)) => Ok(s.clone()),
-            Some(v) => Err(Error::Input(format!("{}: invalid {k} = {v}: allowed a string", path.display()))),
+            Some(v) => Err(InvalidParam::as_written(k, v, "a string").in_file(path.display()).into()),
             None => Err(Error::Input(format!("{}: missing key '{k}'", path.display()))),
         }
     };
@@ -82,16 +82,14 @@ pub fn parse(path: &Path, text: String) -> Result<StudyFile> {
     let name = key("name")?;
     if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) || name.starts_with('.')
     {
-        return Err(Error::Input(format!(
-            "{}: invalid name = \"{name}\": allowed letters, digits, '-', '_', '.' (not first)",
-            path.display()
-        )));
+        let allowed = "letters, digits, '-', '_', '.' (not first)";
+        return Err(InvalidParam::as_written("name", format!("\"{name}\""), allowed).in_file(path.display()).into());
     }
     let output = match table.get("output") {
         None => None,
         Some(toml::Value::String(s)) => Some(PathBuf::from(s)),
         Some(v) => {
-            return Err(Error::Input(format!("{}: invalid output = {v}: allowed a string (a folder)", path.display())))
+            return Err(InvalidParam::as_written("output", v, "a string (a folder)").in_file(path.display()).into())
         }
     };
     super::legacy::check(&table, &path.display().to_string())?;

@@ -1,8 +1,9 @@
-//! Studies as a small trait, in argmin's shape: a kind *plans* a study file (every
-//! input checked, data files read, nothing run), the planned [`Study`] *runs* with an
-//! [`Observer`] (progress, cancellation) and *writes* its results into an output
+//! The table of study kinds and the dispatch: the one file that knows every kind.
+//! A kind *plans* a study file (every input checked, data files read, nothing run), the
+//! planned [`Study`] (the shared interface, [`interface`](super::interface)) *runs* with
+//! an [`Observer`] (progress, cancellation) and *writes* its results into an output
 //! folder that was checked writable before any work. One table, [`KINDS`], maps the
-//! `kind` key to its planner.
+//! `kind` key to its planner; every study ends in [`finish`], which writes its page.
 //!
 //! ```no_run
 //! use jkrdem::observe::Silent;
@@ -12,62 +13,11 @@
 //! ```
 
 use super::file::{load, StudyFile};
-use super::uq::shard::Shard;
-use crate::error::{Error, InvalidParam, Result};
+use super::interface::{RunOptions, Study, StudyOutcome};
+use crate::error::{InvalidParam, Result};
 use crate::io::OutputDir;
 use crate::observe::Observer;
-use std::path::{Path, PathBuf};
-
-/// What a finished study reports back.
-#[derive(Debug, Clone)]
-pub struct StudyOutcome {
-    /// The output folder.
-    pub output: PathBuf,
-    /// Files written.
-    pub files: Vec<PathBuf>,
-    /// A short human summary.
-    pub summary: String,
-    /// Warnings the user must see (the command line prints them on stderr).
-    pub warnings: Vec<String>,
-}
-
-/// How to run a study file: options of the run, not of the study.
-#[derive(Debug, Clone, Default)]
-pub struct RunOptions {
-    /// The output folder (default: the file's `output`, else `out/<name>`).
-    pub output: Option<PathBuf>,
-    /// Run only one share of the samples (uncertainty studies).
-    pub shard: Option<Shard>,
-    /// Merge the shards in the output folder instead of running (uncertainty studies).
-    pub merge: bool,
-    /// Refuse a file of any other kind (for `jkrdem fit`, `pack`, `reduce`).
-    pub expect_kind: Option<&'static str>,
-    /// Replace the results of another study in the output folder (default: refuse).
-    pub overwrite: bool,
-    /// The memory limit studies are checked against at plan time.
-    pub budget: super::budget::Budget,
-    /// Values of the study file replaced by dotted key before planning (`--set`).
-    pub overrides: Vec<super::overrides::Override>,
-}
-
-impl RunOptions {
-    /// Options that write into the folder `dir`.
-    pub fn into_dir(dir: impl Into<PathBuf>) -> Self {
-        Self { output: Some(dir.into()), ..Self::default() }
-    }
-}
-
-/// A checked study, ready to run.
-pub trait Study {
-    /// Run it, telling `obs` of the progress, and write the results into `out`.
-    fn run(&self, out: &OutputDir, obs: &dyn Observer) -> Result<StudyOutcome>;
-
-    /// What the run will compute and need, estimated without running (`jkrdem check`).
-    /// Default: the work is not estimated for this kind.
-    fn work(&self) -> super::work::Work {
-        super::work::Work::named("not estimated for this kind")
-    }
-}
+use std::path::Path;
 
 /// One kind of study: its `kind` key, a line of help, and its planner.
 pub struct Kind {
@@ -128,11 +78,10 @@ pub fn plan_only(path: &Path, opts: &RunOptions) -> Result<(StudyFile, Box<dyn S
     let file = load(path)?.with_overrides(&opts.overrides)?;
     if let Some(k) = opts.expect_kind {
         if file.kind != k {
-            return Err(Error::Input(format!(
-                "{}: invalid kind = \"{}\": allowed \"{k}\" for this command (use jkrdem run for any kind)",
-                path.display(),
-                file.kind
-            )));
+            let allowed = format!("\"{k}\" for this command (use jkrdem run for any kind)");
+            return Err(InvalidParam::as_written("kind", format!("\"{}\"", file.kind), allowed)
+                .in_file(path.display())
+                .into());
         }
     }
     let kind = KINDS.iter().find(|k| k.name == file.kind).ok_or_else(|| {

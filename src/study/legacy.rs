@@ -2,7 +2,7 @@
 //! a file that uses one fails with an error naming the new spelling, before anything
 //! else is read, so that an old file is never half-read.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, InvalidParam, Result};
 
 /// `(old key, new spelling)`. A key with a trailing `.*` matches the section itself.
 const RENAMED: &[(&str, &str)] = &[
@@ -45,10 +45,9 @@ pub fn check(table: &toml::Table, source: &str) -> Result<()> {
     if let Some(toml::Value::Table(t)) = lookup(table, "contact.damping") {
         let keys: Vec<&str> = t.keys().map(String::as_str).collect();
         if keys.len() != 1 || !matches!(keys[0], "alpha" | "restitution") {
-            return Err(Error::Input(format!(
-                "{source}: invalid contact.damping = {{ {} }}: allowed exactly one of {{ alpha = A }} (A >= 0) or {{ restitution = E }} (E in (0, 1])",
-                t.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
-            )));
+            let value = format!("{{ {} }}", t.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", "));
+            let allowed = "exactly one of { alpha = A } (A >= 0) or { restitution = E } (E in (0, 1])";
+            return Err(InvalidParam::as_written("contact.damping", value, allowed).in_file(source).into());
         }
     }
     for outer in ["scene", "packing"] {

@@ -4,7 +4,7 @@
 //! angle (docs/oblique.md).
 
 use super::file::StudyFile;
-use super::kind::{RunOptions, Study, StudyOutcome};
+use super::interface::{RunOptions, Study, StudyOutcome};
 use super::sections::{
     impact_model, oblique_model, ContactSection, IntegratorSection, ObliqueGrid, ObliqueSection, ParticleSection,
     PartnerSection, MAX_OBLIQUE_IMPACTS,

@@ -5,150 +5,18 @@
 //! their SVG histograms, and `packing.xyz` (extended XYZ) of the final packing.
 
 use super::file::StudyFile;
-use super::kind::{RunOptions, Study, StudyOutcome};
-use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerSection, ReductionSection};
-use crate::contact::reduction::{Reduced, Reduction};
+use super::interface::{RunOptions, Study, StudyOutcome};
+use super::shared::{check_size, packing_contact_options};
 use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::bars::histogram_svg;
-use crate::scene::packing::{
-    deposit, summarize, Deposit, DepositionParams, PackingConfig, PackingSummary, RunParams, StructureParams,
-};
-use serde::{Deserialize, Serialize};
+use crate::scene::packing::{deposit, summarize, Deposit, PackingConfig, PackingSummary};
+use serde::Serialize;
 use std::path::PathBuf;
 
-/// A packing study file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PackingStudy {
-    /// Always `packing`.
-    pub kind: String,
-    /// Names the output folder.
-    pub name: String,
-    /// Output folder (default `out/<name>`).
-    pub output: Option<String>,
-    /// The particles (`size_spread` for a polydisperse bed).
-    pub particle: ParticleSection,
-    /// The floor: `rigid_wall` (default) or `wall`, with its own surface energy and
-    /// resistances if they differ from the particles'.
-    pub partner: Option<PartnerSection>,
-    /// The contact law.
-    pub contact: ContactSection,
-    /// Box, injection, seed.
-    pub deposition: DepositionParams,
-    /// Time stepping, stopping, limits.
-    pub run: Option<RunParams>,
-    /// Structure analysis.
-    pub structure: Option<StructureParams>,
-    /// A stiffness reduction of the real set in `[particle]`, `[partner]` and
-    /// `[contact]` (model.md §5), the scene's durations kept in seconds.
-    pub reduction: Option<ReductionSection>,
-}
-
-impl PackingStudy {
-    /// The checked deposition scene, reduced if the file asks.
-    pub fn config(&self) -> Result<PackingConfig> {
-        Ok(self.reduced_config()?.0)
-    }
-
-    /// The scene that runs, and what `[reduction]` did to the real set (if the file
-    /// has one).
-    pub fn reduced_config(&self) -> Result<(PackingConfig, Option<Reduced>)> {
-        let real = self.real_config()?;
-        match &self.reduction {
-            None => Ok((real, None)),
-            Some(r) => {
-                let law = Reduction::new(r.law()?, r.lambda()?).map_err(|e| e.in_section("reduction"))?;
-                let reduced = law.apply(&real.material());
-                Ok((real.with_material(&reduced.set), Some(reduced)))
-            }
-        }
-    }
-
-    /// The deposition scene of the real (unreduced) sections.
-    pub fn real_config(&self) -> Result<PackingConfig> {
-        PackingSections {
-            particle: &self.particle,
-            partner: self.partner.as_ref(),
-            contact: &self.contact,
-            deposition: &self.deposition,
-            run: self.run.as_ref(),
-            structure: self.structure.as_ref(),
-        }
-        .build()
-    }
-
-    /// Parse and check a packing study from TOML text (`source` names it in errors).
-    ///
-    /// ```
-    /// let text = std::fs::read_to_string("studies/pack_small.toml").unwrap();
-    /// let cfg = jkrdem::study::packing::PackingStudy::from_toml(&text, "pack_small").unwrap();
-    /// assert_eq!(cfg.deposition.count, 1000);
-    /// ```
-    pub fn from_toml(text: &str, source: &str) -> Result<PackingConfig> {
-        let file = super::file::parse(std::path::Path::new(source), text.to_string())?;
-        if file.kind != "packing" {
-            return Err(crate::error::InvalidParam::new("kind", format!("\"{}\"", file.kind), "\"packing\"").into());
-        }
-        let s: Self = file.parse()?;
-        s.config()
-    }
-}
-
-/// The contact-law options of a deposition, for provenance records.
-pub fn contact_options(cfg: &PackingConfig) -> serde_json::Value {
-    serde_json::json!({
-        "normal": if cfg.surface_energy == 0.0 {
-            "Hertz (surface energy 0: the JKR law's no-adhesion limit), docs/contact.md"
-        } else {
-            "JKR (Marshall 2009 form), model.md §2"
-        },
-        "wall_normal": if cfg.wall_surface_energy.unwrap_or(cfg.surface_energy) == 0.0 {
-            "Hertz (particle-wall surface energy 0)"
-        } else {
-            "JKR (Marshall 2009 form)"
-        },
-        "break_rule": cfg.break_rule.name(),
-        "damping": cfg.damping,
-        "normal_damping": "eta_N = alpha sqrt(m* (4/3) E a)",
-        "resistance": cfg.resistance,
-        "conventions": "docs/contact.md",
-        "time_step_factor": cfg.run.time_step_factor,
-        "time_step": cfg.time_step(),
-    })
-}
-
-/// The most time steps a deposition may be allowed up to `run.max_time` (about 1e4 times
-/// the longest shipped deposition).
-pub const MAX_STEPS: f64 = 1e10;
-
-/// Refuse a deposition whose `copies` runs at once would not fit in memory, or whose
-/// steps up to `run.max_time` exceed [`MAX_STEPS`]; the error gives the estimate and the
-/// work (particle-steps up to `run.max_time`).
-pub fn check_size(cfg: &PackingConfig, copies: usize, opts: &RunOptions) -> Result<()> {
-    let n = cfg.deposition.count;
-    let steps = (cfg.max_time() / cfg.time_step()).ceil();
-    // A run that could take more steps than any machine will do is a typo (a time step
-    // factor of 1e-300, a max_time of 1e300 s), not a study: refuse it before it hangs.
-    if !(steps.is_finite() && steps <= MAX_STEPS) {
-        return Err(crate::error::InvalidParam::new(
-            "run.time_step_factor / run.max_time",
-            format!("{:.3e} / {:.3e} s", cfg.run.time_step_factor, cfg.max_time()),
-            format!(
-                "at most {MAX_STEPS:.0e} steps of dt = {:.3e} s up to run.max_time (this gives {steps:.3e})",
-                cfg.time_step()
-            ),
-        )
-        .into());
-    }
-    opts.budget.check(
-        "deposition.count",
-        n,
-        n as f64 * copies as f64 * super::budget::BYTES_PER_PARTICLE,
-        &format!("{copies} deposition(s) at a time of up to {:.3e} particle-steps each", n as f64 * steps),
-    )
-}
+/// The packing study file (it lives in [`shared`](super::shared): other kinds read it too).
+pub use super::shared::PackingStudy;
 
 /// A checked packing study.
 pub struct PackingPlan {
@@ -164,7 +32,7 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: PackingStudy = file.parse()?;
     let (cfg, reduced) = s.reduced_config()?;
     check_size(&cfg, 1, opts)?;
-    let mut options = contact_options(&cfg);
+    let mut options = packing_contact_options(&cfg);
     if let Some(r) = reduced {
         options["reduction"] =
             serde_json::to_value(&r).map_err(|e| crate::Error::Input(format!("reduction record: {e}")))?;
@@ -193,7 +61,7 @@ impl Study for PackingPlan {
             Ok(s) => s,
             // A bed cut short may be too thin to analyse: say why it is thin.
             Err(e) if dep.engine.len() < self.cfg.deposition.count || !dep.settled => {
-                return Err(crate::Error::Simulation(short(&format!(
+                return Err(crate::Error::Scene(short(&format!(
                     "{} of {} particles injected and the bed not settled by run.max_time = {:e} s, so no structure could be analysed ({e})",
                     dep.engine.len(),
                     self.cfg.deposition.count,
@@ -206,7 +74,7 @@ impl Study for PackingPlan {
         write_outputs(&self.name, &dep, &sum, out, &self.prov)?;
         if let Some(what) = sum.shortfall(self.cfg.max_time()) {
             if !self.cfg.run.allow_unsettled {
-                return Err(crate::Error::Simulation(format!(
+                return Err(crate::Error::Scene(format!(
                     "{} (results written to {}/, summary.json: settled = false)",
                     short(&what),
                     out.path().display()

@@ -205,9 +205,10 @@ impl<T: Record> Depositions<T> {
         found.extend(fresh);
         jobs.iter()
             .map(|j| {
-                found.get(&j.key).cloned().ok_or_else(|| {
-                    Error::Simulation(format!("deposition with key {:016x} neither stored nor run", j.key))
-                })
+                found
+                    .get(&j.key)
+                    .cloned()
+                    .ok_or_else(|| Error::Scene(format!("deposition with key {:016x} neither stored nor run", j.key)))
             })
             .collect()
     }
@@ -371,7 +372,7 @@ mod tests {
         assert!(!dir.join(STATE).exists());
         drop(s);
         let s = Depositions::<R>::open(&dir, "# c\n", &["p"]).unwrap();
-        let never = |_: &Job, _: &dyn Observer| -> Result<R> { Err(Error::Simulation("ran".into())) };
+        let never = |_: &Job, _: &dyn Observer| -> Result<R> { Err(Error::Scene("ran".into())) };
         // Stored records come back bit for bit; the text with commas, quotes and a newline too.
         assert_eq!(s.run(&jobs[..4], &Silent, &never, &d).unwrap(), first);
         assert_eq!(s.counts(), (4, 0));
@@ -390,7 +391,7 @@ mod tests {
     #[test]
     fn keys_follow_the_results_inputs_only() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/pack_small.toml");
-        let study: crate::study::packing::PackingStudy = crate::study::file::load(&path).unwrap().parse().unwrap();
+        let study: crate::study::shared::PackingStudy = crate::study::file::load(&path).unwrap().parse().unwrap();
         let cfg = study.config().unwrap();
         let k = |c: &crate::scene::packing::PackingConfig| fingerprint("k", c).unwrap();
         let base = k(&cfg);

@@ -11,7 +11,7 @@ use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
 use crate::error::{check, InvalidParam, Result};
 use crate::scene::impact::{ImpactModel, Integrator};
 use crate::scene::oblique::ObliqueModel;
-use crate::scene::packing::{DepositionParams, PackingConfig, RunParams, StructureParams};
+use crate::scene::packing::{CheckedPacking, DepositionParams, PackingConfig, RunParams, StructureParams};
 use serde::{Deserialize, Serialize};
 
 /// `[particle]`: the particle's size and material (SI units). With a `[reduction]`
@@ -370,8 +370,7 @@ impl ObliqueSection {
 /// The oblique particle-wall model of a normal impact model with the resistances `res`
 /// (errors named in the file's sections: `partner`, `contact.resistance.*`).
 pub fn oblique_model(normal: &ImpactModel, res: &Resistance) -> Result<ObliqueModel> {
-    let damping = Damping::Alpha(normal.alpha);
-    let m = ObliqueModel::new(normal.particle, normal.partner, normal.pair.surface_energy, damping, normal.rule, res);
+    let m = ObliqueModel::with_normal(*normal, res);
     Ok(m.map_err(|e| if e.field == "partner" { e } else { e.in_section("contact.resistance") })?)
 }
 
@@ -393,8 +392,24 @@ pub struct PackingSections<'a> {
 }
 
 impl PackingSections<'_> {
-    /// The checked deposition scene.
+    /// The checked deposition scene, as a plain config (to change; [`check`](Self::check)
+    /// keeps the proof of the check).
     pub fn build(&self) -> Result<PackingConfig> {
+        Ok(self.check()?.into_inner())
+    }
+
+    /// The checked deposition scene: the sections' fields converted, then the scene
+    /// checked once ([`PackingConfig::check`]).
+    pub fn check(&self) -> Result<CheckedPacking> {
+        Ok(self.assemble(None)?.check()?)
+    }
+
+    /// The deposition scene of the sections, each field converted and checked as its
+    /// section reads it (`[particle]`, `[partner]`, `[contact]`), the scene not yet
+    /// checked as a whole ([`PackingConfig::check`]). `surface_energy`: the
+    /// particle-particle surface energy [J/m^2] to take instead of the file's
+    /// `contact.surface_energy` (which is then not read: a sweep sets it), or `None`.
+    pub fn assemble(&self, surface_energy: Option<f64>) -> Result<PackingConfig> {
         let wall = match self.partner {
             None => Partner::RigidWall,
             Some(w) => {
@@ -409,10 +424,13 @@ impl PackingSections<'_> {
                 w.build()?
             }
         };
-        let cfg = PackingConfig {
+        Ok(PackingConfig {
             particle: self.particle.build()?,
             size_spread: self.particle.size_spread.unwrap_or(0.0),
-            surface_energy: self.contact.surface_energy_or_zero()?,
+            surface_energy: match surface_energy {
+                Some(g) => g,
+                None => self.contact.surface_energy_or_zero()?,
+            },
             damping: self.contact.damping()?,
             break_rule: self.contact.break_rule,
             resistance: self.contact.resistance()?,
@@ -422,8 +440,6 @@ impl PackingSections<'_> {
             deposition: *self.deposition,
             run: self.run.copied().unwrap_or_default(),
             structure: self.structure.copied().unwrap_or_default(),
-        };
-        cfg.validate()?;
-        Ok(cfg)
+        })
     }
 }

@@ -2,8 +2,9 @@
 //! speeds, the sticking velocity, and a chart beside the analytic undamped curve.
 
 use super::file::StudyFile;
-use super::kind::{RunOptions, Study, StudyOutcome};
+use super::interface::{RunOptions, Study, StudyOutcome};
 use super::sections::{impact_model, ContactSection, IntegratorSection, ParticleSection, PartnerSection};
+use super::shared::impact_contact_options;
 use crate::contact::damping::restitution_from_alpha;
 use crate::contact::Damping;
 use crate::error::{check, InvalidParam, Result};
@@ -239,7 +240,7 @@ impl SweepStudy {
                 set.model.check_speed("sweep (highest speed)", top)?;
             }
         }
-        let prov = file.provenance(contact_options(&sets[0].model, &integ), vec![])?;
+        let prov = file.provenance(impact_contact_options(&sets[0].model, &integ), vec![])?;
         Ok(SweepPlan { sets, integ, speeds, relative: s.relative, prov })
     }
 }
@@ -266,7 +267,7 @@ impl SweepPlan {
     /// The contact-law options in force, for provenance (those of the first set; the
     /// grid values are in the inputs).
     pub fn contact_options(&self) -> serde_json::Value {
-        contact_options(&self.sets[0].model, &self.integ)
+        impact_contact_options(&self.sets[0].model, &self.integ)
     }
 
     /// The number of impacts the sweep runs.
@@ -500,25 +501,4 @@ pub fn undamped_restitution(v: f64, v_c0: f64) -> f64 {
     } else {
         (1.0 - (v_c0 / v).powi(2)).sqrt()
     }
-}
-
-/// The contact-law options of an impact model, for provenance records.
-pub fn contact_options(model: &ImpactModel, integ: &Integrator) -> serde_json::Value {
-    if model.is_hertz() {
-        return json!({
-            "normal": "Hertz (surface energy 0: the JKR law's non-adhesive limit), model.md §2",
-            "damping": "eta_N = alpha sqrt(m* (4/3) E a); alpha(e) = -sqrt(5) ln e / sqrt(pi^2 + ln^2 e)",
-            "alpha": model.alpha,
-            "partner": model.partner,
-            "integrator": {"method": "RK4 in x = (delta / delta_s)^(1/4), Sundman time dt/ds = 4 x^3", "order": 4, "step": integ.step},
-        });
-    }
-    json!({
-        "normal": "JKR (Marshall 2009 form), model.md §2",
-        "break_rule": model.rule.name(),
-        "damping": "eta_N = alpha sqrt(m* (4/3) E a); alpha(e) = -sqrt(5) ln e / sqrt(pi^2 + ln^2 e)",
-        "alpha": model.alpha,
-        "partner": model.partner,
-        "integrator": {"method": "RK4 in x = (a/a0)^(1/2), Sundman time dt/ds = g'(x)", "order": 4, "step": integ.step},
-    })
 }

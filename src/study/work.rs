@@ -113,7 +113,7 @@ pub fn packing_rate(cfg: &PackingConfig) -> Result<f64> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
-        .map_err(|e| Error::Simulation(format!("cannot start a thread for the rate probe: {e}")))?;
+        .map_err(|e| Error::Scene(format!("cannot start a thread for the rate probe: {e}")))?;
     pool.install(|| {
         let mut eng = crate::dem::Engine::new(ec)?;
         for k in 0..layers {
@@ -135,7 +135,7 @@ pub fn packing_rate(cfg: &PackingConfig) -> Result<f64> {
         let s = t0.elapsed().as_secs_f64();
         Ok::<f64, crate::dem::DemError>(steps as f64 * n as f64 / s.max(1e-9))
     })
-    .map_err(|e| Error::Simulation(format!("rate probe: {e}")))
+    .map_err(|e| crate::error::EngineFailure::new(e).during("rate probe").into())
 }
 
 /// The throughput of the impact engine on one thread \[impacts/s\]: 200 scaled impacts

@@ -4,7 +4,8 @@
 use jkrdem::io::OutputDir;
 use jkrdem::observe::Silent;
 use jkrdem::study::file::load;
-use jkrdem::study::uq::{plan_of, provenance, run_plan, shard::Shard};
+use jkrdem::study::shard::Shard;
+use jkrdem::study::uq::{plan_of, provenance, run_plan};
 use jkrdem::study::{run_study, RunOptions};
 use serde_json::Value;
 use std::path::{Path, PathBuf};

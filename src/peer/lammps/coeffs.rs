@@ -169,7 +169,7 @@ impl PairLaw {
     /// `eta_T / eta_N`, the sliding limit, and the rolling spring, dashpot and limit at
     /// the zero-load equilibrium contact `ah = 1` (where the seed's rolling law is
     /// matched). Fails, naming the input, where LAMMPS cannot represent the law: the
-    /// `marshall` break rule (use [`super::matching::match_sticking_velocity`] first),
+    /// `marshall` break rule (use `matching::match_sticking_velocity` first),
     /// `alpha` outside `tsuji`'s range, tangential damping without normal damping.
     ///
     /// ```
@@ -436,7 +436,7 @@ impl PairCoeff {
 /// assert!((i - 0.2).abs() < 1e-15);
 /// ```
 pub fn inertia(m: f64, r: f64, pair_particle: bool) -> f64 {
-    let i = 0.4 * m * r * r;
+    let i = crate::contact::pair::sphere_inertia(m, r);
     if pair_particle {
         0.5 * i
     } else {

@@ -124,7 +124,7 @@ pub fn scaled_hertz_with<H: StepHook>(alpha: f64, integ: &Integrator, hook: &mut
     let mut load_work = 0.0;
     loop {
         if steps >= integ.max_steps || y.2 > MAX_SCALED_TIME {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "a Hertz (surface energy 0) impact with damping alpha = {alpha} did not separate within {MAX_SCALED_TIME} contact-time units ({steps} steps): the contact is overdamped, the overlap creeps back without releasing the particle; use a smaller damping"
             )));
         }
@@ -151,7 +151,7 @@ pub fn scaled_hertz_with<H: StepHook>(alpha: f64, integ: &Integrator, hook: &mut
         y = yn;
         let en = energy(y.0, y.1) + load_work;
         if !en.is_finite() || en > e_limit {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "energy grew without a source in a Hertz impact (alpha = {alpha}): the step h = {} is too large",
                 integ.step
             )));

@@ -186,7 +186,7 @@ pub fn scaled_impact_with<H: StepHook>(
             return Ok(ScaledImpact { e: 0.0, stuck: true, x_max, time: t, steps });
         }
         if steps >= integ.max_steps {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "impact at v/V = {v_hat} (alpha = {alpha}) did not end within max_steps = {}",
                 integ.max_steps
             )));
@@ -225,13 +225,13 @@ pub fn scaled_impact_with<H: StepHook>(
         (x, v, t) = (xn, vn, tn);
         let en = energy(x, v);
         if !en.is_finite() {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "non-finite state in impact at v/V = {v_hat} after {steps} steps: the step h = {} is too large",
                 integ.step
             )));
         }
         if en + load_work > e_limit {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "energy grew by {:.3e} of the initial energy without a source (limit {ENERGY_GROWTH_LIMIT:e}) in impact at v/V = {v_hat}: the step h = {} is too large",
                 (en + load_work - e0) / e0.max(w_break),
                 integ.step

@@ -34,7 +34,7 @@ pub fn scaled_sticking_velocity(alpha: f64, rule: BreakRule, integ: &Integrator,
         lo = hi;
         k += 1;
         if k > 60 {
-            return Err(Error::Simulation(format!("no rebound found for alpha = {alpha}")));
+            return Err(Error::Scene(format!("no rebound found for alpha = {alpha}")));
         }
     }
     while hi - lo > rel_tol * hi {

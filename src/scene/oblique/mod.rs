@@ -38,9 +38,8 @@
 mod tangential;
 
 use super::impact::{hertz, scaled_impact_with, Impact, ImpactModel, Integrator};
-use crate::contact::full::ContactLaw;
 use crate::contact::jkr::scaled_overlap;
-use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
+use crate::contact::{BreakRule, ContactLaw, Damping, Particle, Partner, Resistance};
 use crate::error::{check, InvalidParam, Result};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -145,15 +144,41 @@ impl ObliqueModel {
         res.validate()?;
         res.check_surface_energy(gamma)?;
         let normal = ImpactModel::new(particle, partner, gamma, damping, rule)?;
-        let inertia = 0.4 * particle.mass() * particle.radius * particle.radius;
-        let partner_inertia = if partner == Partner::Particle { inertia } else { 0.0 };
+        Ok(Self::assemble(normal, res))
+    }
+
+    /// The model of the checked normal impact model `normal` (its particle, partner,
+    /// surface energy, damping and break rule, taken as they are) with the resistances
+    /// `res`, checked as in [`ObliqueModel::new`].
+    ///
+    /// ```
+    /// use jkrdem::contact::{BreakRule, Damping, Particle, Partner, Resistance};
+    /// use jkrdem::scene::impact::ImpactModel;
+    /// use jkrdem::scene::oblique::ObliqueModel;
+    /// let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+    /// let normal = ImpactModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.1), BreakRule::Marshall).unwrap();
+    /// let m = ObliqueModel::with_normal(normal, &Resistance::default()).unwrap();
+    /// let n = ObliqueModel::new(p, Partner::RigidWall, 0.05, Damping::Alpha(0.1), BreakRule::Marshall,
+    ///     &Resistance::default()).unwrap();
+    /// assert_eq!(m, n);
+    /// ```
+    pub fn with_normal(normal: ImpactModel, res: &Resistance) -> Result<Self, InvalidParam> {
+        res.validate()?;
+        res.check_surface_energy(normal.pair.surface_energy)?;
+        Ok(Self::assemble(normal, res))
+    }
+
+    /// The model of `normal` and `res`, both checked.
+    fn assemble(normal: ImpactModel, res: &Resistance) -> Self {
+        let inertia = normal.particle.inertia();
+        let partner_inertia = if normal.partner == Partner::Particle { inertia } else { 0.0 };
         // I* = (1/I_i + 1/I_j)^-1; a wall: I_i.
         let effective = if partner_inertia > 0.0 { 0.5 * inertia } else { inertia };
         // The scene is planar: the spins are normal to the contact normal, so the
         // twisting rate and spring are zero throughout; the law goes without them.
         let planar = Resistance { twisting: false, ..*res };
-        let law = ContactLaw::new(&normal.pair, effective, normal.alpha, rule, &planar);
-        Ok(Self { normal, law, inertia, partner_inertia })
+        let law = ContactLaw::new(&normal.pair, effective, normal.alpha, normal.rule, &planar);
+        Self { normal, law, inertia, partner_inertia }
     }
 
     /// Whether the partner is a particle (the turning line of centres, two spins).

@@ -3,9 +3,10 @@
 //! particles the turning frame's terms (the module docs of [`super`]).
 
 use super::ObliqueModel;
-use crate::contact::full::{evaluate_at, ContactLaw, Kinematics};
+use crate::contact::full::{evaluate_at, Kinematics};
 use crate::contact::jkr::{scaled_overlap, X_SNAP};
 use crate::contact::ContactHistory;
+use crate::contact::ContactLaw;
 use crate::scene::impact::{ImpactModel, StepHook};
 use nalgebra::Vector3;
 

@@ -28,7 +28,7 @@ pub fn rsa_cloud(n: usize, r: f64, width: f64, phi0: f64, seed: u64) -> Result<V
     while pos.len() < n {
         tries += 1;
         if tries > 200 * n {
-            return Err(Error::Simulation(format!(
+            return Err(Error::Scene(format!(
                 "random sequential addition stalled at {} of {n} particles (volume fraction {phi0} too high)",
                 pos.len()
             )));

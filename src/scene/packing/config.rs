@@ -39,6 +39,69 @@ pub struct PackingConfig {
     pub structure: StructureParams,
 }
 
+/// A [`PackingConfig`] whose every field has been checked ([`PackingConfig::check`]):
+/// what the deposition takes without checking again. It reads as the config it holds
+/// (`Deref`); a changed config is checked again ([`CheckedPacking::into_inner`], then
+/// [`PackingConfig::check`]), except for the seed, which any value may take
+/// ([`CheckedPacking::with_seed`]).
+///
+/// ```
+/// let text = std::fs::read_to_string("studies/pack_small.toml").unwrap();
+/// let cfg = jkrdem::study::packing::PackingStudy::from_toml(&text, "pack_small").unwrap();
+/// let checked = cfg.clone().check().unwrap().with_seed(7);
+/// assert_eq!((checked.deposition.seed, checked.deposition.count), (7, cfg.deposition.count));
+/// let mut bad = cfg;
+/// bad.surface_energy = -1.0;
+/// assert_eq!(bad.check().unwrap_err().field, "contact.surface_energy");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedPacking(PackingConfig);
+
+impl CheckedPacking {
+    /// The config.
+    pub fn config(&self) -> &PackingConfig {
+        &self.0
+    }
+
+    /// The config, to change (and check again).
+    pub fn into_inner(self) -> PackingConfig {
+        self.0
+    }
+
+    /// The same scene with random seed `seed` (`deposition.seed`).
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.0.deposition.seed = seed;
+        self
+    }
+}
+
+impl std::ops::Deref for CheckedPacking {
+    type Target = PackingConfig;
+    fn deref(&self) -> &PackingConfig {
+        &self.0
+    }
+}
+
+/// A deposition scene, checked ([`CheckedPacking`], taken as it is) or not
+/// ([`PackingConfig`], checked here): what the deposition (`deposit`) and
+/// its engine settings (`deposit::engine_config`) take.
+pub trait DepositionScene {
+    /// The checked scene: borrowed where it is already checked.
+    fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam>;
+}
+
+impl DepositionScene for CheckedPacking {
+    fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam> {
+        Ok(std::borrow::Cow::Borrowed(self))
+    }
+}
+
+impl DepositionScene for PackingConfig {
+    fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam> {
+        self.clone().check().map(std::borrow::Cow::Owned)
+    }
+}
+
 /// The deposition: box, injection stream, seed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -252,6 +315,12 @@ impl PackingConfig {
     /// Time step `dt = f_c t_c` \[s\].
     pub fn time_step(&self) -> f64 {
         self.run.time_step_factor * self.collision_time()
+    }
+
+    /// This config, checked ([`validate`](Self::validate)): the one check a scene takes.
+    pub fn check(self) -> Result<CheckedPacking, InvalidParam> {
+        self.validate()?;
+        Ok(CheckedPacking(self))
     }
 
     /// Check every field; the error names the parameter as the study files spell it

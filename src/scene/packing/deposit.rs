@@ -19,9 +19,9 @@
 //! they never come back. A rebounding particle does not raise the injection height
 //! either, so the stream keeps hitting the bed and what bounces off it.
 
-use super::config::PackingConfig;
+use super::config::{CheckedPacking, DepositionScene};
 use crate::dem::{DemError, Engine, EngineConfig, Team, TeamUse};
-use crate::error::{Error, Result};
+use crate::error::{EngineFailure, Error, Result};
 use crate::observe::Observer;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
@@ -53,10 +53,14 @@ pub struct Deposit {
     pub team: Option<TeamUse>,
 }
 
-/// The engine settings of a scene (validated first).
-pub fn engine_config(spec: &PackingConfig) -> Result<EngineConfig> {
-    spec.validate()?;
-    let particle = spec.particle()?;
+/// The engine settings of a scene (checked first, unless it is a [`CheckedPacking`]).
+pub fn engine_config(spec: &impl DepositionScene) -> Result<EngineConfig> {
+    settings(&*spec.checked()?)
+}
+
+/// The engine settings of a checked scene.
+fn settings(spec: &CheckedPacking) -> Result<EngineConfig> {
+    let particle = spec.particle;
     Ok(EngineConfig {
         particle,
         surface_energy: spec.surface_energy,
@@ -83,7 +87,11 @@ pub fn engine_config(spec: &PackingConfig) -> Result<EngineConfig> {
 /// (rayon's thread count, the engine's 2 parts); called from a rayon worker (runs
 /// spread over a pool, as the reduction and uncertainty studies do), they run as
 /// rayon tasks. The results are the same bits either way.
-pub fn deposit(spec: &PackingConfig, obs: &dyn Observer) -> Result<Deposit> {
+///
+/// A [`PackingConfig`](super::PackingConfig) is checked first; a [`CheckedPacking`]
+/// runs as it is.
+pub fn deposit(spec: &impl DepositionScene, obs: &dyn Observer) -> Result<Deposit> {
+    let spec = &*spec.checked()?;
     let threads = rayon::current_num_threads();
     if rayon::current_thread_index().is_none() && threads > 1 {
         let size = threads.min(crate::dem::PARTITIONS);
@@ -102,11 +110,11 @@ fn with_advice(e: DemError) -> Error {
         DemError::StepTooLong { .. } => "; reduce run.time_step_factor or raise run.skin",
         DemError::Param(_) | DemError::NonFinite { .. } | DemError::LostContact { .. } => return e.into(),
     };
-    Error::Simulation(format!("{e}{advice}"))
+    EngineFailure::new(e).with_advice(advice).into()
 }
 
-fn run(spec: &PackingConfig, obs: &dyn Observer, team: Option<&Team>) -> Result<Deposit> {
-    let cfg = engine_config(spec)?;
+fn run(spec: &CheckedPacking, obs: &dyn Observer, team: Option<&Team>) -> Result<Deposit> {
+    let cfg = settings(spec)?;
     let mut eng = Engine::new(cfg).map_err(with_advice)?;
     let d = &spec.deposition;
     let r0 = cfg.particle.radius;

@@ -11,6 +11,6 @@ pub mod deposit;
 pub mod structure;
 pub mod summary;
 
-pub use config::{DepositionParams, PackingConfig, RunParams, StructureParams};
+pub use config::{CheckedPacking, DepositionParams, DepositionScene, PackingConfig, RunParams, StructureParams};
 pub use deposit::{deposit, Deposit};
 pub use summary::{summarize, PackingSummary};

@@ -97,7 +97,7 @@ pub fn voronoi_volumes(x: &[Vector3<f64>], r: &[f64], width: f64, z_max: f64) ->
         }
     }
     if let Some(i) = vol.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Simulation(format!("voro++ computed no cell for particle {i}")));
+        return Err(Error::Scene(format!("voro++ computed no cell for particle {i}")));
     }
     Ok(vol)
 }
@@ -140,7 +140,7 @@ pub fn analyze(
     let StructureParams { bottom_margin, top_margin, bins, contact_gap } = *params;
     let n = x.len();
     if n == 0 {
-        return Err(Error::Simulation("no particles to analyse".into()));
+        return Err(Error::Scene("no particles to analyse".into()));
     }
     let d = 2.0 * r.iter().sum::<f64>() / n as f64;
     let all_top = x.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
@@ -149,7 +149,7 @@ pub fn analyze(
     let top = if bed_top.is_finite() { bed_top } else { all_top };
     let (lo, hi) = (bottom_margin * d, top - top_margin * d);
     if hi <= lo {
-        return Err(Error::Simulation(format!(
+        return Err(Error::Scene(format!(
             "the bed (top centre at {:.2} d) is too thin for a bulk slab between {bottom_margin} d above the wall and {top_margin} d below the top: inject more particles or lower structure.bottom_margin / top_margin",
             top / d
         )));

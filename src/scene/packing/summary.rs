@@ -104,7 +104,7 @@ fn no_bed(spec: &PackingConfig, dep: &Deposit, pp: &[u32], pw: &[u32]) -> Option
 /// Summarise a finished deposition.
 pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> {
     if dep.engine.is_empty() {
-        return Err(crate::Error::Simulation(format!(
+        return Err(crate::Error::Scene(format!(
             "no particle was injected by run.max_time = {:e} s (one every {:.3e} s)",
             spec.max_time(),
             spec.injection_period()
@@ -114,7 +114,7 @@ pub fn summarize(spec: &PackingConfig, dep: &Deposit) -> Result<PackingSummary> 
     let (pp, pw) = e.contact_numbers();
     let in_bed = dep.bed.iter().filter(|&&b| b).count();
     if let Some(why) = no_bed(spec, dep, &pp, &pw) {
-        return Err(crate::Error::Simulation(why));
+        return Err(crate::Error::Scene(why));
     }
     let s = &spec.structure;
     let width = e.config().width;

@@ -13,9 +13,9 @@
 //! A `scale = "log"` parameter has a log axis. The axis ranges, ticks, bands and
 //! legends are the chart module's (bands narrower than a pixel leave the legend).
 
+use super::parameter::{Parameter, Scale};
+use super::planned::CalRun;
 use super::posterior::{Emulated, Samples};
-use super::run::CalRun;
-use super::spec::{Parameter, Scale};
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
 use crate::report::chart::{Chart, Marker, Series, Style};

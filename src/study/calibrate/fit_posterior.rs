@@ -2,7 +2,7 @@
 //! `posterior.csv` beside it) as a Gaussian in the fit's sampling coordinate
 //! `theta = (alpha, ln v_c0)`, with the constants of the fitted pair that put
 //! `ln v_c0 = ln C + (5/6) ln gamma - (1/3) ln E*` on a surface energy and a modulus
-//! (docs/fit.md; used by [`super::prior`]).
+//! (docs/fit.md; used by `prior.rs`).
 
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::FileRecord;

@@ -1,6 +1,6 @@
 //! The calibration posterior: one emulator per target (observable and scene variant)
 //! over the unit box of the free parameters, the Gaussian likelihood of the targets, its
-//! sampling by the ensemble sampler of the fits ([`crate::study::fit::mcmc`]), the
+//! sampling by the ensemble sampler of the fits ([`crate::numerics::mcmc`]), the
 //! sequential-design rule and the reachability check.
 //!
 //! In the unit coordinates `u` (each parameter mapped to [0, 1], log-scaled where the
@@ -15,8 +15,8 @@
 
 use super::targets::Target;
 use crate::error::{Error, Result};
-use crate::study::fit::mcmc::{marginal, quantile, sample_n, McmcSettings};
-use crate::study::uq::emulator::{Emulator, EmulatorOptions};
+use crate::numerics::emulator::{Emulator, EmulatorOptions};
+use crate::numerics::mcmc::{marginal, quantile, sample_n, McmcSettings};
 
 /// Nugget levels tried when there is one seed per point (no measured seed noise), as
 /// fractions of the variance of the outputs; the one of the largest marginal likelihood
@@ -93,7 +93,7 @@ pub fn fit_model(name: &str, u: &[Vec<f64>], y: &[f64], noise_var: &[f64], seeds
                 best = Some(e);
             }
         }
-        best.ok_or_else(|| Error::Simulation(format!("emulator of {name}: no nugget level fits")))?
+        best.ok_or_else(|| Error::Analysis(format!("emulator of {name}: no nugget level fits")))?
     };
     let seed_var = em.nugget() * seeds as f64;
     Ok((Model::Gp(Box::new(em)), seed_var))
@@ -172,7 +172,7 @@ pub fn sample_with_prior(
         .filter(|(l, _)| l.is_finite())
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, u)| u.clone())
-        .ok_or_else(|| Error::Simulation("calibration: the posterior is zero everywhere in the box".into()))?;
+        .ok_or_else(|| Error::Analysis("calibration: the posterior is zero everywhere in the box".into()))?;
     let d = best.len();
     let s = McmcSettings { walkers: 32, samples: 6000, burn_in: 400, seed, stretch: 2.0 };
     let chain = sample_n(lp, &best, &vec![0.05; d], &s)?;

@@ -25,7 +25,7 @@
 //! fit's posterior mean ([`Prior::fixed`]).
 
 pub use super::fit_posterior::FitPosterior;
-use super::spec::{Parameter, Scale};
+use super::parameter::{Parameter, Scale};
 use crate::contact::damping::{alpha_from_restitution, restitution_from_alpha};
 use crate::error::{Error, InvalidParam, Result};
 use crate::study::file::StudyFile;

@@ -3,7 +3,7 @@
 //! Every point of a calibration is the scene file with `--set` overrides, so a free
 //! parameter replaces the key of the file as written. The packing kind reads the
 //! sections as the real set and only then applies `[reduction]`
-//! ([`crate::study::packing::PackingStudy::reduced_config`]: `real_config` from the
+//! ([`crate::study::shared::PackingStudy::reduced_config`]: `real_config` from the
 //! sections, then [`crate::contact::reduction::Reduction::apply`]); so the calibrated
 //! value, and every number `calibration.json` gives for it, is the real one, and the
 //! packing runs at its reduced value.
@@ -11,7 +11,7 @@
 use super::spec::Spec;
 use crate::error::Result;
 use crate::study::overrides::Override;
-use crate::study::packing::PackingStudy;
+use crate::study::shared::PackingStudy;
 
 /// The name of the reduced-set entry ([`crate::contact::reduction::Change`]) whose
 /// factor a scene key takes under `[reduction]`, if it is one (a floor's own surface

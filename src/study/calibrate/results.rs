@@ -3,13 +3,13 @@
 //! `calibration.json` and `posterior.csv`, the warnings and the summary line.
 
 use super::identify::{self, Across, Advice, Response, Ridge};
+use super::parameter::Scale;
+use super::planned::{CalRun, CalibratePlan};
 use super::posterior::{self, Emulated, Samples};
-use super::run::{CalRun, CalibratePlan};
-use super::spec::Scale;
 use super::validation::{self, Packed};
 use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
-use crate::study::kind::StudyOutcome;
+use crate::study::interface::StudyOutcome;
 use crate::study::resume;
 use serde::Serialize;
 

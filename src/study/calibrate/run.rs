@@ -1,62 +1,23 @@
 //! The calibration loop: the space-filling start, the packings (through the
 //! content-keyed store `depositions.csv`, so a rerun resumes), the emulators and the
 //! posterior, the sequential rounds, then the validation packings and the emulators of
-//! every observable; [`Calibrated`] holds it all and writes the files.
+//! every observable; [`Calibrated`] holds it all and writes the files. The plan it runs
+//! and the record of a packing are in [`planned`](super::planned).
 
 use super::identify::Response;
 use super::observables::{of_summary, OBSERVABLES};
+use super::planned::{CalRun, CalibratePlan};
 use super::posterior::{self, Emulated, Samples};
 use super::results::Calibrated;
-use super::spec::Spec;
 use super::validation::{self, Packed};
 use crate::error::{Error, Result};
-use crate::io::{OutputDir, Provenance};
+use crate::io::OutputDir;
+use crate::numerics::design::{Design, DesignKind};
 use crate::observe::Observer;
 use crate::scene::packing::{deposit, summarize};
-use crate::study::kind::{Study, StudyOutcome};
-use crate::study::resume::{self, Depositions, Job, Record};
-use crate::study::uq::design::{Design, DesignKind};
+use crate::study::interface::{Study, StudyOutcome};
+use crate::study::resume::{self, Depositions, Job};
 use crate::study::uq::emulated::initial_design;
-use crate::study::uq::store::Row;
-
-/// One finished deposition: the observables (NaN where the bed did not settle), and
-/// why it failed (empty when it did not).
-#[derive(Debug, Clone)]
-pub struct CalRun {
-    /// [`OBSERVABLES`] values.
-    pub values: Vec<f64>,
-    /// The reason the bed gave no structure, or empty.
-    pub failure: String,
-}
-
-/// The store's numeric columns: the observables.
-const COLUMNS: &[&str] = OBSERVABLES;
-
-impl Record for CalRun {
-    fn observable_names() -> &'static [&'static str] {
-        COLUMNS
-    }
-    fn tail_names() -> &'static [&'static str] {
-        &["failure"]
-    }
-    fn observables(&self) -> Vec<f64> {
-        self.values.clone()
-    }
-    fn tail(&self) -> String {
-        serde_json::Value::String(self.failure.clone()).to_string()
-    }
-    fn from_stored(row: &Row, tail: &str) -> Option<Self> {
-        Some(Self { values: row.observables.clone(), failure: serde_json::from_str(tail).ok()? })
-    }
-}
-
-/// A checked calibration, ready to run.
-pub struct CalibratePlan {
-    /// The checked file.
-    pub spec: Spec,
-    /// Its provenance.
-    pub prov: Provenance,
-}
 
 /// The unit box's corners (up to 4 dimensions) and a Latin hypercube of `n` points.
 fn pool(d: usize, n: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
@@ -108,8 +69,7 @@ fn run_one(cfg: &crate::scene::packing::PackingConfig, seed: u64, obs: &dyn Obse
             Some(why) => Ok(CalRun { values: nan(), failure: why }),
             None => Ok(CalRun { values: of_summary(&sum), failure: String::new() }),
         },
-        Err(Error::Simulation(why)) => Ok(CalRun { values: nan(), failure: why }),
-        Err(e) => Err(e),
+        Err(e) => Ok(CalRun { values: nan(), failure: e.failure().ok_or(e)? }),
     }
 }
 
@@ -306,7 +266,7 @@ impl CalibratePlan {
                 let slot = vs.iter().position(|v| *v == t.variant).unwrap_or(0);
                 let (u, y, nv) = self.series(points, runs, t.observable, slot);
                 if u.len() < need {
-                    return Err(Error::Simulation(format!(
+                    return Err(Error::Scene(format!(
                         "calibration: only {} points with settled beds for {} (at least {need} needed); raise run.max_time of the scene",
                         u.len(),
                         t.name()

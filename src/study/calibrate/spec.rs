@@ -31,12 +31,13 @@
 //! draws = 3                             # direct packings at posterior draws (default 3)
 //! ```
 
+use super::parameter::{Parameter, Scale};
 use super::targets::{self, Target};
 use crate::error::{Error, InvalidParam, Result};
 use crate::scene::packing::PackingConfig;
 use crate::study::file::{load, StudyFile};
 use crate::study::overrides::Override;
-use crate::study::packing::PackingStudy;
+use crate::study::shared::PackingStudy;
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -138,53 +139,6 @@ pub struct DesignSection {
     pub sequential: Option<usize>,
     /// Points per round (default 2).
     pub batch: Option<usize>,
-}
-
-/// How a parameter's range maps to the unit interval (and its prior: uniform in that
-/// coordinate).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Scale {
-    /// `x = low + u (high - low)`.
-    Linear,
-    /// `x = low (high / low)^u`: a log-uniform prior.
-    Log,
-}
-
-/// A checked free parameter.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Parameter {
-    /// The dotted key of the scene file.
-    pub name: String,
-    /// Lower bound, the key's units.
-    pub low: f64,
-    /// Upper bound.
-    pub high: f64,
-    /// The scale of the unit coordinate.
-    pub scale: Scale,
-}
-
-impl Parameter {
-    /// The physical value at unit coordinate `u` in [0, 1].
-    ///
-    /// ```
-    /// use jkrdem::study::calibrate::spec::{Parameter, Scale};
-    /// let p = Parameter { name: "g".into(), low: 1e-4, high: 1e-2, scale: Scale::Log };
-    /// assert!((p.physical(0.5) - 1e-3).abs() < 1e-15 && (p.unit(1e-3) - 0.5).abs() < 1e-12);
-    /// ```
-    pub fn physical(&self, u: f64) -> f64 {
-        match self.scale {
-            Scale::Linear => self.low + u * (self.high - self.low),
-            Scale::Log => self.low * (self.high / self.low).powf(u),
-        }
-    }
-
-    /// The unit coordinate of the physical value `x` (inverse of [`physical`](Self::physical)).
-    pub fn unit(&self, x: f64) -> f64 {
-        match self.scale {
-            Scale::Linear => (x - self.low) / (self.high - self.low),
-            Scale::Log => (x / self.low).ln() / (self.high / self.low).ln(),
-        }
-    }
 }
 
 /// A checked calibration.

@@ -3,8 +3,8 @@
 //! same store as the design), their observables against the emulators' predictions and
 //! against the targets.
 
+use super::planned::CalRun;
 use super::posterior::{Emulated, Samples};
-use super::run::CalRun;
 use super::spec::Spec;
 use serde::Serialize;
 use std::collections::BTreeMap;

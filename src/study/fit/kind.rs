@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::study::file::StudyFile;
-use crate::study::kind::{RunOptions, Study, StudyOutcome};
+use crate::study::interface::{RunOptions, Study, StudyOutcome};
 
 /// A checked fit study.
 pub struct FitStudy {

@@ -1,6 +1,6 @@
 //! The full fit: weighted least squares over `theta = (alpha, ln v_c0)` by
-//! multi-start Nelder-Mead (argmin) in unbounded logistic coordinates
-//! ([`Bounds::from_unbounded`]); covariance from the Jacobian; profiles.
+//! multi-start Nelder-Mead (argmin, [`crate::numerics::lsq`]) in unbounded logistic
+//! coordinates ([`Bounds::from_unbounded`]); covariance from the Jacobian; profiles.
 //!
 //! - Covariance: `cov = s^2 (J^T J)^-1`, `J_ik = d r_i / d theta_k` by central finite
 //!   differences of the weighted residuals; `s^2 = 1` when the data give `e_sd`,
@@ -11,8 +11,7 @@
 
 use super::problem::{Bounds, Problem};
 use crate::error::{Error, Result};
-use argmin::core::{CostFunction, Executor, State};
-use argmin::solver::neldermead::NelderMead;
+use crate::numerics::lsq::{golden, jacobian_in_box, minimise_in_box, BoxBounds};
 use nalgebra::{DMatrix, Matrix2};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -109,141 +108,15 @@ pub struct LsqFit {
     pub curve_evaluations: u64,
 }
 
-/// A box in parameter space, `lo[k] <= theta[k] <= hi[k]`, and its logistic map to
-/// unbounded coordinates, in which the Nelder-Mead searches run (the normal fit's
-/// [`Bounds`] and the tangential fit's free parameters alike).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BoxBounds {
-    /// Lower bounds.
-    pub lo: Vec<f64>,
-    /// Upper bounds (each > its lower bound).
-    pub hi: Vec<f64>,
-}
-
-impl BoxBounds {
-    /// Whether `theta` is inside.
-    pub fn contains(&self, theta: &[f64]) -> bool {
-        theta.iter().zip(self.lo.iter().zip(&self.hi)).all(|(t, (l, h))| t >= l && t <= h)
-    }
-
-    /// Map unbounded coordinates `p` into the box (logistic in each coordinate).
-    pub fn from_unbounded(&self, p: &[f64]) -> Vec<f64> {
-        let sig = |x: f64| 1.0 / (1.0 + (-x).exp());
-        p.iter().zip(self.lo.iter().zip(&self.hi)).map(|(x, (l, h))| l + (h - l) * sig(*x)).collect()
-    }
-
-    /// The inverse of [`BoxBounds::from_unbounded`] (clamped just inside the box).
-    pub fn to_unbounded(&self, theta: &[f64]) -> Vec<f64> {
-        let logit = |f: f64| {
-            let f = f.clamp(1e-9, 1.0 - 1e-9);
-            (f / (1.0 - f)).ln()
-        };
-        theta.iter().zip(self.lo.iter().zip(&self.hi)).map(|(t, (l, h))| logit((t - l) / (h - l))).collect()
-    }
-}
-
 impl From<Bounds> for BoxBounds {
     fn from(b: Bounds) -> Self {
         Self { lo: vec![b.alpha.0, b.ln_v_c0.0], hi: vec![b.alpha.1, b.ln_v_c0.1] }
     }
 }
 
-struct Cost<'a, F> {
-    f: &'a F,
-    b: &'a BoxBounds,
-}
-
-impl<F: Fn(&[f64]) -> f64> CostFunction for Cost<'_, F> {
-    type Param = Vec<f64>;
-    type Output = f64;
-    fn cost(&self, x: &Vec<f64>) -> std::result::Result<f64, argmin::core::Error> {
-        Ok((self.f)(&self.b.from_unbounded(x)))
-    }
-}
-
-/// Minimise `cost` over the box `b` by Nelder-Mead (argmin) in its unbounded
-/// coordinates, from `theta0` (a simplex of steps 0.5 along each unbounded axis),
-/// for at most `max_iters` iterations: `(theta, cost, iterations)`.
-///
-/// ```
-/// use jkrdem::study::fit::lsq::{minimise_in_box, BoxBounds};
-/// let b = BoxBounds { lo: vec![0.0, -1.0, 0.0], hi: vec![1.0, 1.0, 5.0] };
-/// let f = |t: &[f64]| (t[0] - 0.3).powi(2) + (t[1] + 0.2).powi(2) + (t[2] - 2.0).powi(2);
-/// let (t, c, _) = minimise_in_box(&f, &b, &[0.5, 0.0, 1.0], 1000).unwrap();
-/// assert!(c < 1e-10 && (t[0] - 0.3).abs() < 1e-5 && (t[2] - 2.0).abs() < 1e-5);
-/// ```
-pub fn minimise_in_box<F: Fn(&[f64]) -> f64>(
-    cost: &F,
-    b: &BoxBounds,
-    theta0: &[f64],
-    max_iters: u64,
-) -> Result<(Vec<f64>, f64, u64)> {
-    let x0 = b.to_unbounded(theta0);
-    let mut simplex = vec![x0.clone()];
-    for k in 0..x0.len() {
-        let mut x = x0.clone();
-        x[k] += 0.5;
-        simplex.push(x);
-    }
-    let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(1e-13)
-        .map_err(|e| Error::Simulation(format!("Nelder-Mead setup: {e}")))?;
-    let res = Executor::new(Cost { f: cost, b }, solver)
-        .configure(|s| s.max_iters(max_iters))
-        .run()
-        .map_err(|e| Error::Simulation(format!("Nelder-Mead: {e}")))?;
-    let st = res.state();
-    let best =
-        st.get_best_param().cloned().ok_or_else(|| Error::Simulation("Nelder-Mead returned no parameters".into()))?;
-    Ok((b.from_unbounded(&best), st.get_best_cost(), st.get_iter()))
-}
-
 fn nelder_mead(p: &Problem, theta0: [f64; 2], max_iters: u64) -> Result<([f64; 2], f64, u64)> {
     let (t, c, it) = minimise_in_box(&|t: &[f64]| p.chi2([t[0], t[1]]), &p.bounds.into(), &theta0, max_iters)?;
     Ok(([t[0], t[1]], c, it))
-}
-
-/// Jacobian `d r_i / d theta_k` of the residual function `res` at `theta` by central
-/// differences of step `h` (one-sided where a step would leave the box `b`).
-pub fn jacobian_in_box(res: &dyn Fn(&[f64]) -> Vec<f64>, theta: &[f64], b: &BoxBounds, h: f64) -> DMatrix<f64> {
-    let r0 = res(theta);
-    let mut j = DMatrix::zeros(r0.len(), theta.len());
-    for k in 0..theta.len() {
-        let mut tp = theta.to_vec();
-        let mut tm = theta.to_vec();
-        tp[k] = (theta[k] + h).min(b.hi[k]);
-        tm[k] = (theta[k] - h).max(b.lo[k]);
-        let (rp, rm) = (res(&tp), res(&tm));
-        for i in 0..r0.len() {
-            j[(i, k)] = (rp[i] - rm[i]) / (tp[k] - tm[k]);
-        }
-    }
-    j
-}
-
-/// Golden-section minimum of `f` on `[a, b]`.
-fn golden(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> (f64, f64) {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    while (b - a).abs() > tol {
-        if fc < fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d);
-        }
-    }
-    let x = 0.5 * (a + b);
-    (x, f(x))
 }
 
 /// Jacobian `d r_i / d theta_k` of the weighted residuals by central differences
@@ -336,7 +209,7 @@ pub fn fit(p: &Problem, first: Option<[f64; 2]>, s: &LsqSettings) -> Result<LsqF
         .iter()
         .min_by(|x, y| x.chi2.total_cmp(&y.chi2))
         .copied()
-        .ok_or_else(|| Error::Simulation("no fit start".into()))?;
+        .ok_or_else(|| Error::Analysis("no fit start".into()))?;
     let theta = [best.to[0], best.to[1].ln()];
     // Polish from the best vertex.
     let (theta, chi2, _) = nelder_mead(p, theta, s.max_iters)?;

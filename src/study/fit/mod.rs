@@ -15,7 +15,8 @@
 //! `v_c0 <-> gamma` map), [`master`] (the master table of `Phi`), [`curve`] (the
 //! curve evaluator: table or direct), [`problem`] (weighted residuals), [`staged`]
 //! (the paper's step-by-step inversion), [`lsq`] (multi-start Nelder-Mead, covariance,
-//! profiles), [`mcmc`] (ensemble sampler), [`derive`](mod@derive) (the reduced parameter set),
+//! profiles, on [`crate::numerics::lsq`]), the ensemble sampler
+//! [`crate::numerics::mcmc`], [`derive`](mod@derive) (the reduced parameter set),
 //! [`misfit`] (honest reporting), [`thornton_ning`] (the pseudo-experiment),
 //! [`synth`] (the shipped synthetic sets), [`spec`] (the study file), [`report`]
 //! (outputs), [`kind`] (the study kind); [`tangential`]: the tangential fit from
@@ -29,7 +30,6 @@ pub mod kind;
 pub mod known;
 pub mod lsq;
 pub mod master;
-pub mod mcmc;
 pub mod misfit;
 pub mod output;
 pub mod problem;
@@ -43,6 +43,6 @@ pub mod thornton_ning;
 pub use data::{FitData, Measured};
 pub use kind::plan;
 pub use known::KnownProperties;
-pub use output::summary_text;
-pub use report::{quick_fit, quick_fit_into, run_fit_study, FitReport};
+pub use output::{quick_fit_into, run_fit_study, summary_text};
+pub use report::{quick_fit, FitReport};
 pub use spec::FitSpec;

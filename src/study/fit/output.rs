@@ -1,11 +1,48 @@
 //! The written report of a fit: `fit_curve.csv`, `fit.svg`, `fit.json`,
-//! `posterior.csv`, and the short summary for stdout ([`summary_text`]).
+//! `posterior.csv`, and the short summary for stdout ([`summary_text`]); a fit study
+//! run and written ([`run_fit_study`], [`quick_fit_into`]).
 
-use super::mcmc;
-use super::report::{DataSummary, FitOutcome, FitReport};
+use super::data::FitData;
+use super::known::KnownProperties;
+use super::report::{
+    fit_data, quick_outcome, quick_rows, study_data, study_run, DataSummary, FitOutcome, FitReport, QuickFit,
+};
+use super::spec::FitSpec;
 use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
+use crate::numerics::mcmc;
 use crate::report::chart::{Chart, Series, Style};
+use std::path::Path;
+
+/// Run a fit study: read the data (relative to `base_dir`), fit, write `fit.json`,
+/// `fit_curve.csv`, `fit.svg` (and `posterior.csv` when sampling) into `out`.
+pub fn run_fit_study(spec: &FitSpec, base_dir: &Path, out: &OutputDir, prov: &Provenance) -> Result<FitReport> {
+    let data = study_data(spec, base_dir)?;
+    let (known, run) = study_run(spec)?;
+    let mut o = fit_data(&data, &known, &run)?;
+    o.report.name = spec.name.clone();
+    o.report.provenance = Some(prov.clone());
+    write_outputs(&o, out, prov)?;
+    Ok(o.report)
+}
+
+/// [`quick_fit`](super::report::quick_fit), its outcome also written into `out` as a
+/// fit study writes it (`fit.json`, `fit_curve.csv`, `fit.svg`), under the name `name`
+/// and with the provenance `prov`: `jkrdem export lammps` reads the folder as a fit
+/// study's.
+pub fn quick_fit_into(
+    data: &FitData,
+    known: &KnownProperties,
+    name: &str,
+    out: &OutputDir,
+    prov: &Provenance,
+) -> Result<QuickFit> {
+    let mut o = quick_outcome(data, known)?;
+    o.report.name = name.to_string();
+    o.report.provenance = Some(prov.clone());
+    write_outputs(&o, out, prov)?;
+    Ok(quick_rows(&o))
+}
 
 /// The fitted curve on a grid of 200 speeds spanning the data: columns
 /// `v_in, e_fit, e_sd, e_lo, e_hi` (68% band: posterior 16/84% quantiles when

@@ -1,5 +1,6 @@
 //! Running a fit: the report's struct tree ([`FitReport`]) and its assembly from the
-//! three methods; the files and the stdout summary are written by [`super::output`].
+//! three methods; the files and the stdout summary are written by `output.rs`, which
+//! uses this module (never the other way).
 //!
 //! (Longer than 500 lines on purpose: the report's struct tree and its assembly from
 //! the three methods change together; docs/architecture.md.)
@@ -10,7 +11,6 @@ use super::derive::{derive, DerivedSet, Reduction, Resistances};
 use super::known::KnownProperties;
 use super::lsq::{self, LsqFit, LsqSettings};
 use super::master::{MasterTable, TableError, TableSettings};
-use super::mcmc::{self, Chain, Marginal, McmcSettings};
 use super::misfit::{assess, Misfit};
 use super::problem::{Bounds, Problem};
 use super::spec::{FitSpec, Methods};
@@ -18,7 +18,8 @@ use super::staged::{staged_inversion, StagedInversion};
 use crate::contact::damping::restitution_from_alpha;
 use crate::contact::BreakRule;
 use crate::error::{Error, Result};
-use crate::io::{OutputDir, Provenance};
+use crate::io::Provenance;
+use crate::numerics::mcmc::{self, Chain, Marginal, McmcSettings};
 use crate::scene::impact::Integrator;
 use serde::Serialize;
 use std::path::Path;
@@ -485,18 +486,6 @@ pub fn study_data(spec: &FitSpec, base_dir: &Path) -> Result<FitData> {
     }
 }
 
-/// Run a fit study: read the data (relative to `base_dir`), fit, write `fit.json`,
-/// `fit_curve.csv`, `fit.svg` (and `posterior.csv` when sampling) into `out`.
-pub fn run_fit_study(spec: &FitSpec, base_dir: &Path, out: &OutputDir, prov: &Provenance) -> Result<FitReport> {
-    let data = study_data(spec, base_dir)?;
-    let (known, run) = study_run(spec)?;
-    let mut o = fit_data(&data, &known, &run)?;
-    o.report.name = spec.name.clone();
-    o.report.provenance = Some(prov.clone());
-    super::output::write_outputs(&o, out, prov)?;
-    Ok(o.report)
-}
-
 /// What `jkrdem fit --data` reports: the rows, and the misfit flags and warnings that a
 /// study-file fit reports too.
 #[derive(Debug, Clone, PartialEq)]
@@ -532,31 +521,14 @@ pub fn quick_fit(data: &FitData, known: &KnownProperties) -> Result<QuickFit> {
     Ok(quick_rows(&quick_outcome(data, known)?))
 }
 
-/// [`quick_fit`], its outcome also written into `out` as a fit study writes it
-/// (`fit.json`, `fit_curve.csv`, `fit.svg`), under the name `name` and with the
-/// provenance `prov`: `jkrdem export lammps` reads the folder as a fit study's.
-pub fn quick_fit_into(
-    data: &FitData,
-    known: &KnownProperties,
-    name: &str,
-    out: &OutputDir,
-    prov: &Provenance,
-) -> Result<QuickFit> {
-    let mut o = quick_outcome(data, known)?;
-    o.report.name = name.to_string();
-    o.report.provenance = Some(prov.clone());
-    super::output::write_outputs(&o, out, prov)?;
-    Ok(quick_rows(&o))
-}
-
 /// The fit of `jkrdem fit --data`: staged inversion then least squares, no profiles.
-fn quick_outcome(data: &FitData, known: &KnownProperties) -> Result<FitOutcome> {
+pub(crate) fn quick_outcome(data: &FitData, known: &KnownProperties) -> Result<FitOutcome> {
     let run = FitRun { lsq: LsqSettings { profiles: false, ..LsqSettings::default() }, ..FitRun::default() };
     fit_data(data, known, &run)
 }
 
 /// The rows, flags and warnings of a quick fit's outcome.
-fn quick_rows(o: &FitOutcome) -> QuickFit {
+pub(crate) fn quick_rows(o: &FitOutcome) -> QuickFit {
     let r = &o.report;
     let b = &r.best;
     let d = &r.derived;

@@ -4,9 +4,9 @@
 use super::derive::{Reduction, Resistances};
 use super::known::KnownProperties;
 use super::lsq::LsqSettings;
-use super::mcmc::McmcSettings;
 use crate::contact::Partner;
 use crate::error::{Error, InvalidParam, Result};
+use crate::numerics::mcmc::McmcSettings;
 use crate::study::sections::{ContactSection, ParticleSection, PartnerSection, ReductionSection};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -15,7 +15,7 @@
 //! = lambda^(-2/5)`, whatever the law; the measured contact time is reported beside it.
 
 use super::file::StudyFile;
-use super::kind::{RunOptions, Study, StudyOutcome};
+use super::interface::{RunOptions, Study, StudyOutcome};
 use super::sections::{
     ContactSection, IntegratorSection, ObliqueSection, PackingSections, ParticleSection, PartnerSection,
 };
@@ -164,21 +164,22 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let oblique = study.oblique_plan()?;
     let packing = study.packing_scene()?;
     if let Some(p) = &packing {
-        crate::study::packing::check_size(&p.base, p.seeds.len().min(rayon::current_num_threads()), opts)?;
+        crate::study::shared::check_size(&p.base, p.seeds.len().min(rayon::current_num_threads()), opts)?;
     }
     let common = study.common()?;
     let mut options = serde_json::Map::new();
     if let Some(p) = &impacts {
-        options.insert("impacts".into(), crate::study::sweep::contact_options(&p.m.model(&p.m.real)?, &p.m.integ));
+        options
+            .insert("impacts".into(), crate::study::shared::impact_contact_options(&p.m.model(&p.m.real)?, &p.m.integ));
     }
     if let Some(p) = &oblique {
-        let mut o = crate::study::sweep::contact_options(&p.m.model(&p.m.real)?, &p.m.integ);
+        let mut o = crate::study::shared::impact_contact_options(&p.m.model(&p.m.real)?, &p.m.integ);
         o["resistance"] = serde_json::to_value(p.m.resistance).map_err(|e| crate::Error::Report(e.to_string()))?;
         o["scene"] = "oblique particle-wall, docs/oblique.md".into();
         options.insert("oblique".into(), o);
     }
     if let Some(p) = &packing {
-        options.insert("packing".into(), crate::study::packing::contact_options(&p.base));
+        options.insert("packing".into(), crate::study::shared::packing_contact_options(&p.base));
     }
     let seeds = packing.as_ref().map(|p| p.seeds.clone()).unwrap_or_default();
     let prov = file.provenance(serde_json::Value::Object(options), seeds)?;

@@ -197,12 +197,12 @@ fn packing_runs(
                 steps: Some(r[0].steps),
                 failure: None,
             }),
-            Err(crate::Error::Simulation(m)) => {
+            Err(e) => {
+                let m = e.failure().ok_or(e)?;
                 stab.push(PackingStability { time_step_factor: f, result: None, steps: None, failure: Some(m) });
                 obs.advance(1);
                 break;
             }
-            Err(e) => return Err(e),
         }
     }
     obs.finish();

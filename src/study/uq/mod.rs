@@ -1,28 +1,25 @@
 //! Uncertainty propagation and sensitivity (`kind = "uncertainty"`): parameter
-//! distributions ([`dist`]) sampled by a design ([`design`]), each sample run through a
-//! [`scene::Scene`] after the study's reduction law ([`reduce`]), every finished run
-//! appended to a resumable store ([`store`]), shards ([`shard`]) merged into exactly the
-//! result of one run, and the statistics ([`stats`], [`sobol`]) and charts ([`report`]);
-//! [`emulator`] is a Gaussian-process emulator of an observable over the parameters, and
-//! [`emulated`] the study that runs a few samples and emulates the rest (`[emulator]`).
+//! distributions ([`crate::numerics::dist`]) sampled by a design
+//! ([`crate::numerics::design`]), each sample run through a [`scene::Scene`] after the
+//! study's reduction law ([`reduce`]), every finished run appended to a resumable store
+//! ([`store`], keyed by [`key`]), shards ([`shard`]) merged into exactly the result of one
+//! run, and the statistics ([`crate::numerics::stats`], [`crate::numerics::sobol`]) and
+//! charts ([`report`]); [`emulated`] is the study that runs a few samples and emulates the
+//! rest (`[emulator]`) with the Gaussian-process emulator of
+//! [`crate::numerics::emulator`].
 //!
 //! Output folder: `samples.csv` (or `samples.shard-K-of-N.csv`), `summary.json`,
 //! `histogram_<observable>.svg`, `convergence.svg`, `tornado.svg`.
 
-pub mod design;
-pub mod dist;
 pub mod emulated;
-pub mod emulator;
+pub mod emulator_spec;
 pub mod key;
 pub mod packing;
 pub mod reduce;
 pub mod report;
 pub mod run;
 pub mod scene;
-pub mod shard;
-pub mod sobol;
 pub mod spec;
-pub mod stats;
 pub mod stop;
 pub mod store;
 
@@ -30,9 +27,9 @@ use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::study::file::StudyFile;
-use crate::study::kind::{RunOptions, Study, StudyOutcome};
+use crate::study::interface::{RunOptions, Study, StudyOutcome};
+use crate::study::shard::{self, Shard};
 use run::Plan;
-use shard::Shard;
 
 /// The store of a single (unsharded) run.
 pub const STORE: &str = "samples.csv";
@@ -85,8 +82,8 @@ fn headline(plan: &Plan, rows: &[store::Row]) -> String {
     format!(
         "{}: mean {:.6e}, sd {:.4e} over {} runs",
         plan.scene.observable_names()[p],
-        stats::mean(&g),
-        stats::sd(&g),
+        crate::numerics::stats::mean(&g),
+        crate::numerics::stats::sd(&g),
         g.len()
     )
 }
@@ -217,7 +214,7 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     // The rows, their groups and the bootstrap copies: about 8 copies of the store.
     opts.budget.check("design.samples", plan.design.samples, runs as f64 * row * 8.0, &format!("{runs} runs"))?;
     if let Some(p) = plan.scene.packing_config() {
-        crate::study::packing::check_size(p, rayon::current_num_threads(), opts)?;
+        crate::study::shared::check_size(p, rayon::current_num_threads(), opts)?;
     }
     if plan.emulator.is_some() && (opts.shard.is_some() || opts.merge) {
         return Err(crate::error::InvalidParam::new(

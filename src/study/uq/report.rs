@@ -2,11 +2,11 @@
 //! convergence, sensitivity) and the charts (histograms, convergence, tornado).
 
 use super::run::Plan;
-use super::sobol::{sobol_indices, SobolIndex};
-use super::stats::{self, observable_stats};
 use super::store::Row;
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
+use crate::numerics::sobol::{sobol_indices, SobolIndex};
+use crate::numerics::stats::{self, observable_stats};
 use crate::report::bars::{histogram_svg, tornado_svg, Bar};
 use crate::report::chart::{Chart, Series, Style};
 use serde_json::{json, Value};
@@ -60,9 +60,9 @@ pub enum Sensitivity {
 /// The sensitivity of observable `o`.
 pub fn sensitivity(plan: &Plan, rows: &[Row], o: usize) -> Sensitivity {
     if let Some((fa, fb, fab)) = plan.saltelli_outputs(rows, o) {
-        let seed = super::key::derive(plan.design.seed, &[0xb007, o as u64]);
+        let seed = crate::numerics::hash::derive(plan.design.seed, &[0xb007, o as u64]);
         let idx = sobol_indices(&fa, &fb, &fab, plan.report.bootstrap, seed);
-        let conv = super::sobol::convergence(&fa, &fb, &fab);
+        let conv = crate::numerics::sobol::convergence(&fa, &fb, &fab);
         return Sensitivity::Sobol(plan.dist.factor_names().into_iter().zip(idx).collect(), conv);
     }
     let r = plan.replicas;
@@ -103,7 +103,7 @@ pub struct StopRecord {
 /// is a packing and the study has replicas.
 pub fn resolvable_bed(plan: &Plan, rows: &[Row], o: usize) -> Option<Value> {
     let n = plan.scene.packing_config()?.deposition.count as f64;
-    let iv = super::stats::split_intervals(&plan.groups(rows, o))?;
+    let iv = crate::numerics::stats::split_intervals(&plan.groups(rows, o))?;
     let resolved = iv.parameter_fraction_ci95[0] > 0.0;
     Some(resolvable_bed_record(n, iv.seed_sd, iv.parameter_sd, iv.parameter_sd_ci95, resolved))
 }
@@ -196,7 +196,7 @@ pub fn summary(plan: &Plan, rows: &[Row], stop: Option<&StopRecord>, prov: &Prov
     let mut obs = serde_json::Map::new();
     for (o, name) in obs_names.iter().enumerate() {
         let groups = plan.groups(rows, o);
-        let seed = super::key::derive(plan.design.seed, &[0xb0, o as u64]);
+        let seed = crate::numerics::hash::derive(plan.design.seed, &[0xb0, o as u64]);
         let st = observable_stats(&groups, &plan.report.quantiles, plan.report.bootstrap, seed);
         let mut v = serde_json::to_value(&st).unwrap_or(Value::Null);
         v["sensitivity"] = match sensitivity(plan, rows, o) {

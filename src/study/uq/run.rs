@@ -2,15 +2,16 @@
 //! missing ones in parallel (rayon) with each finished run appended to the store at
 //! once, and collecting a complete, checked, ordered set of rows.
 
-use super::design::{Block, Design, DesignKind};
-use super::dist::JointDist;
-use super::key::{derive, run_key};
+use super::key::run_key;
 use super::reduce::Reduction;
 use super::scene::{ParamValues, Scene};
-use super::shard::Shard;
 use super::store::{self, Appender, Row};
 use crate::error::{Error, Result};
+use crate::numerics::design::{Block, Design, DesignKind};
+use crate::numerics::dist::JointDist;
+use crate::numerics::hash::derive;
 use crate::observe::Observer;
+use crate::study::shard::Shard;
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::Mutex;
@@ -52,7 +53,7 @@ pub struct Plan {
     /// The adaptive stop (`[design.stop]`), if any.
     pub stop: Option<super::stop::StopRule>,
     /// The emulator (`[emulator]`), if any.
-    pub emulator: Option<super::emulated::EmulatorSettings>,
+    pub emulator: Option<super::emulator_spec::EmulatorSettings>,
     names: Vec<String>,
 }
 
@@ -144,7 +145,7 @@ impl Plan {
             o => o,
         })?;
         if out.len() != self.scene.observable_names().len() {
-            return Err(Error::Simulation(format!("scene {} returned {} observables", self.scene.kind(), out.len())));
+            return Err(Error::Scene(format!("scene {} returned {} observables", self.scene.kind(), out.len())));
         }
         Ok(out)
     }
@@ -352,10 +353,10 @@ impl Plan {
 
 #[cfg(test)]
 mod tests {
-    use super::super::dist::Marginal;
-    use super::super::reduce::Identity;
-    use super::super::scene::Ishigami;
     use super::*;
+    use crate::numerics::dist::Marginal;
+    use crate::study::uq::reduce::Identity;
+    use crate::study::uq::scene::Ishigami;
 
     /// The check `check_rows` replaced: row by row in store order, into a map.
     fn check_rows_reference(plan: &Plan, rows: Vec<Row>, source: &Path) -> Result<Vec<Row>> {

@@ -3,9 +3,9 @@
 //! [`ImpactScene`] (particle-wall / particle-particle impacts, `src/scene/impact.rs`)
 //! and [`Ishigami`] (the analytic test function of Ishigami & Homma 1990).
 
-use super::key::{derive, unit};
 use crate::contact::{BreakRule, Damping, Particle, Partner};
 use crate::error::{Error, InvalidParam, Result};
+use crate::numerics::hash::{derive, unit};
 use crate::scene::impact::sticking::sticking_velocity;
 use crate::scene::impact::{ImpactModel, Integrator};
 
@@ -278,7 +278,7 @@ impl Scene for Ishigami {
         let (x1, x2, x3) = (q.require("x1")?, q.require("x2")?, q.require("x3")?);
         let mut f = x1.sin() + self.a * x2.sin().powi(2) + self.b * x3.powi(4) * x1.sin();
         if self.noise > 0.0 {
-            f += self.noise * super::dist::phi_inv(unit(derive(seed, &[0])));
+            f += self.noise * crate::numerics::dist::phi_inv(unit(derive(seed, &[0])));
         }
         Ok(vec![f])
     }

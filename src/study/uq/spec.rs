@@ -2,13 +2,13 @@
 //! `[correlation]`, `[posterior]`, `[design]`, `[report]` (docs/uncertainty.md), checked
 //! into a [`Plan`].
 
-use super::design::{Design, DesignKind};
-use super::dist::{JointDist, Marginal, Posterior};
 use super::reduce::{Identity, LawReduction, Reduction};
 use super::run::{Plan, ReportSettings};
 use super::scene::{ImpactObservable, ImpactScene, Ishigami, Scene};
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::table;
+use crate::numerics::design::{Design, DesignKind};
+use crate::numerics::dist::{JointDist, Marginal, Posterior};
 use crate::scene::packing::{DepositionParams, RunParams, StructureParams};
 use crate::study::sections::{
     ContactSection, IntegratorSection, PackingSections, ParticleSection, PartnerSection, ReductionSection,
@@ -58,7 +58,7 @@ pub struct UncertaintyStudy {
     /// `[report]`: statistics settings.
     pub report: Option<ReportSpec>,
     /// `[emulator]`: emulate the observables from a few of the design's samples.
-    pub emulator: Option<super::emulated::EmulatorSpec>,
+    pub emulator: Option<super::emulator_spec::EmulatorSpec>,
 }
 
 /// `[[parameter]]`: one uncertain parameter.

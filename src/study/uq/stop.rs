@@ -1,14 +1,14 @@
 //! The adaptive stop of an uncertainty study (`[design.stop]`, `mc` designs): the
 //! samples run in batches, and the study stops as soon as the 95% intervals of the
-//! variance split of the primary observable ([`super::stats::split_intervals`]) are as
+//! variance split of the primary observable ([`crate::numerics::stats::split_intervals`]) are as
 //! narrow as asked, or when a budget is spent: the design's `samples`, or a number of
 //! particle-steps. What ended it is reported.
 //!
 //! The decision depends only on the rows in the store, so a resumed study stops where
 //! the uninterrupted one would.
 
-use super::stats::{split_intervals, SplitIntervals};
 use crate::error::{InvalidParam, Result};
+use crate::numerics::stats::{split_intervals, SplitIntervals};
 use serde::{Deserialize, Serialize};
 
 /// `[design.stop]` as written in a study file.
@@ -170,7 +170,9 @@ mod tests {
     use super::*;
 
     fn groups(n: usize, sp: f64) -> Vec<Vec<f64>> {
-        let normal = |k: &[u64]| super::super::dist::phi_inv(super::super::key::unit(super::super::key::derive(9, k)));
+        let normal = |k: &[u64]| {
+            crate::numerics::dist::phi_inv(crate::numerics::hash::unit(crate::numerics::hash::derive(9, k)))
+        };
         (0..n as u64)
             .map(|i| {
                 let p = sp * normal(&[i]);

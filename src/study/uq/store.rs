@@ -8,9 +8,10 @@
 //! by a kill is ignored on reading and cut off before the next append.
 //!
 //! A store may carry text columns after the observables (a *tail*, named in the
-//! header): the deposition stores of the adhesion sweep and the reduction study
-//! ([`crate::study::resume`]) keep a failure reason or a distribution there. The tail is
-//! the rest of the line, so it may hold commas but no newline.
+//! header): the deposition stores of the adhesion sweep and the reduction study (the
+//! resume store of `study/resume.rs`, built on this one) keep a failure reason or a
+//! distribution there. The tail is the rest of the line, so it may hold commas but no
+//! newline.
 
 use crate::error::{Error, Result};
 use rayon::prelude::*;

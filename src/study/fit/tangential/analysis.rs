@@ -13,8 +13,8 @@ use super::data::{ObliqueData, Observable};
 use super::problem::{FreeParam, Param, TangentialProblem};
 use crate::contact::damping::restitution_from_alpha;
 use crate::error::{Error, Result};
-use crate::study::fit::lsq::{self, BoxBounds};
-use crate::study::fit::mcmc::{self, Chain, Marginal, McmcSettings};
+use crate::numerics::lsq::{self, BoxBounds};
+use crate::numerics::mcmc::{self, Chain, Marginal, McmcSettings};
 use crate::study::fit::misfit::{assess_along, Misfit};
 use nalgebra::DMatrix;
 use rand::rngs::StdRng;
@@ -185,9 +185,9 @@ pub fn fit(p: &TangentialProblem, s: &TangentialSettings) -> Result<(TangentialF
         .into_par_iter()
         .map(|t| lsq::minimise_in_box(&chi2, &b, &t, s.max_iters).map(|(x, c, it)| (t, x, c, it)))
         .collect::<Result<_>>()?;
-    let first = starts.iter().min_by(|x, y| x.2.total_cmp(&y.2)).ok_or_else(|| Error::Simulation("no start".into()))?;
+    let first = starts.iter().min_by(|x, y| x.2.total_cmp(&y.2)).ok_or_else(|| Error::Analysis("no start".into()))?;
     if !first.2.is_finite() {
-        return Err(Error::Simulation(format!("{}: no start gave a finite chi-square", p.data.source)));
+        return Err(Error::Analysis(format!("{}: no start gave a finite chi-square", p.data.source)));
     }
     let (best, chi2_best, _) = lsq::minimise_in_box(&chi2, &b, &first.1, s.max_iters)?;
     let dof = n.saturating_sub(d);

@@ -15,7 +15,7 @@
 //! Modules: [`data`] (the measurement file), [`problem`] (free parameters, residuals
 //! through [`crate::scene::oblique`]), [`analysis`] (least squares, covariance,
 //! profiles, posterior, identifiability, misfit: the normal fit's
-//! [`super::lsq`], [`super::mcmc`] and [`super::misfit`] in any dimension), [`synth`]
+//! [`super::lsq`], [`crate::numerics::mcmc`] and [`super::misfit`] in any dimension), [`synth`]
 //! (the shipped synthetic set), [`study`] (the study kind `fit_oblique` and its
 //! outputs).
 

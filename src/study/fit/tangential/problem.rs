@@ -6,9 +6,9 @@
 use super::data::ObliqueData;
 use crate::contact::{BreakRule, Damping, Particle, Partner, Resistance};
 use crate::error::{InvalidParam, Result};
+use crate::numerics::lsq::BoxBounds;
 use crate::scene::impact::Integrator;
 use crate::scene::oblique::{ObliqueImpact, ObliqueModel};
-use crate::study::fit::lsq::BoxBounds;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicU64, Ordering};

@@ -8,15 +8,15 @@ use super::data::{ObliqueData, Observable};
 use super::problem::{FixedLaw, FreeParam, Param, TangentialProblem};
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
+use crate::numerics::mcmc::{self, Chain, McmcSettings};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
 use crate::scene::impact::Integrator;
 use crate::study::file::StudyFile;
-use crate::study::fit::mcmc::{self, Chain, McmcSettings};
 use crate::study::fit::spec::{
     default_burn_in, default_method, default_samples, default_seed, default_starts, default_walkers,
 };
-use crate::study::kind::{RunOptions, Study, StudyOutcome};
+use crate::study::interface::{RunOptions, Study, StudyOutcome};
 use crate::study::sections::{impact_model, ContactSection, IntegratorSection, ParticleSection, PartnerSection};
 use serde::{Deserialize, Serialize};
 use serde_json::json;

@@ -16,17 +16,18 @@
 //!   means, and the subsample of the pool are all in them; the emulator's bias where it
 //!   fits poorly is not (see the leave-one-out figures).
 
-use super::{fit, training, training_rows, EmulatorSettings, Round};
+use super::{fit, training, training_rows, Round};
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
+use crate::numerics::emulator::{sobol_from_emulator, Emulator, Heteroscedasticity, Loo, NoiseModel};
+use crate::numerics::hash::derive;
+use crate::numerics::stats::{mean, quantile_sorted, sd};
 use crate::observe::Observer;
 use crate::report::bars::histogram_svg;
 use crate::report::chart::{Chart, Series, Style};
-use crate::study::uq::emulator::{sobol_from_emulator, Emulator, Heteroscedasticity, Loo, NoiseModel};
-use crate::study::uq::key::derive;
+use crate::study::uq::emulator_spec::EmulatorSettings;
 use crate::study::uq::report::{bookkeeping, resolvable_bed_record};
 use crate::study::uq::run::Plan;
-use crate::study::uq::stats::{mean, quantile_sorted, sd};
 use crate::study::uq::store::Row;
 use rand::SeedableRng;
 use rand_distr::{ChiSquared, Distribution, StandardNormal};
@@ -171,7 +172,7 @@ fn stats_of(
     // model (heteroscedastic seed noise) its mean over the pool, where the design's runs
     // may sit where the noise is larger or smaller than over the distribution.
     let sw2 = em.seed_variance(pool).map_or(mean(&nv) * r as f64, |v| mean(&v));
-    let bad = |e: String| crate::error::Error::Simulation(format!("chi-square({nu}): {e}"));
+    let bad = |e: String| crate::error::Error::Analysis(format!("chi-square({nu}): {e}"));
     let chi = ChiSquared::new(nu).map_err(|e| bad(e.to_string()))?;
     let cdf = ChiSquaredCdf::new(nu).map_err(|e| bad(e.to_string()))?;
     let seed_sd = Estimate {

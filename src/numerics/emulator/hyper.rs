@@ -238,7 +238,7 @@ pub(super) fn optimise(p: &Problem, starts: &[f64], s2_0: f64, max_iters: u64) -
             let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7)
                 .with_tolerance_grad(1e-6)
                 .and_then(|s| s.with_tolerance_cost(1e-12))
-                .map_err(|e| Error::Simulation(format!("emulator: L-BFGS setup: {e}")))?;
+                .map_err(|e| Error::Analysis(format!("emulator: L-BFGS setup: {e}")))?;
             // The best point is recorded by `evaluate`, whatever the run returns.
             let run = Executor::new(Boxed(p), solver).configure(|s| s.param(phi0.clone()).max_iters(max_iters)).run();
             if run.is_ok() {

@@ -1,5 +1,5 @@
 use super::*;
-use crate::study::uq::design::{Design, DesignKind};
+use crate::numerics::design::{Design, DesignKind};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
@@ -213,7 +213,7 @@ fn sobol_indices_of_the_ishigami_function() {
     let (fa, fb) =
         ((0..4096).map(|j| f[j * 5]).collect::<Vec<_>>(), (0..4096).map(|j| f[j * 5 + 1]).collect::<Vec<_>>());
     let fab: Vec<Vec<f64>> = (0..3).map(|i| (0..4096).map(|j| f[j * 5 + 2 + i]).collect()).collect();
-    let direct = crate::study::uq::sobol::sobol_indices(&fa, &fb, &fab, 1, 3);
+    let direct = crate::numerics::sobol::sobol_indices(&fa, &fb, &fab, 1, 3);
     let (s1, st) = ([0.3139, 0.4424, 0.0], [0.5576, 0.4424, 0.2437]);
     eprintln!(
         "ishigami: LOO q2 {:.4} rmse {:.4} cov {:.3}; l {:?}; fit {t_fit:.2} s, all {t_all:.2} s",

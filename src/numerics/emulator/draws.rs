@@ -40,7 +40,7 @@ impl Emulator {
             }
             jitter *= 10.0;
             if jitter > 1e-4 * self.s2 {
-                return Err(Error::Simulation("emulator: the posterior covariance does not factorise".into()));
+                return Err(Error::Analysis("emulator: the posterior covariance does not factorise".into()));
             }
         };
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);

@@ -50,7 +50,7 @@ pub const LOG_SPAN: f64 = 10.0;
 /// `hi / lo > LOG_SPAN`.
 ///
 /// ```
-/// use jkrdem::study::uq::emulator::log_scaled_range;
+/// use jkrdem::numerics::emulator::log_scaled_range;
 /// assert!(log_scaled_range(1e-4, 1e-1) && !log_scaled_range(0.1, 0.4) && !log_scaled_range(-1.0, 100.0));
 /// ```
 pub fn log_scaled_range(lo: f64, hi: f64) -> bool {
@@ -155,7 +155,7 @@ pub struct Emulator {
 /// The posterior at fixed hyperparameters, or an error where `K` does not factorise.
 fn build_gp(kind: KernelKind, s2: f64, nugget: &[f64], xs: &[Vec<f64>], ys: &[f64]) -> Result<Posterior> {
     Posterior::new(kind, s2, xs, nugget, ys)
-        .ok_or_else(|| Error::Simulation("emulator: the covariance matrix is not positive definite".into()))
+        .ok_or_else(|| Error::Analysis("emulator: the covariance matrix is not positive definite".into()))
 }
 
 /// Check the shapes and values of the training data: the dimension `d`.
@@ -202,10 +202,10 @@ impl Emulator {
     ///
     /// Errors ([`Error::Input`]): fewer than `d + 2` points, mismatched lengths, values
     /// not finite, a negative noise variance, a dimension or the outputs constant over the
-    /// training points; [`Error::Simulation`] where the covariance cannot be factorised.
+    /// training points; [`Error::Analysis`] where the covariance cannot be factorised.
     ///
     /// ```
-    /// use jkrdem::study::uq::emulator::{Emulator, EmulatorOptions};
+    /// use jkrdem::numerics::emulator::{Emulator, EmulatorOptions};
     /// let x: Vec<Vec<f64>> = (0..12).map(|i| vec![i as f64 / 11.0]).collect();
     /// let y: Vec<f64> = x.iter().map(|r| (3.0 * r[0]).sin()).collect();
     /// let em = Emulator::fit(&x, &y, &[1e-6; 12], &EmulatorOptions::default()).unwrap();
@@ -252,7 +252,7 @@ impl Emulator {
         let p = hyper::Problem::new(&t, &ys, &nugget, opts.kernel);
         let theta = hyper::optimise(&p, &opts.starts, (1.0 - mean_nugget).max(0.1), opts.max_iters)?;
         let f = p.factor(&theta).ok_or_else(|| {
-            Error::Simulation("emulator: the covariance matrix is not positive definite at the fit".into())
+            Error::Analysis("emulator: the covariance matrix is not positive definite at the fit".into())
         })?;
         let length: Vec<f64> = theta[..d].iter().map(|v| v.exp()).collect();
         let s2 = theta[d].exp();

@@ -59,6 +59,12 @@ fn std_normal() -> Normal {
 }
 
 /// Standard normal quantile `Phi^-1(u)`, `u` in (0, 1).
+///
+/// ```
+/// use jkrdem::numerics::dist::{phi, phi_inv};
+/// assert!((phi_inv(0.975) - 1.959963984540054).abs() < 1e-12);
+/// assert!((phi(phi_inv(0.3)) - 0.3).abs() < 1e-14);
+/// ```
 pub fn phi_inv(u: f64) -> f64 {
     std_normal().inverse_cdf(u)
 }

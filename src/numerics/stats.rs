@@ -4,7 +4,7 @@
 //!
 //! The data are `groups[i]`: the replicas (seeds) of sample `i`.
 
-use super::key::derive;
+use super::hash::derive;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -263,7 +263,7 @@ pub struct SplitIntervals {
 /// least 3 groups); `None` otherwise.
 ///
 /// ```
-/// use jkrdem::study::uq::stats::split_intervals;
+/// use jkrdem::numerics::stats::split_intervals;
 /// // Three samples far apart, replicas close: the share is near 1.
 /// let g = vec![vec![0.0, 0.1], vec![5.0, 5.1], vec![10.0, 9.9]];
 /// let iv = split_intervals(&g).unwrap();
@@ -431,7 +431,7 @@ mod tests {
 
     #[test]
     fn parallel_bootstrap_equals_the_sequential_one_bit_for_bit() {
-        let x = |i: u64, r: u64| 1e3 + super::super::dist::phi_inv(super::super::key::unit(derive(8, &[i, r])));
+        let x = |i: u64, r: u64| 1e3 + super::super::dist::phi_inv(super::super::hash::unit(derive(8, &[i, r])));
         // Groups of one run, of two (in lockstep) and of one to three (one by one); several
         // batches, the last with a partial set of lanes.
         for len in [(|_| 1) as fn(u64) -> u64, |_| 2, |i| 1 + i % 3] {
@@ -457,7 +457,7 @@ mod tests {
     #[test]
     fn the_share_interval_covers_the_true_share_about_95_percent_of_the_time() {
         // Share 0.2 (s_p^2 = 0.25, s_w^2 = 1), 20 samples x 3 replicas, 400 studies.
-        let normal = |k: &[u64]| super::super::dist::phi_inv(super::super::key::unit(derive(3, k)));
+        let normal = |k: &[u64]| super::super::dist::phi_inv(super::super::hash::unit(derive(3, k)));
         let (mut hit, mut sd_hit, trials) = (0, 0, 400);
         for t in 0..trials {
             let groups: Vec<Vec<f64>> = (0..20)
@@ -486,8 +486,8 @@ mod tests {
         // x_ij = p_i + s_ij: p_i spread with variance 4, seed noise with variance 1.
         let groups: Vec<Vec<f64>> = (0..4000)
             .map(|i| {
-                let p = 2.0 * super::super::dist::phi_inv(super::super::key::unit(derive(1, &[i])));
-                (0..4).map(|r| p + super::super::dist::phi_inv(super::super::key::unit(derive(2, &[i, r])))).collect()
+                let p = 2.0 * super::super::dist::phi_inv(super::super::hash::unit(derive(1, &[i])));
+                (0..4).map(|r| p + super::super::dist::phi_inv(super::super::hash::unit(derive(2, &[i, r])))).collect()
             })
             .collect();
         let s = variance_split(&groups).unwrap();

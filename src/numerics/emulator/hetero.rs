@@ -37,7 +37,7 @@ pub struct Heteroscedasticity {
 /// replicas, or a variance negative or not finite.
 ///
 /// ```
-/// use jkrdem::study::uq::emulator::bartlett;
+/// use jkrdem::numerics::emulator::bartlett;
 /// let h = bartlett(&[1.0, 1.1, 0.9, 1.05], 10, 0.01).unwrap();
 /// assert!(!h.heteroscedastic && h.p_value > 0.9);
 /// ```

@@ -2,8 +2,8 @@
 
 use super::Emulator;
 use crate::error::{Error, Result};
-use crate::study::uq::design::{Block, Design, DesignKind};
-use crate::study::uq::sobol::{sobol_indices, SobolIndex};
+use crate::numerics::design::{Block, Design, DesignKind};
+use crate::numerics::sobol::{sobol_indices, SobolIndex};
 
 /// Sobol' indices of the emulator's predictive mean over `factors` independent factors:
 /// `to_params` maps a point `u` of the open unit cube `(0, 1)^factors` (one coordinate

@@ -18,7 +18,7 @@ impl Shard {
     /// Parse `K/N` (field `--shard`).
     ///
     /// ```
-    /// use jkrdem::study::uq::shard::Shard;
+    /// use jkrdem::study::shard::Shard;
     /// assert_eq!(Shard::parse("2/4").unwrap(), Shard { k: 2, n: 4 });
     /// assert!(Shard::parse("4/4").is_err());
     /// ```

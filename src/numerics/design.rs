@@ -14,7 +14,7 @@
 //!   `r = j (d + 2) + b` is row `j` of block `b` (`0` = A, `1` = B, `2 + i` = AB_i);
 //!   there are `N (d + 2)` runs.
 
-use super::key::{derive, unit};
+use super::hash::{derive, unit};
 use crate::error::{InvalidParam, Result};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -83,6 +83,15 @@ pub struct Design {
 
 impl Design {
     /// A design of `samples` base points in `factors` dimensions.
+    ///
+    /// ```
+    /// use jkrdem::numerics::design::{Design, DesignKind};
+    /// // A Latin hypercube: in each dimension one point per stratum [k/N, (k+1)/N).
+    /// let d = Design::new(DesignKind::Lhs, 8, 1, 2).unwrap();
+    /// let mut strata: Vec<usize> = (0..d.runs()).map(|r| (d.point(r)[1] * 8.0) as usize).collect();
+    /// strata.sort();
+    /// assert_eq!(strata, (0..8).collect::<Vec<_>>());
+    /// ```
     pub fn new(kind: DesignKind, samples: usize, seed: u64, factors: usize) -> Result<Self> {
         if factors == 0 {
             return Err(InvalidParam::new("parameter", "none", "at least one uncertain parameter").into());

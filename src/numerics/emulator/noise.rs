@@ -25,7 +25,7 @@ use statrs::function::gamma::digamma;
 /// 6.4.12), relative error below 1e-12.
 ///
 /// ```
-/// use jkrdem::study::uq::emulator::trigamma;
+/// use jkrdem::numerics::emulator::trigamma;
 /// use std::f64::consts::PI;
 /// assert!((trigamma(1.0) - PI * PI / 6.0).abs() < 1e-12);
 /// assert!((trigamma(0.5) - PI * PI / 2.0).abs() < 1e-12);
@@ -43,7 +43,7 @@ pub fn trigamma(x: f64) -> f64 {
 /// Mean and variance of `ln(chi2_nu / nu)` \[-\]: `(psi(nu/2) + ln(2/nu), psi_1(nu/2))`.
 ///
 /// ```
-/// use jkrdem::study::uq::emulator::log_variance_law;
+/// use jkrdem::numerics::emulator::log_variance_law;
 /// // One degree of freedom: E ln chi2_1 = -ln 2 - gamma_Euler, Var = pi^2 / 2.
 /// let (b, v) = log_variance_law(1.0);
 /// assert!((b + 2f64.ln() + 0.5772156649).abs() < 1e-9);

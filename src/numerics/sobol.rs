@@ -115,6 +115,16 @@ fn prefetch(x: &f64) {
 
 /// Sobol' indices of every factor from the outputs on `A`, `B` and `AB_i` (`fab[i]`),
 /// with `resamples` bootstrap draws seeded by `seed` ([`bootstrap_map`]).
+///
+/// ```
+/// use jkrdem::numerics::hash::{derive, unit};
+/// use jkrdem::numerics::sobol::sobol_indices;
+/// // One factor that explains everything: f = x, so `AB_0` is `B` and S = ST = 1.
+/// let fa: Vec<f64> = (0..1000).map(|j| unit(derive(1, &[j]))).collect();
+/// let fb: Vec<f64> = (0..1000).map(|j| unit(derive(2, &[j]))).collect();
+/// let s = sobol_indices(&fa, &fb, &[fb.clone()], 100, 1);
+/// assert!((s[0].first - 1.0).abs() < 0.1 && (s[0].total - 1.0).abs() < 0.1);
+/// ```
 pub fn sobol_indices(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], resamples: usize, seed: u64) -> Vec<SobolIndex> {
     let n = fa.len();
     let t = Table::new(fa, fb, fab);
@@ -175,7 +185,7 @@ mod tests {
             let v = v / (2 * n - 1) as f64;
             (0..d).map(|i| (first[i] / n as f64 / v, total[i] / (2 * n) as f64 / v)).collect()
         }
-        let u = |j: usize, k: u64| super::super::key::unit(super::super::key::derive(6, &[j as u64, k]));
+        let u = |j: usize, k: u64| super::super::hash::unit(super::super::hash::derive(6, &[j as u64, k]));
         let n = 5000;
         // 3 factors (sums in arrays) and 9 (in vectors).
         for d in [3, 9] {
@@ -215,7 +225,7 @@ mod tests {
     fn additive_model_has_exact_indices() {
         // f = x0 + 2 x1 on independent columns: S = ST = (1/5, 4/5) up to sampling error.
         let n = 4000;
-        let u = |j: usize, k: u64| super::super::key::unit(super::super::key::derive(5, &[j as u64, k]));
+        let u = |j: usize, k: u64| super::super::hash::unit(super::super::hash::derive(5, &[j as u64, k]));
         let a: Vec<[f64; 2]> = (0..n).map(|j| [u(j, 0), u(j, 1)]).collect();
         let b: Vec<[f64; 2]> = (0..n).map(|j| [u(j, 2), u(j, 3)]).collect();
         let f = |x: [f64; 2]| x[0] + 2.0 * x[1];
@@ -248,6 +258,49 @@ mod tests {
             assert!((s[k].first - want).abs() < 2.0 * w1 && w1 < 0.3, "{:?}", s[k]);
             assert!((s[k].total - want).abs() < 2.0 * wt && wt < 0.1, "{:?}", s[k]);
             assert!(s[k].first_ci95[0] < s[k].first && s[k].first < s[k].first_ci95[1]);
+        }
+    }
+
+    #[test]
+    fn ishigami_indices_match_their_closed_forms() {
+        // f = sin x1 + a sin^2 x2 + b x3^4 sin x1, x_i ~ U(-pi, pi), a = 7, b = 0.1
+        // (Ishigami & Homma 1990): V1 = (1 + b pi^4 / 5)^2 / 2, V2 = a^2 / 8, V3 = 0,
+        // V13 = 8 b^2 pi^8 / 225, V = V1 + V2 + V13.
+        use super::super::design::{Block, Design, DesignKind};
+        use std::f64::consts::PI;
+        let (a, b) = (7.0, 0.1);
+        let v1 = 0.5 * (1.0 + b * PI.powi(4) / 5.0).powi(2);
+        let (v2, v13) = (a * a / 8.0, 8.0 * b * b * PI.powi(8) / 225.0);
+        let v = v1 + v2 + v13;
+        let want = [(v1 / v, (v1 + v13) / v), (v2 / v, v2 / v), (0.0, v13 / v)];
+        let f = |u: &[f64]| {
+            let x: Vec<f64> = u.iter().map(|u| PI * (2.0 * u - 1.0)).collect();
+            x[0].sin() + a * x[1].sin().powi(2) + b * x[2].powi(4) * x[0].sin()
+        };
+        // 2^12 base rows of the scrambled Sobol' design: 20480 evaluations.
+        let n = 4096;
+        let design = Design::new(DesignKind::Sobol, n, 11, 3).unwrap();
+        let (mut fa, mut fb, mut fab) = (vec![0.0; n], vec![0.0; n], vec![vec![0.0; n]; 3]);
+        for r in 0..design.runs() {
+            let y = f(&design.point(r));
+            match design.block(r) {
+                Block::A(j) => fa[j] = y,
+                Block::B(j) => fb[j] = y,
+                Block::AB(i, j) => fab[i][j] = y,
+                Block::Plain(_) => unreachable!(),
+            }
+        }
+        let s = sobol_indices(&fa, &fb, &fab, 200, 3);
+        // The bootstrap treats the rows as independent, so its 95% interval (about 4
+        // standard errors wide) measures the error that plain Monte Carlo rows would
+        // have: at N = 4096 the widths here are 0.026-0.083, standard errors of
+        // 0.007-0.021. The scrambled Sobol' rows do better (errors below 0.008 at this
+        // seed): each index is asked to be within 0.02 of its closed form.
+        for (k, &(first, total)) in want.iter().enumerate() {
+            let (w1, wt) = (s[k].first_ci95[1] - s[k].first_ci95[0], s[k].total_ci95[1] - s[k].total_ci95[0]);
+            assert!(w1 < 0.1 && wt < 0.1, "{:?}", s[k]);
+            assert!((s[k].first - first).abs() < 0.02, "S{k}: {:?} vs {first}", s[k]);
+            assert!((s[k].total - total).abs() < 0.02, "ST{k}: {:?} vs {total}", s[k]);
         }
     }
 }

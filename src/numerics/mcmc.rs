@@ -80,7 +80,7 @@ where
 /// until finite).
 ///
 /// ```
-/// use jkrdem::study::fit::mcmc::{marginal, sample_n, McmcSettings};
+/// use jkrdem::numerics::mcmc::{marginal, sample_n, McmcSettings};
 /// let s = McmcSettings { walkers: 16, samples: 4000, burn_in: 200, ..McmcSettings::default() };
 /// // A standard normal in 3 dimensions.
 /// let c = sample_n(|x| -0.5 * x.iter().map(|v| v * v).sum::<f64>(), &[0.0; 3], &[1.0; 3], &s).unwrap();
@@ -213,4 +213,39 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     let i = t.floor() as usize;
     let j = (i + 1).min(sorted.len() - 1);
     sorted[i] + (t - i as f64) * (sorted[j] - sorted[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_one_dimensional_gaussian_is_recovered() {
+        // N(3, 0.5^2). 32 walkers x 625 steps; the stretch move's autocorrelation time on
+        // a Gaussian is a few tens of steps, so the 20000 samples hold about 1000
+        // independent ones: standard errors of about 0.016 (mean) and 0.011 (sd); the
+        // tolerance is 4 of them.
+        let s = McmcSettings { samples: 20_000, burn_in: 300, seed: 7, ..McmcSettings::default() };
+        let c = sample_n(|x| -0.5 * ((x[0] - 3.0) / 0.5).powi(2), &[0.0], &[1.0], &s).unwrap();
+        assert_eq!(c.samples.len(), 20_000);
+        let m = marginal(&c.samples.iter().map(|x| x[0]).collect::<Vec<_>>());
+        assert!((m.mean - 3.0).abs() < 0.065, "{m:?}");
+        assert!((m.sd - 0.5).abs() < 0.045, "{m:?}");
+        // The 16/84% quantiles of a normal are mean -/+ sd.
+        assert!((m.q84 - m.q16 - 1.0).abs() < 0.1, "{m:?}");
+        assert!(c.acceptance > 0.3 && c.acceptance < 0.95, "{}", c.acceptance);
+        // Seeded: the same chain again, bit for bit.
+        let again = sample_n(|x| -0.5 * ((x[0] - 3.0) / 0.5).powi(2), &[0.0], &[1.0], &s).unwrap();
+        assert_eq!(c, again);
+    }
+
+    #[test]
+    fn quantiles_interpolate_and_bad_settings_are_named() {
+        assert_eq!(quantile(&[0.0, 1.0, 2.0, 3.0, 4.0], 0.5), 2.0);
+        assert_eq!(quantile(&[0.0, 10.0], 0.25), 2.5);
+        assert!(quantile(&[], 0.5).is_nan());
+        let bad = McmcSettings { walkers: 5, ..McmcSettings::default() };
+        let e = sample_n(|_| 0.0, &[0.0], &[1.0], &bad).unwrap_err();
+        assert!(e.to_string().contains("fit.walkers"), "{e}");
+    }
 }
