@@ -11,7 +11,8 @@
 use jkrdem::io::OutputDir;
 use jkrdem::observe::Silent;
 use jkrdem::study::file::load;
-use jkrdem::study::uq::{plan_of, provenance, store, write_results, STORE};
+use jkrdem::study::store;
+use jkrdem::study::uq::{plan_of, provenance, write_results, STORE};
 use std::path::Path;
 use std::time::Instant;
 

@@ -56,6 +56,7 @@ fn main() {
     // The same window with a spinning team of each size (Engine::advance, as `deposit`).
     for threads in counts {
         let eng = &mut dep.engine;
+        let cpu0 = thread_cpu();
         let t = jkrdem::dem::Team::scope(threads, |team| {
             let t = std::time::Instant::now();
             // As a deposition advances: up to PACK_BENCH_ADVANCE (default 20) steps at a
@@ -69,10 +70,24 @@ fn main() {
             }
             t.elapsed().as_secs_f64()
         });
+        // The leader's own CPU time (Linux): a rate that a loaded machine's time slices
+        // taken by other processes do not lower (with 1 thread the leader does all).
+        let cpu = match (cpu0, thread_cpu()) {
+            (Some(a), Some(b)) => {
+                format!(", leader cpu {:.2} s, {:.3e} particle-steps per cpu-s", b - a, (n * window) as f64 / (b - a))
+            }
+            _ => String::new(),
+        };
         println!(
-            "packed window (team): N {n}, threads {threads}, {window} steps, {t:.2} s, {:.3e} particle-steps/s, {:.3e} per thread",
+            "packed window (team): N {n}, threads {threads}, {window} steps, {t:.2} s, {:.3e} particle-steps/s, {:.3e} per thread{cpu}",
             (n * window) as f64 / t,
             (n * window) as f64 / t / threads as f64
         );
     }
+}
+
+/// CPU time of the calling thread \[s\] (`/proc/thread-self/schedstat`), if readable.
+fn thread_cpu() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(s.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
 }

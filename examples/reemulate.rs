@@ -34,8 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let set = plan.emulator.clone().ok_or("the study has no [emulator]")?;
     let n_obs = plan.scene.observable_names().len();
     let store = Path::new(&a[2]);
-    let mut rows =
-        plan.check_rows(uq::store::read(store, &plan.header(), plan.parameter_names().len(), n_obs)?, store)?;
+    let mut rows = plan
+        .check_rows(jkrdem::study::store::read(store, &plan.header(), plan.parameter_names().len(), n_obs)?, store)?;
     rows.sort_by_key(|r| (r.sample, r.replica));
     let pool = uq::emulated::pool(&plan);
     // The samples the study's emulators train on (emulator.unsettled).
@@ -86,13 +86,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// of emulators trained on `rows`.
 fn against_direct(
     plan: &uq::run::Plan,
-    rows: &[uq::store::Row],
+    rows: &[jkrdem::study::store::Row],
     pool: &[Vec<f64>],
     path: &Path,
 ) -> Result<(), Box<dyn std::error::Error>> {
     use jkrdem::numerics::stats::{bootstrap_ci, mean, sd, Moment};
     let names = plan.scene.observable_names();
-    let mut direct = uq::store::read(path, &plan.header(), plan.parameter_names().len(), names.len())?;
+    let mut direct = jkrdem::study::store::read(path, &plan.header(), plan.parameter_names().len(), names.len())?;
     direct.sort_by_key(|r| (r.sample, r.replica));
     let r = plan.replicas;
     if direct.is_empty() || direct.len() % r != 0 {

@@ -450,7 +450,7 @@ fn the_shipped_packing_stores_hold_the_runs_of_their_studies() {
     let plan = jkrdem::study::uq::plan_of(&study).unwrap();
     let store = root.join("docs/figures/uncertainty_silica_packing_wide/samples.csv");
     let n_obs = plan.scene.observable_names().len();
-    let rows = jkrdem::study::uq::store::read(&store, &plan.header(), plan.parameter_names().len(), n_obs).unwrap();
+    let rows = jkrdem::study::store::read(&store, &plan.header(), plan.parameter_names().len(), n_obs).unwrap();
     assert_eq!(rows.len(), 56);
     let checked = plan.check_rows(rows, &store).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(checked.len(), 56);
@@ -479,7 +479,8 @@ fn wide_prior_out_of_sample(unsettled: &str, observable: &str) -> (Vec<usize>, f
     let figures = root.join("docs/figures/uncertainty_silica_packing_wide");
     let read = |f: &str| {
         let n = plan.scene.observable_names().len();
-        let mut rows = uq::store::read(&figures.join(f), &plan.header(), plan.parameter_names().len(), n).unwrap();
+        let mut rows =
+            jkrdem::study::store::read(&figures.join(f), &plan.header(), plan.parameter_names().len(), n).unwrap();
         rows.sort_by_key(|r| (r.sample, r.replica));
         rows
     };

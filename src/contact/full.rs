@@ -6,7 +6,7 @@
 //! nalgebra's types.
 
 use super::history::ContactHistory;
-use super::law::{self, Kin, LawNumbers, Springs, Switches};
+use super::law::{self, Kin, LawNumbers, Planar, Springs, Switches, T1};
 pub use super::params::ContactLaw;
 #[cfg(doc)]
 use super::params::NormalLaw;
@@ -191,6 +191,73 @@ pub fn evaluate_at(law: &ContactLaw, hist: &mut ContactHistory, k: &Kinematics, 
         twisting: l.twisting,
         rolling: l.rolling,
     }
+}
+
+/// The law of a [`ContactLaw`] in the form its planar evaluation ([`evaluate_planar`])
+/// takes: its numbers gathered once.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlanarLaw {
+    numbers: LawNumbers<f64>,
+    switches: Switches,
+}
+
+impl PlanarLaw {
+    /// The numbers of `law`.
+    pub(crate) fn of(law: &ContactLaw) -> Self {
+        Self { numbers: LawNumbers::of(law), switches: Switches::of(law) }
+    }
+}
+
+/// The kinematics of a planar contact (the oblique impact's): the unit normal `-e_z`,
+/// the relative velocity `v_i - v_j = (u, 0, v_z)` \[m/s\], the spins `w_i e_y`, `w_j e_y`
+/// [rad/s] and the lever arms \[m\] ([`Kinematics`] otherwise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PlanarKinematics {
+    pub(crate) u: f64,
+    pub(crate) v_z: f64,
+    pub(crate) w_i: f64,
+    pub(crate) w_j: f64,
+    pub(crate) lever_i: f64,
+    pub(crate) lever_j: f64,
+}
+
+/// The springs of a planar contact, along `e_x` \[m\] (the twisting spring stays at
+/// rest: the spins are normal to `n`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct PlanarHistory {
+    pub(crate) slide: f64,
+    pub(crate) roll: f64,
+}
+
+/// The loads of a planar contact: force on `i` along `e_x` \[N\], torques on `i` and
+/// `j` about `e_y` \[N m\], whether the sliding and the rolling springs are at their
+/// limits ([`ContactLoad`]'s other components are zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PlanarLoad {
+    pub(crate) force: f64,
+    pub(crate) torque_i: f64,
+    pub(crate) torque_j: f64,
+    pub(crate) sliding: bool,
+    pub(crate) rolling: bool,
+}
+
+/// [`evaluate_at`] on a planar contact: the same law (`contact::law`, over its planar
+/// frame), computing only the components that are not zero, to the bits of
+/// [`evaluate_at`] on the kinematics in space (a zero may differ in sign; tested).
+#[inline(always)]
+pub(crate) fn evaluate_planar(
+    law: &PlanarLaw,
+    hist: &mut PlanarHistory,
+    k: &PlanarKinematics,
+    x: f64,
+    dt: f64,
+) -> PlanarLoad {
+    let kin = Planar { u: k.u, v_z: k.v_z, w_i: k.w_i, w_j: k.w_j, lever_i: k.lever_i, lever_j: k.lever_j };
+    let mut s = Springs { slide: T1(hist.slide), twist: 0.0, roll: T1(hist.roll) };
+    let l = law::contact(&law.numbers, law.switches, &kin, &mut s, x, dt);
+    hist.slide = s.slide.0;
+    hist.roll = s.roll.0;
+    PlanarLoad { force: l.force, torque_i: l.torque_i, torque_j: l.torque_j, sliding: l.sliding, rolling: l.rolling }
 }
 
 /// `x = ah^(1/2)` on the attached branch at scaled overlap `d` (model.md §2), or `None`
@@ -398,6 +465,79 @@ mod tests {
             let scale = l.torque_i.norm() + l.torque_j.norm() + d.norm() * l.force.norm();
             assert!(sum.norm() < 1e-14 * scale, "{} of {scale}", sum.norm());
         }
+    }
+
+    /// The planar evaluation is the law in space on planar kinematics (normal `-e_z`,
+    /// velocity in `x`-`z`, spins about `e_y`), to the bit where not zero, over many
+    /// steps of random states (springs carried, limits reached and left) and laws
+    /// (adhesive and not, both slip rules, the rolling variants, twisting on and off).
+    #[test]
+    fn the_planar_evaluation_is_the_law_in_space_on_planar_kinematics() {
+        use crate::contact::full::{evaluate_at, evaluate_planar, PlanarHistory, PlanarKinematics, PlanarLaw};
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        let laws = [
+            (0.05, Resistance::default()),
+            (0.0, Resistance::default()),
+            (0.05, Resistance { slip_rule: SlipRule::Spring, twisting: false, ..Resistance::default() }),
+            (0.05, Resistance { rolling_stiffness: Some(5e3), rolling_friction: Some(0.02), ..Resistance::default() }),
+            (0.05, Resistance { rolling: false, mu: 0.05, ..Resistance::default() }),
+            (0.0, Resistance { rolling_friction: Some(0.1), slip_rule: SlipRule::Spring, ..Resistance::default() }),
+        ];
+        let mut checked = (0, 0, 0);
+        for (gamma, res) in laws {
+            let (_, law) = wall_law(gamma, 0.3, &res);
+            let planar = PlanarLaw::of(&law);
+            for _ in 0..40 {
+                let (mut h3, mut h2) = (ContactHistory::default(), PlanarHistory::default());
+                let two = uniform() < 0.5;
+                for step in 0..60 {
+                    let x = if law.normal().adhesive() { 0.5 + 1.5 * uniform() } else { 0.05 + 1.5 * uniform() };
+                    let delta = law.normal().overlap_scale()
+                        * if law.normal().adhesive() { scaled_overlap(x) } else { x.powi(4) };
+                    let scale = if uniform() < 0.2 { 1e-4 } else { 1.0 };
+                    let (u, v_z) = (scale * (uniform() - 0.5), uniform() - 0.5);
+                    let (w_i, w_j) = (scale * 4e5 * (uniform() - 0.5), if two { 4e5 * (uniform() - 0.5) } else { 0.0 });
+                    let (lever_i, lever_j) = if two { (R - 0.5 * delta, R - 0.5 * delta) } else { (R - delta, 0.0) };
+                    let dt = if step == 0 { 0.0 } else { 1e-9 * uniform() };
+                    let k = Kinematics {
+                        n: Vector3::new(0.0, 0.0, -1.0),
+                        delta,
+                        dv: Vector3::new(u, 0.0, v_z),
+                        w_i: Vector3::new(0.0, w_i, 0.0),
+                        w_j: Vector3::new(0.0, w_j, 0.0),
+                        lever_i,
+                        lever_j,
+                    };
+                    let l3 = evaluate_at(&law, &mut h3, &k, x, dt);
+                    let kp = PlanarKinematics { u, v_z, w_i, w_j, lever_i, lever_j };
+                    let l2 = evaluate_planar(&planar, &mut h2, &kp, x, dt);
+                    let what = format!("gamma {gamma}, {res:?}, step {step}: {l3:?} vs {l2:?}");
+                    assert!(same(l3.force.x, l2.force), "{what}");
+                    assert!(same(l3.torque_i.y, l2.torque_i) && same(l3.torque_j.y, l2.torque_j), "{what}");
+                    assert!(l3.sliding == l2.sliding && l3.rolling == l2.rolling && !l3.twisting, "{what}");
+                    assert!(same(h3.slide.x, h2.slide) && same(h3.roll.x, h2.roll), "{what}");
+                    // The components the planar form leaves out are zero.
+                    let out = [l3.force.y, l3.torque_i.x, l3.torque_i.z, l3.torque_j.x, l3.torque_j.z];
+                    assert!(out
+                        .iter()
+                        .chain(&[h3.slide.y, h3.slide.z, h3.roll.y, h3.roll.z, h3.twist])
+                        .all(|&c| c == 0.0));
+                    checked.0 += 1;
+                    checked.1 += usize::from(l2.sliding);
+                    checked.2 += usize::from(l2.rolling);
+                }
+            }
+        }
+        // Both sides of both limits were met.
+        assert!(checked.1 > checked.0 / 10 && checked.1 < checked.0 * 9 / 10, "{checked:?}");
+        assert!(checked.2 > checked.0 / 20 && checked.2 < checked.0 * 9 / 10, "{checked:?}");
     }
 
     /// The warm-started solve gives the closed-form root (to 1.1e-15 x, as documented),

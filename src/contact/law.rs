@@ -239,6 +239,113 @@ pub(crate) fn rolling_limit<L: Lane>(p: &LawNumbers<L>, sw: Switches, f_scaled: 
     }
 }
 
+/// A vector of a contact's tangent plane (springs, tangential velocities and
+/// resistances) with the operations of the sliders: a [`V3`] in space, [`T1`] in a
+/// [`Planar`] contact.
+pub(crate) trait Tangent<L: Lane>: Copy {
+    /// `self + o`.
+    fn add(self, o: Self) -> Self;
+    /// `self - o`.
+    fn sub(self, o: Self) -> Self;
+    /// `self s`.
+    fn scale(self, s: L) -> Self;
+    /// `self / s`.
+    fn unscale(self, s: L) -> Self;
+    /// `-self`.
+    fn neg(self) -> Self;
+    /// `|self|^2`.
+    fn norm2(self) -> L;
+    /// `|self|` from `len2 = self.norm2()`: `len2^(1/2)`.
+    fn norm(self, len2: L) -> L;
+    /// `a` where `m`, else `b`.
+    fn select(m: L::Mask, a: Self, b: Self) -> Self;
+}
+
+impl<L: Lane> Tangent<L> for V3<L> {
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        V3::add(self, o)
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        V3::sub(self, o)
+    }
+    #[inline(always)]
+    fn scale(self, s: L) -> Self {
+        V3::scale(self, s)
+    }
+    #[inline(always)]
+    fn unscale(self, s: L) -> Self {
+        V3::unscale(self, s)
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        V3::neg(self)
+    }
+    #[inline(always)]
+    fn norm2(self) -> L {
+        self.dot(self)
+    }
+    #[inline(always)]
+    fn norm(self, len2: L) -> L {
+        len2.sqrt()
+    }
+    #[inline(always)]
+    fn select(m: L::Mask, a: Self, b: Self) -> Self {
+        V3::select(m, a, b)
+    }
+}
+
+/// A tangent vector of a [`Planar`] contact: its `x` component (the others are zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct T1<L>(pub(crate) L);
+
+impl Tangent<f64> for T1<f64> {
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        T1(self.0 + o.0)
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        T1(self.0 - o.0)
+    }
+    #[inline(always)]
+    fn scale(self, s: f64) -> Self {
+        T1(self.0 * s)
+    }
+    #[inline(always)]
+    fn unscale(self, s: f64) -> Self {
+        T1(self.0 / s)
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        T1(-self.0)
+    }
+    #[inline(always)]
+    fn norm2(self) -> f64 {
+        self.0 * self.0
+    }
+    /// `|x|`, which is `(x^2)^(1/2)` to the bit where the rounded square is a normal
+    /// number (in binary floating point with rounding to nearest; tested), without
+    /// the square root's latency; else the square root.
+    #[inline(always)]
+    fn norm(self, len2: f64) -> f64 {
+        if (f64::MIN_POSITIVE..f64::INFINITY).contains(&len2) {
+            self.0.abs()
+        } else {
+            len2.sqrt()
+        }
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+}
+
 /// The spring-dashpot-slider rule on a vector spring (docs/contact.md): `s` is the
 /// spring already in the tangent plane and advanced by `v dt`; the resistance is
 /// `k s + eta v`; where its magnitude exceeds `limit` it is scaled down to the limit
@@ -246,16 +353,16 @@ pub(crate) fn rolling_limit<L: Lane>(p: &LawNumbers<L>, sw: Switches, f_scaled: 
 /// `(resistance - eta v) / k`, spring and dashpot together at the limit). Stores the
 /// spring in `spring`; returns the resistance and where the limit was reached.
 #[inline(always)]
-fn slider<L: Lane>(spring: &mut V3<L>, s: V3<L>, v: V3<L>, k: L, eta: L, limit: L, total: bool) -> (V3<L>, L::Mask) {
+fn slider<L: Lane, T: Tangent<L>>(spring: &mut T, s: T, v: T, k: L, eta: L, limit: L, total: bool) -> (T, L::Mask) {
     let mut r = s.scale(k).add(v.scale(eta));
-    let len2 = r.dot(r);
+    let len2 = r.norm2();
     let over = len2.greater(limit * limit);
     *spring = s;
     if over.any() {
-        let r_lim = r.scale(limit / len2.sqrt());
-        r = V3::select(over, r_lim, r);
+        let r_lim = r.scale(limit / r.norm(len2));
+        r = T::select(over, r_lim, r);
         let elastic = if total { r_lim.sub(v.scale(eta)) } else { r_lim };
-        *spring = V3::select(over, elastic.unscale(k), s);
+        *spring = T::select(over, elastic.unscale(k), s);
     }
     (r, over)
 }
@@ -289,15 +396,16 @@ pub(crate) fn pair_geometry<L: Lane>(d: V3<L>, d2: L, ri: L, rj: L) -> (V3<L>, L
     (d.scale(L::splat(1.0) / dist), delta, ri - half * delta, rj - half * delta)
 }
 
-/// The springs of a contact (see [`super::history::ContactHistory`]).
+/// The springs of a contact (see [`super::history::ContactHistory`]), the sliding
+/// and rolling ones in the tangent vectors `T` of its [`Frame`].
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Springs<L> {
+pub(crate) struct Springs<L, T = V3<L>> {
     /// Sliding spring \[m\].
-    pub(crate) slide: V3<L>,
+    pub(crate) slide: T,
     /// Twisting angle \[rad\].
     pub(crate) twist: L,
     /// Rolling spring \[m\].
-    pub(crate) roll: V3<L>,
+    pub(crate) roll: T,
 }
 
 /// The loads of a contact (see [`ContactLoad`](crate::contact::ContactLoad)).
@@ -321,41 +429,200 @@ pub(crate) struct Loads<L: Lane> {
     pub(crate) rolling: L::Mask,
 }
 
+/// What the law gives a [`Frame`] to assemble its loads from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Resisted<L: Lane, T> {
+    /// Normal force, repulsive positive (elastic + damping) \[N\].
+    pub(crate) normal_force: L,
+    /// `ah` \[-\].
+    pub(crate) ah: L,
+    /// Tangential force on `i` at its contact point \[N\].
+    pub(crate) ft: T,
+    /// Twisting torque on `i` about `n` \[N m\] (0 without twisting).
+    pub(crate) mt: L,
+    /// The rolling resistance `F_R` (its couple `n x F_R` on `i`), none without rolling.
+    pub(crate) fr: Option<T>,
+    /// Sliding at its limit.
+    pub(crate) sliding: L::Mask,
+    /// Twisting at its limit.
+    pub(crate) twisting: L::Mask,
+    /// Rolling at its limit.
+    pub(crate) rolling: L::Mask,
+}
+
+/// The geometry of a contact as the law meets it: its kinematics resolved along the
+/// normal and in the tangent plane, a stored spring turned onto the current tangent
+/// plane, and the loads from the law's resistances. The law ([`contact`]) is written
+/// once over it: [`Kin`] in space (the packing engine's), [`Planar`] in a plane.
+pub(crate) trait Frame<L: Lane> {
+    /// The tangent vectors.
+    type T: Tangent<L>;
+    /// The loads.
+    type Loads;
+    /// `(v_n, v_t)`: the relative velocity of the contact points, `i` against `j`,
+    /// `v_c = v_i - v_j + (l_i w_i + l_j w_j) x n`: its part `v_c . n` and the rest.
+    fn contact_velocity(&self) -> (L, Self::T);
+    /// A stored spring rotated into the current tangent plane (projected, rescaled).
+    fn to_tangent_plane(&self, s: Self::T) -> Self::T;
+    /// The twisting rate `Omega = (w_i - w_j) . n` [rad/s].
+    fn twisting_rate(&self) -> L;
+    /// The rolling velocity `v_L = -R (w_i - w_j) x n` \[m/s\] at radius `R` \[m\].
+    fn rolling_velocity(&self, radius: L) -> Self::T;
+    /// The loads: force `-n F_n + F_t` on `i`, torques `l n x F_t + M_T n + n x F_R`
+    /// on `i` and `l_j n x F_t - M_T n - n x F_R` on `j`.
+    fn loads(&self, r: Resisted<L, Self::T>) -> Self::Loads;
+}
+
+impl<L: Lane> Frame<L> for Kin<'_, L> {
+    type T = V3<L>;
+    type Loads = Loads<L>;
+    #[inline(always)]
+    fn contact_velocity(&self) -> (L, V3<L>) {
+        let n = self.n;
+        let vc = self.dv.add(self.w_i.scale(self.lever_i).add(self.w_j.scale(self.lever_j)).cross(n));
+        let vn = vc.dot(n);
+        (vn, vc.sub(n.scale(vn)))
+    }
+    #[inline(always)]
+    fn to_tangent_plane(&self, s: V3<L>) -> V3<L> {
+        s.to_tangent_plane(self.n)
+    }
+    #[inline(always)]
+    fn twisting_rate(&self) -> L {
+        self.w_i.sub(*self.w_j).dot(self.n)
+    }
+    #[inline(always)]
+    fn rolling_velocity(&self, radius: L) -> V3<L> {
+        self.w_i.sub(*self.w_j).cross(self.n).neg().scale(radius)
+    }
+    #[inline(always)]
+    fn loads(&self, r: Resisted<L, V3<L>>) -> Loads<L> {
+        let n = self.n;
+        let force = n.neg().scale(r.normal_force).add(r.ft);
+        let ti = n.scale(self.lever_i).cross(r.ft);
+        let tj = n.scale(self.lever_j).cross(r.ft);
+        let mr = match r.fr {
+            Some(fr) => n.cross(fr),
+            None => V3::zero(),
+        };
+        let nm = n.scale(r.mt);
+        Loads {
+            force,
+            torque_i: ti.add(nm).add(mr),
+            torque_j: tj.sub(nm).sub(mr),
+            normal_force: r.normal_force,
+            ah: r.ah,
+            sliding: r.sliding,
+            twisting: r.twisting,
+            rolling: r.rolling,
+        }
+    }
+}
+
+/// A planar contact (the oblique impact's): normal `n = -e_z`, relative velocity
+/// `v_i - v_j = (u, 0, v_z)`, spins `w_i e_y`, `w_j e_y`, springs along `e_x`. The
+/// nonzero components of [`Kin`]'s arithmetic on these kinematics, operation for
+/// operation, so the loads are the space law's to the bit (where not zero; a zero may
+/// differ in sign), without the products of zeros and the rotation of the springs
+/// (a spring along `e_x` is in the tangent plane already). The spins are normal to
+/// `n`: the twisting rate is 0 and the twisting spring stays at rest.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Planar<L> {
+    /// `(v_i - v_j) . e_x` \[m/s\].
+    pub(crate) u: L,
+    /// `(v_i - v_j) . e_z` \[m/s\].
+    pub(crate) v_z: L,
+    /// Spins about `e_y` [rad/s].
+    pub(crate) w_i: L,
+    pub(crate) w_j: L,
+    /// Lever arms \[m\].
+    pub(crate) lever_i: L,
+    pub(crate) lever_j: L,
+}
+
+/// The loads of a [`Planar`] contact: its nonzero components.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlanarLoads<L: Lane> {
+    /// Force on `i` along `e_x` \[N\].
+    pub(crate) force: L,
+    /// Torques on `i` and `j` about `e_y` \[N m\].
+    pub(crate) torque_i: L,
+    pub(crate) torque_j: L,
+    /// Sliding at its limit.
+    pub(crate) sliding: L::Mask,
+    /// Rolling at its limit.
+    pub(crate) rolling: L::Mask,
+}
+
+impl Frame<f64> for Planar<f64> {
+    type T = T1<f64>;
+    type Loads = PlanarLoads<f64>;
+    #[inline(always)]
+    fn contact_velocity(&self) -> (f64, T1<f64>) {
+        // v_c . e_x = u + (-(w_i l_i + w_j l_j)); v_n = v_c . n = -v_z (the zeros
+        // added as `Kin` adds them); v_t . e_x = v_c . e_x - 0 v_n.
+        let zero = 0.0;
+        let vcx = self.u + -(self.w_i * self.lever_i + self.w_j * self.lever_j);
+        let vn = zero + -(self.v_z + zero);
+        (vn, T1(vcx - zero * vn))
+    }
+    #[inline(always)]
+    fn to_tangent_plane(&self, s: T1<f64>) -> T1<f64> {
+        // `V3::to_tangent_plane` of (s, 0, 0) on -e_z: itself (the rescaling is by
+        // sqrt(len2 / len2) = 1), a square below 1e-300 dropped.
+        let len2 = s.0 * s.0;
+        T1(if len2 <= 1e-300 && len2 != 0.0 { 0.0 } else { s.0 })
+    }
+    #[inline(always)]
+    fn twisting_rate(&self) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn rolling_velocity(&self, radius: f64) -> T1<f64> {
+        T1((self.w_i - self.w_j) * radius)
+    }
+    #[inline(always)]
+    fn loads(&self, r: Resisted<f64, T1<f64>>) -> PlanarLoads<f64> {
+        let ft = r.ft.0;
+        // (l n x F_t) . e_y = -l F_t,x; (n x F_R) . e_y = -F_R,x.
+        let (ti, tj) = (-self.lever_i * ft, -self.lever_j * ft);
+        let (torque_i, torque_j) = match r.fr {
+            Some(fr) => (ti + -fr.0, tj - -fr.0),
+            None => (ti, tj),
+        };
+        PlanarLoads { force: -0.0 * r.normal_force + ft, torque_i, torque_j, sliding: r.sliding, rolling: r.rolling }
+    }
+}
+
 /// Advance the springs `s` of an attached contact at `x = ah^(1/2)` by `dt` \[s\] and
 /// return its loads: the body of `full::evaluate` (whose documentation
-/// states the law), lane by lane.
+/// states the law), lane by lane, in the geometry of the frame `k`.
 #[inline(always)]
-pub(crate) fn contact<L: Lane>(
+pub(crate) fn contact<L: Lane, F: Frame<L>>(
     p: &LawNumbers<L>,
     sw: Switches,
-    k: &Kin<'_, L>,
-    s: &mut Springs<L>,
+    k: &F,
+    s: &mut Springs<L, F::T>,
     x: L,
     dt: L,
-) -> Loads<L> {
-    let n = k.n;
+) -> F::Loads {
     let c = normal(p.force_unit, p.adhesion, p.length_unit, p.eta_scale, x);
     let a = c.a;
     // Relative velocity of the contact points, i against j.
-    let vc = k.dv.add(k.w_i.scale(k.lever_i).add(k.w_j.scale(k.lever_j)).cross(n));
-    let vn = vc.dot(n);
-    let vt = vc.sub(n.scale(vn));
+    let (vn, vt) = k.contact_velocity();
     let fn_total = c.force + c.eta * vn;
     // Sliding: F_t = -(k_T xi + eta_T v_t).
     let kt = tangential_stiffness(p.shear, a);
     let eta_t = p.eta_t_scale * x;
     let fs_crit = sliding_limit(p.mu_limit, c.f_scaled, p.adhesion_limit);
-    let slide = s.slide.to_tangent_plane(n).add(vt.scale(dt));
+    let slide = k.to_tangent_plane(s.slide).add(vt.scale(dt));
     let (r, sliding) = slider(&mut s.slide, slide, vt, kt, eta_t, fs_crit, sw.slip_total);
     let ft = r.neg();
-    let force = n.neg().scale(fn_total).add(ft);
-    let ti = n.scale(k.lever_i).cross(ft);
-    let tj = n.scale(k.lever_j).cross(ft);
     // Twisting: M = -(k_T a^2/2 phi + eta_T a^2/2 Omega).
     let mut mt = L::splat(0.0);
     let mut twisting = L::Mask::splat(false);
     if sw.twisting {
-        let omega_t = k.w_i.sub(*k.w_j).dot(n);
+        let omega_t = k.twisting_rate();
         let half = L::splat(0.5);
         let ktw = half * kt * a * a;
         let etw = half * eta_t * a * a;
@@ -375,29 +642,19 @@ pub(crate) fn contact<L: Lane>(
         }
     }
     // Rolling: F_R = k_R zeta + eta_R v_L, couple n x F_R.
-    let mut mr = V3::zero();
+    let mut fr = None;
     let mut rolling = L::Mask::splat(false);
     if sw.rolling {
-        let vl = k.w_i.sub(*k.w_j).cross(n).neg().scale(p.radius);
+        let vl = k.rolling_velocity(p.radius);
         let kr = rolling_stiffness(p, sw, c.x3);
         let eta_r = rolling_damping(p, sw, x);
         let mr_crit = rolling_limit(p, sw, c.f_scaled, c.x3);
-        let roll = s.roll.to_tangent_plane(n).add(vl.scale(dt));
-        let (fr, limited) = slider(&mut s.roll, roll, vl, kr, eta_r, mr_crit, sw.slip_total);
+        let roll = k.to_tangent_plane(s.roll).add(vl.scale(dt));
+        let (f, limited) = slider(&mut s.roll, roll, vl, kr, eta_r, mr_crit, sw.slip_total);
         rolling = limited;
-        mr = n.cross(fr);
+        fr = Some(f);
     }
-    let nm = n.scale(mt);
-    Loads {
-        force,
-        torque_i: ti.add(nm).add(mr),
-        torque_j: tj.sub(nm).sub(mr),
-        normal_force: fn_total,
-        ah: c.ah,
-        sliding,
-        twisting,
-        rolling,
-    }
+    k.loads(Resisted { normal_force: fn_total, ah: c.ah, ft, mt, fr, sliding, twisting, rolling })
 }
 
 #[cfg(test)]
@@ -430,6 +687,29 @@ mod tests {
             assert!((r.dot(trial) / (r.dot(r).sqrt() * trial.dot(trial).sqrt()) - 1.0).abs() < 1e-15);
             let carried = if total { spring.scale(k).add(vel.scale(eta)) } else { spring.scale(k) };
             assert!((carried.sub(r).dot(carried.sub(r))).sqrt() < 1e-15 * limit);
+        }
+    }
+
+    /// The planar slider's `|x|` for `(x^2)^(1/2)`: the same bits wherever the rounded
+    /// square is normal (random magnitudes over the whole normal range).
+    #[test]
+    fn the_root_of_a_rounded_square_is_the_magnitude() {
+        let mut seed = 0x853c_49e6_748f_ea9bu64;
+        for _ in 0..1_000_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            // Exponents -511..=511: squares from 2^-1022 up, finite.
+            let e = (seed % 1023) as i32 - 511;
+            let x = f64::from_bits((seed >> 12) | 0x3ff0_0000_0000_0000)
+                * 2f64.powi(e)
+                * if seed & 1 == 1 { -1.0 } else { 1.0 };
+            let len2 = x * x;
+            let t = T1(x);
+            assert_eq!(t.norm(len2).to_bits(), len2.sqrt().to_bits(), "{x:e}");
+        }
+        for x in [1e-160, 1e-300, 3e154, 1.5e-154] {
+            assert_eq!(T1(x).norm(x * x), (x * x).sqrt());
         }
     }
 

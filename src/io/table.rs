@@ -6,6 +6,85 @@ use crate::io::Provenance;
 use serde::Serialize;
 use std::path::Path;
 
+/// Append `x` to `s` as `format!("{x}")` writes it (the shortest digits that read
+/// back as `x`, no exponent; `NaN`, `inf`, `-0`), without an allocation of its own.
+///
+/// ```
+/// let mut s = String::new();
+/// jkrdem::io::table::push_number(&mut s, 1.25e-5);
+/// assert_eq!(s, "0.0000125");
+/// ```
+pub fn push_number(s: &mut String, x: f64) {
+    use std::fmt::Write;
+    // x = m 2^e, m odd.
+    let bits = x.to_bits();
+    let raw_e = ((bits >> 52) & 0x7ff) as i32;
+    let m = if raw_e == 0 { bits & ((1 << 52) - 1) } else { (bits & ((1 << 52) - 1)) | (1 << 52) };
+    let e = if raw_e == 0 { -1074 } else { raw_e - 1075 } + m.trailing_zeros() as i32;
+    if x.is_finite() && x.fract() == 0.0 && x.abs() < 9007199254740992.0 && x != 0.0 {
+        // An integer below 2^53: its digits.
+        let _ = write!(s, "{}", x as i64);
+        return;
+    }
+    if !x.is_finite() || x == 0.0 || e >= -27 {
+        // Zeros, NaN, infinities, and the numbers whose exact decimal expansion is
+        // short (at most 19 significant digits, where e > -27): there two shortest
+        // candidates can tie, which Ryu breaks to the even one and `{}` upwards.
+        let _ = write!(s, "{x}");
+        return;
+    }
+    // Ryu's shortest digits (those of `{}` where the closest is unique, as it is for
+    // a long exact expansion: the shortest that read back, the closest of them;
+    // tested against `{}`), laid out as `{}` lays them out.
+    let mut buf = ryu::Buffer::new();
+    let r = buf.format_finite(x).as_bytes();
+    let (neg, r) = if r[0] == b'-' { (true, &r[1..]) } else { (false, r) };
+    let (mant, exp) = match r.iter().position(|&c| c == b'e') {
+        Some(e) => (&r[..e], std::str::from_utf8(&r[e + 1..]).ok().and_then(|t| t.parse::<i32>().ok()).unwrap_or(0)),
+        None => (r, 0),
+    };
+    // The value is 0.d1 d2 ... dn x 10^point.
+    let mut digits = [0u8; 32];
+    let (mut n, mut point) = (0usize, None);
+    for &c in mant {
+        if c == b'.' {
+            point = Some(n as i32);
+        } else {
+            digits[n] = c;
+            n += 1;
+        }
+    }
+    let mut point = point.unwrap_or(n as i32) + exp;
+    let lead = digits[..n].iter().take_while(|&&c| c == b'0').count();
+    point -= lead as i32;
+    let mut d = &digits[lead..n];
+    while let [rest @ .., b'0'] = d {
+        d = rest;
+    }
+    if neg {
+        s.push('-');
+    }
+    let text = ascii;
+    let len = d.len() as i32;
+    if point <= 0 {
+        s.push_str("0.");
+        s.extend(std::iter::repeat_n('0', (-point) as usize));
+        s.push_str(text(d));
+    } else if point < len {
+        s.push_str(text(&d[..point as usize]));
+        s.push('.');
+        s.push_str(text(&d[point as usize..]));
+    } else {
+        s.push_str(text(d));
+        s.extend(std::iter::repeat_n('0', (point - len) as usize));
+    }
+}
+
+/// Digits as text.
+fn ascii(d: &[u8]) -> &str {
+    std::str::from_utf8(d).unwrap_or_default()
+}
+
 /// Render a CSV table with a provenance comment line, a header and numeric rows.
 ///
 /// ```
@@ -122,4 +201,69 @@ pub fn parse_numeric(text: &str, source: &str) -> Result<Table> {
         rows.push(row);
     }
     Ok(Table { header, rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_number;
+
+    /// `push_number` writes what `{}` writes: over random bit patterns (every
+    /// exponent), values of the sizes the tables hold, integers, powers of ten and the
+    /// edges of the format (subnormals, the largest, zeros, NaN, infinities).
+    #[test]
+    fn numbers_are_written_as_display_writes_them() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e16,
+            1e15,
+            1e17,
+            1e-5,
+            1e-4,
+            123456.0,
+            0.1 + 0.2,
+            2.0f64.powi(60),
+            2.0f64.powi(-25),
+            2.0f64.powi(-26) * 3.0,
+            f64::from_bits(0x42e3_f446_acb4_1764),
+            9007199254740991.0,
+            9007199254740993.0,
+            -4503599627370497.5,
+        ];
+        for k in -80..80 {
+            values.push(2.0f64.powi(k));
+            values.push(-(2.0f64.powi(k) * 7.0));
+        }
+        for p in -330..310 {
+            values.push(10f64.powi(p));
+            values.push(-3.7 * 10f64.powi(p));
+        }
+        for _ in 0..200_000 {
+            let b = next();
+            values.push(f64::from_bits(b));
+            let u = (b >> 11) as f64 / (1u64 << 53) as f64;
+            values.push((u - 0.5) * 10f64.powi((next() % 40) as i32 - 20));
+            values.push((next() % 1_000_000) as f64);
+        }
+        let mut s = String::new();
+        for x in values {
+            s.clear();
+            push_number(&mut s, x);
+            assert_eq!(s, format!("{x}"), "{:#x}", x.to_bits());
+        }
+    }
 }

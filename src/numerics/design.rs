@@ -13,8 +13,12 @@
 //!   matrix `AB_i`: `A` with column `i` taken from `B` (Saltelli et al. 2010). Run
 //!   `r = j (d + 2) + b` is row `j` of block `b` (`0` = A, `1` = B, `2 + i` = AB_i);
 //!   there are `N (d + 2)` runs.
+//!
+//! And a space-filling choice from a given pool of points ([`initial_design`]: extremes,
+//! then greedy maximin).
 
 use super::hash::{derive, unit};
+use super::stats::{log_scaled_range, mean, sd};
 use crate::error::{InvalidParam, Result};
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -172,6 +176,67 @@ impl Design {
             Block::AB(i, j) => (0..d).map(|k| if k == i { self.sobol(j, d + k) } else { self.sobol(j, k) }).collect(),
         }
     }
+}
+
+/// Standardised coordinates of the pool: per dimension `ln` where the emulator would
+/// log-scale it ([`log_scaled_range`]), then centred and
+/// divided by the sd (a constant dimension is left at 0).
+fn standardised(pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let d = pool.first().map_or(0, Vec::len);
+    let mut t: Vec<Vec<f64>> = pool.to_vec();
+    for j in 0..d {
+        let (lo, hi) = pool.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[j]), b.max(r[j])));
+        let log = log_scaled_range(lo, hi);
+        let h: Vec<f64> = pool.iter().map(|r| if log { r[j].ln() } else { r[j] }).collect();
+        let m = mean(&h);
+        let s = sd(&h);
+        for (row, v) in t.iter_mut().zip(&h) {
+            row[j] = if s > 0.0 { (v - m) / s } else { 0.0 };
+        }
+    }
+    t
+}
+
+/// `k` pool indices, space-filling: the smallest and the largest value of each dimension
+/// first (in dimension order, repeats skipped), then, one at a time, the pool point
+/// farthest (Euclidean, standardised coordinates, see above) from all chosen so far;
+/// ties go to the lower index. Deterministic. The start of the emulated uncertainty
+/// study (`study::uq::emulated`) and of the calibration's design (`study::calibrate`).
+///
+/// ```
+/// use jkrdem::numerics::design::initial_design;
+/// let pool: Vec<Vec<f64>> = (0..101).map(|i| vec![i as f64]).collect();
+/// assert_eq!(initial_design(&pool, 3), vec![0, 100, 50]);
+/// ```
+pub fn initial_design(pool: &[Vec<f64>], k: usize) -> Vec<usize> {
+    let t = standardised(pool);
+    let d = t.first().map_or(0, Vec::len);
+    let mut chosen: Vec<usize> = vec![];
+    for j in 0..d {
+        let by = |a: &usize, b: &usize| t[*a][j].total_cmp(&t[*b][j]).then(b.cmp(a));
+        let lo = (0..t.len()).min_by(|a, b| by(a, b).then(a.cmp(b)));
+        let hi = (0..t.len()).max_by(by);
+        for i in [lo, hi].into_iter().flatten() {
+            if chosen.len() < k && !chosen.contains(&i) {
+                chosen.push(i);
+            }
+        }
+    }
+    let dist2 = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>();
+    let mut near: Vec<f64> =
+        (0..t.len()).map(|i| chosen.iter().map(|&c| dist2(&t[i], &t[c])).fold(f64::INFINITY, f64::min)).collect();
+    while chosen.len() < k.min(t.len()) {
+        let Some(best) =
+            (0..t.len()).filter(|i| !chosen.contains(i)).max_by(|&a, &b| near[a].total_cmp(&near[b]).then(b.cmp(&a)))
+        else {
+            break;
+        };
+        chosen.push(best);
+        for (i, n) in near.iter_mut().enumerate() {
+            *n = n.min(dist2(&t[i], &t[best]));
+        }
+    }
+    chosen
 }
 
 #[cfg(test)]

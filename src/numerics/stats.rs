@@ -10,6 +10,21 @@ use rayon::prelude::*;
 use serde::Serialize;
 use statrs::statistics::Statistics;
 
+/// A dimension (of an emulator's training points, of a design's pool) is log-scaled
+/// when its values are all positive and `max / min > LOG_SPAN`.
+pub const LOG_SPAN: f64 = 10.0;
+
+/// Whether a dimension whose values span `[lo, hi]` is log-scaled: all positive and
+/// `hi / lo > LOG_SPAN`.
+///
+/// ```
+/// use jkrdem::numerics::stats::log_scaled_range;
+/// assert!(log_scaled_range(1e-4, 1e-1) && !log_scaled_range(0.1, 0.4) && !log_scaled_range(-1.0, 100.0));
+/// ```
+pub fn log_scaled_range(lo: f64, hi: f64) -> bool {
+    lo > 0.0 && hi > LOG_SPAN * lo
+}
+
 /// Sample mean (statrs).
 pub fn mean(x: &[f64]) -> f64 {
     x.iter().mean()

@@ -26,13 +26,13 @@ use super::interface::{RunOptions, Study, StudyOutcome};
 use super::resume::{self, count, Depositions, Job, Record};
 use super::sections::PackingSections;
 use super::shared::{check_size, packing_contact_options};
-use super::uq::store;
+use super::store;
 use crate::contact::reduction::Reduction;
 use crate::error::{Error, InvalidParam, Result};
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::chart::{Chart, Series, Style};
-use crate::scene::packing::{deposit, summarize, CheckedPacking, PackingConfig};
+use crate::scene::packing::{deposit, summarize, PlannedPacking};
 use serde::{Deserialize, Serialize};
 
 /// `[sweep]` of an adhesion sweep.
@@ -87,28 +87,11 @@ struct Point {
     gamma: f64,
     /// Injection speed `U0` \[m/s\].
     velocity: f64,
-    scene: PointScene,
+    /// The real set, checked when planned, or a reduced set, checked when it runs (its
+    /// contact range is the reduction's).
+    scene: PlannedPacking,
     /// Every input that sets the point's results (the store key's fingerprint).
     fingerprint: String,
-}
-
-/// The deposition a point runs.
-#[derive(Debug, Clone)]
-enum PointScene {
-    /// The real set, checked when planned.
-    Real(CheckedPacking),
-    /// A reduced set, checked when it runs (its contact range is the reduction's).
-    Reduced(PackingConfig),
-}
-
-impl PointScene {
-    /// The deposition's config.
-    fn config(&self) -> &PackingConfig {
-        match self {
-            PointScene::Real(c) => c,
-            PointScene::Reduced(c) => c,
-        }
-    }
 }
 
 /// One deposition of the sweep.
@@ -298,10 +281,10 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             real.deposition.velocity = u0;
             let real = real.check()?;
             let scene = match &p.reduction {
-                None => PointScene::Real(real),
+                None => PlannedPacking::Checked(real),
                 Some(red) => {
                     let law = Reduction::new(red.law()?, red.lambda()?).map_err(|e| e.in_section("reduction"))?;
-                    PointScene::Reduced(real.with_material(&law.apply(&real.material()).set))
+                    PlannedPacking::Unchecked(real.with_material(&law.apply(&real.material()).set))
                 }
             };
             let cfg = scene.config();
@@ -393,14 +376,8 @@ impl Record for SweepRun {
 /// Run one deposition of the sweep (stopping when `obs` is cancelled); a run without
 /// a settled bed is a row with its reason.
 fn run_one(point: &Point, seed: u64, obs: &dyn Observer) -> Result<SweepRun> {
-    let cfg = match &point.scene {
-        PointScene::Real(c) => c.clone().with_seed(seed),
-        PointScene::Reduced(c) => {
-            let mut c = c.clone();
-            c.deposition.seed = seed;
-            c.check()?
-        }
-    };
+    // A reduced set is checked here, once, by the deposition.
+    let cfg = point.scene.clone().with_seed(seed);
     let dep = deposit(&cfg, obs)?;
     let mut row = SweepRun {
         adhesion_number: point.ad,
@@ -526,7 +503,7 @@ impl Study for AdhesionPlan {
             self.points[0].scene.config().deposition.count
         ));
         for p in &self.points {
-            w.add_depositions(p.scene.config(), self.seeds.len() as u64);
+            w.add_depositions(&p.scene, self.seeds.len() as u64);
         }
         let copies = rayon::current_num_threads().min(n) as f64;
         w.memory = copies * self.points[0].scene.config().deposition.count as f64 * super::budget::BYTES_PER_PARTICLE;

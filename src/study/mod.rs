@@ -28,6 +28,7 @@ pub mod resume;
 pub mod sections;
 pub mod shard;
 pub mod shared;
+pub mod store;
 pub mod sweep;
 pub mod uq;
 pub mod work;

@@ -195,8 +195,19 @@ pub fn oblique_line(
         res.theta_crit,
         res.rolling_stiffness_factor,
     ];
-    let join = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(",");
-    format!("{},{},{regime},{}\n", join(&head), join(&mid), join(&tail))
+    // `head,mid,regime,tail`, each number as `{}` writes it, into one string.
+    let mut s = String::with_capacity(512);
+    for x in head.iter().chain(&mid) {
+        crate::io::table::push_number(&mut s, *x);
+        s.push(',');
+    }
+    s.push_str(regime);
+    for x in &tail {
+        s.push(',');
+        crate::io::table::push_number(&mut s, *x);
+    }
+    s.push('\n');
+    s
 }
 
 impl Study for ObliquePlan {

@@ -11,7 +11,7 @@ use crate::error::Result;
 use crate::io::{table, OutputDir, Provenance};
 use crate::observe::Observer;
 use crate::report::bars::histogram_svg;
-use crate::scene::packing::{deposit, summarize, Deposit, PackingConfig, PackingSummary};
+use crate::scene::packing::{deposit, summarize, Deposit, PackingSummary, PlannedPacking};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -21,7 +21,8 @@ pub use super::shared::PackingStudy;
 /// A checked packing study.
 pub struct PackingPlan {
     name: String,
-    cfg: PackingConfig,
+    /// The scene, checked once (the real set when planned, a reduced one when it runs).
+    cfg: PlannedPacking,
     /// The adhesion number of the real set (the label, model.md §7).
     real_ad: f64,
     prov: Provenance,
@@ -30,7 +31,7 @@ pub struct PackingPlan {
 /// Plan a packing study file.
 pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
     let s: PackingStudy = file.parse()?;
-    let (cfg, reduced) = s.reduced_config()?;
+    let (cfg, reduced, real_ad) = s.planned()?;
     check_size(&cfg, 1, opts)?;
     let mut options = packing_contact_options(&cfg);
     if let Some(r) = reduced {
@@ -38,7 +39,6 @@ pub fn plan(file: &StudyFile, opts: &RunOptions) -> Result<Box<dyn Study>> {
             serde_json::to_value(&r).map_err(|e| crate::Error::Input(format!("reduction record: {e}")))?;
     }
     let prov = file.provenance(options, vec![cfg.deposition.seed])?;
-    let real_ad = s.real_config()?.adhesion_number();
     Ok(Box::new(PackingPlan { name: s.name, cfg, real_ad, prov }))
 }
 

@@ -1,7 +1,7 @@
 //! Resuming the studies of many depositions (the adhesion sweep, the reduction study's
-//! packing scene): each finished deposition is a row of the uncertainty studies'
-//! content-keyed store ([`crate::study::uq::store`], keyed by
-//! [`crate::study::uq::key::run_key`] over the deposition's inputs), appended the moment
+//! packing scene): each finished deposition is a row of the content-keyed store the
+//! uncertainty studies keep too ([`super::store`], keyed by [`run_key`] over the
+//! deposition's inputs), appended the moment
 //! it finishes, in `depositions.csv` in the output folder. A rerun reads the store,
 //! takes the rows whose keys it plans, and runs only the others: an interrupted study
 //! continues where it was, and a finished one reruns without work. The engine is
@@ -21,8 +21,7 @@
 //! overwrites it (it never blocks a resume; the store's lock refuses a second run at
 //! the same time), and it is removed when every deposition is done.
 
-use super::uq::key::run_key;
-use super::uq::store::{self, Appender, Row};
+use super::store::{self, run_key, Appender, Row};
 use crate::error::{Error, Result};
 use crate::observe::{CancelOnly, Observer};
 use rayon::prelude::*;

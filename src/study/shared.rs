@@ -9,7 +9,9 @@ use super::sections::{ContactSection, PackingSections, ParticleSection, PartnerS
 use crate::contact::reduction::{Reduced, Reduction};
 use crate::error::Result;
 use crate::scene::impact::{ImpactModel, Integrator};
-use crate::scene::packing::{DepositionParams, PackingConfig, RunParams, StructureParams};
+use crate::scene::packing::{
+    CheckedPacking, DepositionParams, PackingConfig, PlannedPacking, RunParams, StructureParams,
+};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -50,19 +52,29 @@ impl PackingStudy {
     /// The scene that runs, and what `[reduction]` did to the real set (if the file
     /// has one).
     pub fn reduced_config(&self) -> Result<(PackingConfig, Option<Reduced>)> {
-        let real = self.real_config()?;
+        let (scene, reduced, _) = self.planned()?;
+        Ok((scene.into_config(), reduced))
+    }
+
+    /// The scene that runs, checked once: the real set, checked here
+    /// ([`PlannedPacking::Checked`]), or its reduction, checked when it runs
+    /// ([`PlannedPacking::Unchecked`]: its contact range is the reduction's); what
+    /// `[reduction]` did (if the file has one); and the real set's adhesion number.
+    pub fn planned(&self) -> Result<(PlannedPacking, Option<Reduced>, f64)> {
+        let real = self.real_scene()?;
+        let ad = real.adhesion_number();
         match &self.reduction {
-            None => Ok((real, None)),
+            None => Ok((PlannedPacking::Checked(real), None, ad)),
             Some(r) => {
                 let law = Reduction::new(r.law()?, r.lambda()?).map_err(|e| e.in_section("reduction"))?;
                 let reduced = law.apply(&real.material());
-                Ok((real.with_material(&reduced.set), Some(reduced)))
+                Ok((PlannedPacking::Unchecked(real.with_material(&reduced.set)), Some(reduced), ad))
             }
         }
     }
 
-    /// The deposition scene of the real (unreduced) sections.
-    pub fn real_config(&self) -> Result<PackingConfig> {
+    /// The deposition scene of the real (unreduced) sections, checked.
+    pub fn real_scene(&self) -> Result<CheckedPacking> {
         PackingSections {
             particle: &self.particle,
             partner: self.partner.as_ref(),
@@ -71,7 +83,12 @@ impl PackingStudy {
             run: self.run.as_ref(),
             structure: self.structure.as_ref(),
         }
-        .build()
+        .check()
+    }
+
+    /// The deposition scene of the real (unreduced) sections, checked, as a plain config.
+    pub fn real_config(&self) -> Result<PackingConfig> {
+        Ok(self.real_scene()?.into_inner())
     }
 
     /// Parse and check a packing study from TOML text (`source` names it in errors).

@@ -5,7 +5,7 @@
 //! estimate: the particle-steps of a deposition vary by 2x from seed to seed.
 
 use crate::error::{Error, Result};
-use crate::scene::packing::PackingConfig;
+use crate::scene::packing::{DepositionScene, PackingConfig, PlannedPacking};
 use nalgebra::Vector3;
 
 /// Steps of a deposition at the reference stiffness of the cost law: about 1e5 (0.9-1.1e5
@@ -31,8 +31,9 @@ pub struct Work {
     pub particle_steps_max: f64,
     /// Estimated memory \[bytes\] (the estimate the plan checked against the budget).
     pub memory: f64,
-    /// One of the depositions (the first), to measure the engine's throughput on.
-    pub scene: Option<PackingConfig>,
+    /// One of the depositions (the first), to measure the engine's throughput on, as
+    /// planned: checked already or checked by the measurement.
+    pub scene: Option<PlannedPacking>,
 }
 
 /// The steps of one deposition of `cfg`: `(estimate, bound)`. The estimate is the cost
@@ -70,15 +71,19 @@ impl Work {
         Self { what: what.into(), ..Self::default() }
     }
 
-    /// Add `count` depositions of `cfg` (particle-steps `N n_steps` each, [`deposition_steps`]).
-    pub fn add_depositions(&mut self, cfg: &PackingConfig, count: u64) {
+    /// Add `count` depositions of `scene` (particle-steps `N n_steps` each, [`deposition_steps`]).
+    pub fn add_depositions<S>(&mut self, scene: &S, count: u64)
+    where
+        S: DepositionScene + Clone + Into<PlannedPacking>,
+    {
+        let cfg = scene.config();
         let (est, max) = deposition_steps(cfg);
         let n = cfg.deposition.count as f64;
         self.depositions += count;
         self.particle_steps += count as f64 * n * est;
         self.particle_steps_max += count as f64 * n * max;
         if self.scene.is_none() {
-            self.scene = Some(cfg.clone());
+            self.scene = Some(scene.clone().into());
         }
     }
 
@@ -102,8 +107,9 @@ impl Work {
 /// thread \[particle-steps/s\], measured by stepping a bed for about 1e5 particle-steps
 /// (a few tens of milliseconds): a simple-cubic stack of spheres, each pressed 0.5 % of
 /// its radius into its neighbours below and above, on the floor, so that every particle
-/// has contacts as in a bed (a falling cloud has none and runs faster).
-pub fn packing_rate(cfg: &PackingConfig) -> Result<f64> {
+/// has contacts as in a bed (a falling cloud has none and runs faster). A scene planned
+/// as checked is not checked again.
+pub fn packing_rate(cfg: &PlannedPacking) -> Result<f64> {
     let ec = crate::scene::packing::deposit::engine_config(cfg)?;
     let r = ec.particle.radius;
     let per_row = ((ec.width / (2.0 * r)).floor() as usize).max(1);

@@ -42,20 +42,9 @@ use crate::error::{Error, Result};
 use posterior::Posterior;
 use serde::Serialize;
 
-/// A dimension is log-scaled when its training values are all positive and
-/// `max / min > LOG_SPAN`.
-pub const LOG_SPAN: f64 = 10.0;
-
-/// Whether a dimension whose values span `[lo, hi]` is log-scaled: all positive and
-/// `hi / lo > LOG_SPAN`.
-///
-/// ```
-/// use jkrdem::numerics::emulator::log_scaled_range;
-/// assert!(log_scaled_range(1e-4, 1e-1) && !log_scaled_range(0.1, 0.4) && !log_scaled_range(-1.0, 100.0));
-/// ```
-pub fn log_scaled_range(lo: f64, hi: f64) -> bool {
-    lo > 0.0 && hi > LOG_SPAN * lo
-}
+/// The emulator's log scale of a dimension (in [`stats`](super::stats): the space-filling
+/// design standardises its pool by the same rule).
+pub use super::stats::{log_scaled_range, LOG_SPAN};
 
 /// The smallest nugget, as a fraction of the output variance (keeps `K` well conditioned
 /// for a deterministic or nearly noise-free observable).

@@ -472,3 +472,51 @@ impl ImpactModel {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Silica against a rigid wall (docs/model.md §6 conventions: `E` effective).
+    fn silica(gamma: f64) -> ImpactModel {
+        let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+        ImpactModel::new(p, Partner::RigidWall, gamma, Damping::Alpha(0.0), BreakRule::Marshall).unwrap()
+    }
+
+    #[test]
+    fn undamped_rebound_keeps_all_but_the_pull_off_work() {
+        // Scaled problem, alpha = 0: e = sqrt(1 - (v_c0 / v)^2), v_c0 = sqrt(2 W).
+        let integ = Integrator::default();
+        let vc0 = (2.0 * BreakRule::Marshall.scaled_pull_off_work()).sqrt();
+        for k in [1.2, 2.0, 5.0] {
+            let r = scaled_impact(0.0, BreakRule::Marshall, k * vc0, &integ).unwrap();
+            let e = (1.0 - 1.0 / (k * k)).sqrt();
+            assert!(!r.stuck && (r.e - e).abs() < 2e-4, "v = {k} v_c0: e = {} vs {e}", r.e);
+        }
+        assert!(scaled_impact(0.0, BreakRule::Marshall, 0.9 * vc0, &integ).unwrap().stuck);
+    }
+
+    #[test]
+    fn undamped_sticking_velocity_is_the_closed_form() {
+        // v_c0 = 3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3) (model.md §6, 4 digits).
+        let m = silica(0.05);
+        let closed = 3.279 * 0.05f64.powf(5.0 / 6.0) / 2500f64.sqrt() / 5e-6f64.powf(5.0 / 6.0) / m.pair.youngs.cbrt();
+        let v = m.undamped_sticking_velocity();
+        assert!((v / closed - 1.0).abs() < 2e-4, "{v} vs {closed}");
+    }
+
+    #[test]
+    fn hertz_limit_is_elastic_with_the_hertz_contact_time() {
+        // gamma = 0, alpha = 0: e = 1, t = 2.87 (m*^2 / (R* E*^2 v))^(1/5), the largest
+        // overlap delta_H; in SI units through the model's scales.
+        let m = silica(0.0);
+        assert!(m.is_hertz() && m.undamped_sticking_velocity() == 0.0);
+        let v = 0.7;
+        let i = m.impact(v, &Integrator::default()).unwrap();
+        assert!(!i.stuck && (i.e - 1.0).abs() < 1e-6, "e = {}", i.e);
+        let p = &m.pair;
+        let t = (p.mass.powi(2) / (p.radius * p.youngs.powi(2) * v)).powf(0.2);
+        assert!((i.contact_time / (2.8683 * t) - 1.0).abs() < 1e-4, "{} vs {}", i.contact_time, 2.87 * t);
+        assert!((i.max_overlap / m.hertz_max_overlap(v) - 1.0).abs() < 1e-6);
+    }
+}

@@ -73,3 +73,37 @@ pub fn sticking_velocity(model: &ImpactModel, integ: &Integrator, rel_tol: f64) 
 pub fn damping_factor(alpha: f64, rule: BreakRule, integ: &Integrator, rel_tol: f64) -> Result<f64> {
     Ok(scaled_sticking_velocity(alpha, rule, integ, rel_tol)? / (2.0 * rule.scaled_pull_off_work()).sqrt())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Damping, Particle, Partner};
+
+    #[test]
+    fn undamped_marshall_sticks_below_the_closed_form_v_c0() {
+        // v_c0 = 3.279 gamma^(5/6) rho^(-1/2) R^(-5/6) E^(-1/3), E effective (model.md §6).
+        let (gamma, rho, r) = (0.05, 2500.0, 5e-6);
+        let p = Particle::new(r, rho, 7e10, 0.17).unwrap();
+        let m = ImpactModel::new(p, Partner::RigidWall, gamma, Damping::Alpha(0.0), BreakRule::Marshall).unwrap();
+        let integ = Integrator::default();
+        let v = sticking_velocity(&m, &integ, 1e-7).unwrap();
+        let closed = 3.279 * gamma.powf(5.0 / 6.0) / rho.sqrt() / r.powf(5.0 / 6.0) / m.pair.youngs.cbrt();
+        assert!((v / closed - 1.0).abs() < 2e-4, "{v} vs {closed}");
+        assert!((v / m.undamped_sticking_velocity() - 1.0).abs() < 1e-5);
+        assert!((damping_factor(0.0, BreakRule::Marshall, &integ, 1e-7).unwrap() - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn damping_raises_the_sticking_velocity_and_hertz_has_none() {
+        let integ = Integrator::default();
+        let f: Vec<f64> =
+            [0.1, 0.3].iter().map(|&a| damping_factor(a, BreakRule::Marshall, &integ, 1e-6).unwrap()).collect();
+        assert!(f[0] > 1.0 && f[1] > f[0], "{f:?}");
+        let p = Particle::new(5e-6, 2500.0, 7e10, 0.17).unwrap();
+        let hertz = ImpactModel::new(p, Partner::RigidWall, 0.0, Damping::Alpha(0.0), BreakRule::Marshall).unwrap();
+        assert_eq!(
+            sticking_velocity(&hertz, &integ, 1e-6).unwrap_err().to_string(),
+            crate::Error::from(no_sticking_without_adhesion()).to_string()
+        );
+    }
+}

@@ -3,12 +3,10 @@
 //! particles the turning frame's terms (the module docs of [`super`]).
 
 use super::ObliqueModel;
-use crate::contact::full::{evaluate_at, Kinematics};
+use crate::contact::full::{evaluate_planar, PlanarHistory, PlanarKinematics, PlanarLaw};
 use crate::contact::jkr::{scaled_overlap, X_SNAP};
-use crate::contact::ContactHistory;
 use crate::contact::ContactLaw;
 use crate::scene::impact::{ImpactModel, StepHook};
-use nalgebra::Vector3;
 
 /// The scales of the normal integration the tangential motion rides along: the JKR
 /// loop's (`x = ah^(1/2)`, units `a0^2/R`, `V`, `a0^2/(R V)`), or at surface energy 0
@@ -76,6 +74,8 @@ pub(super) struct Tangential<'a> {
     /// The scales of its normal loop.
     pub(super) scales: Scales,
     pub(super) law: &'a ContactLaw,
+    /// Its numbers for the planar evaluation.
+    pub(super) planar: PlanarLaw,
     /// `1 / I_i`, `1 / I_j` \[1/(kg m^2)\] (a wall: `inv_j = 0`).
     pub(super) inv_i: f64,
     pub(super) inv_j: f64,
@@ -86,7 +86,8 @@ pub(super) struct Tangential<'a> {
     pub(super) force_scale: f64,
     /// Overlap at the break \[m\].
     pub(super) break_overlap: f64,
-    pub(super) hist: ContactHistory,
+    /// The springs (along `e_x`).
+    pub(super) hist: PlanarHistory,
     /// Relative tangential velocity of the centres \[m/s\].
     pub(super) u: f64,
     /// Spins about `e_y` [rad/s].
@@ -116,12 +117,13 @@ impl<'a> Tangential<'a> {
             model: m,
             scales,
             law: &model.law,
+            planar: PlanarLaw::of(&model.law),
             inv_i: 1.0 / model.inertia,
             inv_j: if model.two_particles() { 1.0 / model.partner_inertia } else { 0.0 },
             centres: if model.two_particles() { 2.0 * m.particle.radius } else { f64::INFINITY },
             force_scale: scales.velocity * scales.velocity * model.law.mass / scales.overlap,
             break_overlap: model.law.normal.break_overlap(),
-            hist: ContactHistory { x: scales.law_x(scales.x_touch()), ..ContactHistory::default() },
+            hist: PlanarHistory::default(),
             u,
             w_i,
             w_j,
@@ -145,19 +147,11 @@ impl<'a> Tangential<'a> {
         let r = m.particle.radius;
         // Particle i above its partner: n from i towards the partner, -e_z.
         let (lever_i, lever_j) = if self.inv_j > 0.0 { (r - 0.5 * delta, r - 0.5 * delta) } else { (r - delta, 0.0) };
-        let k = Kinematics {
-            n: Vector3::new(0.0, 0.0, -1.0),
-            delta,
-            dv: Vector3::new(self.u, 0.0, -v * sc.velocity),
-            w_i: Vector3::new(0.0, self.w_i, 0.0),
-            w_j: Vector3::new(0.0, self.w_j, 0.0),
-            lever_i,
-            lever_j,
-        };
-        let l = evaluate_at(self.law, &mut self.hist, &k, sc.law_x(x), dt);
-        self.force = l.force.x;
-        self.torque_i = l.torque_i.y;
-        self.torque_j = l.torque_j.y;
+        let k = PlanarKinematics { u: self.u, v_z: -v * sc.velocity, w_i: self.w_i, w_j: self.w_j, lever_i, lever_j };
+        let l = evaluate_planar(&self.planar, &mut self.hist, &k, sc.law_x(x), dt);
+        self.force = l.force;
+        self.torque_i = l.torque_i;
+        self.torque_j = l.torque_j;
         if dt > 0.0 {
             self.time += dt;
             if l.sliding {

@@ -287,7 +287,7 @@ fn an_undamped_rolling_spring_returns_its_energy() {
         let s = scaled_impact_with(n.alpha, n.rule, v / n.velocity_scale, &integ, &mut hook).unwrap();
         assert!(!s.stuck);
         let e_in = 0.5 * m.inertia * w0 * w0;
-        let stored = 0.5 * k_roll * hook.hist.roll.norm_squared();
+        let stored = 0.5 * k_roll * hook.hist.roll * hook.hist.roll;
         // the spin did turn: the spring matters here
         assert!((hook.w_i - w0).abs() > 0.05 * w0, "{} vs {w0}", hook.w_i);
         (0.5 * m.inertia * hook.w_i * hook.w_i + stored) / e_in

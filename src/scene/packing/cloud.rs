@@ -68,3 +68,37 @@ pub fn rsa_cloud(n: usize, r: f64, width: f64, phi0: f64, seed: u64) -> Result<V
     pos.sort_by(|a, b| a.z.total_cmp(&b.z));
     Ok(pos)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cloud_has_no_overlaps_and_the_volume_fraction_asked() {
+        let (n, r, width, phi0) = (400, 1.0, 16.0, 0.2);
+        let x = rsa_cloud(n, r, width, phi0, 3).unwrap();
+        assert_eq!(x.len(), n);
+        // Every centre distance (periodic in x, y) at least 1.02 (2 r).
+        for i in 0..n {
+            for j in 0..i {
+                let d = min_image(x[i] - x[j], width).norm();
+                assert!(d >= 1.02 * 2.0 * r, "{i} {j}: {d}");
+            }
+        }
+        // Inside the box, sorted by height, in [1.05 r, H_c + r].
+        let hc = n as f64 * 4.0 / 3.0 * PI * r.powi(3) / (phi0 * width * width);
+        assert!(x.iter().all(|p| (0.0..width).contains(&p.x) && (0.0..width).contains(&p.y)));
+        assert!(x.windows(2).all(|w| w[0].z <= w[1].z));
+        assert!(x[0].z >= 1.05 * r && x[n - 1].z <= hc + r);
+        // The volume fraction asked, measured over the height the centres take up, and
+        // uniform in height: half the centres in the lower half.
+        let (lo, hi) = (x[0].z, x[n - 1].z);
+        let phi = n as f64 * 4.0 / 3.0 * PI * r.powi(3) / (width * width * (hi - lo));
+        assert!((phi / phi0 - 1.0).abs() < 0.02, "phi = {phi}");
+        let lower = x.iter().filter(|p| p.z < 0.5 * (lo + hi)).count();
+        assert!((lower as f64 / n as f64 - 0.5).abs() < 0.1, "{lower} of {n} in the lower half");
+        // Deterministic in the seed; too dense a cloud stalls with an error.
+        assert_eq!(rsa_cloud(n, r, width, phi0, 3).unwrap(), x);
+        assert!(rsa_cloud(n, r, width, 0.7, 3).is_err());
+    }
+}

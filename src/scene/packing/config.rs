@@ -88,17 +88,101 @@ impl std::ops::Deref for CheckedPacking {
 pub trait DepositionScene {
     /// The checked scene: borrowed where it is already checked.
     fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam>;
+
+    /// The scene's fields as they are, checked or not (nothing is checked here).
+    fn config(&self) -> &PackingConfig;
 }
 
 impl DepositionScene for CheckedPacking {
     fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam> {
         Ok(std::borrow::Cow::Borrowed(self))
     }
+
+    fn config(&self) -> &PackingConfig {
+        &self.0
+    }
 }
 
 impl DepositionScene for PackingConfig {
     fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam> {
         self.clone().check().map(std::borrow::Cow::Owned)
+    }
+
+    fn config(&self) -> &PackingConfig {
+        self
+    }
+}
+
+/// A planned deposition, checked once: at plan time ([`Checked`](Self::Checked): the
+/// real set of a study file) or when it runs ([`Unchecked`](Self::Unchecked): a reduced
+/// or sampled set, whose check the deposition (`deposit`) makes, so
+/// that a study fails where it always has). It reads as its config (`Deref`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlannedPacking {
+    /// Checked when planned: the deposition takes it as it is.
+    Checked(CheckedPacking),
+    /// Checked when it runs.
+    Unchecked(PackingConfig),
+}
+
+impl PlannedPacking {
+    /// The config, checked or not.
+    pub fn config(&self) -> &PackingConfig {
+        match self {
+            Self::Checked(c) => c,
+            Self::Unchecked(c) => c,
+        }
+    }
+
+    /// The config, to change (and check again).
+    pub fn into_config(self) -> PackingConfig {
+        match self {
+            Self::Checked(c) => c.into_inner(),
+            Self::Unchecked(c) => c,
+        }
+    }
+
+    /// The same scene with random seed `seed` (`deposition.seed`; any value is valid).
+    pub fn with_seed(self, seed: u64) -> Self {
+        match self {
+            Self::Checked(c) => Self::Checked(c.with_seed(seed)),
+            Self::Unchecked(mut c) => {
+                c.deposition.seed = seed;
+                Self::Unchecked(c)
+            }
+        }
+    }
+}
+
+impl std::ops::Deref for PlannedPacking {
+    type Target = PackingConfig;
+    fn deref(&self) -> &PackingConfig {
+        PlannedPacking::config(self)
+    }
+}
+
+impl DepositionScene for PlannedPacking {
+    fn checked(&self) -> Result<std::borrow::Cow<'_, CheckedPacking>, InvalidParam> {
+        match self {
+            Self::Checked(c) => Ok(std::borrow::Cow::Borrowed(c)),
+            Self::Unchecked(c) => c.checked(),
+        }
+    }
+
+    fn config(&self) -> &PackingConfig {
+        PlannedPacking::config(self)
+    }
+}
+
+impl From<CheckedPacking> for PlannedPacking {
+    fn from(c: CheckedPacking) -> Self {
+        Self::Checked(c)
+    }
+}
+
+impl From<PackingConfig> for PlannedPacking {
+    fn from(c: PackingConfig) -> Self {
+        Self::Unchecked(c)
     }
 }
 
@@ -454,5 +538,78 @@ impl PackingConfig {
             }
         }
         range
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> PackingConfig {
+        PackingConfig {
+            particle: Particle { radius: 5e-6, density: 2500.0, youngs: 7e7, poisson: 0.17 },
+            size_spread: 0.0,
+            surface_energy: 1e-3,
+            damping: Damping::Alpha(0.1),
+            break_rule: BreakRule::Marshall,
+            resistance: Resistance::default(),
+            wall: Partner::RigidWall,
+            wall_surface_energy: None,
+            wall_resistance: None,
+            deposition: DepositionParams {
+                count: 100,
+                box_width: 10.0,
+                velocity: 0.5,
+                stream_fraction: 0.05,
+                insert_gap: 1.0,
+                gravity: 0.0,
+                cloud_fraction: None,
+                seed: 1,
+            },
+            run: RunParams::default(),
+            structure: StructureParams::default(),
+        }
+    }
+
+    #[test]
+    fn time_scales_and_adhesion_number_are_the_closed_forms() {
+        let s = scene();
+        let (r, rho, e, u0) = (5e-6, 2500.0f64, 7e7f64, 0.5f64);
+        // t_c = r (rho^2 / (E^2 U0))^(1/5), dt = f_c t_c (model.md §4).
+        let tc = r * (rho * rho / (e * e * u0)).powf(0.2);
+        assert!((s.collision_time() / tc - 1.0).abs() < 1e-14);
+        assert!((s.time_step() / (0.05 * tc) - 1.0).abs() < 1e-14);
+        // One particle every V_p / (phi_in L^2 U0); Ad = gamma / (rho U0^2 r) (§7).
+        let l = 10.0 * 2.0 * r;
+        let period = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) / (0.05 * l * l * u0);
+        assert!((s.injection_period() / period - 1.0).abs() < 1e-14);
+        assert!((s.adhesion_number() - 1e-3 / (rho * u0 * u0 * r)).abs() < 1e-15);
+        assert!((s.max_time() - (10.0 * period * 100.0 + 2e5 * tc)).abs() < 1e-12 * s.max_time());
+        // The bound of the contact range: the largest break overlap of the pairs.
+        let pair = crate::contact::Pair::new(&s.particle, &Partner::RigidWall, 1e-3).unwrap();
+        let wall = crate::contact::NormalLaw::new(&pair, 0.0, BreakRule::Marshall).break_overlap().abs();
+        assert!(s.contact_range_bound() >= wall && s.contact_range_bound() < s.particle.radius);
+    }
+
+    #[test]
+    fn the_check_names_the_field_and_a_checked_scene_reads_as_the_config() {
+        let checked = scene().check().unwrap();
+        assert_eq!(checked.config(), &scene());
+        assert_eq!(checked.clone().with_seed(9).deposition.seed, 9);
+        assert!(matches!(checked.checked().unwrap(), std::borrow::Cow::Borrowed(_)));
+        assert!(matches!(scene().checked().unwrap(), std::borrow::Cow::Owned(_)));
+        let bad = |f: &dyn Fn(&mut PackingConfig)| {
+            let mut s = scene();
+            f(&mut s);
+            s.check().unwrap_err().field
+        };
+        assert_eq!(bad(&|s| s.surface_energy = -1.0), "contact.surface_energy");
+        assert_eq!(bad(&|s| s.size_spread = 0.5), "particle.size_spread");
+        assert_eq!(bad(&|s| s.deposition.count = 0), "deposition.count");
+        assert_eq!(bad(&|s| s.run.skin = 0.0), "run.skin");
+        assert_eq!(bad(&|s| s.structure.bins = 0), "structure.bins");
+        assert_eq!(bad(&|s| s.wall = Partner::Particle), "partner.kind");
+        assert_eq!(bad(&|s| s.deposition.box_width = 2.0), "deposition.box_width");
+        assert_eq!(scene().validate(), Ok(()));
     }
 }

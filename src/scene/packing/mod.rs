@@ -11,6 +11,8 @@ pub mod deposit;
 pub mod structure;
 pub mod summary;
 
-pub use config::{CheckedPacking, DepositionParams, DepositionScene, PackingConfig, RunParams, StructureParams};
+pub use config::{
+    CheckedPacking, DepositionParams, DepositionScene, PackingConfig, PlannedPacking, RunParams, StructureParams,
+};
 pub use deposit::{deposit, Deposit};
 pub use summary::{summarize, PackingSummary};

@@ -247,4 +247,33 @@ mod tests {
         let tight = StructureParams { contact_gap: 0.005, ..StructureParams::default() };
         assert_eq!(analyze(&x, &r2, &pp, &pw, m as f64, &tight, None).unwrap().coordination_number_gap, 0.0);
     }
+
+    #[test]
+    fn body_centred_cubic_cells_are_half_the_cube() {
+        // bcc, lattice constant 1, touching along the body diagonal (r = sqrt(3)/4): each
+        // Voronoi cell (a truncated octahedron) holds half the cube, 1/2; the fraction
+        // is sqrt(3) pi / 8. Cells away from the floor and the top are whole.
+        let (m, layers) = (4usize, 8usize);
+        let mut x = Vec::new();
+        for i in 0..m {
+            for j in 0..m {
+                for k in 0..layers {
+                    let (a, b, c) = (i as f64, j as f64, k as f64);
+                    x.push(Vector3::new(a + 0.25, b + 0.25, c + 0.5));
+                    x.push(Vector3::new(a + 0.75, b + 0.75, c + 1.0));
+                }
+            }
+        }
+        let r = vec![3f64.sqrt() / 4.0; x.len()];
+        let vol = voronoi_volumes(&x, &r, m as f64, layers as f64 + 1.5).unwrap();
+        let inner: Vec<f64> = x.iter().zip(&vol).filter(|(p, _)| p.z > 2.0 && p.z < 6.0).map(|(_, v)| *v).collect();
+        assert_eq!(inner.len(), 7 * m * m); // z = 2.5, 3, ..., 5.5
+        assert!(inner.iter().all(|v| (v - 0.5).abs() < 1e-9), "{:?}", &inner[..4]);
+        let phi = 4.0 / 3.0 * PI * r[0].powi(3) / 0.5;
+        assert!((phi - 3f64.sqrt() * PI / 8.0).abs() < 1e-12);
+        // Eight neighbours at sqrt(3)/2 (touching), none of the six at 1 (gap 0.13 d).
+        let nn = near_neighbours(&x, &r, m as f64, 1e-9);
+        let inner_nn: Vec<u32> = x.iter().zip(&nn).filter(|(p, _)| p.z > 2.0 && p.z < 6.0).map(|(_, n)| *n).collect();
+        assert!(inner_nn.iter().all(|&n| n == 8), "{:?}", &inner_nn[..4]);
+    }
 }

@@ -6,7 +6,7 @@ use super::observables::OBSERVABLES;
 use super::spec::Spec;
 use crate::io::Provenance;
 use crate::study::resume::Record;
-use crate::study::uq::store::Row;
+use crate::study::store::Row;
 
 /// One finished deposition: the observables (NaN where the bed did not settle), and
 /// why it failed (empty when it did not).

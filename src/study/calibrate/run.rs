@@ -12,12 +12,11 @@ use super::results::Calibrated;
 use super::validation::{self, Packed};
 use crate::error::{Error, Result};
 use crate::io::OutputDir;
-use crate::numerics::design::{Design, DesignKind};
+use crate::numerics::design::{initial_design, Design, DesignKind};
 use crate::observe::Observer;
-use crate::scene::packing::{deposit, summarize};
+use crate::scene::packing::{deposit, summarize, PlannedPacking};
 use crate::study::interface::{Study, StudyOutcome};
 use crate::study::resume::{self, Depositions, Job};
-use crate::study::uq::emulated::initial_design;
 
 /// The unit box's corners (up to 4 dimensions) and a Latin hypercube of `n` points.
 fn pool(d: usize, n: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
@@ -40,7 +39,7 @@ impl CalibratePlan {
 
     /// The jobs of unit points `us` (indices from `first`): each variant the targets use,
     /// each seed.
-    fn jobs(&self, us: &[Vec<f64>], first: usize) -> Result<Vec<(Job, crate::scene::packing::PackingConfig)>> {
+    fn jobs(&self, us: &[Vec<f64>], first: usize) -> Result<Vec<(Job, PlannedPacking)>> {
         let names: Vec<&str> = self.spec.parameters.iter().map(|p| p.name.as_str()).collect();
         let mut out = vec![];
         for (i, u) in us.iter().enumerate() {
@@ -59,9 +58,9 @@ impl CalibratePlan {
 }
 
 /// One deposition; a bed that did not settle is a row with its reason.
-fn run_one(cfg: &crate::scene::packing::PackingConfig, seed: u64, obs: &dyn Observer) -> Result<CalRun> {
-    let mut cfg = cfg.clone();
-    cfg.deposition.seed = seed;
+fn run_one(cfg: &PlannedPacking, seed: u64, obs: &dyn Observer) -> Result<CalRun> {
+    // Checked when planned (a reduced set: here, once, by the deposition).
+    let cfg = cfg.clone().with_seed(seed);
     let dep = deposit(&cfg, obs)?;
     let nan = || vec![f64::NAN; OBSERVABLES.len()];
     match summarize(&cfg, &dep) {

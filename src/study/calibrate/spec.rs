@@ -34,7 +34,7 @@
 use super::parameter::{Parameter, Scale};
 use super::targets::{self, Target};
 use crate::error::{Error, InvalidParam, Result};
-use crate::scene::packing::PackingConfig;
+use crate::scene::packing::PlannedPacking;
 use crate::study::file::{load, StudyFile};
 use crate::study::overrides::Override;
 use crate::study::shared::PackingStudy;
@@ -200,14 +200,15 @@ impl Spec {
 
     /// The deposition scene of `variant` with the parameters at physical values `x`:
     /// the scene file with the variant's and the parameters' overrides, parsed and
-    /// checked by the packing kind's own code (reduction included).
-    pub fn scene_config(&self, variant: usize, x: &[f64]) -> Result<PackingConfig> {
+    /// checked by the packing kind's own code (reduction included): the real set checked
+    /// here, a reduced one when it runs ([`PlannedPacking`]).
+    pub fn scene_config(&self, variant: usize, x: &[f64]) -> Result<PlannedPacking> {
         let mut o = self.variants[variant].1.clone();
         o.extend(
             self.parameters.iter().zip(x).map(|(p, v)| Override { key: p.name.clone(), value: toml::Value::Float(*v) }),
         );
         let s: PackingStudy = self.scene.clone().with_overrides(&o)?.parse()?;
-        s.config()
+        Ok(s.planned()?.0)
     }
 }
 

@@ -11,13 +11,15 @@ use crate::error::{InvalidParam, Result};
 use crate::observe::{Observer, Silent};
 use crate::scene::packing::{deposit, summarize, PackingConfig};
 use crate::study::resume::{self, count, join_numbers, split_numbers, Depositions, Job, Record};
-use crate::study::uq::store::Row;
+use crate::study::store::Row;
 use serde::Serialize;
 
 /// The packing scene: a base deposition with real properties, and the seeds.
 #[derive(Debug, Clone)]
 pub struct PackingScene {
-    /// The base deposition (real properties); its seed is replaced by each of `seeds`.
+    /// The base deposition (real properties), checked when planned; its seed is replaced
+    /// by each of `seeds`. The scene of each run is made from it ([`spec`](Self::spec))
+    /// and checked once when it runs.
     pub base: PackingConfig,
     /// Seeds (at least 2: the real runs' spread is the error unit).
     pub seeds: Vec<u64>,
@@ -154,8 +156,8 @@ pub fn run_one(scene: &PackingScene, set: &MaterialSet, seed: u64) -> Result<Pac
 
 /// [`run_one`], stopping when `obs` is cancelled.
 pub fn run_observed(scene: &PackingScene, set: &MaterialSet, seed: u64, obs: &dyn Observer) -> Result<PackingRun> {
-    let s = scene.spec(set, seed);
-    s.validate()?;
+    // Checked once, here: the scene of a set is made when it runs.
+    let s = scene.spec(set, seed).check()?;
     let dep = deposit(&s, obs)?;
     let sum = summarize(&s, &dep)?;
     let e = &dep.engine;

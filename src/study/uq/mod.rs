@@ -2,7 +2,7 @@
 //! distributions ([`crate::numerics::dist`]) sampled by a design
 //! ([`crate::numerics::design`]), each sample run through a [`scene::Scene`] after the
 //! study's reduction law ([`reduce`]), every finished run appended to a resumable store
-//! ([`store`], keyed by [`key`]), shards ([`shard`]) merged into exactly the result of one
+//! ([`crate::study::store`], keyed by [`crate::study::store::run_key`]), shards ([`shard`]) merged into exactly the result of one
 //! run, and the statistics ([`crate::numerics::stats`], [`crate::numerics::sobol`]) and
 //! charts ([`report`]); [`emulated`] is the study that runs a few samples and emulates the
 //! rest (`[emulator]`) with the Gaussian-process emulator of
@@ -13,7 +13,6 @@
 
 pub mod emulated;
 pub mod emulator_spec;
-pub mod key;
 pub mod packing;
 pub mod reduce;
 pub mod report;
@@ -21,7 +20,6 @@ pub mod run;
 pub mod scene;
 pub mod spec;
 pub mod stop;
-pub mod store;
 
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
@@ -29,6 +27,7 @@ use crate::observe::Observer;
 use crate::study::file::StudyFile;
 use crate::study::interface::{RunOptions, Study, StudyOutcome};
 use crate::study::shard::{self, Shard};
+use crate::study::store;
 use run::Plan;
 
 /// The store of a single (unsharded) run.

@@ -7,15 +7,15 @@ use crate::contact::Damping;
 use crate::contact::Partner;
 use crate::error::{Error, Result};
 use crate::observe::Silent;
-use crate::scene::packing::{deposit, summarize, PackingConfig};
+use crate::scene::packing::{deposit, summarize, CheckedPacking, PackingConfig};
 
 /// `[scene] kind = "packing"`: the deposition of the study's `[particle]`, `[partner]`,
 /// `[contact]`, `[deposition]`, `[run]`, `[structure]` sections, the base value of every
 /// parameter.
 #[derive(Debug, Clone)]
 pub struct PackingScene {
-    /// The base deposition (its seed is replaced by each run's).
-    pub base: PackingConfig,
+    /// The base deposition, checked when planned (its seed is replaced by each run's).
+    pub base: CheckedPacking,
     fingerprint: String,
 }
 
@@ -48,17 +48,18 @@ pub const PACKING_OBSERVABLES: [&str; 7] = [
 
 impl PackingScene {
     /// The scene of a checked deposition.
-    pub fn new(base: PackingConfig) -> Result<Self> {
+    pub fn new(base: CheckedPacking) -> Result<Self> {
         base.damping.alpha().map_err(|e| e.in_section("contact"))?;
-        let mut b = base.clone();
+        let mut b = base.config().clone();
         b.deposition.seed = 0;
         let text = serde_json::to_string(&b).map_err(|e| Error::Report(format!("packing scene fingerprint: {e}")))?;
         Ok(Self { base, fingerprint: format!("packing;{text}") })
     }
 
-    /// The base spec with `q` copied in and `seed` as the deposition seed.
-    pub fn spec(&self, q: &ParamValues, seed: u64) -> Result<PackingConfig> {
-        let mut s = self.base.clone();
+    /// The base spec with `q` copied in and `seed` as the deposition seed, checked (once:
+    /// the deposition takes it as it is).
+    pub fn spec(&self, q: &ParamValues, seed: u64) -> Result<CheckedPacking> {
+        let mut s = self.base.config().clone();
         for (name, &v) in q.names.iter().zip(&q.values) {
             match name.as_str() {
                 "surface_energy" => s.surface_energy = v,
@@ -86,8 +87,7 @@ impl PackingScene {
             }
         }
         s.deposition.seed = seed;
-        s.validate()?;
-        Ok(s)
+        Ok(s.check()?)
     }
 }
 
@@ -145,7 +145,7 @@ impl Scene for PackingScene {
     }
 
     fn packing_config(&self) -> Option<&PackingConfig> {
-        Some(&self.base)
+        Some(self.base.config())
     }
 
     fn run(&self, q: &ParamValues, seed: u64) -> Result<Vec<f64>> {

@@ -2,13 +2,13 @@
 //! convergence, sensitivity) and the charts (histograms, convergence, tornado).
 
 use super::run::Plan;
-use super::store::Row;
 use crate::error::Result;
 use crate::io::{OutputDir, Provenance};
 use crate::numerics::sobol::{sobol_indices, SobolIndex};
 use crate::numerics::stats::{self, observable_stats};
 use crate::report::bars::{histogram_svg, tornado_svg, Bar};
 use crate::report::chart::{Chart, Series, Style};
+use crate::study::store::Row;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 

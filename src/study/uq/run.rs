@@ -2,16 +2,15 @@
 //! missing ones in parallel (rayon) with each finished run appended to the store at
 //! once, and collecting a complete, checked, ordered set of rows.
 
-use super::key::run_key;
 use super::reduce::Reduction;
 use super::scene::{ParamValues, Scene};
-use super::store::{self, Appender, Row};
 use crate::error::{Error, Result};
 use crate::numerics::design::{Block, Design, DesignKind};
 use crate::numerics::dist::JointDist;
 use crate::numerics::hash::derive;
 use crate::observe::Observer;
 use crate::study::shard::Shard;
+use crate::study::store::{self, run_key, Appender, Row};
 use rayon::prelude::*;
 use std::path::Path;
 use std::sync::Mutex;

@@ -237,7 +237,7 @@ impl UncertaintyStudy {
                     run: self.run.as_ref(),
                     structure: self.structure.as_ref(),
                 };
-                Ok(Box::new(super::packing::PackingScene::new(sections.build()?)?))
+                Ok(Box::new(super::packing::PackingScene::new(sections.check()?)?))
             }
             k => Err(InvalidParam::new("scene.kind", format!("\"{k}\""), "impact, ishigami or packing").into()),
         }

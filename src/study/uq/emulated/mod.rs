@@ -23,76 +23,17 @@ pub mod summary;
 
 use super::emulator_spec::EmulatorSettings;
 use super::run::Plan;
-use super::store::{self, Row};
 use super::STORE;
 use crate::error::{Error, Result};
 use crate::io::{OutputDir, Provenance};
+use crate::numerics::design::initial_design;
 use crate::numerics::emulator::{Emulator, EmulatorOptions};
 use crate::observe::Observer;
 use crate::study::interface::StudyOutcome;
+use crate::study::store::{self, Row};
 use serde::Serialize;
 use std::collections::HashSet;
 use std::path::Path;
-
-/// Standardised coordinates of the pool: per dimension `ln` where the emulator would
-/// log-scale it ([`crate::numerics::emulator::log_scaled_range`]), then centred and
-/// divided by the sd (a constant dimension is left at 0).
-fn standardised(pool: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let d = pool.first().map_or(0, Vec::len);
-    let mut t: Vec<Vec<f64>> = pool.to_vec();
-    for j in 0..d {
-        let (lo, hi) = pool.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[j]), b.max(r[j])));
-        let log = crate::numerics::emulator::log_scaled_range(lo, hi);
-        let h: Vec<f64> = pool.iter().map(|r| if log { r[j].ln() } else { r[j] }).collect();
-        let m = crate::numerics::stats::mean(&h);
-        let s = crate::numerics::stats::sd(&h);
-        for (row, v) in t.iter_mut().zip(&h) {
-            row[j] = if s > 0.0 { (v - m) / s } else { 0.0 };
-        }
-    }
-    t
-}
-
-/// `k` pool indices, space-filling: the smallest and the largest value of each dimension
-/// first (in dimension order, repeats skipped), then, one at a time, the pool point
-/// farthest (Euclidean, standardised coordinates, see above) from all chosen so far;
-/// ties go to the lower index. Deterministic.
-///
-/// ```
-/// use jkrdem::study::uq::emulated::initial_design;
-/// let pool: Vec<Vec<f64>> = (0..101).map(|i| vec![i as f64]).collect();
-/// assert_eq!(initial_design(&pool, 3), vec![0, 100, 50]);
-/// ```
-pub fn initial_design(pool: &[Vec<f64>], k: usize) -> Vec<usize> {
-    let t = standardised(pool);
-    let d = t.first().map_or(0, Vec::len);
-    let mut chosen: Vec<usize> = vec![];
-    for j in 0..d {
-        let by = |a: &usize, b: &usize| t[*a][j].total_cmp(&t[*b][j]).then(b.cmp(a));
-        let lo = (0..t.len()).min_by(|a, b| by(a, b).then(a.cmp(b)));
-        let hi = (0..t.len()).max_by(by);
-        for i in [lo, hi].into_iter().flatten() {
-            if chosen.len() < k && !chosen.contains(&i) {
-                chosen.push(i);
-            }
-        }
-    }
-    let dist2 = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum::<f64>();
-    let mut near: Vec<f64> =
-        (0..t.len()).map(|i| chosen.iter().map(|&c| dist2(&t[i], &t[c])).fold(f64::INFINITY, f64::min)).collect();
-    while chosen.len() < k.min(t.len()) {
-        let Some(best) =
-            (0..t.len()).filter(|i| !chosen.contains(i)).max_by(|&a, &b| near[a].total_cmp(&near[b]).then(b.cmp(&a)))
-        else {
-            break;
-        };
-        chosen.push(best);
-        for (i, n) in near.iter_mut().enumerate() {
-            *n = n.min(dist2(&t[i], &t[best]));
-        }
-    }
-    chosen
-}
 
 /// Training data of observable `o` from complete, ordered rows (`r` replicas per
 /// sample): parameter vectors, replica means, and the variances of the replica means

@@ -1,5 +1,8 @@
 //! The append-only results store: one CSV line per finished run, written (and handed
-//! to the kernel) as soon as the run completes, keyed by the hash of its inputs.
+//! to the kernel) as soon as the run completes, keyed by the hash of its inputs
+//! ([`run_key`]). Shared by the kinds that keep runs: the uncertainty study's store
+//! (`uq::STORE`) and the deposition stores of `study::resume` (adhesion
+//! sweeps, reductions, calibrations).
 //!
 //! Format: optional `#` comment lines (provenance), the header
 //! `key,sample,replica,seed,<parameters...>,<observables...>`, then one row per run: the
@@ -9,20 +12,38 @@
 //!
 //! A store may carry text columns after the observables (a *tail*, named in the
 //! header): the deposition stores of the adhesion sweep and the reduction study (the
-//! resume store of `study/resume.rs`, built on this one) keep a failure reason or a
+//! resume store of `study::resume`, built on this one) keep a failure reason or a
 //! distribution there. The tail is the rest of the line, so it may hold commas but no
 //! newline.
 
 use crate::error::{Error, Result};
+use crate::numerics::hash::fnv1a;
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+/// The store key of one run: a 64-bit FNV-1a hash ([`fnv1a`]) over a canonical byte
+/// encoding of its inputs: `fingerprint`, then for each parameter its name and the
+/// IEEE-754 bits of its value (little endian), then the scene seed.
+pub fn run_key(fingerprint: &str, names: &[String], values: &[f64], seed: u64) -> u64 {
+    let mut buf = Vec::with_capacity(fingerprint.len() + 32 * names.len() + 8);
+    buf.extend_from_slice(fingerprint.as_bytes());
+    for (n, v) in names.iter().zip(values) {
+        buf.push(0);
+        buf.extend_from_slice(n.as_bytes());
+        buf.push(b'=');
+        buf.extend_from_slice(&v.to_bits().to_le_bytes());
+    }
+    buf.push(0);
+    buf.extend_from_slice(&seed.to_le_bytes());
+    fnv1a(&buf)
+}
+
 /// One finished run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
-    /// Hash of the run's inputs ([`super::key::run_key`]).
+    /// Hash of the run's inputs ([`run_key`]).
     pub key: u64,
     /// Design run index.
     pub sample: usize,
@@ -271,5 +292,15 @@ mod tests {
         let e = read(&p, &h, 1, 1).unwrap_err().to_string();
         assert!(e.ends_with("s.csv:3001: malformed result row '00000000000000ff,2,0,3,0.5,x'"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn keys_change_with_every_input() {
+        let names = vec!["a".to_string()];
+        let k = run_key("scene", &names, &[1.0], 7);
+        assert_ne!(k, run_key("scene2", &names, &[1.0], 7));
+        assert_ne!(k, run_key("scene", &names, &[1.0000000000000002], 7));
+        assert_ne!(k, run_key("scene", &names, &[1.0], 8));
+        assert_eq!(k, run_key("scene", &names, &[1.0], 7));
     }
 }
